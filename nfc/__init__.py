@@ -1,0 +1,1 @@
+"""nfc: neuro-flight-control research on JSBSim."""

@@ -1,0 +1,124 @@
+"""Design of the conventional proportional controller (section 3.3).
+
+The error state is taken in stability axes,
+
+    e = x - x_d,   x = [alpha_deg, beta_deg, mu_dot_dps, q_dps, r_stab_dps]
+
+with mu_dot = p cos(alpha) + r sin(alpha) (Eq. 43), the stability-axis roll
+rate, and r_stab = r cos(alpha) - p sin(alpha).  The tracked states are
+x_t = [alpha, beta, mu_dot] and u = [elevator, aileron, rudder] [deg].
+
+The design model is the full linearization at the design point reduced to
+those five states (truncation of airspeed, attitude and altitude, whose slow
+modes the controller leaves alone) and rotated into stability axes at the
+trim alpha.  On it:
+
+* K_p by LQR (python-control ``lqr``): minimise the integral of
+  e^T Q e + u^T R u, Q and R diagonal; u = K_p e with K_p = -K_lqr (Eq. 7);
+* J = A + B K_p and P from the Lyapunov equation J^T P + P J = -Q_P (Eq. 12-13,
+  with P constant because K_p is);
+* N_x, the equilibrium of the design model for a unit change of each tracked
+  output, [A B; C 0][N_x; N_u] = [0; I]: the desired values of the untracked
+  error states (q, r_stab) for a commanded change of x_t, so that
+  x_d = x_0 + N_x (x_t,d - x_t,0).  Only N_x is used: a proportional controller
+  has no feed-forward, that is what the network learns.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .errors import DesignError
+from .linearize import LinearModel
+
+ERROR_STATES = ("alpha_deg", "beta_deg", "mu_dot_dps", "q_dps", "r_stab_dps")
+TRACKED = ERROR_STATES[:3]
+INPUTS = ("elevator_deg", "aileron_deg", "rudder_deg")
+
+#: Default LQR weights: Q on [alpha, beta, mu_dot, q, r_stab] errors, R on the surfaces.
+DEFAULT_Q = (10.0, 10.0, 1.0, 0.1, 0.1)
+DEFAULT_R = (1.0, 1.0, 1.0)
+
+
+def stability_axis_model(lm: LinearModel) -> tuple[np.ndarray, np.ndarray]:
+    """A, B of ``lm`` in the error-state coordinates :data:`ERROR_STATES`.
+
+    Selects [alpha, beta, p, q, r] and maps (p, r) to (mu_dot, r_stab) with the
+    rotation by the trim alpha: mu_dot = cos(a0) p + sin(a0) r,
+    r_stab = -sin(a0) p + cos(a0) r (p0 = r0 = 0 at a wings-level trim), which
+    puts the states in :data:`ERROR_STATES` order.
+    """
+    body = ("alpha_deg", "beta_deg", "p_dps", "q_dps", "r_dps")
+    A, B = lm.submatrix(body, INPUTS)
+    a0 = math.radians(lm.x0[lm.state_names.index("alpha_deg")])
+    T = np.eye(5)
+    T[2, 2], T[2, 4] = math.cos(a0), math.sin(a0)
+    T[4, 2], T[4, 4] = -math.sin(a0), math.cos(a0)
+    return T @ A @ np.linalg.inv(T), T @ B
+
+
+@dataclass(frozen=True)
+class ProportionalDesign:
+    """K_p, P and N_x of the conventional controller, with what they came from."""
+
+    A: np.ndarray
+    B: np.ndarray
+    K: np.ndarray
+    P: np.ndarray
+    Nx: np.ndarray
+    Q: tuple[float, ...]
+    R: tuple[float, ...]
+    Q_lyapunov: tuple[float, ...]
+    design_point: dict = field(default_factory=dict)
+
+    @property
+    def J(self) -> np.ndarray:
+        return self.A + self.B @ self.K
+
+    @property
+    def closed_loop_eigenvalues(self) -> np.ndarray:
+        return np.linalg.eigvals(self.J)
+
+    def to_dict(self) -> dict:
+        eig = sorted(self.closed_loop_eigenvalues, key=lambda z: (z.real, z.imag))
+        return {
+            "method": "LQR on the stability-axis reduced model at the design point",
+            "error_states": list(ERROR_STATES), "inputs": list(INPUTS),
+            "Q": list(self.Q), "R": list(self.R), "Q_lyapunov": list(self.Q_lyapunov),
+            "K_p": self.K.tolist(), "P": self.P.tolist(), "N_x": self.Nx.tolist(),
+            "A": self.A.tolist(), "B": self.B.tolist(),
+            "closed_loop_eigenvalues": [[float(z.real), float(z.imag)] for z in eig],
+            "design_point": self.design_point,
+        }
+
+
+def design_proportional(lm: LinearModel, Q=DEFAULT_Q, R=DEFAULT_R, Q_lyapunov=None,
+                        design_point: dict | None = None) -> ProportionalDesign:
+    """LQR proportional gain, Lyapunov P and N_x on the reduced model of ``lm``."""
+    import control
+
+    A, B = stability_axis_model(lm)
+    Q, R = tuple(float(q) for q in Q), tuple(float(r) for r in R)
+    if len(Q) != 5 or len(R) != 3 or min(Q) < 0 or min(R) <= 0:
+        raise DesignError(f"LQR weights need 5 non-negative Q and 3 positive R, got Q={Q}, R={R}")
+    Q_lyapunov = tuple(float(q) for q in (Q_lyapunov or (1.0,) * 5))
+    try:
+        K_lqr, _, _ = control.lqr(A, B, np.diag(Q), np.diag(R))
+    except Exception as exc:  # python-control raises several types for unstabilisable pairs
+        raise DesignError(f"LQR design failed at the design point: {exc}") from exc
+    K = -np.asarray(K_lqr)
+    J = A + B @ K
+    if np.max(np.linalg.eigvals(J).real) >= 0:
+        raise DesignError("the LQR gain does not stabilise the design model")
+    P = np.asarray(control.lyap(J.T, np.diag(Q_lyapunov)))
+    P = 0.5 * (P + P.T)
+    C = np.zeros((3, 5))
+    C[0, 0] = C[1, 1] = C[2, 2] = 1.0
+    M = np.block([[A, B], [C, np.zeros((3, 3))]])
+    try:
+        N = np.linalg.solve(M, np.vstack([np.zeros((5, 3)), np.eye(3)]))
+    except np.linalg.LinAlgError as exc:
+        raise DesignError("the design model has no equilibrium for every tracked output") from exc
+    return ProportionalDesign(A, B, K, P, N[:5], Q, R, Q_lyapunov, dict(design_point or {}))

@@ -1,0 +1,45 @@
+"""Typed errors of nfc.
+
+Every error is an :class:`NfcError` and also the built-in exception it
+specialises, so callers can catch either.  The command line prints the message
+of an :class:`NfcError` as one line and exits non-zero.
+"""
+
+
+class NfcError(Exception):
+    """Base class of all errors raised on purpose by nfc."""
+
+
+class ConfigError(NfcError, ValueError):
+    """A configuration file or argument is invalid (key, value, file, line)."""
+
+
+class ScenarioError(ConfigError):
+    """A scenario file is invalid."""
+
+
+class ProfileError(ConfigError):
+    """An aircraft profile is invalid or names an aircraft that cannot be loaded."""
+
+
+class TrimError(NfcError, RuntimeError):
+    """A flight condition cannot be trimmed; the message says why."""
+
+
+class EnvelopeError(NfcError, RuntimeError):
+    """The simulation left the range of the aerodynamic data (or diverged).
+
+    ``time_s`` is the simulation time at which it happened.
+    """
+
+    def __init__(self, message: str, time_s: float):
+        super().__init__(message)
+        self.time_s = time_s
+
+
+class DesignError(NfcError, RuntimeError):
+    """A controller cannot be designed (e.g. the design point is not stabilisable)."""
+
+
+class HyperParameterError(ConfigError):
+    """A network or controller hyper-parameter is invalid."""

@@ -1,0 +1,7 @@
+# invalid: a channel that is neither number, trim nor profile
+name: doublet
+aircraft: f16_tp1538
+initial: {vt_mps: 152.4, alt_m: 1000}
+duration_s: 6
+commands:
+  alpha_deg: up  # <- error

@@ -1,0 +1,1 @@
+# invalid: only a comment, no scenario  # <- error

@@ -1,0 +1,5 @@
+# invalid: duration must be > 0
+name: doublet
+aircraft: f16_tp1538
+initial: {vt_mps: 152.4, alt_m: 1000}
+duration_s: -1  # <- error

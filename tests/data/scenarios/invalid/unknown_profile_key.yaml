@@ -1,0 +1,9 @@
+# invalid: 'point' instead of 'points'
+name: doublet
+aircraft: f16_tp1538
+initial: {vt_mps: 152.4, alt_m: 1000}
+duration_s: 6
+surfaces:
+  elevator_deg:
+    interp: step
+    point: [[0, 0], [1, 2]]  # <- error
