@@ -1,7 +1,8 @@
 """Controllers flying the tracked outputs: proportional, and the neuro-flight-controller.
 
 Both follow Fig. 1 of the paper.  At frame n the error e(n) = x(n) - x_d(n)
-over the error states of :mod:`nfc.design` feeds the proportional controller
+over the error states of :mod:`nfc.design`,
+x = [alpha, beta, mu_dot, q, r_stab], feeds the proportional controller
 u_fb = K_p e (Eq. 7); the neuro-flight-controller (NFC) adds a network,
 
     u = u_0 + u_nn + K_p e,     u_nn = g(zeta(n)) = W^T phi(zeta(n))      Eq. (10)
@@ -12,9 +13,21 @@ they lie in a compact set, section 2.3) and feedback-error learning: the
 network adapts every frame along s = B^T P e (Eq. 32), no off-line training.
 u_0 is the trim at the start of the run; commands are [deg].
 
+Desired values of the untracked states.  The paper leaves x_d of the states
+it does not track open.  Here the desired pitch rate is the one that gives
+the commanded alpha rate with the flight path turning as it currently does,
+q_d = alpha_d' + (q - alpha'), and likewise r_stab,d = -beta_d' + (r_stab + beta')
+(alpha' = q - ... and beta' = -r_stab + ... to first order, the design
+model's rows); so e_q = alpha' - alpha_d' and e_r = -(beta' - beta_d'), with
+alpha' and beta' the measured rates (backward differences over one frame).
+These never ask the aircraft for a pitch or yaw rate inconsistent with its
+flight path, which a fixed x_d (trim, or the design model's equilibrium)
+would, at other speeds and load factors.
+
 Everything a controller needs per frame is precomputed by :meth:`start`
-(commands, desired states, network inputs for every frame), so
-:meth:`command` only does arithmetic on the current outputs.
+(commands and their rates, network inputs for every frame), so
+:meth:`command` only does arithmetic on the current outputs, in one
+compiled call.
 """
 from __future__ import annotations
 
@@ -28,7 +41,7 @@ from .design import ProportionalDesign
 from .rbf import RBFNetwork, _kernel
 
 #: Outputs a controller reads (names of the plant's output row).
-MEASURED = ("alpha_deg", "beta_deg", "mu_dot_dps", "p_dps", "q_dps", "r_dps")
+MEASURED = ("alpha_deg", "beta_deg", "mu_dot_dps")
 #: Network input scale [deg, deg, deg/s, deg/s, deg/s, deg/s^2] for
 #: [alpha_d, beta_d, mu_dot_d, alpha_d', beta_d', mu_dot_d'].
 DEFAULT_INPUT_SCALE = (30.0, 10.0, 30.0, 30.0, 10.0, 60.0)
@@ -40,25 +53,22 @@ EXTRA_COLUMNS = ("elevator_cmd_deg", "aileron_cmd_deg", "rudder_cmd_deg", "eleva
 class Reference:
     """Per-frame reference of a run (rows = frames)."""
 
-    tracked: np.ndarray  # (n, 3) [alpha_d, beta_d, mu_dot_d]
+    tracked: np.ndarray  # (n, 3) commanded [alpha, beta, mu_dot]
     rates: np.ndarray  # (n, 3) their time derivatives
-    desired: np.ndarray  # (n, 5) x_d over the error states
     zeta: np.ndarray  # (n, 6) scaled network inputs
+    dt_s: float
 
 
-def build_reference(design: ProportionalDesign, tracked: np.ndarray, rates: np.ndarray,
-                    tracked0: np.ndarray, input_scale=DEFAULT_INPUT_SCALE) -> Reference:
-    """x_d = x_0 + N_x (x_t,d - x_t,0) and zeta for every frame.
+def build_reference(tracked: np.ndarray, rates: np.ndarray, tracked0: np.ndarray, dt_s: float,
+                    input_scale=DEFAULT_INPUT_SCALE) -> Reference:
+    """The per-frame commands and zeta = [x_t,d - x_t,0, x_t,d'] / input_scale.
 
     ``tracked``/``rates`` are (n, 3) commanded [alpha, beta, mu_dot] and their
     derivatives; ``tracked0`` the trimmed values at the start.
     """
-    delta = tracked - tracked0
-    desired = delta @ design.Nx.T
-    desired[:, :3] = tracked  # exact for the tracked states (N_x is identity there)
-    scale = np.asarray(input_scale, float)
-    zeta = np.hstack([delta, rates]) / scale
-    return Reference(tracked, rates, desired, np.ascontiguousarray(zeta))
+    zeta = np.hstack([tracked - tracked0, rates]) / np.asarray(input_scale, float)
+    return Reference(np.ascontiguousarray(tracked), np.ascontiguousarray(rates),
+                     np.ascontiguousarray(zeta), float(dt_s))
 
 
 class Controller:
@@ -72,16 +82,23 @@ class Controller:
 
     def start(self, reference: Reference, u0, measured_index) -> None:
         """Prepare a run; ``measured_index`` are the positions of :data:`MEASURED`
-        in the plant's output row."""
+        in the plant's output row.  The plant starts in trim (rates zero)."""
         self.reference = reference
         self.u0 = np.asarray(u0, float)[:3].copy()
         self._idx = np.asarray(measured_index, dtype=np.int64)
+        self._prev = np.zeros(2)  # alpha, beta of the previous frame
         self._u = np.zeros(3)
         self._e = np.zeros(5)
         self._extra = np.zeros(len(EXTRA_COLUMNS))
 
     def command(self, k: int, y) -> np.ndarray:
         """Surface commands [deg] at frame ``k`` from the output row ``y``."""
+        if k == 0:  # the run starts in trim: zero rates
+            self._prev[:] = y[self._idx[:2]]
+        self._frame(k, y)
+        return self._u
+
+    def _frame(self, k: int, y) -> None:
         raise NotImplementedError
 
     @property
@@ -98,20 +115,21 @@ class ProportionalController(Controller):
 
     name = "p"
 
-    def command(self, k: int, y) -> np.ndarray:
-        _p_frame(y, self._idx, self.reference.desired[k], self.design.K, self.u0, self._e,
-                 self._u, self._extra)
-        return self._u
+    def _frame(self, k: int, y) -> None:
+        r = self.reference
+        _p_frame(y, self._idx, r.tracked[k], r.rates[k], self._prev, r.dt_s, self.design.K,
+                 self.u0, self._e, self._u, self._extra)
 
 
 class NeuroFlightController(Controller):
     """u = u_0 + g(zeta) + K_p e with the network learning on-line (Fig. 1)."""
 
     def __init__(self, design: ProportionalDesign, network: RBFNetwork, name: str,
-                 input_scale=DEFAULT_INPUT_SCALE):
+                 input_scale=DEFAULT_INPUT_SCALE, growth_gain: float = 1.0):
         super().__init__(design, input_scale)
         self.network = network
         self.name = name
+        self.growth_gain = float(growth_gain)
         self._S = np.ascontiguousarray(design.B.T @ design.P)
 
     def start(self, reference: Reference, u0, measured_index) -> None:
@@ -119,33 +137,36 @@ class NeuroFlightController(Controller):
         self.network.start(reference.zeta.shape[1], 3)
         self._fb = np.zeros(3)
         self._s = np.zeros(3)
+        self._new_w = np.zeros(3)
 
-    def command(self, k: int, y) -> np.ndarray:
-        n = self.network
-        _nfc_frame(y, self._idx, self.reference.desired[k], self.reference.zeta[k],
-                   self.design.K, self._S, self.u0, self._e, self._u, self._extra, self._fb,
-                   self._s,
-                   n._c, n._s, n._w, n._work, n._window, n._hp, n._st, n._out)
-        return self._u
+    def _frame(self, k: int, y) -> None:
+        n, r = self.network, self.reference
+        _nfc_frame(y, self._idx, r.tracked[k], r.rates[k], self._prev, r.dt_s, r.zeta[k],
+                   self.design.K, self._S, self.u0, self.growth_gain, self._e, self._u,
+                   self._extra, self._fb, self._s, self._new_w, n._c, n._s, n._w, n._work,
+                   n._window, n._hp, n._st, n._out)
 
     def summary(self) -> dict:
         return {"neurons_final": self.network.n_neurons_}
 
 
 @njit(cache=True)
-def _error(y, idx, xd, e):  # pragma: no cover - compiled
-    alpha = y[idx[0]] * (math.pi / 180.0)
-    r_stab = y[idx[5]] * math.cos(alpha) - y[idx[3]] * math.sin(alpha)
-    e[0] = y[idx[0]] - xd[0]
-    e[1] = y[idx[1]] - xd[1]
+def _error(y, idx, xd, xd_dot, prev, dt, e):  # pragma: no cover - compiled
+    """e = [alpha - alpha_d, beta - beta_d, mu_dot - mu_dot_d, alpha' - alpha_d',
+    -(beta' - beta_d')] with backward-difference alpha', beta'."""
+    alpha, beta = y[idx[0]], y[idx[1]]
+    e[0] = alpha - xd[0]
+    e[1] = beta - xd[1]
     e[2] = y[idx[2]] - xd[2]
-    e[3] = y[idx[4]] - xd[3]
-    e[4] = r_stab - xd[4]
+    e[3] = (alpha - prev[0]) / dt - xd_dot[0]
+    e[4] = -((beta - prev[1]) / dt - xd_dot[1])
+    prev[0] = alpha
+    prev[1] = beta
 
 
 @njit(cache=True)
-def _p_frame(y, idx, xd, K, u0, e, u, extra):  # pragma: no cover - compiled
-    _error(y, idx, xd, e)
+def _p_frame(y, idx, xd, xd_dot, prev, dt, K, u0, e, u, extra):  # pragma: no cover - compiled
+    _error(y, idx, xd, xd_dot, prev, dt, e)
     for i in range(3):
         fb = 0.0
         for j in range(5):
@@ -157,9 +178,9 @@ def _p_frame(y, idx, xd, K, u0, e, u, extra):  # pragma: no cover - compiled
 
 
 @njit(cache=True)
-def _nfc_frame(y, idx, xd, zeta, K, S, u0, e, u, extra, fb, s, c, sig, w, work, window, hp,
-               st, out):  # pragma: no cover - compiled
-    _error(y, idx, xd, e)
+def _nfc_frame(y, idx, xd, xd_dot, prev, dt, zeta, K, S, u0, growth_gain, e, u, extra, fb, s,
+               new_w, c, sig, w, work, window, hp, st, out):  # pragma: no cover - compiled
+    _error(y, idx, xd, xd_dot, prev, dt, e)
     norm2 = 0.0
     for j in range(5):
         norm2 += e[j] * e[j]
@@ -171,7 +192,8 @@ def _nfc_frame(y, idx, xd, zeta, K, S, u0, e, u, extra, fb, s, c, sig, w, work, 
             acc_s += S[i, j] * e[j]
         fb[i] = acc_fb
         s[i] = acc_s
-    _kernel(zeta, s, math.sqrt(norm2), fb, c, sig, w, work, window, hp, st, out)
+        new_w[i] = growth_gain * acc_fb
+    _kernel(zeta, s, math.sqrt(norm2), new_w, c, sig, w, work, window, hp, st, out)
     for i in range(3):
         u[i] = u0[i] + out[i] + fb[i]
         extra[i] = u[i]

@@ -16,12 +16,9 @@ trim alpha.  On it:
 * K_p by LQR (python-control ``lqr``): minimise the integral of
   e^T Q e + u^T R u, Q and R diagonal; u = K_p e with K_p = -K_lqr (Eq. 7);
 * J = A + B K_p and P from the Lyapunov equation J^T P + P J = -Q_P (Eq. 12-13,
-  with P constant because K_p is);
-* N_x, the equilibrium of the design model for a unit change of each tracked
-  output, [A B; C 0][N_x; N_u] = [0; I]: the desired values of the untracked
-  error states (q, r_stab) for a commanded change of x_t, so that
-  x_d = x_0 + N_x (x_t,d - x_t,0).  Only N_x is used: a proportional controller
-  has no feed-forward, that is what the network learns.
+  with P constant because K_p is).
+
+A proportional controller has no feed-forward: that is what the network learns.
 """
 from __future__ import annotations
 
@@ -67,7 +64,6 @@ class ProportionalDesign:
     B: np.ndarray
     K: np.ndarray
     P: np.ndarray
-    Nx: np.ndarray
     Q: tuple[float, ...]
     R: tuple[float, ...]
     Q_lyapunov: tuple[float, ...]
@@ -87,7 +83,7 @@ class ProportionalDesign:
             "method": "LQR on the stability-axis reduced model at the design point",
             "error_states": list(ERROR_STATES), "inputs": list(INPUTS),
             "Q": list(self.Q), "R": list(self.R), "Q_lyapunov": list(self.Q_lyapunov),
-            "K_p": self.K.tolist(), "P": self.P.tolist(), "N_x": self.Nx.tolist(),
+            "K_p": self.K.tolist(), "P": self.P.tolist(),
             "A": self.A.tolist(), "B": self.B.tolist(),
             "closed_loop_eigenvalues": [[float(z.real), float(z.imag)] for z in eig],
             "design_point": self.design_point,
@@ -96,7 +92,7 @@ class ProportionalDesign:
 
 def design_proportional(lm: LinearModel, Q=DEFAULT_Q, R=DEFAULT_R, Q_lyapunov=None,
                         design_point: dict | None = None) -> ProportionalDesign:
-    """LQR proportional gain, Lyapunov P and N_x on the reduced model of ``lm``."""
+    """LQR proportional gain and Lyapunov P on the reduced model of ``lm``."""
     import control
 
     A, B = stability_axis_model(lm)
@@ -114,11 +110,4 @@ def design_proportional(lm: LinearModel, Q=DEFAULT_Q, R=DEFAULT_R, Q_lyapunov=No
         raise DesignError("the LQR gain does not stabilise the design model")
     P = np.asarray(control.lyap(J.T, np.diag(Q_lyapunov)))
     P = 0.5 * (P + P.T)
-    C = np.zeros((3, 5))
-    C[0, 0] = C[1, 1] = C[2, 2] = 1.0
-    M = np.block([[A, B], [C, np.zeros((3, 3))]])
-    try:
-        N = np.linalg.solve(M, np.vstack([np.zeros((5, 3)), np.eye(3)]))
-    except np.linalg.LinAlgError as exc:
-        raise DesignError("the design model has no equilibrium for every tracked output") from exc
-    return ProportionalDesign(A, B, K, P, N[:5], Q, R, Q_lyapunov, dict(design_point or {}))
+    return ProportionalDesign(A, B, K, P, Q, R, Q_lyapunov, dict(design_point or {}))

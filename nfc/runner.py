@@ -19,7 +19,7 @@ import numpy as np
 
 from .commands import CommandProfile
 from .controller import EXTRA_COLUMNS, MEASURED, Controller, build_reference
-from .errors import EnvelopeError
+from .errors import EnvelopeError, ProfileError, ScenarioError
 from .linearize import linearize
 from .linsim import LinearPlant
 from .metrics import summarize
@@ -92,6 +92,14 @@ def open_loop_inputs(scenario: Scenario, trim_result: TrimResult, times_s: np.nd
     return out
 
 
+def scenario_simulation(scenario: Scenario) -> Simulation:
+    """The simulation of the scenario's aircraft; an unknown aircraft names the file and line."""
+    try:
+        return Simulation(scenario.aircraft)
+    except ProfileError as exc:
+        raise ScenarioError(f"{scenario.where('aircraft')}: {exc}") from exc
+
+
 def run_scenario(scenario: Scenario, controller: Controller | None = None, *,
                  sim: Simulation | None = None, linear: bool = False) -> RunResult:
     """Fly ``scenario``; ``controller=None`` flies the surface profiles open loop.
@@ -100,7 +108,7 @@ def run_scenario(scenario: Scenario, controller: Controller | None = None, *,
     the nonlinear model (:class:`~nfc.linsim.LinearPlant`).
     """
     start = time.perf_counter()
-    sim = sim or Simulation(scenario.aircraft)
+    sim = sim or scenario_simulation(scenario)
     ic = scenario.initial
     point = trim(sim, ic.vt_mps, ic.alt_m, psi_deg=ic.psi_deg)
     plant = LinearPlant(linearize(sim, point), sim.profile, sim.dt_s) if linear else sim
@@ -115,7 +123,7 @@ def run_scenario(scenario: Scenario, controller: Controller | None = None, *,
         columns += COMMAND_COLUMNS
     if closed_loop:
         tracked0 = np.array([point.state.alpha_deg, point.state.beta_deg, 0.0])
-        controller.start(build_reference(controller.design, cmd_values, cmd_rates, tracked0,
+        controller.start(build_reference(cmd_values, cmd_rates, tracked0, plant.dt_s,
                                          controller.input_scale),
                          point.controls.as_array(), [names.index(m) for m in MEASURED])
         columns += EXTRA_COLUMNS

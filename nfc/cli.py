@@ -1,0 +1,349 @@
+"""The ``nfc`` command line.
+
+Implemented subcommands (``nfc <command> --help`` for each)::
+
+    nfc trim --aircraft NAME --vt-mps V --alt-m H [--psi-deg X] [--lateral beta|phi] [--json]
+    nfc linearize --aircraft NAME --vt-mps V --alt-m H [--throttle] [--json]
+    nfc run SCENARIO.yaml --out DIR [--controller none|p|rbf|grbf] [--plots]
+
+Exit codes: 0 success; 2 an error of the user's input (an invalid argument,
+file, aircraft or flight condition), printed as one line
+``nfc: error: <message>`` on stderr without a traceback; 3 a run that stopped
+early (left the aerodynamic data's range), whose outputs are still written;
+130 interrupted.  JSON on stdout is one valid JSON document (NaN as null).
+
+Each subcommand is a function in :data:`COMMANDS` that adds its parser and
+sets its handler, ``handler(args) -> exit code``; a new subcommand is one more
+such function.
+"""
+from __future__ import annotations
+
+import argparse
+import math
+import sys
+from collections.abc import Callable, Sequence
+
+import numpy as np
+
+from .errors import NfcError, TrimError
+from .output import json_text, run_files, write_run
+
+EXIT_OK = 0
+EXIT_ERROR = 2
+EXIT_INCOMPLETE = 3
+EXIT_INTERRUPTED = 130
+
+# Errors about paths the user gave (a scenario file, an output directory).
+PATH_ERRORS = (FileNotFoundError, PermissionError, FileExistsError, NotADirectoryError,
+               IsADirectoryError)
+
+# Unit of a quantity from the suffix of its name (longest suffixes first).
+UNIT_SUFFIXES = (("_radps2", "rad/s^2"), ("_mps2", "m/s^2"), ("_dps", "deg/s"),
+                 ("_deg", "deg"), ("_mps", "m/s"), ("_m", "m"), ("_s", "s"))
+
+# Metrics of summary.json printed after a run (when not null).
+RUN_METRICS = ("alpha_rms_err_deg", "mu_dot_rms_err_dps", "beta_rms_err_deg", "beta_max_abs_deg",
+               "neurons_final")
+
+
+class ArgumentParser(argparse.ArgumentParser):
+    """An argparse parser whose usage errors are one line ``nfc: error: ...``, exit 2."""
+
+    def error(self, message: str):
+        print(f"nfc: error: {one_line(message)} (see '{self.prog} --help')", file=sys.stderr)
+        self.exit(EXIT_ERROR)
+
+
+def one_line(text: str) -> str:
+    """``text`` with every run of white space, newlines included, as one space."""
+    return " ".join(str(text).split())
+
+
+def unit(name: str) -> str:
+    """The unit of the quantity ``name`` from its suffix (``throttle``: 0..1)."""
+    if name == "throttle":
+        return "0..1"
+    return next((u for suffix, u in UNIT_SUFFIXES if name.endswith(suffix)), "")
+
+
+# ----------------------------------------------------------- argument types
+def _number(text: str, unit_text: str, minimum: float, strict: bool) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        value = math.nan
+    ok = math.isfinite(value) and (value > minimum if strict else value >= minimum)
+    if not ok:
+        bound = f"{'>' if strict else '>='} {minimum:g}" if math.isfinite(minimum) else "finite"
+        raise argparse.ArgumentTypeError(f"expected a number {bound} [{unit_text}], got '{text}'")
+    return value
+
+
+def positive(unit_text: str) -> Callable[[str], float]:
+    """Argument type: a finite number > 0 in ``unit_text``."""
+    return lambda text: _number(text, unit_text, 0.0, strict=True)
+
+
+def non_negative(unit_text: str) -> Callable[[str], float]:
+    """Argument type: a finite number >= 0 in ``unit_text``."""
+    return lambda text: _number(text, unit_text, 0.0, strict=False)
+
+
+def finite(unit_text: str) -> Callable[[str], float]:
+    """Argument type: any finite number in ``unit_text``."""
+    return lambda text: _number(text, unit_text, -math.inf, strict=False)
+
+
+# ------------------------------------------------------------ text output
+def _table(rows: Sequence[tuple[str, float]], fmt: str) -> str:
+    """Aligned lines ``name  value  unit``."""
+    width = max(len(name) for name, _ in rows)
+    return "\n".join(f"  {name:<{width}}  {value:>14{fmt}}  {unit(name)}".rstrip()
+                     for name, value in rows)
+
+
+def _condition(trim_dict: dict) -> str:
+    return (f"{trim_dict['aircraft']} in level flight at V_t = {trim_dict['vt_mps']:g} m/s, "
+            f"h = {trim_dict['alt_m']:g} m, psi = {trim_dict['psi_deg']:g} deg")
+
+
+TRIM_VALUES = ("alpha_deg", "beta_deg", "phi_deg", "theta_deg", "elevator_deg", "aileron_deg",
+               "rudder_deg", "throttle")
+
+
+def format_trim(trim_dict: dict) -> str:
+    """The readable table of a :meth:`TrimResult.to_dict`."""
+    return "\n".join([
+        f"trim of {_condition(trim_dict)} (lateral unknown: {trim_dict['lateral_unknown']})",
+        _table([(k, trim_dict[k]) for k in TRIM_VALUES], ".6f"),
+        f"residuals (max {trim_dict['max_residual']:.3g})",
+        _table(list(trim_dict["residuals"].items()), ".3e"),
+    ])
+
+
+def _matrix(title: str, M: np.ndarray, rows: Sequence[str], cols: Sequence[str]) -> str:
+    import pandas as pd
+
+    text = pd.DataFrame(M, index=list(rows), columns=list(cols)).to_string(
+        float_format=lambda v: f"{v:.4g}")
+    return f"{title}\n{text}"
+
+
+def _eigenvalues(A: np.ndarray) -> str:
+    lines = ["eigenvalues of A [1/s]  (natural frequency [rad/s], damping ratio)"]
+    for z in sorted(np.linalg.eigvals(A), key=lambda z: (z.real, z.imag)):
+        wn = abs(z)
+        mode = f"  (wn = {wn:.4g}, zeta = {-z.real / wn:.4g})" if z.imag and wn else ""
+        lines.append(f"  {z.real:+.5g} {z.imag:+.5g}j{mode}")
+    return "\n".join(lines)
+
+
+def format_linear_model(trim_dict: dict, model) -> str:
+    """The state, input and output order with units, A, B, C and the eigenvalues."""
+    def order(names):
+        return ", ".join(f"{n} [{unit(n)}]" for n in names)
+
+    return "\n\n".join([
+        f"linearization about the trim of {_condition(trim_dict)}:  x' = A x + B u,  y = C x",
+        f"states  x: {order(model.state_names)}\ninputs  u: {order(model.input_names)}\n"
+        f"outputs y: {order(model.output_names)}",
+        _matrix("A (rows: state derivatives, per second)", model.A, model.state_names,
+                model.state_names),
+        _matrix("B", model.B, model.state_names, model.input_names),
+        _matrix("C", model.C, model.output_names, model.state_names),
+        _eigenvalues(model.A),
+    ])
+
+
+def format_run(summary: dict) -> str:
+    """A short summary of a run: outcome, size and a few metrics."""
+    outcome = "complete" if summary["complete"] else "incomplete"
+    head = (f"{summary['scenario']} (controller {summary['controller']}): {outcome}, "
+            f"{summary['frames']} frames, {summary['sim_time_s']:g} s simulated in "
+            f"{summary['wall_time_s']:.2f} s")
+    rows = [(k, summary[k]) for k in RUN_METRICS if summary.get(k) is not None]
+    return f"{head}\n{_table(rows, '.4g')}" if rows else head
+
+
+# ------------------------------------------------------------- subcommands
+def _add_flight_condition(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--aircraft", required=True, metavar="NAME",
+                        help="aircraft profile: a name in aircraft/ (e.g. f16_tp1538) or a "
+                             "profile .yaml path")
+    parser.add_argument("--vt-mps", required=True, type=positive("m/s"), metavar="V",
+                        help="true airspeed [m/s], > 0")
+    parser.add_argument("--alt-m", required=True, type=non_negative("m"), metavar="H",
+                        help="altitude above sea level [m], >= 0")
+
+
+def _add_json(parser: argparse.ArgumentParser, what: str) -> None:
+    parser.add_argument("--json", action="store_true",
+                        help=f"print {what} as one JSON object on stdout (NaN as null)")
+
+
+def _print(as_json: bool, result: dict, text: Callable[[], str]) -> None:
+    """Print ``result`` as JSON, or else the readable ``text()``."""
+    sys.stdout.write(json_text(result) if as_json else text() + "\n")
+
+
+def _trimmed(args: argparse.Namespace, **options):
+    from .sim import Simulation
+    from .trim import trim
+
+    sim = Simulation(args.aircraft)
+    return sim, trim(sim, args.vt_mps, args.alt_m, **options)
+
+
+def add_trim(commands) -> None:
+    """``nfc trim``: trim wings-level, unaccelerated level flight."""
+    p = commands.add_parser(
+        "trim", help="trim the aircraft in level flight",
+        description="Trim wings-level, unaccelerated level flight at a true airspeed and "
+                    "altitude: solve the six force and moment equations for alpha, elevator, "
+                    "throttle and the lateral unknowns (aileron, rudder and beta with phi = 0, "
+                    "or phi with beta = 0).  A condition that cannot be trimmed is an error "
+                    "saying why.",
+        epilog="example: nfc trim --aircraft f16_tp1538 --vt-mps 152.4 --alt-m 1000 --json")
+    _add_flight_condition(p)
+    p.add_argument("--psi-deg", type=finite("deg"), default=0.0, metavar="X",
+                   help="heading [deg] (default 0)")
+    p.add_argument("--lateral", choices=("beta", "phi"), default="beta",
+                   help="lateral unknown: beta (wings level, default) or phi (zero sideslip)")
+    _add_json(p, "the trim (state, controls, residuals)")
+    p.set_defaults(handler=_trim)
+
+
+def _trim(args: argparse.Namespace) -> int:
+    _, point = _trimmed(args, psi_deg=args.psi_deg, lateral=args.lateral)
+    result = point.to_dict()
+    _print(args.json, result, lambda: format_trim(result))
+    return EXIT_OK
+
+
+def add_linearize(commands) -> None:
+    """``nfc linearize``: the linear model about a level-flight trim."""
+    p = commands.add_parser(
+        "linearize", help="linearize the aircraft about a level-flight trim",
+        description="Trim in level flight, then linearize by central differences: "
+                    "x' = A x + B u, y = C x + D u with the states "
+                    "[vt_mps, alpha_deg, beta_deg, phi_deg, theta_deg, psi_deg, p_dps, q_dps, "
+                    "r_dps, alt_m], the surface deflections as inputs and the outputs "
+                    "[alpha_deg, beta_deg, mu_dot_dps, p_dps, q_dps, r_dps, vt_mps].",
+        epilog="example: nfc linearize --aircraft f16_tp1538 --vt-mps 70 --alt-m 1000")
+    _add_flight_condition(p)
+    p.add_argument("--throttle", action="store_true", help="add the throttle as a fourth input")
+    _add_json(p, '{"trim": ..., "model": ...} with named rows and columns')
+    p.set_defaults(handler=_linearize)
+
+
+def _linearize(args: argparse.Namespace) -> int:
+    from .linearize import linearize
+
+    sim, point = _trimmed(args)
+    model = linearize(sim, point, throttle=args.throttle)
+    trim_dict = point.to_dict()
+    _print(args.json, {"trim": trim_dict, "model": model.to_dict()},
+           lambda: format_linear_model(trim_dict, model))
+    return EXIT_OK
+
+
+def add_run(commands) -> None:
+    """``nfc run``: fly one scenario and write its outputs."""
+    from .factory import CONTROLLERS
+
+    p = commands.add_parser(
+        "run", help="fly a scenario and write its time series and summary",
+        description="Trim at the scenario's initial condition and fly it, open loop (surface "
+                    "offsets; --controller none) or closed loop with a controller designed at "
+                    "the default design point.  Writes DIR/timeseries.csv (one row per frame) "
+                    "and DIR/summary.json, with --plots also DIR/timeseries.png.  A run that "
+                    "leaves the range of the aerodynamic data is still written; it exits with "
+                    "code 3 and prints the stop reason on stderr.",
+        epilog="example: nfc run scenarios/doublet.yaml --out results/doublet --plots")
+    p.add_argument("scenario", metavar="SCENARIO.yaml", help="scenario file (see nfc/scenario.py)")
+    p.add_argument("--out", required=True, metavar="DIR",
+                   help="output directory (created if missing; its files are replaced)")
+    p.add_argument("--controller", choices=CONTROLLERS, default="none",
+                   help="none: open loop (default); p: the proportional controller; rbf: with "
+                        "the fixed RBF network; grbf: with the growing RBF network")
+    p.add_argument("--plots", action="store_true", help="also write the plot of the run")
+    p.set_defaults(handler=_run)
+
+
+def _run(args: argparse.Namespace) -> int:
+    from .factory import ControllerSettings, design_for, make_controller
+    from .runner import run_scenario, scenario_simulation
+    from .scenario import load_scenario
+
+    scenario = load_scenario(args.scenario)
+    sim = scenario_simulation(scenario)
+    controller, settings = None, None
+    if args.controller != "none":
+        settings = ControllerSettings()
+        controller = make_controller(args.controller, design_for(sim, settings.design), settings)
+    try:
+        result = run_scenario(scenario, controller, sim=sim)
+    except TrimError as exc:  # the only trim of run_scenario: the initial condition
+        raise TrimError(f"{scenario.where('initial')}: {exc}") from exc
+    summary = write_run(result, args.out, plots=args.plots,
+                        settings=settings.to_dict() if settings else None)
+    for path in run_files(args.out, plots=args.plots):
+        print(f"wrote {path}")
+    print(format_run(summary))
+    if not result.complete:
+        print(f"nfc: run incomplete: {one_line(result.stop_reason)}", file=sys.stderr)
+        return EXIT_INCOMPLETE
+    return EXIT_OK
+
+
+#: Functions adding one subcommand each to the subparsers of :func:`build_parser`.
+COMMANDS: list[Callable] = [add_trim, add_linearize, add_run]
+
+
+def build_parser() -> ArgumentParser:
+    """The ``nfc`` parser with every subcommand of :data:`COMMANDS`."""
+    parser = ArgumentParser(
+        prog="nfc",
+        description="Neuro-flight-control research on JSBSim: trim, linearize and fly "
+                    "scenarios with conventional and RBF network controllers.",
+        epilog="'nfc <command> --help' describes each command.  Exit codes: 0 ok, 2 error, "
+               "3 run stopped early, 130 interrupted.")
+    commands = parser.add_subparsers(dest="command", metavar="<command>", required=True)
+    for add in COMMANDS:
+        add(commands)
+    return parser
+
+
+def _quiet_jsbsim() -> None:
+    # JSBSim prints its banner on stdout when the first FGFDMExec is built,
+    # before nfc.sim can lower its debug level; stdout must stay clean for JSON.
+    import jsbsim
+
+    jsbsim.FGJSBBase().debug_lvl = 0
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Run the ``nfc`` command line on ``argv`` (default ``sys.argv[1:]``); the exit code."""
+    try:
+        try:
+            args = build_parser().parse_args(argv)
+        except SystemExit as exc:  # --help (0) and usage errors (2, already printed)
+            return exc.code if isinstance(exc.code, int) else EXIT_ERROR
+        _quiet_jsbsim()
+        return args.handler(args)
+    except NfcError as exc:
+        return _fail(str(exc))
+    except PATH_ERRORS as exc:
+        return _fail(f"{exc.strerror}: {exc.filename}" if exc.filename else str(exc))
+    except KeyboardInterrupt:
+        print("nfc: interrupted", file=sys.stderr)
+        return EXIT_INTERRUPTED
+
+
+def _fail(message: str) -> int:
+    print(f"nfc: error: {one_line(message)}", file=sys.stderr)
+    return EXIT_ERROR
+
+
+if __name__ == "__main__":
+    sys.exit(main())
