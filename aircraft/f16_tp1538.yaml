@@ -22,3 +22,12 @@ readouts:
 envelope:            # range of the wind-tunnel data
   alpha_deg: [-20, 90]
   beta_deg: [-30, 30]
+fault_hooks:         # properties of the model that faults write (nfc/faults.py)
+  effectiveness: fcs/effectiveness/{to}-from-{from}
+  stuck: fcs/{surface}-stuck
+  stuck_position_deg: fcs/{surface}-stuck-deg
+  lag_radps: fcs/{surface}-lag-radps
+  rate_limit_dps: fcs/{surface}-rate-limit-dps
+  aero_scale: aero/scale/{term}
+  xcg_mac: metrics/xcg-mac
+  payload_lbs: inertia/pointmass-weight-lbs[0]

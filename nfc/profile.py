@@ -20,6 +20,7 @@ another aircraft means writing one of these files::
     envelope: {alpha_deg: [-20, 90], beta_deg: [-30, 30]}
     set: {fcs/mixture-cmd-norm: 1}
     engine_steady_state: true
+    fault_hooks: {stuck: fcs/{surface}-actuator/malfunction/fail_stuck}
 
 Surface units: ``deg``, ``rad``, or ``norm`` — a normalised value mapped
 zero-centred onto the deflections ``norm_deg: [at -1, at +1]`` (JSBSim's
@@ -36,6 +37,10 @@ from .errors import ProfileError
 from . import yamlio
 
 SURFACE_NAMES = ("elevator", "aileron", "rudder")
+#: Property patterns a profile may give for faults (see :mod:`nfc.faults`):
+#: ``{surface}``, ``{to}``/``{from}`` (surfaces) and ``{term}`` are filled in.
+FAULT_HOOKS = ("effectiveness", "stuck", "stuck_position_deg", "lag_radps", "rate_limit_dps",
+               "aero_scale", "xcg_mac", "payload_lbs")
 UNITS = ("deg", "rad", "norm")
 AIRCRAFT_ROOT = Path(__file__).resolve().parents[1] / "aircraft"
 
@@ -110,6 +115,7 @@ class AircraftProfile:
     beta_range_deg: tuple[float, float] = (-90.0, 90.0)
     set_properties: dict[str, float] = field(default_factory=dict)
     engine_steady_state: bool = False
+    fault_hooks: dict[str, str] = field(default_factory=dict)
     source: Path | None = None
 
 
@@ -138,7 +144,8 @@ def parse_profile(doc: yamlio.LocatedDict, path: Path) -> AircraftProfile:
     """Build an :class:`AircraftProfile` from a loaded YAML mapping."""
     yamlio.check_keys(doc, required=("name", "model", "aircraft_dir", "surfaces", "throttle"),
                       optional=("description", "readouts", "envelope", "set",
-                                "engine_steady_state"), context="aircraft profile", **_E)
+                                "engine_steady_state", "fault_hooks"), context="aircraft profile",
+                      **_E)
     surfaces_doc = yamlio.get_mapping(doc, "surfaces", **_E)
     yamlio.check_keys(surfaces_doc, required=SURFACE_NAMES, context="surfaces", **_E)
     envelope = yamlio.get_mapping(doc, "envelope", default={}, **_E)
@@ -152,6 +159,9 @@ def parse_profile(doc: yamlio.LocatedDict, path: Path) -> AircraftProfile:
         readouts[column] = Readout(yamlio.get_string(spec, "property", **_E),
                                    yamlio.get_number(spec, "scale", default=1.0, **_E))
     set_doc = yamlio.get_mapping(doc, "set", default={}, **_E)
+    hooks_doc = yamlio.get_mapping(doc, "fault_hooks", default={}, **_E)
+    if hooks_doc:
+        yamlio.check_keys(hooks_doc, optional=FAULT_HOOKS, context="fault_hooks", **_E)
     steady = doc.get("engine_steady_state", False)
     if not isinstance(steady, bool):
         raise ProfileError(f"{yamlio.where(doc, 'engine_steady_state')}: engine_steady_state must "
@@ -168,6 +178,7 @@ def parse_profile(doc: yamlio.LocatedDict, path: Path) -> AircraftProfile:
         beta_range_deg=_interval(envelope, "beta_deg", (-90.0, 90.0)) if envelope else (-90.0, 90.0),
         set_properties={k: yamlio.get_number(set_doc, k, **_E) for k in set_doc},
         engine_steady_state=steady,
+        fault_hooks={k: yamlio.get_string(hooks_doc, k, **_E) for k in hooks_doc},
         source=path,
     )
 

@@ -20,6 +20,7 @@ import numpy as np
 from .commands import CommandProfile
 from .controller import EXTRA_COLUMNS, MEASURED, Controller, build_reference
 from .errors import EnvelopeError, ProfileError, ScenarioError
+from .faults import FaultSchedule
 from .linearize import linearize
 from .linsim import LinearPlant
 from .metrics import summarize
@@ -109,6 +110,19 @@ def run_scenario(scenario: Scenario, controller: Controller | None = None, *,
     """
     start = time.perf_counter()
     sim = sim or scenario_simulation(scenario)
+    if linear and scenario.faults:
+        raise ScenarioError(f"{scenario.where('faults')}: faults act on the JSBSim model, "
+                            "not on its linearization")
+    faults = FaultSchedule(scenario.faults, sim)
+    try:
+        faults.apply_initial()
+        return _fly(scenario, controller, sim, linear, faults, start)
+    finally:
+        faults.restore()
+
+
+def _fly(scenario: Scenario, controller: Controller | None, sim: Simulation, linear: bool,
+         faults: FaultSchedule, start: float) -> RunResult:
     ic = scenario.initial
     point = trim(sim, ic.vt_mps, ic.alt_m, psi_deg=ic.psi_deg)
     plant = LinearPlant(linearize(sim, point), sim.profile, sim.dt_s) if linear else sim
@@ -146,6 +160,8 @@ def run_scenario(scenario: Scenario, controller: Controller | None = None, *,
                            inputs["rudder_deg"][k])
             if k == len(times) - 1:
                 break
+            if times[k] >= faults.next_time_s - 1e-9:
+                faults.apply_due(times[k])
             plant.set_surfaces(e, a, r)
             plant.set_throttle(inputs["throttle"][k])
             plant.step()

@@ -18,6 +18,8 @@ Format (YAML; every key is checked, unknown keys are errors)::
       beta_deg: 0
       mu_dot_dps: {interp: smooth, points: [[0, 0], [5, 0], [6, 30], [9, 30], [10, 0]]}
     throttle: {interp: linear, points: [[0, trim], [1, 1]]}   # optional, 0..1
+    faults:                                # optional, see nfc.faults
+      - {type: effectiveness, surface: elevator, scale: 0.3, time_s: 5}
 
 ``surfaces`` may hold ``elevator_deg``, ``aileron_deg``, ``rudder_deg`` (deg);
 each is added to the trim deflection of that surface.  ``commands`` may hold
@@ -60,6 +62,7 @@ from functools import partial
 
 from nfc.commands import INTERPOLATIONS, CommandProfile
 from nfc.errors import ScenarioError
+from nfc.faults import FAULT_TYPES, SURFACES, Fault
 from nfc.yamlio import LocatedDict, LocatedList, Validator, format_value, is_number, load_yaml
 
 SURFACE_CHANNELS: tuple[str, ...] = ("elevator_deg", "aileron_deg", "rudder_deg")
@@ -141,6 +144,7 @@ class Scenario:
     surfaces: dict[str, ScenarioProfile]
     commands: dict[str, ScenarioProfile]
     throttle: ScenarioProfile
+    faults: tuple[Fault, ...]
     source: str
     line: int = field(compare=False, repr=False)
     key_lines: Mapping[str, int] = field(compare=False, repr=False)
@@ -233,6 +237,85 @@ def _check_increasing(points: LocatedList, times_s: tuple[float, ...], channel: 
             )
 
 
+# Keys of each fault type: (required, optional); every fault also has ``type``
+# and an optional ``time_s`` (default 0).
+_FAULT_KEYS: dict[str, tuple[tuple[str, ...], tuple[str, ...]]] = {
+    "effectiveness": (("surface", "scale"), ()),
+    "mixing": (("delta_b",), ()),
+    "stuck": (("surface",), ("position_deg",)),
+    "actuator": (("surface",), ("lag_radps", "rate_limit_dps")),
+    "aero_scale": (("term", "scale"), ()),
+    "cg": (("xcg_mac",), ()),
+    "mass": (("delta_kg",), ()),
+    "wind": ((), ("north_mps", "east_mps", "down_mps")),
+    "gust": (("magnitude_mps", "direction"), ("ramp_s", "hold_s")),
+    "turbulence": (("severity", "wind_20ft_mps"), ("seed",)),
+}
+
+
+def _faults(mapping: LocatedDict, key: str) -> tuple[Fault, ...]:
+    items = _V.list(mapping, key)
+    return tuple(_fault(items, i) for i in range(len(items)))
+
+
+def _fault(items: LocatedList, index: int) -> Fault:
+    block = _V.mapping(items, index, name=f"fault {index + 1}")
+    kind = _V.choice(block, "type", FAULT_TYPES)
+    required, optional = _FAULT_KEYS[kind]
+    context = f"{kind} fault"
+    _V.check_keys(block, required=("type",) + required, optional=("time_s",) + optional,
+                  context=context)
+    values: dict[str, object] = {"kind": kind, "where": _V.where(items, index),
+                                 "time_s": _V.number(block, "time_s", minimum=0.0, default=0.0)}
+    for name in required + optional:
+        if name in block:
+            values[name] = _fault_value(block, name)
+    if kind == "actuator" and not set(optional) & set(block):
+        raise ScenarioError(f"{_V.where(block)}: actuator fault needs lag_radps and/or "
+                            "rate_limit_dps")
+    if kind == "wind":
+        values = {k: v for k, v in values.items() if not k.endswith("_mps")}
+        values["wind_mps"] = tuple(_V.number(block, f"{axis}_mps", default=0.0)
+                                   for axis in ("north", "east", "down"))
+    if kind == "gust":
+        values.setdefault("ramp_s", 1.0)
+        values.setdefault("hold_s", 0.0)
+    return Fault(**values)  # type: ignore[arg-type]
+
+
+def _fault_value(block: LocatedDict, name: str) -> object:
+    if name == "surface":
+        return _V.choice(block, name, SURFACES)
+    if name == "term":
+        return _V.string(block, name)
+    if name in ("severity", "seed"):
+        value = _V.number(block, name, minimum=1.0 if name == "severity" else 0.0,
+                          maximum=7.0 if name == "severity" else None)
+        if not float(value).is_integer():
+            raise ScenarioError(f"{_V.where(block, name)}: {name} must be an integer, "
+                                f"got {format_value(block[name])}")
+        return int(value)
+    if name == "delta_b":
+        rows = _V.list(block, name, min_items=3, max_items=3)
+        return tuple(tuple(_V.number(_V.list(rows, i, min_items=3, max_items=3,
+                                             name=f"row {i + 1} of delta_b"), j,
+                                     name=f"delta_b[{i}][{j}]") for j in range(3))
+                     for i in range(3))
+    if name == "direction":
+        vec = _V.list(block, name, min_items=3, max_items=3)
+        direction = tuple(_V.number(vec, j, name=f"direction[{j}]") for j in range(3))
+        if not any(direction):
+            raise ScenarioError(f"{_V.where(block, name)}: direction must not be zero")
+        return direction
+    if name in ("scale", "ramp_s", "hold_s", "wind_20ft_mps"):
+        return _V.number(block, name, minimum=0.0)
+    if name in ("lag_radps", "rate_limit_dps", "magnitude_mps"):
+        return _V.positive_number(block, name)
+    if name == "xcg_mac":
+        return _V.number(block, name, minimum=0.0, maximum=1.0)
+    return _V.number(block, name)
+
+
 @dataclass(frozen=True)
 class _Block:
     """How one top-level key is read; ``absent`` makes its value when the key is missing.
@@ -260,6 +343,7 @@ _BLOCKS: dict[str, _Block] = {
     "throttle": _Block(
         partial(_channel, allow_trim=True), absent=partial(ScenarioProfile.constant, TRIM)
     ),
+    "faults": _Block(lambda mapping, key: _faults(mapping, key), absent=tuple),
 }
 
 

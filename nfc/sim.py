@@ -127,6 +127,9 @@ class Simulation:
         self._bind()
         self._origin = (0.0, 0.0, 1.0)
         self.throttle = 0.0
+        #: Horizontal wind [north, east, down = 0] [m/s] at initialisation; the
+        #: airspeed, alpha and beta of a state are relative to the air.
+        self.wind_ned_mps = (0.0, 0.0, 0.0)
 
     # ------------------------------------------------------------------ setup
     def _load(self) -> jsbsim.FGFDMExec:
@@ -135,6 +138,7 @@ class Simulation:
         if not model_xml.is_file():
             raise ProfileError(f"{p.source or p.name}: JSBSim model '{p.model}' not found "
                                f"(no {model_xml})")
+        jsbsim.FGJSBBase().debug_lvl = 0  # no start-up banner on stdout
         fdm = jsbsim.FGFDMExec(str(Path(jsbsim.get_default_root_dir())))
         fdm.set_debug_level(0)
         fdm.set_dt(self.dt_s)  # before loading: components take the frame time at load
@@ -186,15 +190,24 @@ class Simulation:
         f["ic/lat-geod-deg"] = 0.0
         f["ic/long-gc-deg"] = 0.0
         f["ic/h-sl-ft"] = state.alt_m / FT_M
+        # JSBSim derives the initial wind from airspeed and ground velocity;
+        # set it first (horizontal: magnitude, direction it blows towards) so
+        # that the attitude and body-velocity setters below keep it.
+        wn, we, _ = (v / FT_M for v in self.wind_ned_mps)
+        f["ic/vw-mag-fps"] = math.hypot(wn, we)
+        f["ic/vw-dir-deg"] = math.degrees(math.atan2(we, wn))
         f["ic/phi-deg"] = state.phi_deg
         f["ic/theta-deg"] = state.theta_deg
         f["ic/psi-true-deg"] = state.psi_deg
-        # Body velocities fix alpha and beta exactly (no wind at initialisation).
+        # Body velocities relative to the ground (air-relative plus wind) fix
+        # airspeed, alpha and beta exactly.
         a, b = math.radians(state.alpha_deg), math.radians(state.beta_deg)
         vt_fps = state.vt_mps / FT_M
-        f["ic/u-fps"] = vt_fps * math.cos(a) * math.cos(b)
-        f["ic/v-fps"] = vt_fps * math.sin(b)
-        f["ic/w-fps"] = vt_fps * math.sin(a) * math.cos(b)
+        wu, wv, ww = _ned_to_body(wn, we, 0.0, *(math.radians(x) for x in (
+            state.phi_deg, state.theta_deg, state.psi_deg)))
+        f["ic/u-fps"] = vt_fps * math.cos(a) * math.cos(b) + wu
+        f["ic/v-fps"] = vt_fps * math.sin(b) + wv
+        f["ic/w-fps"] = vt_fps * math.sin(a) * math.cos(b) + ww
         f["ic/p-rad_sec"] = math.radians(state.p_dps)
         f["ic/q-rad_sec"] = math.radians(state.q_dps)
         f["ic/r-rad_sec"] = math.radians(state.r_dps)
@@ -217,6 +230,14 @@ class Simulation:
                 self.fdm.run_ic()
         finally:
             self.fdm.set_trim_status(False)
+
+    def _held_frame(self) -> None:
+        """Run the models once without advancing time or the state."""
+        self.fdm.suspend_integration()
+        try:
+            self.fdm.run()
+        finally:
+            self.fdm.resume_integration()
 
     def derivatives(self, state: FlightState, controls: Controls) -> np.ndarray:
         """Time derivative of ``state`` (order :data:`STATE_NAMES`, per second)
@@ -255,9 +276,7 @@ class Simulation:
         self._evaluate(state, controls)
         # One held frame marks every actuator initialised at its input, so the
         # first real frame starts from steady state instead of passing through.
-        self.fdm.suspend_integration()
-        self.fdm.run()
-        self.fdm.resume_integration()
+        self._held_frame()
         self.fdm.set_sim_time(0.0)
         lat, lon, _, radius = (g() for g in self._pos)
         self._origin = (lat, lon, radius)
@@ -269,6 +288,11 @@ class Simulation:
         s[0](c[0](elevator_deg))
         s[1](c[1](aileron_deg))
         s[2](c[2](rudder_deg))
+
+    def surface_position_deg(self, surface: str) -> float:
+        """Current deflection of ``surface`` (elevator, aileron, rudder) [deg]."""
+        i = SURFACE_NAMES.index(surface)
+        return self._pos_conv[i](self._pos_get[i]())
 
     def set_throttle(self, throttle: float) -> None:
         self.throttle = float(throttle)
@@ -324,12 +348,17 @@ class Simulation:
                                 f"of the aerodynamic data [{blo:g}, {bhi:g}] deg", time_s)
 
 
-def _air_relative(u, v, w, wn, we, wd, phi, theta, psi):
-    """Body velocity relative to the air: ground velocity minus the wind in body axes."""
+def _ned_to_body(n, e, d, phi, theta, psi):
+    """A NED vector in body axes (Euler angles [rad])."""
     sf, cf = math.sin(phi), math.cos(phi)
     st, ct = math.sin(theta), math.cos(theta)
     ss, cs = math.sin(psi), math.cos(psi)
-    wu = ct * cs * wn + ct * ss * we - st * wd
-    wv = (sf * st * cs - cf * ss) * wn + (sf * st * ss + cf * cs) * we + sf * ct * wd
-    ww = (cf * st * cs + sf * ss) * wn + (cf * st * ss - sf * cs) * we + cf * ct * wd
+    return (ct * cs * n + ct * ss * e - st * d,
+            (sf * st * cs - cf * ss) * n + (sf * st * ss + cf * cs) * e + sf * ct * d,
+            (cf * st * cs + sf * ss) * n + (cf * st * ss - sf * cs) * e + cf * ct * d)
+
+
+def _air_relative(u, v, w, wn, we, wd, phi, theta, psi):
+    """Body velocity relative to the air: ground velocity minus the wind in body axes."""
+    wu, wv, ww = _ned_to_body(wn, we, wd, phi, theta, psi)
     return u - wu, v - wv, w - ww

@@ -417,11 +417,13 @@ def actuator(w: Writer, name: str, source: str, lag, rate=None, limits=None, out
 
 
 def surface_channel(w: Writer, surface: str, limit: float) -> None:
-    """Command [deg] -> clip to the stops -> lag 20.2 rad/s -> rate limit -> clip.
+    """Command [deg] -> clip to the stops -> lag 20.2 rad/s -> rate limit -> clip,
+    then the stuck-surface switch.
 
     The command is clipped before the lag so that the lag cannot wind up past
     the stops.  Lag and rate limit are properties so a scenario can slow the
-    actuator down.
+    actuator down; ``fcs/<surface>-stuck`` = 1 holds the surface at
+    ``fcs/<surface>-stuck-deg`` whatever the actuator does.
     """
     w.open("channel", name=surface)
     w.open("pure_gain", name=f"fcs/{surface}-cmd-clipped-deg")
@@ -431,7 +433,15 @@ def surface_channel(w: Writer, surface: str, limit: float) -> None:
     w.close("pure_gain")
     actuator(w, f"fcs/{surface}-actuator", f"fcs/{surface}-cmd-clipped-deg",
              f"fcs/{surface}-lag-radps", f"fcs/{surface}-rate-limit-dps", (-limit, limit),
-             f"fcs/{surface}-pos-deg")
+             f"fcs/{surface}-actuator-deg")
+    w.open("switch", name=f"fcs/{surface}-position")
+    w.open("default", value=f"fcs/{surface}-actuator-deg")
+    w.close("default")
+    w.open("test", value=f"fcs/{surface}-stuck-deg")
+    w.line(f"fcs/{surface}-stuck GE 0.5")
+    w.close("test")
+    w.leaf("output", f"fcs/{surface}-pos-deg")
+    w.close("switch")
     w.close("channel")
 
 
@@ -507,6 +517,8 @@ def flight_control(w: Writer) -> None:
         w.leaf("property", f"fcs/{surface}-cmd-deg", value=0)
         w.leaf("property", f"fcs/{surface}-lag-radps", value=fmt(ACTUATOR_LAG_RADPS))
         w.leaf("property", f"fcs/{surface}-rate-limit-dps", value=fmt(rate))
+        w.leaf("property", f"fcs/{surface}-stuck", value=0)
+        w.leaf("property", f"fcs/{surface}-stuck-deg", value=0)
         for fr in SURFACES:
             w.leaf("property", f"fcs/effectiveness/{surface}-from-{fr}",
                    value=1 if fr == surface else 0)

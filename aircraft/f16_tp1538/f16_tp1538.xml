@@ -261,18 +261,24 @@
     <property value="0">fcs/elevator-cmd-deg</property>
     <property value="20.2">fcs/elevator-lag-radps</property>
     <property value="60">fcs/elevator-rate-limit-dps</property>
+    <property value="0">fcs/elevator-stuck</property>
+    <property value="0">fcs/elevator-stuck-deg</property>
     <property value="1">fcs/effectiveness/elevator-from-elevator</property>
     <property value="0">fcs/effectiveness/elevator-from-aileron</property>
     <property value="0">fcs/effectiveness/elevator-from-rudder</property>
     <property value="0">fcs/aileron-cmd-deg</property>
     <property value="20.2">fcs/aileron-lag-radps</property>
     <property value="80">fcs/aileron-rate-limit-dps</property>
+    <property value="0">fcs/aileron-stuck</property>
+    <property value="0">fcs/aileron-stuck-deg</property>
     <property value="0">fcs/effectiveness/aileron-from-elevator</property>
     <property value="1">fcs/effectiveness/aileron-from-aileron</property>
     <property value="0">fcs/effectiveness/aileron-from-rudder</property>
     <property value="0">fcs/rudder-cmd-deg</property>
     <property value="20.2">fcs/rudder-lag-radps</property>
     <property value="120">fcs/rudder-rate-limit-dps</property>
+    <property value="0">fcs/rudder-stuck</property>
+    <property value="0">fcs/rudder-stuck-deg</property>
     <property value="0">fcs/effectiveness/rudder-from-elevator</property>
     <property value="0">fcs/effectiveness/rudder-from-aileron</property>
     <property value="1">fcs/effectiveness/rudder-from-rudder</property>
@@ -294,8 +300,16 @@
           <min>-25</min>
           <max>25</max>
         </clipto>
-        <output>fcs/elevator-pos-deg</output>
+        <output>fcs/elevator-actuator-deg</output>
       </actuator>
+      <switch name="fcs/elevator-position">
+        <default value="fcs/elevator-actuator-deg">
+        </default>
+        <test value="fcs/elevator-stuck-deg">
+          fcs/elevator-stuck GE 0.5
+        </test>
+        <output>fcs/elevator-pos-deg</output>
+      </switch>
     </channel>
     <channel name="aileron">
       <pure_gain name="fcs/aileron-cmd-clipped-deg">
@@ -314,8 +328,16 @@
           <min>-20</min>
           <max>20</max>
         </clipto>
-        <output>fcs/aileron-pos-deg</output>
+        <output>fcs/aileron-actuator-deg</output>
       </actuator>
+      <switch name="fcs/aileron-position">
+        <default value="fcs/aileron-actuator-deg">
+        </default>
+        <test value="fcs/aileron-stuck-deg">
+          fcs/aileron-stuck GE 0.5
+        </test>
+        <output>fcs/aileron-pos-deg</output>
+      </switch>
     </channel>
     <channel name="rudder">
       <pure_gain name="fcs/rudder-cmd-clipped-deg">
@@ -334,8 +356,16 @@
           <min>-30</min>
           <max>30</max>
         </clipto>
-        <output>fcs/rudder-pos-deg</output>
+        <output>fcs/rudder-actuator-deg</output>
       </actuator>
+      <switch name="fcs/rudder-position">
+        <default value="fcs/rudder-actuator-deg">
+        </default>
+        <test value="fcs/rudder-stuck-deg">
+          fcs/rudder-stuck GE 0.5
+        </test>
+        <output>fcs/rudder-pos-deg</output>
+      </switch>
     </channel>
     <channel name="effectiveness">
       <fcs_function name="fcs/elevator-eff-deg">
