@@ -5,6 +5,8 @@ Implemented subcommands (``nfc <command> --help`` for each)::
     nfc trim --aircraft NAME --vt-mps V --alt-m H [--psi-deg X] [--lateral beta|phi] [--json]
     nfc linearize --aircraft NAME --vt-mps V --alt-m H [--throttle] [--json]
     nfc run SCENARIO.yaml --out DIR [--controller none|p|rbf|grbf] [--plots]
+    nfc reproduce --out DIR [--scenario SCENARIO.yaml] [--no-plots]
+    nfc bench [--scenario SCENARIO.yaml] [--repeat N] [--json]
 
 Exit codes: 0 success; 2 an error of the user's input (an invalid argument,
 file, aircraft or flight condition), printed as one line
@@ -22,11 +24,19 @@ import argparse
 import math
 import sys
 from collections.abc import Callable, Sequence
+from pathlib import Path
 
 import numpy as np
+import pandas as pd
 
-from .errors import NfcError, TrimError
+from .errors import ConfigError, NfcError, TrimError
+from .factory import CONTROLLERS, ControllerSettings, design_for, make_controller
+from .linearize import linearize
 from .output import json_text, run_files, write_run
+from .runner import run_scenario, scenario_simulation
+from .scenario import load_scenario
+from .sim import Simulation
+from .trim import LATERAL_MODES, trim
 
 EXIT_OK = 0
 EXIT_ERROR = 2
@@ -41,7 +51,10 @@ PATH_ERRORS = (FileNotFoundError, PermissionError, FileExistsError, NotADirector
 UNIT_SUFFIXES = (("_radps2", "rad/s^2"), ("_mps2", "m/s^2"), ("_dps", "deg/s"),
                  ("_deg", "deg"), ("_mps", "m/s"), ("_m", "m"), ("_s", "s"))
 
-# Metrics of summary.json printed after a run (when not null).
+# Values of the trim table, in order.
+TRIM_VALUES = ("alpha_deg", "beta_deg", "phi_deg", "theta_deg", "elevator_deg", "aileron_deg",
+               "rudder_deg", "throttle")
+# Metrics of summary.json printed after a run (when not null; the last two never are).
 RUN_METRICS = ("alpha_rms_err_deg", "mu_dot_rms_err_dps", "beta_rms_err_deg", "beta_max_abs_deg",
                "neurons_final")
 
@@ -74,8 +87,9 @@ def _number(text: str, unit_text: str, minimum: float, strict: bool) -> float:
         value = math.nan
     ok = math.isfinite(value) and (value > minimum if strict else value >= minimum)
     if not ok:
-        bound = f"{'>' if strict else '>='} {minimum:g}" if math.isfinite(minimum) else "finite"
-        raise argparse.ArgumentTypeError(f"expected a number {bound} [{unit_text}], got '{text}'")
+        bound = f" {'>' if strict else '>='} {minimum:g}" if math.isfinite(minimum) else ""
+        raise argparse.ArgumentTypeError(
+            f"expected a finite number{bound} [{unit_text}], got '{text}'")
     return value
 
 
@@ -107,10 +121,6 @@ def _condition(trim_dict: dict) -> str:
             f"h = {trim_dict['alt_m']:g} m, psi = {trim_dict['psi_deg']:g} deg")
 
 
-TRIM_VALUES = ("alpha_deg", "beta_deg", "phi_deg", "theta_deg", "elevator_deg", "aileron_deg",
-               "rudder_deg", "throttle")
-
-
 def format_trim(trim_dict: dict) -> str:
     """The readable table of a :meth:`TrimResult.to_dict`."""
     return "\n".join([
@@ -122,8 +132,6 @@ def format_trim(trim_dict: dict) -> str:
 
 
 def _matrix(title: str, M: np.ndarray, rows: Sequence[str], cols: Sequence[str]) -> str:
-    import pandas as pd
-
     text = pd.DataFrame(M, index=list(rows), columns=list(cols)).to_string(
         float_format=lambda v: f"{v:.4g}")
     return f"{title}\n{text}"
@@ -161,8 +169,8 @@ def format_run(summary: dict) -> str:
     head = (f"{summary['scenario']} (controller {summary['controller']}): {outcome}, "
             f"{summary['frames']} frames, {summary['sim_time_s']:g} s simulated in "
             f"{summary['wall_time_s']:.2f} s")
-    rows = [(k, summary[k]) for k in RUN_METRICS if summary.get(k) is not None]
-    return f"{head}\n{_table(rows, '.4g')}" if rows else head
+    rows = [(k, summary[k]) for k in RUN_METRICS if summary[k] is not None]
+    return f"{head}\n{_table(rows, '.4g')}"
 
 
 # ------------------------------------------------------------- subcommands
@@ -187,9 +195,6 @@ def _print(as_json: bool, result: dict, text: Callable[[], str]) -> None:
 
 
 def _trimmed(args: argparse.Namespace, **options):
-    from .sim import Simulation
-    from .trim import trim
-
     sim = Simulation(args.aircraft)
     return sim, trim(sim, args.vt_mps, args.alt_m, **options)
 
@@ -207,7 +212,7 @@ def add_trim(commands) -> None:
     _add_flight_condition(p)
     p.add_argument("--psi-deg", type=finite("deg"), default=0.0, metavar="X",
                    help="heading [deg] (default 0)")
-    p.add_argument("--lateral", choices=("beta", "phi"), default="beta",
+    p.add_argument("--lateral", choices=LATERAL_MODES, default="beta",
                    help="lateral unknown: beta (wings level, default) or phi (zero sideslip)")
     _add_json(p, "the trim (state, controls, residuals)")
     p.set_defaults(handler=_trim)
@@ -237,8 +242,6 @@ def add_linearize(commands) -> None:
 
 
 def _linearize(args: argparse.Namespace) -> int:
-    from .linearize import linearize
-
     sim, point = _trimmed(args)
     model = linearize(sim, point, throttle=args.throttle)
     trim_dict = point.to_dict()
@@ -249,8 +252,6 @@ def _linearize(args: argparse.Namespace) -> int:
 
 def add_run(commands) -> None:
     """``nfc run``: fly one scenario and write its outputs."""
-    from .factory import CONTROLLERS
-
     p = commands.add_parser(
         "run", help="fly a scenario and write its time series and summary",
         description="Trim at the scenario's initial condition and fly it, open loop (surface "
@@ -271,10 +272,6 @@ def add_run(commands) -> None:
 
 
 def _run(args: argparse.Namespace) -> int:
-    from .factory import ControllerSettings, design_for, make_controller
-    from .runner import run_scenario, scenario_simulation
-    from .scenario import load_scenario
-
     scenario = load_scenario(args.scenario)
     sim = scenario_simulation(scenario)
     controller, settings = None, None
@@ -296,8 +293,68 @@ def _run(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
+DEFAULT_MANEUVER = Path(__file__).resolve().parents[1] / "scenarios" / "stability_axis_roll.yaml"
+
+
+def add_reproduce(commands) -> None:
+    """``nfc reproduce``: the paper's four runs, figures and report."""
+    p = commands.add_parser(
+        "reproduce", help="reproduce the paper: P (linear, nonlinear), RBFN and GRBFN",
+        description="Fly the high-alpha stability-axis roll four times -- the proportional "
+                    "controller on the linearization (p_linear) and on the JSBSim model (p), "
+                    "with the fixed 15-unit RBFN (rbf) and with the growing, fully tuned RBFN "
+                    "(grbf) -- and write DIR/<run>/timeseries.csv and summary.json, "
+                    "DIR/summary.json (keyed by run), DIR/design.json, DIR/report.md and the "
+                    "paper's figures.",
+        epilog="example: nfc reproduce --out results")
+    p.add_argument("--out", required=True, metavar="DIR", help="output directory")
+    p.add_argument("--scenario", default=str(DEFAULT_MANEUVER), metavar="SCENARIO.yaml",
+                   help="the maneuver (default: scenarios/stability_axis_roll.yaml)")
+    p.add_argument("--no-plots", action="store_true", help="skip the figures")
+    p.set_defaults(handler=_reproduce)
+
+
+def _reproduce(args: argparse.Namespace) -> int:
+    from .reproduce import RUN_TITLES, run_all, targets, write_reproduction
+
+    scenario = load_scenario(args.scenario)
+    rep = run_all(scenario, progress=lambda key: print(f"flying {RUN_TITLES[key]} ...",
+                                                       flush=True))
+    summaries = write_reproduction(rep, args.out, plots=not args.no_plots)
+    print(f"wrote {Path(args.out) / 'report.md'} and the runs under {args.out}/")
+    for target, measured, met in targets(summaries):
+        print(f"  [{'met ' if met else 'MISS'}] {target}: {measured}")
+    return EXIT_OK if all(s["complete"] for s in summaries.values()) else EXIT_INCOMPLETE
+
+
+def add_bench(commands) -> None:
+    """``nfc bench``: wall time per simulated second, bare vs P vs GRBFN."""
+    p = commands.add_parser(
+        "bench", help="benchmark: bare JSBSim stepping vs the P controller vs the GRBFN",
+        description="Fly the maneuver in one process with fixed inputs and no controller "
+                    "(bare), with the P controller and with the GRBFN; report the wall time "
+                    "of the frame loop per simulated second and the ratios to bare stepping.")
+    p.add_argument("--scenario", default=str(DEFAULT_MANEUVER), metavar="SCENARIO.yaml",
+                   help="the maneuver (default: scenarios/stability_axis_roll.yaml)")
+    p.add_argument("--repeat", type=int, default=3, help="repetitions, the best is kept")
+    _add_json(p, "the timings")
+    p.set_defaults(handler=_bench)
+
+
+def _bench(args: argparse.Namespace) -> int:
+    from .bench import run_bench
+
+    if args.repeat < 1:
+        raise ConfigError(f"--repeat must be >= 1, got {args.repeat}")
+    result = run_bench(load_scenario(args.scenario), repeat=args.repeat)
+    _print(args.json, result, lambda: "\n".join(
+        f"  {k:<26} {v:.6g}" if isinstance(v, float) else f"  {k:<26} {v}"
+        for k, v in result.items()))
+    return EXIT_OK
+
+
 #: Functions adding one subcommand each to the subparsers of :func:`build_parser`.
-COMMANDS: list[Callable] = [add_trim, add_linearize, add_run]
+COMMANDS: list[Callable] = [add_trim, add_linearize, add_run, add_reproduce, add_bench]
 
 
 def build_parser() -> ArgumentParser:
@@ -314,14 +371,6 @@ def build_parser() -> ArgumentParser:
     return parser
 
 
-def _quiet_jsbsim() -> None:
-    # JSBSim prints its banner on stdout when the first FGFDMExec is built,
-    # before nfc.sim can lower its debug level; stdout must stay clean for JSON.
-    import jsbsim
-
-    jsbsim.FGJSBBase().debug_lvl = 0
-
-
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the ``nfc`` command line on ``argv`` (default ``sys.argv[1:]``); the exit code."""
     try:
@@ -329,7 +378,6 @@ def main(argv: Sequence[str] | None = None) -> int:
             args = build_parser().parse_args(argv)
         except SystemExit as exc:  # --help (0) and usage errors (2, already printed)
             return exc.code if isinstance(exc.code, int) else EXIT_ERROR
-        _quiet_jsbsim()
         return args.handler(args)
     except NfcError as exc:
         return _fail(str(exc))

@@ -6,7 +6,8 @@ key                        meaning
 scenario, aircraft         names
 controller                 none, p, rbf, grbf (``_linear``: on the linear model)
 complete                   false if the run stopped early (``stop_reason`` says why)
-diverged                   true if it stopped early or a state became non-finite
+diverged                   true if it stopped early (left the data's range or a state
+                           became non-finite)
 alpha_rms_err_deg          RMS of alpha - alpha_cmd over the run [deg]
 alpha_max_err_deg          max |alpha - alpha_cmd| [deg]
 mu_dot_rms_err_dps         RMS of mu_dot - mu_dot_cmd [deg/s]
@@ -71,11 +72,10 @@ def summarize(result, limits: dict | None = None) -> dict:
     m_rms, m_max = _err(result, "mu_dot_dps", "mu_dot_cmd_dps")
     b_rms, _ = _err(result, "beta_deg", "beta_cmd_deg")
     beta = result.column("beta_deg")
-    finite = bool(np.all(np.isfinite(result.data[:, :len(result.columns)][:, 1:8])))
     out = {
         "scenario": result.scenario, "aircraft": result.aircraft, "controller": result.controller,
         "complete": result.complete, "stop_reason": result.stop_reason,
-        "diverged": (not result.complete) or not finite,
+        "diverged": not result.complete,
         "alpha_rms_err_deg": a_rms, "alpha_max_err_deg": a_max,
         "mu_dot_rms_err_dps": m_rms, "mu_dot_max_err_dps": m_max,
         "beta_rms_err_deg": b_rms, "beta_max_abs_deg": float(np.max(np.abs(beta))),

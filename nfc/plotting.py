@@ -21,6 +21,7 @@ The title names the scenario and the controller and, in red, says
 from __future__ import annotations
 
 import io
+import math
 import os
 from collections.abc import Mapping
 from dataclasses import dataclass, field
@@ -126,7 +127,7 @@ def _draw_panel(ax, panel: Panel, frame, time_s, limits) -> None:
     ax.grid(True, lw=0.4, alpha=0.5)
     ax.margins(x=0)
     if len(ax.get_lines()) > 1:
-        ax.legend(fontsize=7, loc="best", frameon=False)
+        ax.legend(fontsize=7, loc="best", framealpha=0.85, edgecolor="none")
 
 
 def _draw_limits(ax, limits) -> None:
@@ -139,7 +140,124 @@ def _draw_limits(ax, limits) -> None:
     # A limit within two data spans of the trace is worth showing.
     view_lo = min(view_lo, lo - 0.05 * span) if lo > data_lo - 2 * span else view_lo
     view_hi = max(view_hi, hi + 0.05 * span) if hi < data_hi + 2 * span else view_hi
-    for value in (lo, hi):
+    drawn = [value for value in (lo, hi) if math.isfinite(value)]  # a side may be unlimited
+    for value in drawn:
         ax.axhline(value, color=LIMIT_COLOR, lw=0.9, ls="-.")
-    ax.lines[-1].set_label(f"limits [{lo:g}, {hi:g}] deg")
+    if drawn:
+        ax.lines[-1].set_label(f"limits [{lo:g}, {hi:g}] deg")
     ax.set_ylim(view_lo, view_hi)
+
+
+# ---------------------------------------------------------------------------
+# The paper's figures (nfc reproduce), from the runs' time series frames.
+
+#: Line styles of the runs in the paper's figures.
+RUN_STYLE = {"p_linear": ("#2e8b57", "--", "P, linear model"),
+             "p": ("#c0392b", "-.", "P, nonlinear model"),
+             "rbf": ("#c0392b", "-.", "RBFN (15 units, weights only)"),
+             "grbf": ("#1f5fa8", "-", "GRBFN (fully tuned)")}
+TRACKED = (("alpha_deg", "alpha_cmd_deg", r"$\alpha$ [deg]"),
+           ("mu_dot_dps", "mu_dot_cmd_dps", r"$\dot\mu$ [deg/s]"),
+           ("beta_deg", "beta_cmd_deg", r"$\beta$ [deg]"))
+SURFACE_LIMITS_DEG = {"elevator": 25.0, "aileron": 20.0, "rudder": 30.0}
+
+
+def _png(fig) -> bytes:
+    buffer = io.BytesIO()
+    fig.savefig(buffer, format="png", dpi=DPI)
+    return buffer.getvalue()
+
+
+def render_tracking(frames: Mapping, runs, title: str) -> bytes:
+    """alpha, mu_dot, beta of several runs with the command (Fig. 2 and 3)."""
+    fig = Figure(figsize=(7.5, 7.0), dpi=DPI, layout="constrained")
+    axes = fig.subplots(3, 1, sharex=True)
+    for ax, (name, cmd, label) in zip(axes, TRACKED):
+        first = frames[runs[0]]
+        ax.plot(first["time_s"], first[cmd], color="black", lw=1.0, ls=":", label="command")
+        for run in runs:
+            color, style, run_label = RUN_STYLE[run]
+            ax.plot(frames[run]["time_s"], frames[run][name], color=color, ls=style, lw=1.4,
+                    label=run_label)
+        ax.set_ylabel(label)
+        ax.grid(True, lw=0.4, alpha=0.5)
+        ax.margins(x=0)
+    axes[2].axhspan(-1.0, 1.0, color="#2e8b57", alpha=0.08, label=r"$|\beta| < 1$ deg")
+    axes[0].legend(fontsize=8, loc="lower center")
+    axes[2].legend(fontsize=8, loc="best")
+    axes[2].set_xlabel("time [s]")
+    fig.suptitle(title, fontsize=11)
+    return _png(fig)
+
+
+def render_controls(frame, title: str) -> bytes:
+    """Total surface deflections and the network's part, with the limits (Fig. 4)."""
+    fig = Figure(figsize=(7.5, 7.0), dpi=DPI, layout="constrained")
+    axes = fig.subplots(3, 1, sharex=True)
+    for ax, (surface, limit) in zip(axes, SURFACE_LIMITS_DEG.items()):
+        ax.plot(frame["time_s"], frame[f"{surface}_deg"], color="#1f5fa8", lw=1.4,
+                label="total (position)")
+        ax.plot(frame["time_s"], frame[f"{surface}_nn_deg"], color="#222222", ls="--", lw=1.1,
+                label="network part")
+        for value in (-limit, limit):
+            ax.axhline(value, color=LIMIT_COLOR, lw=0.9, ls="-.")
+        ax.lines[-1].set_label(f"limits ±{limit:g} deg")
+        ax.set_ylabel(f"{surface} [deg]")
+        ax.grid(True, lw=0.4, alpha=0.5)
+        ax.margins(x=0)
+    axes[0].legend(fontsize=8, loc="best")
+    axes[2].set_xlabel("time [s]")
+    fig.suptitle(title, fontsize=11)
+    return _png(fig)
+
+
+def render_flight_path(frame, title: str, mark_every_s: float = 2.0) -> bytes:
+    """The 3-D flight path with time marks (Fig. 5)."""
+    fig = Figure(figsize=(7.5, 6.5), dpi=DPI, layout="constrained")
+    ax = fig.add_subplot(projection="3d")
+    north, east, alt, t = (frame[c].to_numpy() for c in ("north_m", "east_m", "alt_m", "time_s"))
+    ax.plot(east, north, alt, color="#1f5fa8", lw=1.5)
+    step = max(int(round(mark_every_s / max(t[1] - t[0], 1e-9))), 1) if len(t) > 1 else 1
+    for i in range(0, len(t), step):
+        ax.scatter(east[i], north[i], alt[i], color="#c0392b", s=8)
+        ax.text(east[i], north[i], alt[i], f" {t[i]:.0f}", fontsize=7)
+    ax.set_xlabel("east [m]")
+    ax.set_ylabel("north [m]")
+    ax.set_zlabel("altitude [m]")
+    fig.suptitle(title, fontsize=11)
+    return _png(fig)
+
+
+def render_neurons(frames: Mapping, runs, title: str) -> bytes:
+    """Number of hidden units over time."""
+    fig = Figure(figsize=(7.5, 3.0), dpi=DPI, layout="constrained")
+    ax = fig.subplots()
+    for run in runs:
+        color, style, label = RUN_STYLE[run]
+        ax.step(frames[run]["time_s"], frames[run]["neurons"], where="post", color=color,
+                ls=style, lw=1.4, label=label)
+    ax.set_xlabel("time [s]")
+    ax.set_ylabel("hidden units")
+    ax.grid(True, lw=0.4, alpha=0.5)
+    ax.margins(x=0)
+    ax.legend(fontsize=8)
+    fig.suptitle(title, fontsize=11)
+    return _png(fig)
+
+
+def render_paper_figures(frames: Mapping) -> dict[str, bytes]:
+    """The reproduction's figures by file name, from the frames keyed by run."""
+    out = {}
+    if {"p_linear", "p"} <= set(frames):
+        out["fig2_p_linear_vs_nonlinear.png"] = render_tracking(
+            frames, ["p_linear", "p"], "Fig. 2: proportional controller, linear vs nonlinear")
+    if {"rbf", "grbf"} <= set(frames):
+        out["fig3_rbfn_vs_grbfn.png"] = render_tracking(
+            frames, ["rbf", "grbf"], "Fig. 3: neuro-flight-controller, RBFN vs GRBFN")
+        out["neurons.png"] = render_neurons(frames, ["rbf", "grbf"], "hidden units")
+    if "grbf" in frames:
+        out["fig4_controls_grbfn.png"] = render_controls(
+            frames["grbf"], "Fig. 4: surface deflections (GRBFN)")
+        out["fig5_flight_path_grbfn.png"] = render_flight_path(
+            frames["grbf"], "Fig. 5: flight path (GRBFN), time marks [s]")
+    return out

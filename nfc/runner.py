@@ -147,8 +147,10 @@ def _fly(scenario: Scenario, controller: Controller | None, sim: Simulation, lin
     extra = slice(n_out + 3, len(columns))
     ia, ib = names.index("alpha_deg"), names.index("beta_deg")
     complete, reason = True, None
+    plant.set_throttle(inputs["throttle"][0])
     plant.read(data[0, :n_out])
     k = 0
+    loop_start = time.perf_counter()
     try:
         for k in range(len(times)):
             if closed_loop:
@@ -174,8 +176,10 @@ def _fly(scenario: Scenario, controller: Controller | None, sim: Simulation, lin
     except EnvelopeError as exc:
         complete, reason = False, str(exc)
         data = data[:k + 2]
+    loop_time_s = time.perf_counter() - loop_start
     name = controller.name if closed_loop else "none"
     info = controller.summary() if closed_loop else {"neurons_final": 0}
+    info["loop_time_s"] = loop_time_s
     info["limits"] = {n: (s.limits_deg, s.rate_limit_dps) for n, s in sim.profile.surfaces.items()}
     return RunResult(scenario.name, scenario.aircraft, name + ("_linear" if linear else ""),
                      columns, data, point, complete, reason, time.perf_counter() - start, info)

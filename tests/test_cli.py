@@ -1,0 +1,291 @@
+"""Tests of the ``nfc`` command line, run in-process through :func:`nfc.cli.main`.
+
+The trim numbers are the paper's (independent expectations): at 1000 m the
+F-16 trims at alpha = 15.6474 deg, elevator = 0.5851 deg at 70 m/s and
+elevator = -0.5803 deg at 152.4 m/s.
+"""
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from nfc.cli import main
+
+ROOT = Path(__file__).resolve().parents[1]
+DOUBLET = ROOT / "scenarios" / "doublet.yaml"
+DATA = Path(__file__).parent / "data" / "cli"
+PAPER_TOL_DEG = 0.05
+TRIM_KEYS = ("alpha_deg", "beta_deg", "phi_deg", "theta_deg", "elevator_deg", "aileron_deg",
+             "rudder_deg", "throttle", "residuals")
+REQUIRED_COLUMNS = ("time_s", "vt_mps", "alt_m", "north_m", "east_m", "alpha_deg", "beta_deg",
+                    "mu_dot_dps", "phi_deg", "theta_deg", "psi_deg", "p_dps", "q_dps", "r_dps",
+                    "elevator_deg", "aileron_deg", "rudder_deg", "lef_deg", "throttle")
+F16 = ["--aircraft", "f16_tp1538"]
+
+
+@pytest.fixture
+def nfc(capsys):
+    """Run ``nfc ARGS`` in-process: (exit code, stdout, stderr)."""
+    def run(*args):
+        code = main([str(a) for a in args])
+        out, err = capsys.readouterr()
+        return code, out, err
+
+    return run
+
+
+def assert_one_line_error(code, out, err, *fragments):
+    assert code == 2
+    assert out == ""
+    assert err.startswith("nfc: error: ") and err.endswith("\n") and err.count("\n") == 1, err
+    for fragment in fragments:
+        assert fragment in err
+
+
+def trim_json(nfc, vt_mps, alt_m=1000, *extra):
+    code, out, err = nfc("trim", *F16, "--vt-mps", vt_mps, "--alt-m", alt_m, "--json", *extra)
+    assert code == 0, err
+    return json.loads(out)
+
+
+# ------------------------------------------------------------------ trim
+def test_trim_json_reproduces_the_paper_at_70_mps(nfc):
+    result = trim_json(nfc, 70)
+    assert set(TRIM_KEYS) <= set(result)
+    assert result["alpha_deg"] == pytest.approx(15.6474, abs=PAPER_TOL_DEG)
+    assert result["elevator_deg"] == pytest.approx(0.5851, abs=PAPER_TOL_DEG)
+    assert all(abs(r) < 1e-6 for r in result["residuals"].values())
+    assert len(result["residuals"]) == 6
+    assert 0.0 <= result["throttle"] <= 1.0
+    assert result["phi_deg"] == 0.0
+
+
+def test_trim_json_reproduces_the_paper_at_152_mps(nfc):
+    result = trim_json(nfc, 152.4)
+    assert result["elevator_deg"] == pytest.approx(-0.5803, abs=PAPER_TOL_DEG)
+    assert max(abs(r) for r in result["residuals"].values()) < 1e-6
+    assert 0.0 <= result["throttle"] <= 1.0
+
+
+def test_trim_with_phi_as_lateral_unknown_has_zero_sideslip(nfc):
+    result = trim_json(nfc, 152.4, 1000, "--lateral", "phi", "--psi-deg", "90")
+    assert result["beta_deg"] == 0.0
+    assert result["psi_deg"] == 90.0
+    assert result["lateral_unknown"] == "phi"
+
+
+def test_trim_table_is_readable(nfc):
+    code, out, err = nfc("trim", *F16, "--vt-mps", 70, "--alt-m", 1000)
+    assert code == 0 and err == ""
+    lines = out.splitlines()
+    assert "70 m/s" in lines[0] and "1000 m" in lines[0]
+    alpha = next(line for line in lines if line.split()[0] == "alpha_deg")
+    assert float(alpha.split()[1]) == pytest.approx(15.6474, abs=PAPER_TOL_DEG)
+    assert alpha.split()[2] == "deg"
+    assert any(line.split()[0] == "udot_mps2" for line in lines)
+
+
+def test_trim_unknown_aircraft_names_it(nfc):
+    assert_one_line_error(*nfc("trim", "--aircraft", "f22_raptor", "--vt-mps", 70,
+                               "--alt-m", 1000), "f22_raptor")
+
+
+def test_trim_of_an_impossible_condition_says_why(nfc):
+    assert_one_line_error(*nfc("trim", *F16, "--vt-mps", 30, "--alt-m", 1000),
+                          "no level-flight trim", "30 m/s")
+
+
+@pytest.mark.parametrize("option, value", [("--vt-mps", "-3"), ("--vt-mps", "0"),
+                                           ("--vt-mps", "fast"), ("--vt-mps", "nan"),
+                                           ("--alt-m", "-1"), ("--alt-m", "inf"),
+                                           ("--psi-deg", "north")])
+def test_trim_rejects_bad_numbers(nfc, option, value):
+    args = {"--vt-mps": "70", "--alt-m": "1000", option: value}
+    flat = [item for pair in args.items() for item in pair]
+    assert_one_line_error(*nfc("trim", *F16, *flat), f"argument {option}", f"'{value}'")
+
+
+@pytest.mark.parametrize("args, fragment", [
+    ((), "required"),
+    (("trim", "--vt-mps", "70", "--alt-m", "1000"), "--aircraft"),
+    (("trim", *F16, "--vt-mps", "70", "--alt-m", "1000", "--speed", "3"), "--speed"),
+    (("trim", *F16, "--vt-mps", "70", "--alt-m", "1000", "--lateral", "psi"), "psi"),
+    (("fly",), "fly"),
+    (("run", str(DOUBLET)), "--out"),
+])
+def test_usage_errors_are_one_line(nfc, args, fragment):
+    assert_one_line_error(*nfc(*args), fragment)
+
+
+def test_help_exits_zero(nfc):
+    code, out, _ = nfc("run", "--help")
+    assert code == 0
+    assert "--controller" in out and "exit" in out
+
+
+def test_keyboard_interrupt_exits_130(nfc, monkeypatch):
+    def interrupted(*args, **kwargs):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr("nfc.cli.trim", interrupted)
+    code, out, err = nfc("trim", *F16, "--vt-mps", 70, "--alt-m", 1000)
+    assert code == 130
+    assert out == "" and err.count("\n") == 1 and "interrupted" in err
+
+
+def test_console_script_stdout_is_exactly_one_json_document():
+    # A separate process: JSBSim's start-up banner would go to the real stdout.
+    proc = subprocess.run([sys.executable, "-m", "nfc.cli", "trim", *F16, "--vt-mps", "152.4",
+                           "--alt-m", "1000", "--json"], capture_output=True, text=True,
+                          cwd=ROOT, timeout=60)
+    assert proc.returncode == 0, proc.stderr
+    assert json.loads(proc.stdout)["aircraft"] == "f16_tp1538"
+
+
+# ------------------------------------------------------------- linearize
+def test_linearize_json_has_named_rows_and_columns(nfc):
+    code, out, err = nfc("linearize", *F16, "--vt-mps", 152.4, "--alt-m", 1000, "--json")
+    assert code == 0, err
+    result = json.loads(out)
+    assert result["trim"]["vt_mps"] == 152.4
+    model = result["model"]
+    names = ("alpha_deg", "beta_deg", "p_dps", "q_dps", "r_dps")
+    assert set(names) <= set(model["A"])
+    assert all(set(names) <= set(row) for row in model["A"].values())
+    assert set(names) <= set(model["B"])
+    assert list(model["B"]["q_dps"]) == ["elevator_deg", "aileron_deg", "rudder_deg"]
+    assert "mu_dot_dps" in model["C"]
+    assert model["C"]["mu_dot_dps"]["p_dps"] == pytest.approx(np.cos(np.radians(
+        result["trim"]["alpha_deg"])), abs=1e-6)
+    # the short period pitches: dq'/d elevator is negative (elevator positive nose down)
+    assert model["B"]["q_dps"]["elevator_deg"] < 0
+
+
+def test_linearize_with_throttle_adds_an_input(nfc):
+    code, out, _ = nfc("linearize", *F16, "--vt-mps", 152.4, "--alt-m", 1000, "--throttle",
+                       "--json")
+    assert code == 0
+    assert json.loads(out)["model"]["input_names"][-1] == "throttle"
+
+
+def test_linearize_text_shows_orders_matrices_and_eigenvalues(nfc):
+    code, out, _ = nfc("linearize", *F16, "--vt-mps", 152.4, "--alt-m", 1000)
+    assert code == 0
+    assert "alpha_deg [deg]" in out and "p_dps [deg/s]" in out and "vt_mps [m/s]" in out
+    for block in ("\nA ", "\nB\n", "\nC\n", "eigenvalues"):
+        assert block in out
+    eigen = out[out.index("eigenvalues"):].splitlines()[1:]
+    assert len(eigen) == 10
+
+
+def test_linearize_rejects_bad_numbers(nfc):
+    assert_one_line_error(*nfc("linearize", *F16, "--vt-mps", "-3", "--alt-m", 1000),
+                          "--vt-mps")
+
+
+# ------------------------------------------------------------------- run
+def run_ok(nfc, out_dir, *extra, scenario=DOUBLET):
+    code, out, err = nfc("run", scenario, "--out", out_dir, *extra)
+    assert code == 0, err
+    return out
+
+
+def test_run_doublet_writes_one_row_per_frame_from_the_trim(nfc, tmp_path):
+    out = run_ok(nfc, tmp_path / "doublet")
+    csv, summary_path = tmp_path / "doublet" / "timeseries.csv", tmp_path / "doublet" / "summary.json"
+    assert f"wrote {csv}" in out.splitlines() and f"wrote {summary_path}" in out.splitlines()
+    frame = pd.read_csv(csv)
+    assert set(REQUIRED_COLUMNS) <= set(frame.columns)
+    assert len(frame) == 601
+    assert np.allclose(np.diff(frame["time_s"]), 0.01)
+    assert frame["time_s"].iloc[0] == 0.0 and frame["time_s"].iloc[-1] == pytest.approx(6.0)
+    trim = trim_json(nfc, 152.4)
+    first = frame.iloc[0]
+    assert first["alpha_deg"] == pytest.approx(trim["alpha_deg"], abs=1e-9)
+    assert first["vt_mps"] == pytest.approx(152.4) and first["alt_m"] == pytest.approx(1000)
+    assert (first["p_dps"], first["q_dps"], first["r_dps"]) == (0.0, 0.0, 0.0)
+    assert first["elevator_deg"] == pytest.approx(trim["elevator_deg"], abs=1e-9)
+    # the doublet: 2 deg nose up about the trim between 1 and 1.5 s (after the actuator)
+    assert frame.loc[frame["time_s"].round(2) == 1.45, "elevator_deg"].item() == pytest.approx(
+        trim["elevator_deg"] - 2.0, abs=0.05)
+    summary = json.loads(summary_path.read_text())
+    assert summary["scenario"] == "elevator-doublet" and summary["controller"] == "none"
+    assert summary["complete"] is True and summary["stop_reason"] is None
+    assert summary["frames"] == 601
+    assert "settings" not in summary
+    assert "complete" in out and "601 frames" in out
+
+
+def test_run_is_reproducible_byte_for_byte(nfc, tmp_path):
+    run_ok(nfc, tmp_path / "a")
+    run_ok(nfc, tmp_path / "b")
+    first = (tmp_path / "a" / "timeseries.csv").read_bytes()
+    assert first == (tmp_path / "b" / "timeseries.csv").read_bytes()
+    run_ok(nfc, tmp_path / "a")  # into the same directory: replaced whole
+    assert (tmp_path / "a" / "timeseries.csv").read_bytes() == first
+    assert sorted(os.listdir(tmp_path / "a")) == ["summary.json", "timeseries.csv"]
+
+
+def test_run_closed_loop_with_plots(nfc, tmp_path):
+    out = run_ok(nfc, tmp_path / "grbf", "--controller", "grbf", "--plots")
+    png = tmp_path / "grbf" / "timeseries.png"
+    assert f"wrote {png}" in out.splitlines()
+    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    frame = pd.read_csv(tmp_path / "grbf" / "timeseries.csv")
+    assert {"alpha_cmd_deg", "elevator_nn_deg", "neurons"} <= set(frame.columns)
+    summary = json.loads((tmp_path / "grbf" / "summary.json").read_text())
+    assert summary["controller"] == "grbf" and summary["complete"] is True
+    assert summary["settings"]["design"]["vt_mps"] == 70.0
+    assert "alpha_rms_err_deg" in out
+
+
+def test_run_scenario_with_a_misspelled_key_names_file_line_and_key(nfc, tmp_path):
+    scenario = DATA / "misspelled_key.yaml"
+    assert_one_line_error(*nfc("run", scenario, "--out", tmp_path / "x"),
+                          f"{scenario}:6", "duraton_s")
+    assert not (tmp_path / "x").exists()
+
+
+def test_run_scenario_with_an_unknown_aircraft_names_file_and_line(nfc, tmp_path):
+    scenario = DATA / "unknown_aircraft.yaml"
+    assert_one_line_error(*nfc("run", scenario, "--out", tmp_path / "x"),
+                          f"{scenario}:3", "f22_raptor")
+
+
+def test_run_that_leaves_the_data_is_written_incomplete_and_exits_3(nfc, tmp_path):
+    code, out, err = nfc("run", DATA / "alpha_departure.yaml", "--out", tmp_path / "dep")
+    assert code == 3
+    assert err.count("\n") == 1 and "angle of attack" in err
+    frame = pd.read_csv(tmp_path / "dep" / "timeseries.csv")
+    summary = json.loads((tmp_path / "dep" / "summary.json").read_text())
+    assert summary["complete"] is False and summary["diverged"] is True
+    stop_time_s = frame["time_s"].iloc[-1]
+    assert 0.5 < stop_time_s < 10.0
+    assert summary["frames"] == len(frame)
+    assert f"t = {stop_time_s:.2f} s" in summary["stop_reason"]
+    assert "angle of attack" in summary["stop_reason"]
+    assert frame["alpha_deg"].iloc[-1] > 90.0 and (frame["alpha_deg"].iloc[:-1] <= 90.0).all()
+    assert "incomplete" in out
+
+
+def test_run_unknown_controller_is_a_usage_error(nfc, tmp_path):
+    assert_one_line_error(*nfc("run", DOUBLET, "--out", tmp_path / "x", "--controller",
+                               "nonsense"), "nonsense")
+    assert not (tmp_path / "x").exists()
+
+
+def test_run_missing_scenario_file(nfc, tmp_path):
+    missing = tmp_path / "nowhere.yaml"
+    assert_one_line_error(*nfc("run", missing, "--out", tmp_path / "x"), str(missing))
+
+
+def test_run_output_directory_that_is_a_file(nfc, tmp_path):
+    blocker = tmp_path / "file"
+    blocker.write_text("not a directory")
+    assert_one_line_error(*nfc("run", DOUBLET, "--out", blocker), str(blocker))
+    assert blocker.read_text() == "not a directory"
