@@ -20,7 +20,7 @@ from __future__ import annotations
 import dataclasses
 import time
 
-from .factory import ControllerSettings, design_for, make_controller
+from .factory import design_for, make_controller, settings_with
 from .runner import run_scenario, scenario_simulation
 from .scenario import Scenario, ScenarioProfile, TRIM
 
@@ -40,9 +40,9 @@ def _jsbsim_only(sim, seconds: float) -> float:
     return (time.perf_counter() - t0) / seconds
 
 
-def run_bench(scenario: Scenario, settings: ControllerSettings = ControllerSettings(),
-              repeat: int = 3) -> dict:
-    """The benchmark of the module docstring on ``scenario``."""
+def run_bench(scenario: Scenario, repeat: int = 3) -> dict:
+    """The benchmark of the module docstring on ``scenario`` (its controller settings)."""
+    settings = settings_with(scenario.controller)
     sim = scenario_simulation(scenario)
     design = design_for(sim, settings.design)
     bare = dataclasses.replace(scenario, commands={}, surfaces={},

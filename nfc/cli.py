@@ -30,7 +30,7 @@ import numpy as np
 import pandas as pd
 
 from .errors import ConfigError, NfcError, TrimError
-from .factory import CONTROLLERS, ControllerSettings, design_for, make_controller
+from .factory import CONTROLLERS, design_for, make_controller, settings_with
 from .linearize import linearize
 from .output import json_text, run_files, write_run
 from .runner import run_scenario, scenario_simulation
@@ -273,13 +273,13 @@ def add_run(commands) -> None:
 
 def _run(args: argparse.Namespace) -> int:
     scenario = load_scenario(args.scenario)
-    sim = scenario_simulation(scenario)
+    sim = scenario_simulation(scenario)  # an unknown aircraft fails here, before any design
     controller, settings = None, None
     if args.controller != "none":
-        settings = ControllerSettings()
+        settings = settings_with(scenario.controller)
         controller = make_controller(args.controller, design_for(sim, settings.design), settings)
     try:
-        result = run_scenario(scenario, controller, sim=sim)
+        result = run_scenario(scenario, controller)
     except TrimError as exc:  # the only trim of run_scenario: the initial condition
         raise TrimError(f"{scenario.where('initial')}: {exc}") from exc
     summary = write_run(result, args.out, plots=args.plots,

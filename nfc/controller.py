@@ -1,8 +1,8 @@
 """Controllers flying the tracked outputs: proportional, and the neuro-flight-controller.
 
-Both follow Fig. 1 of the paper.  At frame n the error e(n) = x(n) - x_d(n)
+Both follow Fig. 1 of the paper.  At frame n the error e(n) = z(n) - z_d(n)
 over the error states of :mod:`nfc.design`,
-x = [alpha, beta, mu_dot, q, r_stab], feeds the proportional controller
+z = [alpha, beta, mu_dot, alpha', beta'], feeds the proportional controller
 u_fb = K_p e (Eq. 7); the neuro-flight-controller (NFC) adds a network,
 
     u = u_0 + u_nn + K_p e,     u_nn = g(zeta(n)) = W^T phi(zeta(n))      Eq. (10)
@@ -13,16 +13,9 @@ they lie in a compact set, section 2.3) and feedback-error learning: the
 network adapts every frame along s = B^T P e (Eq. 32), no off-line training.
 u_0 is the trim at the start of the run; commands are [deg].
 
-Desired values of the untracked states.  The paper leaves x_d of the states
-it does not track open.  Here the desired pitch rate is the one that gives
-the commanded alpha rate with the flight path turning as it currently does,
-q_d = alpha_d' + (q - alpha'), and likewise r_stab,d = -beta_d' + (r_stab + beta')
-(alpha' = q - ... and beta' = -r_stab + ... to first order, the design
-model's rows); so e_q = alpha' - alpha_d' and e_r = -(beta' - beta_d'), with
-alpha' and beta' the measured rates (backward differences over one frame).
-These never ask the aircraft for a pitch or yaw rate inconsistent with its
-flight path, which a fixed x_d (trim, or the design model's equilibrium)
-would, at other speeds and load factors.
+The rates alpha' and beta' are measured by backward differences over one
+frame (zero in the trimmed first frame); their desired values are the
+commands' derivatives.
 
 Everything a controller needs per frame is precomputed by :meth:`start`
 (commands and their rates, network inputs for every frame), so
@@ -153,13 +146,13 @@ class NeuroFlightController(Controller):
 @njit(cache=True)
 def _error(y, idx, xd, xd_dot, prev, dt, e):  # pragma: no cover - compiled
     """e = [alpha - alpha_d, beta - beta_d, mu_dot - mu_dot_d, alpha' - alpha_d',
-    -(beta' - beta_d')] with backward-difference alpha', beta'."""
+    beta' - beta_d'] with backward-difference alpha', beta'."""
     alpha, beta = y[idx[0]], y[idx[1]]
     e[0] = alpha - xd[0]
     e[1] = beta - xd[1]
     e[2] = y[idx[2]] - xd[2]
     e[3] = (alpha - prev[0]) / dt - xd_dot[0]
-    e[4] = -((beta - prev[1]) / dt - xd_dot[1])
+    e[4] = (beta - prev[1]) / dt - xd_dot[1]
     prev[0] = alpha
     prev[1] = beta
 

@@ -1,17 +1,22 @@
 """Design of the conventional proportional controller (section 3.3).
 
-The error state is taken in stability axes,
+The error state is the tracking error and its rate,
 
-    e = x - x_d,   x = [alpha_deg, beta_deg, mu_dot_dps, q_dps, r_stab_dps]
+    e = z - z_d,   z = [alpha_deg, beta_deg, mu_dot_dps, alpha_dot_dps, beta_dot_dps]
 
 with mu_dot = p cos(alpha) + r sin(alpha) (Eq. 43), the stability-axis roll
-rate, and r_stab = r cos(alpha) - p sin(alpha).  The tracked states are
-x_t = [alpha, beta, mu_dot] and u = [elevator, aileron, rudder] [deg].
+rate.  The tracked states are x_t = [alpha, beta, mu_dot] and u = [elevator,
+aileron, rudder] [deg].  Every component of z_d is known from the commands
+(x_t,d and its derivative), so x_d is defined for all the error states, as
+the tuning rule needs (the paper leaves x_d of untracked states open).
 
 The design model is the full linearization at the design point reduced to
-those five states (truncation of airspeed, attitude and altitude, whose slow
-modes the controller leaves alone) and rotated into stability axes at the
-trim alpha.  On it:
+[alpha, beta, p, q, r] (truncation of airspeed, attitude and altitude, whose
+slow modes the controller leaves alone), rotated into stability axes at the
+trim alpha -- (p, r) to (mu_dot, r_stab), r_stab = r cos(alpha) - p sin(alpha)
+-- and then written in z: alpha' and beta' are the model's own rows,
+z = T x with T = [I_3 0; A_alpha; A_beta] (the small direct effect of the
+surfaces on alpha' and beta' is left out of T).  On it:
 
 * K_p by LQR (python-control ``lqr``): minimise the integral of
   e^T Q e + u^T R u, Q and R diagonal; u = K_p e with K_p = -K_lqr (Eq. 7);
@@ -30,22 +35,21 @@ import numpy as np
 from .errors import DesignError
 from .linearize import LinearModel
 
-ERROR_STATES = ("alpha_deg", "beta_deg", "mu_dot_dps", "q_dps", "r_stab_dps")
+ERROR_STATES = ("alpha_deg", "beta_deg", "mu_dot_dps", "alpha_dot_dps", "beta_dot_dps")
 TRACKED = ERROR_STATES[:3]
 INPUTS = ("elevator_deg", "aileron_deg", "rudder_deg")
 
-#: Default LQR weights: Q on [alpha, beta, mu_dot, q, r_stab] errors, R on the surfaces.
+#: Default LQR weights: Q on the errors of :data:`ERROR_STATES`, R on the surfaces.
 DEFAULT_Q = (10.0, 10.0, 1.0, 0.1, 0.1)
 DEFAULT_R = (1.0, 1.0, 1.0)
 
 
 def stability_axis_model(lm: LinearModel) -> tuple[np.ndarray, np.ndarray]:
-    """A, B of ``lm`` in the error-state coordinates :data:`ERROR_STATES`.
+    """A, B of ``lm`` over [alpha, beta, mu_dot, q, r_stab].
 
     Selects [alpha, beta, p, q, r] and maps (p, r) to (mu_dot, r_stab) with the
     rotation by the trim alpha: mu_dot = cos(a0) p + sin(a0) r,
-    r_stab = -sin(a0) p + cos(a0) r (p0 = r0 = 0 at a wings-level trim), which
-    puts the states in :data:`ERROR_STATES` order.
+    r_stab = -sin(a0) p + cos(a0) r (p0 = r0 = 0 at a wings-level trim).
     """
     body = ("alpha_deg", "beta_deg", "p_dps", "q_dps", "r_dps")
     A, B = lm.submatrix(body, INPUTS)
@@ -54,6 +58,22 @@ def stability_axis_model(lm: LinearModel) -> tuple[np.ndarray, np.ndarray]:
     T[2, 2], T[2, 4] = math.cos(a0), math.sin(a0)
     T[4, 2], T[4, 4] = -math.sin(a0), math.cos(a0)
     return T @ A @ np.linalg.inv(T), T @ B
+
+
+def tracking_model(lm: LinearModel) -> tuple[np.ndarray, np.ndarray]:
+    """A, B of ``lm`` in the error-state coordinates :data:`ERROR_STATES`.
+
+    z = T x over x = [alpha, beta, mu_dot, q, r_stab], T = [I_3 0; A_alpha; A_beta].
+    """
+    A, B = stability_axis_model(lm)
+    T = np.eye(5)
+    T[3], T[4] = A[0], A[1]
+    try:
+        Ti = np.linalg.inv(T)
+    except np.linalg.LinAlgError as exc:
+        raise DesignError("alpha' and beta' do not depend on q and r_stab at the design point: "
+                          "the tracking coordinates are singular") from exc
+    return T @ A @ Ti, T @ B
 
 
 @dataclass(frozen=True)
@@ -80,7 +100,7 @@ class ProportionalDesign:
     def to_dict(self) -> dict:
         eig = sorted(self.closed_loop_eigenvalues, key=lambda z: (z.real, z.imag))
         return {
-            "method": "LQR on the stability-axis reduced model at the design point",
+            "method": "LQR on the reduced model at the design point, in tracking coordinates",
             "error_states": list(ERROR_STATES), "inputs": list(INPUTS),
             "Q": list(self.Q), "R": list(self.R), "Q_lyapunov": list(self.Q_lyapunov),
             "K_p": self.K.tolist(), "P": self.P.tolist(),
@@ -95,7 +115,7 @@ def design_proportional(lm: LinearModel, Q=DEFAULT_Q, R=DEFAULT_R, Q_lyapunov=No
     """LQR proportional gain and Lyapunov P on the reduced model of ``lm``."""
     import control
 
-    A, B = stability_axis_model(lm)
+    A, B = tracking_model(lm)
     Q, R = tuple(float(q) for q in Q), tuple(float(r) for r in R)
     if len(Q) != 5 or len(R) != 3 or min(Q) < 0 or min(R) <= 0:
         raise DesignError(f"LQR weights need 5 non-negative Q and 3 positive R, got Q={Q}, R={R}")

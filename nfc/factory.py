@@ -9,7 +9,7 @@ or ``grbf`` from them.  The defaults are the settings of the reproduction
 """
 from __future__ import annotations
 
-from dataclasses import dataclass, field, fields
+from dataclasses import dataclass, field, fields, replace
 
 from .controller import (DEFAULT_INPUT_SCALE, Controller, NeuroFlightController,
                          ProportionalController)
@@ -85,6 +85,31 @@ class ControllerSettings:
 
 def _listify(value):
     return list(value) if isinstance(value, tuple) else value
+
+
+#: The parts of :class:`ControllerSettings` a scenario's ``controller:`` block may set.
+SETTINGS_PARTS = {"design": DesignSettings, "grbf": GrbfSettings, "rbf": RbfSettings}
+
+
+def settings_with(overrides: dict, base: ControllerSettings | None = None) -> ControllerSettings:
+    """``base`` (default: the defaults) with ``overrides`` applied:
+    ``{"design": {...}, "grbf": {...}, "rbf": {...}, "input_scale": [...]}``,
+    each part a mapping of field names to values (sequences become tuples)."""
+    base = base or ControllerSettings()
+    changes = {}
+    for part, values in overrides.items():
+        if part == "input_scale":
+            changes[part] = tuple(float(v) for v in values)
+        else:
+            cls = SETTINGS_PARTS[part]
+            known = {f.name for f in fields(cls)}
+            unknown = set(values) - known
+            if unknown:
+                raise ConfigError(f"unknown {part} setting(s) {sorted(unknown)} (expected: "
+                                  f"{', '.join(sorted(known))})")
+            fixed = {k: tuple(v) if isinstance(v, (list, tuple)) else v for k, v in values.items()}
+            changes[part] = replace(getattr(base, part), **fixed)
+    return replace(base, **changes)
 
 
 def design_for(sim: Simulation, settings: DesignSettings) -> ProportionalDesign:

@@ -21,9 +21,9 @@ computed with chi(n) and leaves chi(n+1):
     chi(n+1) = chi(n) - eta alpha(n) s     if ||e|| >= e0                 Eq. (34)
 
 with alpha(n) = d g / d chi (Eq. 33).  The weight bound ||W|| <= sqrt(h) N of
-Eq. (34) is kept by projecting W back onto the bound after an update (rather
-than freezing the network there), so it holds at every step.  Widths are kept
-at or above ``min_width``.
+Eq. (34) is kept by projecting W back onto the bound after every step, tuning
+or growth (rather than freezing the network there), so it holds at every
+step.  Widths, the first unit's included, are kept at or above ``min_width``.
 
 A step that recruits a unit does not also tune (MRAN: grow or adapt).  The
 new unit gets mu = zeta(n), sigma = kappa d(n) (the first unit
@@ -44,6 +44,7 @@ MRAN.  Fabri & Kadirkamanathan (1996), IEEE Trans. Neural Networks 7(5).
 from __future__ import annotations
 
 import math
+import numbers
 
 import numpy as np
 from numba import njit
@@ -123,14 +124,13 @@ def _kernel(zeta, s_dir, err_norm, new_w, c, sig, w, work, window, hp, st, out):
         if math.sqrt(total / (win_len * p)) > hp[_E3]:
             for i in range(d):
                 c[n, i] = zeta[i]
-            sig[n] = hp[_W0] if n == 0 else max(hp[_KAPPA] * dmin, hp[_WMIN])
+            sig[n] = max(hp[_W0] if n == 0 else hp[_KAPPA] * dmin, hp[_WMIN])
             for j in range(p):
                 w[n, j] = new_w[j]
             st[_N] = n + 1
             grew = 1
     if grew == 0 and n > 0 and err_norm >= hp[_E0]:
         eta = hp[_ETA]
-        wnorm2 = 0.0
         for k in range(n):
             phi = work[k, 1]
             ws = 0.0
@@ -145,20 +145,25 @@ def _kernel(zeta, s_dir, err_norm, new_w, c, sig, w, work, window, hp, st, out):
                              hp[_WMIN])
             for j in range(p):
                 w[k, j] -= eta * phi * s_dir[j]
-                wnorm2 += w[k, j] * w[k, j]
-        bound = math.sqrt(n) * hp[_BOUND]
-        if wnorm2 > bound * bound:
-            shrink = bound / math.sqrt(wnorm2)
-            for k in range(n):
-                for j in range(p):
-                    w[k, j] *= shrink
+    # ||W|| <= sqrt(h) N after any step, tuning or growth (Eq. 34).
+    n = st[_N]
+    wnorm2 = 0.0
+    for k in range(n):
+        for j in range(p):
+            wnorm2 += w[k, j] * w[k, j]
+    bound = math.sqrt(n) * hp[_BOUND]
+    if wnorm2 > bound * bound:
+        shrink = bound / math.sqrt(wnorm2)
+        for k in range(n):
+            for j in range(p):
+                w[k, j] *= shrink
     return grew
 
 
 def _positive(name: str, value, integer: bool = False, allow_zero: bool = False):
-    ok = isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value)
+    ok = isinstance(value, numbers.Real) and not isinstance(value, bool) and math.isfinite(value)
     if ok and integer:
-        ok = float(value).is_integer()
+        ok = isinstance(value, numbers.Integral) or float(value).is_integer()
     if not ok or value < 0 or (value == 0 and not allow_zero):
         need = "a non-negative" if allow_zero else "a positive"
         raise HyperParameterError(f"{name} must be {need} {'integer' if integer else 'number'}, "

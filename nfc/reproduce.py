@@ -17,7 +17,7 @@ import math
 from dataclasses import dataclass
 
 from .design import ProportionalDesign
-from .factory import ControllerSettings, design_for, make_controller
+from .factory import ControllerSettings, design_for, make_controller, settings_with
 from .runner import RunResult, run_scenario, scenario_simulation
 from .scenario import Scenario
 
@@ -42,17 +42,18 @@ class Reproduction:
     scenario: Scenario
 
 
-def run_all(scenario: Scenario, settings: ControllerSettings = ControllerSettings(),
+def run_all(scenario: Scenario, settings: ControllerSettings | None = None,
             runs=RUNS, progress=None) -> Reproduction:
-    """Fly ``runs`` of :data:`RUNS` on ``scenario`` with one design of K_p and P."""
-    sim = scenario_simulation(scenario)
-    design = design_for(sim, settings.design)
+    """Fly ``runs`` of :data:`RUNS` on ``scenario`` with one design of K_p and P;
+    ``settings`` default to the scenario's (``controller:`` block over the defaults)."""
+    settings = settings or settings_with(scenario.controller)
+    design = design_for(scenario_simulation(scenario), settings.design)
     results = {}
     for key in runs:
         name = "p" if key == "p_linear" else key
         if progress:
             progress(key)
-        results[key] = run_scenario(scenario, make_controller(name, design, settings), sim=sim,
+        results[key] = run_scenario(scenario, make_controller(name, design, settings),
                                     linear=key == "p_linear")
     return Reproduction(results, design, settings, scenario)
 

@@ -107,6 +107,12 @@ def run_scenario(scenario: Scenario, controller: Controller | None = None, *,
 
     ``linear=True`` flies the linearization about the initial trim instead of
     the nonlinear model (:class:`~nfc.linsim.LinearPlant`).
+
+    By default the run loads its own :class:`~nfc.sim.Simulation`: JSBSim keeps
+    its initial-condition object between evaluations, and rounding in it
+    (about 1e-13 ft/s of derived wind) would make a run depend on what the
+    simulation flew before.  Pass ``sim`` to reuse one when that does not
+    matter (e.g. benchmarks).
     """
     start = time.perf_counter()
     sim = sim or scenario_simulation(scenario)

@@ -20,6 +20,9 @@ Format (YAML; every key is checked, unknown keys are errors)::
     throttle: {interp: linear, points: [[0, trim], [1, 1]]}   # optional, 0..1
     faults:                                # optional, see nfc.faults
       - {type: effectiveness, surface: elevator, scale: 0.3, time_s: 5}
+    controller:                            # optional overrides of nfc.factory's settings
+      design: {vt_mps: 50, alt_m: 1000}    #   e.g. another aircraft's design point
+      grbf: {learning_rate: 0.01}
 
 ``surfaces`` may hold ``elevator_deg``, ``aileron_deg``, ``rudder_deg`` (deg);
 each is added to the trim deflection of that surface.  ``commands`` may hold
@@ -54,6 +57,7 @@ plus a field of :class:`Scenario` with the same name.
 
 from __future__ import annotations
 
+import dataclasses
 import enum
 import os
 from collections.abc import Callable, Mapping
@@ -62,6 +66,7 @@ from functools import partial
 
 from nfc.commands import INTERPOLATIONS, CommandProfile
 from nfc.errors import ScenarioError
+from nfc.factory import SETTINGS_PARTS, ControllerSettings
 from nfc.faults import FAULT_TYPES, SURFACES, Fault
 from nfc.yamlio import LocatedDict, LocatedList, Validator, format_value, is_number, load_yaml
 
@@ -145,6 +150,7 @@ class Scenario:
     commands: dict[str, ScenarioProfile]
     throttle: ScenarioProfile
     faults: tuple[Fault, ...]
+    controller: dict
     source: str
     line: int = field(compare=False, repr=False)
     key_lines: Mapping[str, int] = field(compare=False, repr=False)
@@ -316,6 +322,44 @@ def _fault_value(block: LocatedDict, name: str) -> object:
     return _V.number(block, name)
 
 
+def _controller(mapping: LocatedDict, key: str) -> dict:
+    """Overrides of the controller settings (:mod:`nfc.factory`): each part a
+    mapping of its fields to numbers or lists of numbers of the default's kind."""
+    block = _V.mapping(mapping, key)
+    _V.check_keys(block, optional=tuple(SETTINGS_PARTS) + ("input_scale",), context=key)
+    defaults = ControllerSettings()
+    out: dict = {}
+    for part in block:
+        if part == "input_scale":
+            out[part] = _numbers(block, part, len(defaults.input_scale))
+            continue
+        values = _V.mapping(block, part)
+        known = {f.name: getattr(getattr(defaults, part), f.name)
+                 for f in dataclasses.fields(SETTINGS_PARTS[part])}
+        _V.check_keys(values, optional=tuple(known), context=f"controller {part}")
+        out[part] = {name: _setting(values, name, known[name], part) for name in values}
+    return out
+
+
+def _numbers(node: LocatedDict, key: str, length: int | None) -> tuple[float, ...]:
+    items = _V.list(node, key, min_items=length or 1, max_items=length)
+    return tuple(_V.number(items, i, name=f"{key}[{i}]") for i in range(len(items)))
+
+
+def _setting(node: LocatedDict, key: str, default, part: str):
+    """A setting like its default: a list (of the default's length for the
+    design weights), an integer, or a number."""
+    if isinstance(default, tuple):
+        return _numbers(node, key, len(default) if part == "design" else None)
+    value = _V.number(node, key)
+    if isinstance(default, int) and not isinstance(default, bool):
+        if not value.is_integer():
+            raise ScenarioError(f"{_V.where(node, key)}: {key} must be an integer, "
+                                f"got {format_value(node[key])}")
+        return int(value)
+    return value
+
+
 @dataclass(frozen=True)
 class _Block:
     """How one top-level key is read; ``absent`` makes its value when the key is missing.
@@ -344,6 +388,7 @@ _BLOCKS: dict[str, _Block] = {
         partial(_channel, allow_trim=True), absent=partial(ScenarioProfile.constant, TRIM)
     ),
     "faults": _Block(lambda mapping, key: _faults(mapping, key), absent=tuple),
+    "controller": _Block(lambda mapping, key: _controller(mapping, key), absent=dict),
 }
 
 

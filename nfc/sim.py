@@ -30,6 +30,7 @@ from pathlib import Path
 import jsbsim
 import numpy as np
 
+from . import jsbsim_log
 from .errors import EnvelopeError, ProfileError
 from .profile import SURFACE_NAMES, AircraftProfile, load_profile
 
@@ -139,14 +140,17 @@ class Simulation:
             raise ProfileError(f"{p.source or p.name}: JSBSim model '{p.model}' not found "
                                f"(no {model_xml})")
         jsbsim.FGJSBBase().debug_lvl = 0  # no start-up banner on stdout
+        jsbsim_log.install()
         fdm = jsbsim.FGFDMExec(str(Path(jsbsim.get_default_root_dir())))
         fdm.set_debug_level(0)
         fdm.set_dt(self.dt_s)  # before loading: components take the frame time at load
         root = str(p.aircraft_dir)
         engines = str(Path(jsbsim.get_default_root_dir()) / "engine")
-        systems = str(p.aircraft_dir / p.model / "Systems")
+        # JSBSim also searches the aircraft's own Systems/ directory.
+        systems = str(Path(jsbsim.get_default_root_dir()) / "systems")
         if not fdm.load_model_with_paths(p.model, root, engines, systems):
             raise ProfileError(f"{p.source or p.name}: JSBSim could not load model '{p.model}'")
+        fdm.disable_output()  # a model's own <output> directives: nfc writes its own files
         return fdm
 
     def node(self, name: str):
