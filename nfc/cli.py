@@ -7,6 +7,7 @@ Implemented subcommands (``nfc <command> --help`` for each)::
     nfc run SCENARIO.yaml --out DIR [--controller none|p|rbf|grbf] [--plots]
     nfc reproduce --out DIR [--scenario SCENARIO.yaml] [--no-plots]
     nfc bench [--scenario SCENARIO.yaml] [--repeat N] [--json]
+    nfc sweep SWEEP.yaml --out DIR [--workers N | --scheduler ADDRESS] [--no-plots] [--quiet]
 
 Exit codes: 0 success; 2 an error of the user's input (an invalid argument,
 file, aircraft or flight condition), printed as one line
@@ -353,8 +354,55 @@ def _bench(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
+def add_sweep(commands) -> None:
+    """``nfc sweep``: fly a grid or Monte Carlo sweep of runs in parallel, resumably."""
+    p = commands.add_parser(
+        "sweep", help="fly a grid or Monte Carlo sweep of a scenario (faults, conditions, "
+                      "settings) with several controllers",
+        description="Fly every (sample, controller) run of a sweep file (see nfc/sweepfile.py) "
+                    "on local worker processes or on a Dask cluster, after checking every run's "
+                    "scenario, faults and controller.  Each finished run is written at once as "
+                    "DIR/runs/<run_id>.json: a re-run with the same DIR flies only the runs "
+                    "missing there.  Writes DIR/results.parquet and DIR/results.csv (one row per "
+                    "run: parameters, status, success, summary metrics) and, unless --no-plots, "
+                    "DIR/metrics.png and DIR/success_map.png, then prints per controller the "
+                    "runs, successes and median metrics.  Runs that fail or stop early are rows "
+                    "of the table (status error or incomplete), not errors of the command.",
+        epilog="example: nfc sweep scenarios/sweeps/elevator_effectiveness.yaml "
+               "--out results/sweeps/elevator_effectiveness")
+    p.add_argument("sweep", metavar="SWEEP.yaml", help="sweep file (see nfc/sweepfile.py)")
+    p.add_argument("--out", required=True, metavar="DIR",
+                   help="output directory (created if missing; one sweep per directory)")
+    where = p.add_mutually_exclusive_group()
+    where.add_argument("--workers", type=int, metavar="N",
+                       help="local worker processes (default: the number of CPUs)")
+    where.add_argument("--scheduler", metavar="ADDRESS",
+                       help="fly on the Dask distributed cluster whose scheduler is at ADDRESS "
+                            "(e.g. tcp://10.0.0.5:8786) instead of local processes")
+    p.add_argument("--no-plots", action="store_true", help="skip the plots")
+    p.add_argument("--quiet", action="store_true", help="no progress bar")
+    p.set_defaults(handler=_sweep)
+
+
+def _sweep(args: argparse.Namespace) -> int:
+    from .sweep import format_summary, prepare, run_sweep
+    from .sweepfile import load_sweep
+
+    if args.workers is not None and args.workers < 1:
+        raise ConfigError(f"--workers must be >= 1, got {args.workers}")
+    plan = prepare(load_sweep(args.sweep))
+    outcome = run_sweep(plan, args.out, workers=args.workers, scheduler=args.scheduler,
+                        plots=not args.no_plots, quiet=args.quiet)
+    for path in outcome.files:
+        print(f"wrote {path}")
+    print(f"{plan.sweep.name}: {len(plan.runs)} runs ({outcome.flown} flown now, "
+          f"{outcome.reused} already in {args.out})")
+    print(format_summary(outcome.table))
+    return EXIT_OK
+
+
 #: Functions adding one subcommand each to the subparsers of :func:`build_parser`.
-COMMANDS: list[Callable] = [add_trim, add_linearize, add_run, add_reproduce, add_bench]
+COMMANDS: list[Callable] = [add_trim, add_linearize, add_run, add_reproduce, add_bench, add_sweep]
 
 
 def build_parser() -> ArgumentParser:

@@ -19,7 +19,7 @@ import numpy as np
 
 from .commands import CommandProfile
 from .controller import EXTRA_COLUMNS, MEASURED, Controller, build_reference
-from .errors import EnvelopeError, ProfileError, ScenarioError
+from .errors import EnvelopeError, HyperParameterError, ProfileError, ScenarioError
 from .faults import FaultSchedule
 from .linearize import linearize
 from .linsim import LinearPlant
@@ -143,9 +143,12 @@ def _fly(scenario: Scenario, controller: Controller | None, sim: Simulation, lin
         columns += COMMAND_COLUMNS
     if closed_loop:
         tracked0 = np.array([point.state.alpha_deg, point.state.beta_deg, 0.0])
-        controller.start(build_reference(cmd_values, cmd_rates, tracked0, plant.dt_s,
-                                         controller.input_scale),
-                         point.controls.as_array(), [names.index(m) for m in MEASURED])
+        try:
+            controller.start(build_reference(cmd_values, cmd_rates, tracked0, plant.dt_s,
+                                             controller.input_scale),
+                             point.controls.as_array(), [names.index(m) for m in MEASURED])
+        except HyperParameterError as exc:
+            raise HyperParameterError(f"{scenario.where('controller')}: {exc}") from exc
         columns += EXTRA_COLUMNS
     data = np.full((len(times), len(columns)), np.nan)
     if len(columns) > n_out:

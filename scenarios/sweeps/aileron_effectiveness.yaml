@@ -1,0 +1,17 @@
+# Robustness case 1 of the paper (section 2.5), aileron: B = k B0 for the
+# aileron column, k from 1.0 (nominal) down to 0.3, from t = 5 s (as the roll
+# starts), on the high-alpha stability-axis roll flown from three speeds.
+name: aileron-effectiveness
+description: >-
+  Aileron loss of effectiveness from 5 s, 100 % down to 30 %, at 140, 152.4
+  and 165 m/s; P, RBFN and GRBFN.
+base: ../stability_axis_roll.yaml
+controllers: [p, rbf, grbf]
+faults:
+  - {type: effectiveness, surface: aileron, scale: 1.0, time_s: 5}
+parameters:
+  faults[0].scale: {values: [1.0, 0.85, 0.7, 0.55, 0.4, 0.3]}
+  initial.vt_mps: {values: [140, 152.4, 165]}
+success:            # the paper's GRBFN statements: sideslip within 1 deg, alpha tracked
+  beta_max_abs_deg: 1.0
+  alpha_rms_err_deg: 2.0

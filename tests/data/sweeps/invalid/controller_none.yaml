@@ -1,0 +1,6 @@
+name: bad
+base: ../base.yaml
+controllers:
+  - none  # <- error
+parameters:
+  initial.vt_mps: {values: [150]}

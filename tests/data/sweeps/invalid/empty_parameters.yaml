@@ -1,0 +1,4 @@
+name: bad
+base: ../base.yaml
+controllers: [p]
+parameters: {}  # <- error

@@ -1,0 +1,7 @@
+name: bad
+base: ../base.yaml
+controllers: [p]
+parameters:
+  initial.vt_mps:
+    range: [130, 170]
+    steps: 2.5  # <- error

@@ -1,0 +1,5 @@
+name: bad
+base: ../base.yaml
+controllers: [p]
+parameters:
+  commands.throttle.scale: {values: [2]}  # <- error

@@ -1,0 +1,6 @@
+name: bad
+base: ../base.yaml
+controllers: [p]
+parameters:
+  initial.vt_mps:
+    value: [150]  # <- error
