@@ -16,8 +16,9 @@ aero_scale       one aerodynamic term scaled (e.g. Cmq, Cnbeta)
 cg               CG moved to ``xcg_mac`` (fraction of the chord)
 mass             ``delta_kg`` added at the CG (inertias unchanged)
 wind             constant wind ``[north, east, down]`` [m/s]
-gust             a 1 - cos gust of ``magnitude_mps`` along ``direction`` (NED),
-                 ``ramp_s`` up, ``hold_s``, ``ramp_s`` down (JSBSim cosine gust)
+gust             a 1 - cos gust of ``magnitude_mps`` along ``direction`` (NED):
+                 ``ramp_s`` up, ``hold_s``, ``ramp_s`` down, written every frame
+                 into JSBSim's gust wind (``atmosphere/gust-*-fps``)
 turbulence       JSBSim's MIL-F-8785C Dryden turbulence, ``severity`` 1..7 (the
                  probability-of-exceedance level) with ``wind_20ft_mps``, seeded
 ================ ================================================================
@@ -29,8 +30,9 @@ aircraft has no hook for is refused before anything runs (:func:`check`).
 
 Faults at ``time_s = 0`` are part of the aircraft the run starts with: they
 are applied before the trim (a constant wind is then trimmed in, i.e. the
-initial airspeed is relative to the air).  Later faults are applied at the
-first frame at or after their time.
+initial airspeed is relative to the air) -- except a surface stuck "where it
+is", which is stuck at its trimmed position in the first frame.  Later faults
+are applied at the first frame at or after their time.
 """
 from __future__ import annotations
 
@@ -49,7 +51,6 @@ NEEDS = {"effectiveness": ("effectiveness",), "mixing": ("effectiveness",),
          "stuck": ("stuck",), "actuator": (), "aero_scale": ("aero_scale",),
          "cg": ("xcg_mac",), "mass": ("payload_lbs",), "wind": (), "gust": (),
          "turbulence": ()}
-_GUST_FRAME_LOCAL = 3  # JSBSim eGustFrame: NED
 _TURB_MILSPEC = 3  # JSBSim tType: MIL-F-8785C (Dryden)
 
 
@@ -130,21 +131,30 @@ def writes(fault: Fault, profile, position_deg=None) -> list[tuple[str, float]]:
         return [(f"atmosphere/wind-{axis}-fps", v / FT_M)
                 for axis, v in zip(("north", "east", "down"), fault.wind_mps)]
     if k == "gust":
-        n = math.sqrt(sum(c * c for c in fault.direction))
-        return [("atmosphere/cosine-gust/startup-duration-sec", fault.ramp_s),
-                ("atmosphere/cosine-gust/steady-duration-sec", fault.hold_s),
-                ("atmosphere/cosine-gust/end-duration-sec", fault.ramp_s),
-                ("atmosphere/cosine-gust/magnitude-ft_sec", fault.magnitude_mps / FT_M),
-                ("atmosphere/cosine-gust/frame", _GUST_FRAME_LOCAL)] + [
-                (f"atmosphere/cosine-gust/{axis}-velocity-ft_sec", c / n)
-                for axis, c in zip("XYZ", fault.direction)] + [
-                ("atmosphere/cosine-gust/start", 1)]
+        return [(f"atmosphere/gust-{axis}-fps", v / FT_M)
+                for axis, v in zip(("north", "east", "down"), gust_mps(fault, fault.time_s))]
     if k == "turbulence":
         return [("atmosphere/randomseed", fault.seed), ("atmosphere/turb-type", _TURB_MILSPEC),
                 ("atmosphere/turbulence/milspec/windspeed_at_20ft_AGL-fps",
                  fault.wind_20ft_mps / FT_M),
                 ("atmosphere/turbulence/milspec/severity", fault.severity)]
     raise ConfigError(f"unknown fault type '{k}' (expected one of: {', '.join(FAULT_TYPES)})")
+
+
+def gust_mps(fault: Fault, time_s: float) -> tuple[float, float, float]:
+    """The 1 - cos gust's wind [north, east, down] [m/s] at ``time_s``."""
+    t = time_s - fault.time_s
+    ramp, hold = fault.ramp_s, fault.hold_s
+    if t <= 0.0 or t >= 2 * ramp + hold:
+        shape = 0.0
+    elif t < ramp:
+        shape = 0.5 * (1.0 - math.cos(math.pi * t / ramp))
+    elif t <= ramp + hold:
+        shape = 1.0
+    else:
+        shape = 0.5 * (1.0 + math.cos(math.pi * (t - ramp - hold) / ramp))
+    n = math.sqrt(sum(c * c for c in fault.direction))
+    return tuple(fault.magnitude_mps * shape * c / n for c in fault.direction)
 
 
 def _stuck(fault: Fault, profile, position_deg) -> list[tuple[str, float]]:
@@ -184,9 +194,11 @@ class FaultSchedule:
     def __init__(self, faults, sim):
         check(faults, sim.profile)
         self.sim = sim
-        self.initial = [f for f in faults if f.time_s <= 0.0]
-        self._pending = sorted((f for f in faults if f.time_s > 0.0), key=lambda f: f.time_s)
-        self.next_time_s = self._pending[0].time_s if self._pending else math.inf
+        stuck_in_place = [f for f in faults if f.kind == "stuck" and f.position_deg is None]
+        self.initial = [f for f in faults if f.time_s <= 0.0 and f not in stuck_in_place]
+        self._pending = sorted((f for f in faults if f not in self.initial),
+                               key=lambda f: f.time_s)
+        self._gusts = [f for f in faults if f.kind == "gust"]
         self._saved = {}
         for fault in faults:  # fail now, not mid-run, on a property the model lacks
             for prop, _ in writes(fault, sim.profile, lambda s: 0.0):
@@ -195,6 +207,14 @@ class FaultSchedule:
                 except ProfileError as exc:
                     raise ConfigError(f"{fault.where + ': ' if fault.where else ''}"
                                       f"{fault.describe()}: {exc}") from exc
+        self._next()
+
+    def _next(self) -> None:
+        """The time of the next frame that has work: a pending fault, or every
+        frame while a gust may blow."""
+        pending = self._pending[0].time_s if self._pending else math.inf
+        gusting = -math.inf if self._gusts else math.inf
+        self.next_time_s = min(pending, gusting)
 
     def apply(self, fault: Fault) -> None:
         for prop, value in writes(fault, self.sim.profile, self.sim.surface_position_deg):
@@ -212,10 +232,23 @@ class FaultSchedule:
                 self.apply(fault)
 
     def apply_due(self, time_s: float) -> None:
-        """Apply every pending fault whose time has come (call once per frame)."""
+        """Apply every pending fault whose time has come and set the gust wind
+        (call once per frame while :attr:`next_time_s` <= ``time_s``)."""
         while self._pending and self._pending[0].time_s <= time_s + 1e-9:
-            self.apply(self._pending.pop(0))
-        self.next_time_s = self._pending[0].time_s if self._pending else math.inf
+            fault = self._pending.pop(0)
+            if fault.kind != "gust":
+                self.apply(fault)
+        if self._gusts:
+            # JSBSim's models see the time at the end of the coming frame.
+            t = time_s + self.sim.dt_s
+            wind = [0.0, 0.0, 0.0]
+            for fault in self._gusts:
+                for i, v in enumerate(gust_mps(fault, t)):
+                    wind[i] += v
+            for axis, v in zip(("north", "east", "down"), wind):
+                self.sim.fdm[f"atmosphere/gust-{axis}-fps"] = v / FT_M
+            self._gusts = [f for f in self._gusts if t < f.time_s + 2 * f.ramp_s + f.hold_s]
+        self._next()
 
     def restore(self) -> None:
         """Put back every property a fault wrote, and no wind at initialisation."""

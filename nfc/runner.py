@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import math
 import time
+from pathlib import Path
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -94,9 +95,13 @@ def open_loop_inputs(scenario: Scenario, trim_result: TrimResult, times_s: np.nd
 
 
 def scenario_simulation(scenario: Scenario) -> Simulation:
-    """The simulation of the scenario's aircraft; an unknown aircraft names the file and line."""
+    """The simulation of the scenario's aircraft: a profile name, or a profile
+    path relative to the scenario file.  An unknown aircraft names the file and line."""
+    aircraft = scenario.aircraft
+    if Path(aircraft).suffix in (".yaml", ".yml"):
+        aircraft = Path(scenario.source).parent / aircraft
     try:
-        return Simulation(scenario.aircraft)
+        return Simulation(aircraft)
     except ProfileError as exc:
         raise ScenarioError(f"{scenario.where('aircraft')}: {exc}") from exc
 
