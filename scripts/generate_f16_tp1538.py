@@ -136,12 +136,9 @@ class Table:
         return Table(axes, list(self.values))
 
 
-def grid(name: str) -> list[float]:
-    return numbers(name)
-
-
-A1, A2, B1 = grid("ALPHA1"), grid("ALPHA2"), grid("BETA1")
-DH1, DH2 = grid("DH1"), grid("DH2")
+# Breakpoints [deg].
+A1, A2, B1 = numbers("ALPHA1"), numbers("ALPHA2"), numbers("BETA1")
+DH1, DH2 = numbers("DH1"), numbers("DH2")
 
 
 def static_table(coef: str) -> Table:
