@@ -199,6 +199,8 @@ class FaultSchedule:
         self._pending = sorted((f for f in faults if f not in self.initial),
                                key=lambda f: f.time_s)
         self._gusts = [f for f in faults if f.kind == "gust"]
+        self._gust_set = tuple(sim.node(f"atmosphere/gust-{axis}-fps").set_double_value
+                               for axis in ("north", "east", "down")) if self._gusts else ()
         self._saved = {}
         for fault in faults:  # fail now, not mid-run, on a property the model lacks
             for prop, _ in writes(fault, sim.profile, lambda s: 0.0):
@@ -245,8 +247,8 @@ class FaultSchedule:
             for fault in self._gusts:
                 for i, v in enumerate(gust_mps(fault, t)):
                     wind[i] += v
-            for axis, v in zip(("north", "east", "down"), wind):
-                self.sim.fdm[f"atmosphere/gust-{axis}-fps"] = v / FT_M
+            for set_value, v in zip(self._gust_set, wind):
+                set_value(v / FT_M)
             self._gusts = [f for f in self._gusts if t < f.time_s + 2 * f.ramp_s + f.hold_s]
         self._next()
 
