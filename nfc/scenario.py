@@ -68,7 +68,8 @@ from nfc.commands import INTERPOLATIONS, CommandProfile
 from nfc.errors import ScenarioError
 from nfc.factory import SETTINGS_PARTS, ControllerSettings
 from nfc.faults import FAULT_TYPES, SURFACES, Fault
-from nfc.yamlio import LocatedDict, LocatedList, Validator, format_value, is_number, load_yaml
+from nfc.yamlio import (FileLocations, LocatedDict, LocatedList, Validator, format_value,
+                        is_number, load_yaml)
 
 SURFACE_CHANNELS: tuple[str, ...] = ("elevator_deg", "aileron_deg", "rudder_deg")
 COMMAND_CHANNELS: tuple[str, ...] = ("alpha_deg", "beta_deg", "mu_dot_dps")
@@ -132,7 +133,7 @@ class InitialCondition:
 
 
 @dataclass(frozen=True)
-class Scenario:
+class Scenario(FileLocations):
     """A parsed scenario file (see the module docstring).
 
     ``surfaces`` and ``commands`` map channel names to profiles in file
@@ -154,10 +155,6 @@ class Scenario:
     source: str
     line: int = field(compare=False, repr=False)
     key_lines: Mapping[str, int] = field(compare=False, repr=False)
-
-    def where(self, key: str) -> str:
-        """``"file:line"`` of top-level ``key`` (of the scenario's start if the key is absent)."""
-        return f"{self.source}:{self.key_lines.get(key, self.line)}"
 
 
 # --------------------------------------------------------------------------

@@ -100,7 +100,8 @@ from nfc.faults import FaultSchedule
 from nfc.metrics import SURFACES
 from nfc.runner import scenario_simulation
 from nfc.scenario import InitialCondition, Scenario, parse_scenario
-from nfc.yamlio import LocatedDict, LocatedList, Validator, format_value, is_number, load_yaml
+from nfc.yamlio import (FileLocations, LocatedDict, LocatedList, Validator, format_value,
+                        is_number, load_yaml)
 
 #: Controllers a sweep may fly (open loop, ``none``, has nothing to compare).
 SWEEP_CONTROLLERS: tuple[str, ...] = tuple(c for c in CONTROLLERS if c != "none")
@@ -151,7 +152,7 @@ class Sample:
 
 
 @dataclass(frozen=True)
-class Sweep:
+class Sweep(FileLocations):
     """A sweep file (see the module docstring): every sample, ready to fly.
 
     ``source`` is the file and ``text`` its contents; ``key_lines`` the line
@@ -168,10 +169,6 @@ class Sweep:
     text: str
     line: int = field(compare=False, repr=False)
     key_lines: Mapping[str, int] = field(compare=False, repr=False)
-
-    def where(self, key: str) -> str:
-        """``"file:line"`` of top-level ``key`` (of the file's start if the key is absent)."""
-        return f"{self.source}:{self.key_lines.get(key, self.line)}"
 
 
 # --------------------------------------------------------------------------

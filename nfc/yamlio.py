@@ -210,6 +210,15 @@ def load_yaml(path: str | os.PathLike[str], error: ErrorClass = ConfigError) -> 
     return data
 
 
+class FileLocations:
+    """Mixin of a parsed file's dataclass with ``source``, ``line`` (of its top
+    mapping) and ``key_lines`` (of each top-level key)."""
+
+    def where(self, key: str) -> str:
+        """``"file:line"`` of top-level ``key`` (of the file's start if the key is absent)."""
+        return f"{self.source}:{self.key_lines.get(key, self.line)}"
+
+
 # --------------------------------------------------------------------------
 # Messages and key checks
 

@@ -3,6 +3,7 @@
 from pathlib import Path
 
 import pytest
+from error_cases import marked_line
 
 from nfc.commands import CommandProfile
 from nfc.errors import ScenarioError
@@ -18,7 +19,6 @@ from nfc.yamlio import load_yaml
 DATA = Path(__file__).parent / "data" / "scenarios"
 VALID = DATA / "valid"
 INVALID = DATA / "invalid"
-ERROR_MARKER = "# <- error"
 
 
 # --------------------------------------------------------------------------
@@ -171,11 +171,6 @@ INVALID_CASES = {
     "top_level_list.yaml": "the top level must be a mapping of keys, got [{'name': 'doublet', 'aircraft': 'f16_tp1538'}]",
     "empty.yaml": "file is empty, expected a mapping of keys",
 }
-
-
-def marked_line(path):
-    lines = path.read_text(encoding="utf-8").splitlines()
-    return next(number for number, line in enumerate(lines, start=1) if ERROR_MARKER in line)
 
 
 def test_every_invalid_file_has_a_case():

@@ -5,6 +5,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from error_cases import marked_line
 
 from nfc.errors import ConfigError
 from nfc.factory import settings_with
@@ -17,7 +18,6 @@ ROOT = Path(__file__).resolve().parents[1]
 DATA = Path(__file__).parent / "data" / "sweeps"
 BASE = DATA / "base.yaml"
 INVALID = DATA / "invalid"
-ERROR_MARKER = "# <- error"
 
 
 def write_sweep(tmp_path, body: str, name="sweep.yaml") -> Path:
@@ -195,11 +195,6 @@ INVALID_CASES = {
     "unknown_success_metric.yaml": "unknown key 'beta_rms_deg' in success (expected one of: "
     "aileron_limit_frac,",
 }
-
-
-def marked_line(path):
-    lines = path.read_text(encoding="utf-8").splitlines()
-    return next(number for number, line in enumerate(lines, start=1) if ERROR_MARKER in line)
 
 
 def test_every_invalid_file_has_a_case():
