@@ -31,7 +31,7 @@ import jsbsim
 import numpy as np
 
 from . import jsbsim_log
-from .errors import EnvelopeError, ProfileError
+from .errors import ConfigError, EnvelopeError, ProfileError
 from .profile import SURFACE_NAMES, AircraftProfile, load_profile
 
 FT_M = 0.3048
@@ -119,7 +119,7 @@ class Simulation:
     def __init__(self, aircraft: str | Path | AircraftProfile, dt_s: float = DEFAULT_DT_S):
         self.profile = aircraft if isinstance(aircraft, AircraftProfile) else load_profile(aircraft)
         if not dt_s > 0:
-            raise ValueError(f"dt_s must be positive, got {dt_s}")
+            raise ConfigError(f"dt_s must be positive, got {dt_s}")
         self.dt_s = float(dt_s)
         self.fdm = self._load()
         self._pm = self.fdm.get_property_manager()
