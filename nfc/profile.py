@@ -135,83 +135,72 @@ def load_profile(name_or_path: str | Path, root: Path = AIRCRAFT_ROOT) -> Aircra
     return parse_profile(yamlio.load_yaml(path, error=ProfileError), path)
 
 
-_E = {"error": ProfileError}
+_V = yamlio.Validator(ProfileError)
 _SURFACE_OPTIONAL = ("command_unit", "position_unit", "norm_deg", "limits_deg",
                      "rate_limit_dps", "lag_radps")
+_UNLIMITED = (-math.inf, math.inf)
+_ANY_ANGLE_DEG = (-90.0, 90.0)
 
 
 def parse_profile(doc: yamlio.LocatedDict, path: Path) -> AircraftProfile:
     """Build an :class:`AircraftProfile` from a loaded YAML mapping."""
-    yamlio.check_keys(doc, required=("name", "model", "aircraft_dir", "surfaces", "throttle"),
-                      optional=("description", "readouts", "envelope", "set",
-                                "engine_steady_state", "fault_hooks"), context="aircraft profile",
-                      **_E)
-    surfaces_doc = yamlio.get_mapping(doc, "surfaces", **_E)
-    yamlio.check_keys(surfaces_doc, required=SURFACE_NAMES, context="surfaces", **_E)
-    envelope = yamlio.get_mapping(doc, "envelope", default={}, **_E)
-    if envelope:
-        yamlio.check_keys(envelope, optional=("alpha_deg", "beta_deg"), context="envelope", **_E)
+    _V.check_keys(doc, required=("name", "model", "aircraft_dir", "surfaces", "throttle"),
+                  optional=("description", "readouts", "envelope", "set",
+                            "engine_steady_state", "fault_hooks"), context="aircraft profile")
+    surfaces_doc = _V.mapping(doc, "surfaces")
+    _V.check_keys(surfaces_doc, required=SURFACE_NAMES, context="surfaces")
+    envelope = _optional_block(doc, "envelope", ("alpha_deg", "beta_deg"))
+    readouts_doc = _V.mapping(doc, "readouts", default={})
     readouts = {}
-    for column, spec in yamlio.get_mapping(doc, "readouts", default={}, **_E).items():
-        spec = yamlio.get_mapping(doc["readouts"], column, **_E)
-        yamlio.check_keys(spec, required=("property",), optional=("scale",),
-                          context=f"readout {column}", **_E)
-        readouts[column] = Readout(yamlio.get_string(spec, "property", **_E),
-                                   yamlio.get_number(spec, "scale", default=1.0, **_E))
-    set_doc = yamlio.get_mapping(doc, "set", default={}, **_E)
-    hooks_doc = yamlio.get_mapping(doc, "fault_hooks", default={}, **_E)
-    if hooks_doc:
-        yamlio.check_keys(hooks_doc, optional=FAULT_HOOKS, context="fault_hooks", **_E)
-    steady = doc.get("engine_steady_state", False)
-    if not isinstance(steady, bool):
-        raise ProfileError(f"{yamlio.where(doc, 'engine_steady_state')}: engine_steady_state must "
-                           f"be true or false, got {yamlio.format_value(steady)}")
+    for column in readouts_doc:
+        spec = _V.mapping(readouts_doc, column)
+        _V.check_keys(spec, required=("property",), optional=("scale",),
+                      context=f"readout {column}")
+        readouts[column] = Readout(_V.string(spec, "property"),
+                                   _V.number(spec, "scale", default=1.0))
+    set_doc = _V.mapping(doc, "set", default={})
+    hooks_doc = _optional_block(doc, "fault_hooks", FAULT_HOOKS)
     return AircraftProfile(
-        name=yamlio.get_string(doc, "name", **_E),
-        description=yamlio.get_string(doc, "description", default="", **_E),
-        model=yamlio.get_string(doc, "model", **_E),
-        aircraft_dir=_aircraft_dir(yamlio.get_string(doc, "aircraft_dir", **_E), path),
+        name=_V.string(doc, "name"),
+        description=_V.string(doc, "description", default=""),
+        model=_V.string(doc, "model"),
+        aircraft_dir=_aircraft_dir(_V.string(doc, "aircraft_dir"), path),
         surfaces={name: _surface(surfaces_doc, name) for name in SURFACE_NAMES},
-        throttle=yamlio.get_string(doc, "throttle", **_E),
+        throttle=_V.string(doc, "throttle"),
         readouts=readouts,
-        alpha_range_deg=_interval(envelope, "alpha_deg", (-90.0, 90.0)) if envelope else (-90.0, 90.0),
-        beta_range_deg=_interval(envelope, "beta_deg", (-90.0, 90.0)) if envelope else (-90.0, 90.0),
-        set_properties={k: yamlio.get_number(set_doc, k, **_E) for k in set_doc},
-        engine_steady_state=steady,
-        fault_hooks={k: yamlio.get_string(hooks_doc, k, **_E) for k in hooks_doc},
+        alpha_range_deg=_V.interval(envelope, "alpha_deg", default=_ANY_ANGLE_DEG),
+        beta_range_deg=_V.interval(envelope, "beta_deg", default=_ANY_ANGLE_DEG),
+        set_properties={k: _V.number(set_doc, k) for k in set_doc},
+        engine_steady_state=_V.boolean(doc, "engine_steady_state", default=False),
+        fault_hooks={k: _V.string(hooks_doc, k) for k in hooks_doc},
         source=path,
     )
 
 
-def _interval(node, key: str, default):
-    """``[low, high]`` with low < high, or ``default`` if absent."""
-    if key not in node:
-        return default
-    pair = yamlio.get_list(node, key, min_items=2, max_items=2, **_E)
-    lo, hi = (yamlio.get_number(pair, i, name=f"{key}[{i}]", **_E) for i in range(2))
-    if not lo < hi:
-        raise ProfileError(f"{yamlio.where(node, key)}: {key} must be [low, high] with "
-                           f"low < high, got [{lo:g}, {hi:g}]")
-    return (lo, hi)
+def _optional_block(doc, key: str, allowed) -> dict:
+    """The optional mapping ``key`` (empty if absent), its keys among ``allowed``."""
+    block = _V.mapping(doc, key, default={})
+    if block:
+        _V.check_keys(block, optional=allowed, context=key)
+    return block
 
 
 def _surface(surfaces_doc, name: str) -> Surface:
-    doc = yamlio.get_mapping(surfaces_doc, name, **_E)
-    yamlio.check_keys(doc, required=("command", "position"), optional=_SURFACE_OPTIONAL,
-                      context=f"surface {name}", **_E)
-    units = {key: yamlio.get_string(doc, key, choices=UNITS, default="deg", **_E)
+    doc = _V.mapping(surfaces_doc, name)
+    _V.check_keys(doc, required=("command", "position"), optional=_SURFACE_OPTIONAL,
+                  context=f"surface {name}")
+    units = {key: _V.choice(doc, key, UNITS, default="deg")
              for key in ("command_unit", "position_unit")}
-    norm = _interval(doc, "norm_deg", None)
+    norm = _V.interval(doc, "norm_deg", default=None)
     if "norm" in units.values() and (norm is None or not norm[0] < 0 < norm[1]):
-        raise ProfileError(f"{yamlio.where(doc, 'norm_deg')}: surface {name} uses unit 'norm' and "
+        raise ProfileError(f"{_V.where(doc, 'norm_deg')}: surface {name} uses unit 'norm' and "
                            "needs norm_deg: [deflection at -1 (< 0), at +1 (> 0)]")
-    return Surface(name=name, command=yamlio.get_string(doc, "command", **_E),
-                   position=yamlio.get_string(doc, "position", **_E),
+    return Surface(name=name, command=_V.string(doc, "command"),
+                   position=_V.string(doc, "position"),
                    command_unit=units["command_unit"], position_unit=units["position_unit"],
-                   norm_deg=norm, limits_deg=_interval(doc, "limits_deg", (-math.inf, math.inf)),
-                   rate_limit_dps=yamlio.get_positive_number(doc, "rate_limit_dps", default=None,
-                                                             **_E),
-                   lag_radps=yamlio.get_positive_number(doc, "lag_radps", default=None, **_E))
+                   norm_deg=norm, limits_deg=_V.interval(doc, "limits_deg", default=_UNLIMITED),
+                   rate_limit_dps=_V.positive_number(doc, "rate_limit_dps", default=None),
+                   lag_radps=_V.positive_number(doc, "lag_radps", default=None))
 
 
 def _aircraft_dir(text: str, profile_path: Path) -> Path:
