@@ -292,12 +292,8 @@ def _fault_value(block: LocatedDict, name: str) -> object:
     if name == "term":
         return _V.string(block, name)
     if name in ("severity", "seed"):
-        value = _V.number(block, name, minimum=1.0 if name == "severity" else 0.0,
-                          maximum=7.0 if name == "severity" else None)
-        if not float(value).is_integer():
-            raise ScenarioError(f"{_V.where(block, name)}: {name} must be an integer, "
-                                f"got {format_value(block[name])}")
-        return int(value)
+        return _V.integer(block, name, minimum=1.0 if name == "severity" else 0.0,
+                          maximum=7.0 if name == "severity" else None, name=name)
     if name == "delta_b":
         rows = _V.list(block, name, min_items=3, max_items=3)
         return tuple(tuple(_V.number(_V.list(rows, i, min_items=3, max_items=3,
@@ -348,13 +344,9 @@ def _setting(node: LocatedDict, key: str, default, part: str):
     design weights), an integer, or a number."""
     if isinstance(default, tuple):
         return _numbers(node, key, len(default) if part == "design" else None)
-    value = _V.number(node, key)
     if isinstance(default, int) and not isinstance(default, bool):
-        if not value.is_integer():
-            raise ScenarioError(f"{_V.where(node, key)}: {key} must be an integer, "
-                                f"got {format_value(node[key])}")
-        return int(value)
-    return value
+        return _V.integer(node, key, name=key)
+    return _V.number(node, key)
 
 
 @dataclass(frozen=True)

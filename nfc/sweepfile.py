@@ -358,14 +358,6 @@ def _target(path: str, draft: _Draft) -> Put:
 # Parsers of the sweep file's blocks
 
 
-def _integer(node, key, *, minimum: float, name: str | None = None) -> int:
-    value = _V.number(node, key, minimum=minimum, name=name)
-    if not value.is_integer():
-        raise ConfigError(f"{_V.where(node, key)}: {name or repr(key)} must be an integer, "
-                          f"got {format_value(node[key])}")
-    return int(value)
-
-
 def _controllers(doc: LocatedDict) -> tuple[str, ...]:
     items = _V.list(doc, "controllers", min_items=1)
     names: list[str] = []
@@ -388,7 +380,7 @@ def _sampling(doc: LocatedDict) -> tuple[int, int] | None:
     _V.check_keys(raw, required=("random",), context="sampling")
     block = _V.mapping(raw, "random")
     _V.check_keys(block, required=("samples", "seed"), context="random sampling")
-    return _integer(block, "samples", minimum=1), _integer(block, "seed", minimum=0)
+    return _V.integer(block, "samples", minimum=1), _V.integer(block, "seed", minimum=0)
 
 
 def _parameter(block: LocatedDict, path: str, grid: bool) -> Parameter:
@@ -415,7 +407,7 @@ def _parameter(block: LocatedDict, path: str, grid: bool) -> Parameter:
                    "uniformly, by random sampling)" if grid else
                    "steps are for grid sampling; random sampling draws the range uniformly")
         raise ConfigError(f"{where}: {context}: {problem}")
-    steps = _integer(spec, "steps", minimum=1, name=f"steps of {path!r}") if grid else None
+    steps = _V.integer(spec, "steps", minimum=1, name=f"steps of {path!r}") if grid else None
     return Parameter(path, range=(low, high), steps=steps, where=where)
 
 

@@ -14,7 +14,7 @@ Implemented here:
   are read as floats.
 * :func:`where` formats ``"file:line"`` of a node, key or item.
 * :func:`check_keys` rejects unknown keys and reports missing required ones.
-* Typed getters :func:`get_number`, :func:`get_positive_number`,
+* Typed getters :func:`get_number`, :func:`get_integer`, :func:`get_positive_number`,
   :func:`get_string`, :func:`get_boolean`, :func:`get_mapping`,
   :func:`get_list` and :func:`get_interval`, with optional bounds, choices,
   lengths and defaults.  They read a key of a mapping or an index of a list.
@@ -338,6 +338,25 @@ def get_number(
     return float(value)
 
 
+def get_integer(
+    node: Located,
+    key: Key,
+    *,
+    minimum: float | None = None,
+    maximum: float | None = None,
+    default: Any = _MISSING,
+    name: str | None = None,
+    error: ErrorClass = ConfigError,
+) -> int:
+    """Like :func:`get_number` but the number must be whole (``3`` or ``3.0``)."""
+    if default is not _MISSING and not _present(node, key):
+        return default
+    value = get_number(node, key, minimum=minimum, maximum=maximum, name=name, error=error)
+    if not value.is_integer():
+        raise _fail(node, key, name, f"must be an integer, got {format_value(node[key])}", error)
+    return int(value)
+
+
 def get_positive_number(
     node: Located,
     key: Key,
@@ -487,6 +506,10 @@ class Validator:
     def number(self, node: Located, key: Key, **options: Any) -> float:
         """See :func:`get_number`."""
         return get_number(node, key, error=self.error, **options)
+
+    def integer(self, node: Located, key: Key, **options: Any) -> int:
+        """See :func:`get_integer`."""
+        return get_integer(node, key, error=self.error, **options)
 
     def positive_number(self, node: Located, key: Key, **options: Any) -> float:
         """See :func:`get_positive_number`."""
