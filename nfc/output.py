@@ -117,8 +117,7 @@ def write_run(result, out_dir: str | os.PathLike[str], *, plots: bool = False,
         # Imported here: plotting needs matplotlib, which only plots need.
         from .plotting import render_run
 
-        limits = {name: lim for name, (lim, _rate) in result.info.get("limits", {}).items()}
-        png = render_run(frame, summary, limits)
+        png = render_run(frame, summary, result.position_limits())
     paths = run_files(out_dir, plots=plots)
     Path(out_dir).mkdir(parents=True, exist_ok=True)
     write_csv(paths[0], frame)

@@ -159,7 +159,7 @@ RUN_STYLE = {"p_linear": ("#2e8b57", "--", "P, linear model"),
 TRACKED = (("alpha_deg", "alpha_cmd_deg", r"$\alpha$ [deg]"),
            ("mu_dot_dps", "mu_dot_cmd_dps", r"$\dot\mu$ [deg/s]"),
            ("beta_deg", "beta_cmd_deg", r"$\beta$ [deg]"))
-SURFACE_LIMITS_DEG = {"elevator": 25.0, "aileron": 20.0, "rudder": 30.0}
+SURFACES = ("elevator", "aileron", "rudder")
 
 
 def _png(fig) -> bytes:
@@ -190,18 +190,17 @@ def render_tracking(frames: Mapping, runs, title: str) -> bytes:
     return _png(fig)
 
 
-def render_controls(frame, title: str) -> bytes:
-    """Total surface deflections and the network's part, with the limits (Fig. 4)."""
+def render_controls(frame, title: str, limits: Mapping) -> bytes:
+    """Total surface deflections and the network's part, with the position
+    limits ``limits[surface] = (lo_deg, hi_deg)`` (Fig. 4)."""
     fig = Figure(figsize=(7.5, 7.0), dpi=DPI, layout="constrained")
     axes = fig.subplots(3, 1, sharex=True)
-    for ax, (surface, limit) in zip(axes, SURFACE_LIMITS_DEG.items()):
+    for ax, surface in zip(axes, SURFACES):
         ax.plot(frame["time_s"], frame[f"{surface}_deg"], color="#1f5fa8", lw=1.4,
                 label="total (position)")
         ax.plot(frame["time_s"], frame[f"{surface}_nn_deg"], color="#222222", ls="--", lw=1.1,
                 label="network part")
-        for value in (-limit, limit):
-            ax.axhline(value, color=LIMIT_COLOR, lw=0.9, ls="-.")
-        ax.lines[-1].set_label(f"limits ±{limit:g} deg")
+        _draw_limits(ax, limits[surface])
         ax.set_ylabel(f"{surface} [deg]")
         ax.grid(True, lw=0.4, alpha=0.5)
         ax.margins(x=0)
@@ -245,8 +244,9 @@ def render_neurons(frames: Mapping, runs, title: str) -> bytes:
     return _png(fig)
 
 
-def render_paper_figures(frames: Mapping) -> dict[str, bytes]:
-    """The reproduction's figures by file name, from the frames keyed by run."""
+def render_paper_figures(frames: Mapping, limits: Mapping) -> dict[str, bytes]:
+    """The reproduction's figures by file name, from the frames keyed by run and
+    the surfaces' position limits ``{surface: (lo_deg, hi_deg)}``."""
     out = {}
     if {"p_linear", "p"} <= set(frames):
         out["fig2_p_linear_vs_nonlinear.png"] = render_tracking(
@@ -257,7 +257,7 @@ def render_paper_figures(frames: Mapping) -> dict[str, bytes]:
         out["neurons.png"] = render_neurons(frames, ["rbf", "grbf"], "hidden units")
     if "grbf" in frames:
         out["fig4_controls_grbfn.png"] = render_controls(
-            frames["grbf"], "Fig. 4: surface deflections (GRBFN)")
+            frames["grbf"], "Fig. 4: surface deflections (GRBFN)", limits)
         out["fig5_flight_path_grbfn.png"] = render_flight_path(
             frames["grbf"], "Fig. 5: flight path (GRBFN), time marks [s]")
     return out

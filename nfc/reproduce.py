@@ -18,6 +18,7 @@ from dataclasses import dataclass
 
 from .design import ProportionalDesign
 from .factory import ControllerSettings, design_for, make_controller, settings_with
+from .metrics import SURFACES
 from .runner import RunResult, run_scenario, scenario_simulation
 from .scenario import Scenario
 
@@ -31,7 +32,6 @@ PAPER = {
     "grbf": "good alpha and mu_dot tracking, beta within 1 deg, no saturation, 12 units "
             "(Fig. 3-4)",
 }
-LIMITS_DEG = {"elevator": 25.0, "aileron": 20.0, "rudder": 30.0}
 
 
 @dataclass(frozen=True)
@@ -65,7 +65,7 @@ def targets(summaries: dict[str, dict]) -> list[tuple[str, str, bool]]:
     if g:
         out.append(("GRBFN: beta within 1 deg throughout", f"max abs(beta) = {g['beta_max_abs_deg']:.2f} deg",
                     g["beta_max_abs_deg"] < 1.0))
-        sat = {s: g[f"{s}_limit_frac"] for s in LIMITS_DEG}
+        sat = {s: g[f"{s}_limit_frac"] for s in SURFACES}
         out.append(("GRBFN without actuator saturation",
                     ", ".join(f"{s} {100 * v:.1f} % of frames at a limit" for s, v in sat.items()),
                     max(sat.values()) == 0.0))
@@ -170,7 +170,9 @@ def write_reproduction(rep: Reproduction, out_dir, *, plots: bool = True) -> dic
     if plots:
         from .plotting import render_paper_figures
 
-        figures = render_paper_figures({k: r.to_frame() for k, r in rep.results.items()})
+        limits = next(iter(rep.results.values())).position_limits()
+        figures = render_paper_figures({k: r.to_frame() for k, r in rep.results.items()},
+                                       limits)
     for name, png in figures.items():
         write_bytes(out / name, png)
     write_json(out / "summary.json", summaries)

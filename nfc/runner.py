@@ -55,6 +55,10 @@ class RunResult:
 
         return pd.DataFrame(self.data, columns=list(self.columns))
 
+    def position_limits(self) -> dict[str, tuple[float, float]]:
+        """Each surface's position limits (lo_deg, hi_deg) on the aircraft flown."""
+        return {name: lim for name, (lim, _rate) in self.info["limits"].items()}
+
     def column(self, name: str) -> np.ndarray:
         return self.data[:, self.columns.index(name)]
 
