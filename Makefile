@@ -4,7 +4,7 @@ VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 
-.PHONY: run test venv clean xml
+.PHONY: run test lint wheel-check venv clean xml
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -19,6 +19,14 @@ run: $(STAMP)
 
 test: $(STAMP)
 	$(BIN)/python -m pytest -q
+
+# The import layers of pyproject.toml ([tool.importlinter]).
+lint: $(STAMP)
+	$(BIN)/lint-imports
+
+# Build the wheel, install it into a fresh venv and use it from another directory.
+wheel-check: $(STAMP)
+	bash scripts/wheel_check.sh $(PYTHON)
 
 xml: $(STAMP)
 	$(BIN)/python scripts/generate_f16_tp1538.py

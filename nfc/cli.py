@@ -2,12 +2,13 @@
 
 Implemented subcommands (``nfc <command> --help`` for each)::
 
+    nfc list [--json]
     nfc trim --aircraft NAME --vt-mps V --alt-m H [--psi-deg X] [--lateral beta|phi] [--json]
     nfc linearize --aircraft NAME --vt-mps V --alt-m H [--throttle] [--json]
-    nfc run SCENARIO.yaml --out DIR [--controller none|p|rbf|grbf] [--plots]
-    nfc reproduce --out DIR [--scenario SCENARIO.yaml] [--no-plots]
-    nfc bench [--scenario SCENARIO.yaml] [--repeat N] [--json]
-    nfc sweep SWEEP.yaml --out DIR [--workers N | --scheduler ADDRESS] [--no-plots] [--quiet]
+    nfc run SCENARIO --out DIR [--controller none|p|rbf|grbf] [--plots]
+    nfc reproduce --out DIR [--scenario SCENARIO] [--no-plots]
+    nfc bench [--scenario SCENARIO] [--repeat N] [--json]
+    nfc sweep SWEEP --out DIR [--workers N | --scheduler ADDRESS] [--no-plots] [--quiet]
 
 Exit codes: 0 success; 2 an error of the user's input (an invalid argument,
 file, aircraft or flight condition), printed as one line
@@ -17,7 +18,8 @@ early (left the aerodynamic data's range), whose outputs are still written;
 
 Each subcommand is a function in :data:`COMMANDS` that adds its parser and
 sets its handler, ``handler(args) -> exit code``; a new subcommand is one more
-such function.
+such function.  SCENARIO and SWEEP are files or the names of shipped ones
+(:mod:`nfc.resources`, ``nfc list``).
 """
 from __future__ import annotations
 
@@ -31,13 +33,15 @@ import numpy as np
 import pandas as pd
 
 from .errors import ConfigError, NfcError, TrimError
-from .factory import CONTROLLERS, design_for, make_controller, settings_with
-from .linearize import linearize
-from .output import json_text, run_files, write_run
-from .runner import run_scenario, scenario_simulation
-from .scenario import load_scenario
-from .sim import Simulation
-from .trim import LATERAL_MODES, trim
+from .control.factory import design_for, make_controller
+from .control.settings import CONTROLLERS, settings_with
+from .plant.linearize import linearize
+from .io.output import json_text, run_files, write_run
+from .campaign.runner import run_scenario, scenario_simulation
+from .config.scenario import load_scenario
+from .plant.sim import Simulation
+from .plant.trim import LATERAL_MODES, trim
+from .resources import scenario_path, shipped_aircraft, shipped_scenarios
 
 EXIT_OK = 0
 EXIT_ERROR = 2
@@ -174,6 +178,28 @@ def format_run(summary: dict) -> str:
     return f"{head}\n{_table(rows, '.4g')}"
 
 
+# ------------------------------------------------------------------ plots
+# Imported only when asked for: matplotlib is needed only to plot.
+def _run_plot(wanted: bool):
+    if not wanted:
+        return None
+    from .plots.plotting import render_run
+
+    return render_run
+
+
+def _paper_figures():
+    from .plots.plotting import render_paper_figures
+
+    return render_paper_figures
+
+
+def _sweep_plot():
+    from .plots.sweepplots import render_sweep
+
+    return render_sweep
+
+
 # ------------------------------------------------------------- subcommands
 def _add_flight_condition(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--aircraft", required=True, metavar="NAME",
@@ -262,7 +288,8 @@ def add_run(commands) -> None:
                     "leaves the range of the aerodynamic data is still written; it exits with "
                     "code 3 and prints the stop reason on stderr.",
         epilog="example: nfc run scenarios/doublet.yaml --out results/doublet --plots")
-    p.add_argument("scenario", metavar="SCENARIO.yaml", help="scenario file (see nfc/scenario.py)")
+    p.add_argument("scenario", metavar="SCENARIO",
+                   help="scenario file, or the name of a shipped scenario (see 'nfc list')")
     p.add_argument("--out", required=True, metavar="DIR",
                    help="output directory (created if missing; its files are replaced)")
     p.add_argument("--controller", choices=CONTROLLERS, default="none",
@@ -273,7 +300,7 @@ def add_run(commands) -> None:
 
 
 def _run(args: argparse.Namespace) -> int:
-    scenario = load_scenario(args.scenario)
+    scenario = load_scenario(scenario_path(args.scenario))
     sim = scenario_simulation(scenario)  # an unknown aircraft fails here, before any design
     controller, settings = None, None
     if args.controller != "none":
@@ -283,7 +310,7 @@ def _run(args: argparse.Namespace) -> int:
         result = run_scenario(scenario, controller)
     except TrimError as exc:  # the only trim of run_scenario: the initial condition
         raise TrimError(f"{scenario.where('initial')}: {exc}") from exc
-    summary = write_run(result, args.out, plots=args.plots,
+    summary = write_run(result, args.out, plot=_run_plot(args.plots),
                         settings=settings.to_dict() if settings else None)
     for path in run_files(args.out, plots=args.plots):
         print(f"wrote {path}")
@@ -294,7 +321,7 @@ def _run(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
-DEFAULT_MANEUVER = Path(__file__).resolve().parents[1] / "scenarios" / "stability_axis_roll.yaml"
+DEFAULT_MANEUVER = "stability_axis_roll"
 
 
 def add_reproduce(commands) -> None:
@@ -309,19 +336,22 @@ def add_reproduce(commands) -> None:
                     "paper's figures.",
         epilog="example: nfc reproduce --out results")
     p.add_argument("--out", required=True, metavar="DIR", help="output directory")
-    p.add_argument("--scenario", default=str(DEFAULT_MANEUVER), metavar="SCENARIO.yaml",
-                   help="the maneuver (default: scenarios/stability_axis_roll.yaml)")
+    p.add_argument("--scenario", default=DEFAULT_MANEUVER, metavar="SCENARIO",
+                   help="the maneuver: a file or a shipped scenario name (default: "
+                        f"{DEFAULT_MANEUVER})")
     p.add_argument("--no-plots", action="store_true", help="skip the figures")
     p.set_defaults(handler=_reproduce)
 
 
 def _reproduce(args: argparse.Namespace) -> int:
-    from .reproduce import RUN_TITLES, run_all, targets, write_reproduction
+    from .campaign.reproduce import RUN_TITLES, run_all, targets, write_reproduction
 
-    scenario = load_scenario(args.scenario)
+    scenario = load_scenario(scenario_path(args.scenario))
     rep = run_all(scenario, progress=lambda key: print(f"flying {RUN_TITLES[key]} ...",
                                                        flush=True))
-    summaries = write_reproduction(rep, args.out, plots=not args.no_plots)
+    plots = not args.no_plots
+    summaries = write_reproduction(rep, args.out, plot_run=_run_plot(plots),
+                                   plot_figures=_paper_figures() if plots else None)
     print(f"wrote {Path(args.out) / 'report.md'} and the runs under {args.out}/")
     for target, measured, met in targets(summaries):
         print(f"  [{'met ' if met else 'MISS'}] {target}: {measured}")
@@ -335,19 +365,20 @@ def add_bench(commands) -> None:
         description="Fly the maneuver in one process with fixed inputs and no controller "
                     "(bare), with the P controller and with the GRBFN; report the wall time "
                     "of the frame loop per simulated second and the ratios to bare stepping.")
-    p.add_argument("--scenario", default=str(DEFAULT_MANEUVER), metavar="SCENARIO.yaml",
-                   help="the maneuver (default: scenarios/stability_axis_roll.yaml)")
+    p.add_argument("--scenario", default=DEFAULT_MANEUVER, metavar="SCENARIO",
+                   help="the maneuver: a file or a shipped scenario name (default: "
+                        f"{DEFAULT_MANEUVER})")
     p.add_argument("--repeat", type=int, default=3, help="repetitions, the best is kept")
     _add_json(p, "the timings")
     p.set_defaults(handler=_bench)
 
 
 def _bench(args: argparse.Namespace) -> int:
-    from .bench import run_bench
+    from .campaign.bench import run_bench
 
     if args.repeat < 1:
         raise ConfigError(f"--repeat must be >= 1, got {args.repeat}")
-    result = run_bench(load_scenario(args.scenario), repeat=args.repeat)
+    result = run_bench(load_scenario(scenario_path(args.scenario)), repeat=args.repeat)
     _print(args.json, result, lambda: "\n".join(
         f"  {k:<26} {v:.6g}" if isinstance(v, float) else f"  {k:<26} {v}"
         for k, v in result.items()))
@@ -359,7 +390,7 @@ def add_sweep(commands) -> None:
     p = commands.add_parser(
         "sweep", help="fly a grid or Monte Carlo sweep of a scenario (faults, conditions, "
                       "settings) with several controllers",
-        description="Fly every (sample, controller) run of a sweep file (see nfc/sweepfile.py) "
+        description="Fly every (sample, controller) run of a sweep file (see nfc/config/sweepfile.py) "
                     "on local worker processes or on a Dask cluster, after checking every run's "
                     "scenario, faults and controller.  Each finished run is written at once as "
                     "DIR/runs/<run_id>.json: a re-run with the same DIR flies only the runs "
@@ -370,7 +401,9 @@ def add_sweep(commands) -> None:
                     "of the table (status error or incomplete), not errors of the command.",
         epilog="example: nfc sweep scenarios/sweeps/elevator_effectiveness.yaml "
                "--out results/sweeps/elevator_effectiveness")
-    p.add_argument("sweep", metavar="SWEEP.yaml", help="sweep file (see nfc/sweepfile.py)")
+    p.add_argument("sweep", metavar="SWEEP",
+                   help="sweep file (see nfc/config/sweepfile.py), or a shipped one by name, "
+                        "e.g. sweeps/delta_b")
     p.add_argument("--out", required=True, metavar="DIR",
                    help="output directory (created if missing; one sweep per directory)")
     where = p.add_mutually_exclusive_group()
@@ -385,14 +418,14 @@ def add_sweep(commands) -> None:
 
 
 def _sweep(args: argparse.Namespace) -> int:
-    from .sweep import format_summary, prepare, run_sweep
-    from .sweepfile import load_sweep
+    from .campaign.sweep import format_summary, prepare, run_sweep
+    from .config.sweepfile import load_sweep
 
     if args.workers is not None and args.workers < 1:
         raise ConfigError(f"--workers must be >= 1, got {args.workers}")
-    plan = prepare(load_sweep(args.sweep))
+    plan = prepare(load_sweep(scenario_path(args.sweep)))
     outcome = run_sweep(plan, args.out, workers=args.workers, scheduler=args.scheduler,
-                        plots=not args.no_plots, quiet=args.quiet)
+                        plot=None if args.no_plots else _sweep_plot(), quiet=args.quiet)
     for path in outcome.files:
         print(f"wrote {path}")
     print(f"{plan.sweep.name}: {len(plan.runs)} runs ({outcome.flown} flown now, "
@@ -401,8 +434,29 @@ def _sweep(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
+def add_list(commands) -> None:
+    """``nfc list``: the aircraft and scenarios the package ships."""
+    p = commands.add_parser(
+        "list", help="list the shipped aircraft profiles and scenarios",
+        description="List the aircraft profiles (names for --aircraft and a scenario's "
+                    "aircraft:) and the scenario, sweep and suite files (names for nfc run, "
+                    "nfc sweep and --scenario) that come with the package, and where they are.")
+    _add_json(p, '{"aircraft": [...], "scenarios": [...]}')
+    p.set_defaults(handler=_list)
+
+
+def _list(args: argparse.Namespace) -> int:
+    from .resources import AIRCRAFT_ROOT, SCENARIO_ROOT
+
+    result = {"aircraft": shipped_aircraft(), "scenarios": shipped_scenarios()}
+    _print(args.json, result, lambda: "\n".join(
+        [f"aircraft ({AIRCRAFT_ROOT}):"] + [f"  {name}" for name in result["aircraft"]]
+        + [f"scenarios ({SCENARIO_ROOT}):"] + [f"  {name}" for name in result["scenarios"]]))
+    return EXIT_OK
+
+
 #: Functions adding one subcommand each to the subparsers of :func:`build_parser`.
-COMMANDS: list[Callable] = [add_trim, add_linearize, add_run, add_reproduce, add_bench, add_sweep]
+COMMANDS: list[Callable] = [add_list, add_trim, add_linearize, add_run, add_reproduce, add_bench, add_sweep]
 
 
 def build_parser() -> ArgumentParser:

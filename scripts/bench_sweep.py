@@ -3,7 +3,7 @@
 Flies one sweep (default: scenarios/sweeps/elevator_effectiveness.yaml, 54
 runs of the 20 s stability-axis roll) into fresh output directories in a
 temporary directory, once per worker count, and prints the wall time and the
-runs per minute of each.  The time is that of :func:`nfc.sweep.run_sweep`
+runs per minute of each.  The time is that of :func:`nfc.campaign.sweep.run_sweep`
 without plots: starting the workers, flying, writing the run files and the
 table; the sweep file is read and the design computed once, before.
 
@@ -16,8 +16,8 @@ import tempfile
 import time
 from pathlib import Path
 
-from nfc.sweep import prepare, run_sweep
-from nfc.sweepfile import load_sweep
+from nfc.campaign.sweep import prepare, run_sweep
+from nfc.config.sweepfile import load_sweep
 
 ROOT = Path(__file__).resolve().parents[1]
 DEFAULT_SWEEP = ROOT / "scenarios" / "sweeps" / "elevator_effectiveness.yaml"
@@ -26,7 +26,7 @@ DEFAULT_SWEEP = ROOT / "scenarios" / "sweeps" / "elevator_effectiveness.yaml"
 def runs_per_minute(plan, workers: int, out_dir: Path) -> tuple[float, float]:
     """(wall time [s], runs per minute) of flying ``plan`` with ``workers`` processes."""
     start = time.perf_counter()
-    outcome = run_sweep(plan, out_dir, workers=workers, plots=False, quiet=True)
+    outcome = run_sweep(plan, out_dir, workers=workers, quiet=True)
     wall_s = time.perf_counter() - start
     return wall_s, 60.0 * outcome.flown / wall_s
 

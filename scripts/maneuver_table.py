@@ -8,16 +8,17 @@ comes from::
         scenarios/roll_fast_alpha25.yaml scenarios/c172x_coordinated_roll.yaml
 
 Each scenario uses its own controller settings (its ``controller:`` block over
-the defaults of nfc.factory) with one design of K_p and P.
+the defaults of nfc.control.factory) with one design of K_p and P.
 """
 from __future__ import annotations
 
 import argparse
 import sys
 
-from nfc.factory import design_for, make_controller, settings_with
-from nfc.runner import run_scenario, scenario_simulation
-from nfc.scenario import load_scenario
+from nfc.control.factory import design_for, make_controller
+from nfc.control.settings import settings_with
+from nfc.campaign.runner import run_scenario, scenario_simulation
+from nfc.config.scenario import load_scenario
 
 COLUMNS = [("alpha RMS [deg]", "alpha_rms_err_deg"), ("mu_dot RMS [deg/s]", "mu_dot_rms_err_dps"),
            ("max abs beta [deg]", "beta_max_abs_deg"), ("neurons", "neurons_final"),

@@ -1,0 +1,193 @@
+"""Reproduction of the paper's experiment (section 3.3).
+
+Four runs of the high-alpha stability-axis roll, keyed as in ``summary.json``:
+
+``p_linear``  the proportional controller on the linearization about the
+              maneuver's initial trim (point A) -- Fig. 2, dashed;
+``p``         the proportional controller alone on the JSBSim model -- Fig. 2;
+``rbf``       P + the fixed 15-unit RBFN, weights only -- Fig. 3;
+``grbf``      P + the growing, fully tuned RBFN -- Fig. 3, 4, 5.
+
+:func:`run_all` flies them; :func:`targets` checks the paper's statements
+against the measured metrics; :func:`report_markdown` writes the report.
+"""
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass
+
+from ..control.design import ProportionalDesign
+from ..io.output import RunPlot, write_bytes, write_json, write_run, write_text
+from ..control.factory import design_for, make_controller
+from ..control.settings import ControllerSettings, settings_with
+from .metrics import SURFACES
+from .runner import RunResult, run_scenario, scenario_simulation
+from ..config.scenario import Scenario
+
+RUNS = ("p_linear", "p", "rbf", "grbf")
+RUN_TITLES = {"p_linear": "P, linear model", "p": "P, nonlinear", "rbf": "P + RBFN (15, weights)",
+              "grbf": "P + GRBFN (fully tuned)"}
+PAPER = {
+    "p_linear": "performs quite well on the linear model (Fig. 2)",
+    "p": "tracking deteriorates greatly on the nonlinear model; beta about 5 deg (Fig. 2)",
+    "rbf": "poor performance with weights-only tuning, 15 fixed units (Fig. 3)",
+    "grbf": "good alpha and mu_dot tracking, beta within 1 deg, no saturation, 12 units "
+            "(Fig. 3-4)",
+}
+
+
+@dataclass(frozen=True)
+class Reproduction:
+    results: dict[str, RunResult]
+    design: ProportionalDesign
+    settings: ControllerSettings
+    scenario: Scenario
+
+
+def run_all(scenario: Scenario, settings: ControllerSettings | None = None,
+            runs=RUNS, progress=None) -> Reproduction:
+    """Fly ``runs`` of :data:`RUNS` on ``scenario`` with one design of K_p and P;
+    ``settings`` default to the scenario's (``controller:`` block over the defaults)."""
+    settings = settings or settings_with(scenario.controller)
+    design = design_for(scenario_simulation(scenario), settings.design)
+    results = {}
+    for key in runs:
+        name = "p" if key == "p_linear" else key
+        if progress:
+            progress(key)
+        results[key] = run_scenario(scenario, make_controller(name, design, settings),
+                                    linear=key == "p_linear")
+    return Reproduction(results, design, settings, scenario)
+
+
+def targets(summaries: dict[str, dict]) -> list[tuple[str, str, bool]]:
+    """The paper's targets: (target, measured, met) for each."""
+    g, r, p = summaries.get("grbf"), summaries.get("rbf"), summaries.get("p")
+    out = []
+    if g:
+        out.append(("GRBFN: beta within 1 deg throughout", f"max abs(beta) = {g['beta_max_abs_deg']:.2f} deg",
+                    g["beta_max_abs_deg"] < 1.0))
+        sat = {s: g[f"{s}_limit_frac"] for s in SURFACES}
+        out.append(("GRBFN without actuator saturation",
+                    ", ".join(f"{s} {100 * v:.1f} % of frames at a limit" for s, v in sat.items()),
+                    max(sat.values()) == 0.0))
+        out.append(("GRBFN about 12 neurons, fewer than the RBFN's 15",
+                    f"{g['neurons_final']} neurons", g["neurons_final"] < 15))
+    for other, label in ((r, "weights-only RBFN"), (p, "P controller")):
+        if g and other:
+            better = (g["alpha_rms_err_deg"] < other["alpha_rms_err_deg"]
+                      and g["mu_dot_rms_err_dps"] < other["mu_dot_rms_err_dps"]
+                      and g["beta_max_abs_deg"] < other["beta_max_abs_deg"])
+            out.append((f"GRBFN errors below the {label}'s",
+                        f"alpha RMS {g['alpha_rms_err_deg']:.2f} vs {other['alpha_rms_err_deg']:.2f}"
+                        f" deg, mu_dot RMS {g['mu_dot_rms_err_dps']:.2f} vs "
+                        f"{other['mu_dot_rms_err_dps']:.2f} deg/s, max abs(beta) "
+                        f"{g['beta_max_abs_deg']:.2f} vs {other['beta_max_abs_deg']:.2f} deg",
+                        better))
+    if p:
+        out.append(("P alone lets beta exceed 1 deg (the paper: about 5 deg)",
+                    f"max abs(beta) = {p['beta_max_abs_deg']:.2f} deg", p["beta_max_abs_deg"] > 1.0))
+    return out
+
+
+def _fmt(value, digits=2) -> str:
+    if value is None or (isinstance(value, float) and not math.isfinite(value)):
+        return "n/a"
+    if isinstance(value, bool):
+        return "yes" if value else "no"
+    if isinstance(value, int):
+        return str(value)
+    return f"{value:.{digits}f}"
+
+
+ROWS = [("alpha RMS error [deg]", "alpha_rms_err_deg"), ("alpha max error [deg]", "alpha_max_err_deg"),
+        ("mu_dot RMS error [deg/s]", "mu_dot_rms_err_dps"),
+        ("mu_dot max error [deg/s]", "mu_dot_max_err_dps"), ("max abs beta [deg]", "beta_max_abs_deg"),
+        ("neurons at the end", "neurons_final"),
+        ("max abs elevator [deg] (limit 25)", "elevator_max_abs_deg"),
+        ("max abs aileron [deg] (limit 20)", "aileron_max_abs_deg"),
+        ("max abs rudder [deg] (limit 30)", "rudder_max_abs_deg"),
+        ("elevator frames at a limit [%]", "elevator_limit_frac"),
+        ("aileron frames at a limit [%]", "aileron_limit_frac"),
+        ("rudder frames at a limit [%]", "rudder_limit_frac"),
+        ("diverged", "diverged"), ("wall time [s]", "wall_time_s")]
+
+
+def metrics_table(summaries: dict[str, dict]) -> str:
+    keys = [k for k in RUNS if k in summaries]
+    lines = ["| metric | " + " | ".join(RUN_TITLES[k] for k in keys) + " |",
+             "|---|" + "---|" * len(keys)]
+    for label, key in ROWS:
+        cells = []
+        for k in keys:
+            v = summaries[k].get(key)
+            cells.append(_fmt(100 * v, 1) if key.endswith("limit_frac") else _fmt(v))
+        lines.append(f"| {label} | " + " | ".join(cells) + " |")
+    return "\n".join(lines)
+
+
+def report_markdown(summaries: dict[str, dict], design: dict, settings: dict, scenario: str,
+                    figures: list[str]) -> str:
+    """report.md: metrics beside the paper's statements, targets, design and settings."""
+    lines = [f"# Reproduction: {scenario}", "",
+             "Generated by `nfc reproduce`; every number below was measured in this run.", "",
+             "## Metrics", "", metrics_table(summaries), "",
+             "## Beside the paper", "", "| run | the paper says | measured here |", "|---|---|---|"]
+    for k in RUNS:
+        if k in summaries:
+            s = summaries[k]
+            lines.append(f"| {RUN_TITLES[k]} | {PAPER[k]} | alpha RMS {_fmt(s['alpha_rms_err_deg'])} "
+                         f"deg, mu_dot RMS {_fmt(s['mu_dot_rms_err_dps'])} deg/s, max abs beta "
+                         f"{_fmt(s['beta_max_abs_deg'])} deg |")
+    lines += ["", "## Targets", "", "| target | measured | met |", "|---|---|---|"]
+    lines += [f"| {t} | {m} | {'yes' if ok else '**no**'} |" for t, m, ok in targets(summaries)]
+    eig = ", ".join(f"{re:.2f}{im:+.2f}j" for re, im in design["closed_loop_eigenvalues"])
+    lines += ["", "## Conventional controller", "",
+              f"LQR at the design point V_t = {design['design_point'].get('vt_mps')} m/s, "
+              f"h = {design['design_point'].get('alt_m')} m (alpha = "
+              f"{design['design_point'].get('alpha_deg', float('nan')):.4f} deg, elevator = "
+              f"{design['design_point'].get('elevator_deg', float('nan')):.4f} deg); error states "
+              f"{', '.join(design['error_states'])}; Q = {design['Q']}, R = {design['R']}; "
+              f"Lyapunov Q_P = {design['Q_lyapunov']}.", "",
+              f"Closed-loop eigenvalues of J = A + B K_p: {eig}.", "",
+              "## Settings", "", "```json", _json(settings), "```", ""]
+    if figures:
+        lines += ["## Figures", ""] + [f"![{f}]({f})" for f in figures] + [""]
+    return "\n".join(lines)
+
+
+def write_reproduction(rep: Reproduction, out_dir, *, plot_run: RunPlot | None = None,
+                       plot_figures: Callable[..., dict[str, bytes]] | None = None) -> dict:
+    """Write every run under ``out_dir/<run>/`` (with ``plot_run``'s plot),
+    ``summary.json`` (the runs' summaries keyed by run), ``design.json`` (K_p, P,
+    settings, targets), ``report.md`` and the figures of ``plot_figures``
+    (e.g. :func:`nfc.plots.plotting.render_paper_figures`: frames keyed by run
+    and the position limits to PNG bytes keyed by file name); returns the
+    summaries."""
+    from pathlib import Path
+
+
+    out = Path(out_dir)
+    settings = rep.settings.to_dict()
+    summaries = {key: write_run(result, out / key, plot=plot_run)
+                 for key, result in rep.results.items()}
+    figures = {}
+    if plot_figures:
+        limits = next(iter(rep.results.values())).position_limits()
+        figures = plot_figures({k: r.to_frame() for k, r in rep.results.items()}, limits)
+    for name, png in figures.items():
+        write_bytes(out / name, png)
+    write_json(out / "summary.json", summaries)
+    write_json(out / "design.json", {"design": rep.design.to_dict(), "settings": settings,
+                                     "targets": [{"target": t, "measured": m, "met": ok}
+                                                 for t, m, ok in targets(summaries)]})
+    write_text(out / "report.md", report_markdown(summaries, rep.design.to_dict(), settings,
+                                                  rep.scenario.name, sorted(figures)))
+    return summaries
+
+
+def _json(obj) -> str:
+    import json
+
+    return json.dumps(obj, indent=2)

@@ -1,0 +1,203 @@
+"""Running a scenario: trim, fly frame by frame, collect the time histories.
+
+:func:`run_scenario` trims the aircraft at the scenario's initial condition,
+then steps it for ``duration_s``: open-loop surface profiles are added to the
+trim deflections; closed-loop commands are flown by a controller.  The result
+is a :class:`RunResult` with one row per frame, the first being the trimmed
+state at t = 0.
+
+A run that leaves the aerodynamic data's range or diverges stops there; its
+result keeps every frame computed so far and is marked incomplete.
+"""
+from __future__ import annotations
+
+import math
+import time
+from pathlib import Path
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..control.commands import CommandProfile
+from ..control.controller import EXTRA_COLUMNS, MEASURED, Controller, build_reference
+from ..errors import EnvelopeError, HyperParameterError, ProfileError, ScenarioError
+from ..plant.faults import FaultSchedule
+from ..plant.linearize import linearize
+from ..plant.linsim import LinearPlant
+from .metrics import summarize
+from ..config.scenario import Scenario
+from ..plant.sim import Simulation
+from ..plant.trim import TrimResult, trim
+
+SURFACES = ("elevator_deg", "aileron_deg", "rudder_deg")
+TRACKED = ("alpha_deg", "beta_deg", "mu_dot_dps")
+COMMAND_COLUMNS = ("alpha_cmd_deg", "beta_cmd_deg", "mu_dot_cmd_dps")
+
+
+@dataclass
+class RunResult:
+    """Time histories of one run, with what produced them."""
+
+    scenario: str
+    aircraft: str
+    controller: str
+    columns: tuple[str, ...]
+    data: np.ndarray
+    trim: TrimResult
+    complete: bool = True
+    stop_reason: str | None = None
+    wall_time_s: float = 0.0
+    info: dict = field(default_factory=dict)
+
+    def to_frame(self):
+        """The time histories as a :class:`pandas.DataFrame`, one row per frame."""
+        import pandas as pd
+
+        return pd.DataFrame(self.data, columns=list(self.columns))
+
+    def position_limits(self) -> dict[str, tuple[float, float]]:
+        """Each surface's position limits (lo_deg, hi_deg) on the aircraft flown."""
+        return {name: lim for name, (lim, _rate) in self.info["limits"].items()}
+
+    def column(self, name: str) -> np.ndarray:
+        return self.data[:, self.columns.index(name)]
+
+    def summary(self, limits=None) -> dict:
+        """The metrics of :func:`nfc.campaign.metrics.summarize` plus run facts."""
+        return summarize(self, limits)
+
+
+def frame_times(duration_s: float, dt_s: float) -> np.ndarray:
+    n = int(round(duration_s / dt_s))
+    return np.arange(n + 1) * dt_s
+
+
+def tracked_commands(scenario: Scenario, trim_result: TrimResult, times_s: np.ndarray):
+    """(values, derivatives) of the commanded [alpha, beta, mu_dot], (n, 3) each."""
+    trims = {"alpha_deg": trim_result.state.alpha_deg, "beta_deg": trim_result.state.beta_deg,
+             "mu_dot_dps": 0.0}
+    values = np.empty((len(times_s), 3))
+    rates = np.empty((len(times_s), 3))
+    for j, name in enumerate(TRACKED):
+        spec = scenario.commands.get(name)
+        profile = spec.resolve(trims[name]) if spec else CommandProfile.constant(trims[name])
+        values[:, j], rates[:, j] = profile.sample(times_s)
+    return values, rates
+
+
+def open_loop_inputs(scenario: Scenario, trim_result: TrimResult, times_s: np.ndarray):
+    """Surface deflections (trim plus the scenario's offsets) and throttle per frame."""
+    c = trim_result.controls
+    trims = {"elevator_deg": c.elevator_deg, "aileron_deg": c.aileron_deg,
+             "rudder_deg": c.rudder_deg}
+    out = {}
+    for name, value in trims.items():
+        spec = scenario.surfaces.get(name)
+        out[name] = value + (spec.resolve().sample(times_s)[0] if spec else 0.0 * times_s)
+    out["throttle"] = np.clip(scenario.throttle.resolve(c.throttle).sample(times_s)[0], 0.0, 1.0)
+    return out
+
+
+def scenario_simulation(scenario: Scenario) -> Simulation:
+    """The simulation of the scenario's aircraft: a profile name, or a profile
+    path relative to the scenario file.  An unknown aircraft names the file and line."""
+    aircraft = scenario.aircraft
+    if Path(aircraft).suffix in (".yaml", ".yml"):
+        aircraft = Path(scenario.source).parent / aircraft
+    try:
+        return Simulation(aircraft)
+    except ProfileError as exc:
+        raise ScenarioError(f"{scenario.where('aircraft')}: {exc}") from exc
+
+
+def run_scenario(scenario: Scenario, controller: Controller | None = None, *,
+                 sim: Simulation | None = None, linear: bool = False) -> RunResult:
+    """Fly ``scenario``; ``controller=None`` flies the surface profiles open loop.
+
+    ``linear=True`` flies the linearization about the initial trim instead of
+    the nonlinear model (:class:`~nfc.plant.linsim.LinearPlant`).
+
+    By default the run loads its own :class:`~nfc.plant.sim.Simulation`: JSBSim keeps
+    its initial-condition object between evaluations, and rounding in it
+    (about 1e-13 ft/s of derived wind) would make a run depend on what the
+    simulation flew before.  Pass ``sim`` to reuse one when that does not
+    matter (e.g. benchmarks).
+    """
+    start = time.perf_counter()
+    sim = sim or scenario_simulation(scenario)
+    if linear and scenario.faults:
+        raise ScenarioError(f"{scenario.where('faults')}: faults act on the JSBSim model, "
+                            "not on its linearization")
+    faults = FaultSchedule(scenario.faults, sim)
+    try:
+        faults.apply_initial()
+        return _fly(scenario, controller, sim, linear, faults, start)
+    finally:
+        faults.restore()
+
+
+def _fly(scenario: Scenario, controller: Controller | None, sim: Simulation, linear: bool,
+         faults: FaultSchedule, start: float) -> RunResult:
+    ic = scenario.initial
+    point = trim(sim, ic.vt_mps, ic.alt_m, psi_deg=ic.psi_deg)
+    plant = LinearPlant(linearize(sim, point), sim.profile, sim.dt_s) if linear else sim
+    times = frame_times(scenario.duration_s, plant.dt_s)
+    inputs = open_loop_inputs(scenario, point, times)
+    names = tuple(plant.output_names)
+    n_out = len(names)
+    columns = names
+    closed_loop = controller is not None
+    if closed_loop or scenario.commands:
+        cmd_values, cmd_rates = tracked_commands(scenario, point, times)
+        columns += COMMAND_COLUMNS
+    if closed_loop:
+        tracked0 = np.array([point.state.alpha_deg, point.state.beta_deg, 0.0])
+        try:
+            controller.start(build_reference(cmd_values, cmd_rates, tracked0, plant.dt_s,
+                                             controller.input_scale),
+                             point.controls.as_array(), [names.index(m) for m in MEASURED])
+        except HyperParameterError as exc:
+            raise HyperParameterError(f"{scenario.where('controller')}: {exc}") from exc
+        columns += EXTRA_COLUMNS
+    data = np.full((len(times), len(columns)), np.nan)
+    if len(columns) > n_out:
+        data[:, n_out:n_out + 3] = cmd_values
+    extra = slice(n_out + 3, len(columns))
+    ia, ib = names.index("alpha_deg"), names.index("beta_deg")
+    complete, reason = True, None
+    plant.set_throttle(inputs["throttle"][0])
+    plant.read(data[0, :n_out])
+    k = 0
+    loop_start = time.perf_counter()
+    try:
+        for k in range(len(times)):
+            if closed_loop:
+                u = controller.command(k, data[k])
+                data[k, extra] = controller.extra
+                e, a, r = u[0], u[1], u[2]
+            else:
+                e, a, r = (inputs["elevator_deg"][k], inputs["aileron_deg"][k],
+                           inputs["rudder_deg"][k])
+            if k == len(times) - 1:
+                break
+            if times[k] >= faults.next_time_s - 1e-9:
+                faults.apply_due(times[k])
+            plant.set_surfaces(e, a, r)
+            plant.set_throttle(inputs["throttle"][k])
+            plant.step()
+            row = data[k + 1]
+            plant.read(row[:n_out])
+            if not (math.isfinite(row[ia]) and math.isfinite(row[ib])):
+                raise EnvelopeError(f"t = {row[0]:.2f} s: the simulation diverged "
+                                    "(non-finite state)", row[0])
+            plant.check_envelope(row[ia], row[ib], row[0])
+    except EnvelopeError as exc:
+        complete, reason = False, str(exc)
+        data = data[:k + 2]
+    loop_time_s = time.perf_counter() - loop_start
+    name = controller.name if closed_loop else "none"
+    info = controller.summary() if closed_loop else {"neurons_final": 0}
+    info["loop_time_s"] = loop_time_s
+    info["limits"] = {n: (s.limits_deg, s.rate_limit_dps) for n, s in sim.profile.surfaces.items()}
+    return RunResult(scenario.name, scenario.aircraft, name + ("_linear" if linear else ""),
+                     columns, data, point, complete, reason, time.perf_counter() - start, info)

@@ -1,0 +1,495 @@
+"""Sweep files: grid and Monte Carlo sweeps of one base scenario.
+
+A sweep flies a base scenario many times -- once per *sample* (one value for
+each swept parameter) and controller -- e.g. to measure robustness to the
+faults of section 2.5 of the paper.  Format (YAML; every key is checked,
+unknown keys are errors)::
+
+    name: elevator-effectiveness           # required, text; names the sweep's output directory
+    description: optional free text        # optional, text
+    base: ../stability_axis_roll.yaml      # required, the scenario file, relative to this file
+    controllers: [p, rbf, grbf]            # required, one or more of p, rbf, grbf
+    faults:                                # optional, appended to the base scenario's faults
+      - {type: effectiveness, surface: elevator, scale: 1.0, time_s: 5}
+    sampling: grid                         # optional: grid (the default) or
+                                           #   {random: {samples: 40, seed: 7}}
+    parameters:                            # required, what to vary, in this order
+      faults[0].scale: {values: [1.0, 0.8, 0.6, 0.4, 0.3]}
+      faults[0].time_s: {range: [4, 8], steps: 3}
+      initial.vt_mps: {range: [130, 170], steps: 3}
+    success:                               # optional, upper bounds on summary metrics
+      beta_max_abs_deg: 1.0                #   (the default)
+
+``faults`` has the syntax of a scenario's ``faults`` block (:mod:`nfc.config.scenario`,
+:mod:`nfc.plant.faults`).
+
+Parameter paths name what a value replaces in the sample's copy of the base
+scenario (with the sweep file's faults appended):
+
+============================ ==================================================
+``initial.vt_mps``,          the initial condition (``psi_deg`` need not be in
+``initial.alt_m``,           the base scenario)
+``initial.psi_deg``
+``duration_s``               the duration
+``commands.<channel>.scale`` a factor on every numeric value of that command of
+                             the base scenario; ``trim`` values stay: alpha
+                             ``[trim, 30, 30, trim]`` x 0.8 is
+                             ``[trim, 24, 24, trim]``
+``faults[<i>].<key>``        a number of fault ``i`` (from 0: the base
+                             scenario's faults, then the sweep file's), e.g.
+                             ``faults[0].scale``, ``faults[0].time_s`` (also
+                             when the fault leaves it at its default);
+                             ``[<j>]`` indexes lists: ``faults[0].delta_b[1][1]``
+``design.<field>``,          a numeric field of
+``grbf.<field>``,            :class:`~nfc.control.factory.DesignSettings`,
+``rbf.<field>``              :class:`~nfc.control.factory.GrbfSettings` or
+                             :class:`~nfc.control.factory.RbfSettings`, e.g.
+                             ``grbf.learning_rate``, set in the scenario's
+                             ``controller:`` block (an integer field takes
+                             integers)
+``input_scale[<i>]``         one of the network's input scales, > 0
+============================ ==================================================
+
+Each parameter is one of
+
+* ``{values: [v1, v2, ...]}``: explicit numbers, at least one;
+* ``{range: [low, high], steps: n}``: grid sampling only, ``n >= 1`` values
+  evenly spaced from ``low`` to ``high`` (:func:`numpy.linspace`);
+* ``{range: [low, high]}``: random sampling only, drawn uniformly;
+
+with ``low <= high``.  Sampling ``grid`` takes the Cartesian product of the
+parameters' values, the first parameter varying slowest.  ``{random:
+{samples: n, seed: s}}`` draws ``n`` samples, each parameter in file order,
+from Python's :class:`random.Random` seeded with ``s`` (``values``: a seeded
+choice, ``range``: a seeded uniform), so a file always gives the same samples.
+
+``success`` maps summary metrics (:data:`THRESHOLD_METRICS`, see
+:mod:`nfc.campaign.metrics`) to upper bounds: a run is a success if it is complete and
+each of these metrics is at most its bound.  The block replaces the default
+``{beta_max_abs_deg: 1.0}``.
+
+Implemented here: :func:`load_sweep` reads a sweep file into a
+:class:`Sweep` whose :attr:`Sweep.samples` hold every sample's
+:class:`~nfc.config.scenario.Scenario`.  Before returning it checks everything that
+can be checked without flying: every sample's scenario is read by the
+scenario reader (e.g. a speed must be > 0, an integer setting an integer),
+and every distinct set of faults is checked against the aircraft by one
+:class:`~nfc.plant.faults.FaultSchedule` on one :class:`~nfc.plant.sim.Simulation` (the
+profile's fault hooks, :func:`nfc.plant.faults.check`, and the JSBSim model's
+properties).  Every problem raises :class:`~nfc.errors.ConfigError` with a
+one-line message that starts with the sweep file's ``file:line:``; a problem
+of one sample names the sample, the parameter and its value, then gives the
+scenario reader's message.
+"""
+from __future__ import annotations
+
+import copy
+import itertools
+import os
+import random
+import re
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass, field, fields, replace
+from pathlib import Path
+
+import numpy as np
+
+from nfc.errors import ConfigError
+from nfc.control.settings import CONTROLLERS, SETTINGS_PARTS, ControllerSettings
+from nfc.plant.profile import SURFACE_NAMES
+from nfc.config.scenario import InitialCondition, Scenario, parse_scenario
+from nfc.io.yamlio import (FileLocations, LocatedDict, LocatedList, Validator, format_value,
+                        is_number, load_yaml)
+
+#: Controllers a sweep may fly (open loop, ``none``, has nothing to compare).
+SWEEP_CONTROLLERS: tuple[str, ...] = tuple(c for c in CONTROLLERS if c != "none")
+#: Summary metrics that ``success`` may bound (each is better when smaller).
+THRESHOLD_METRICS: tuple[str, ...] = (
+    "alpha_rms_err_deg", "alpha_max_err_deg", "mu_dot_rms_err_dps", "mu_dot_max_err_dps",
+    "beta_rms_err_deg", "beta_max_abs_deg", "neurons_final",
+) + tuple(f"{s}_{m}" for s in SURFACE_NAMES
+          for m in ("max_abs_deg", "position_limit_frac", "rate_limit_frac", "limit_frac"))
+DEFAULT_SUCCESS: Mapping[str, float] = {"beta_max_abs_deg": 1.0}
+
+_V = Validator(ConfigError)
+# A path: names with list indices ([0], [12]; no leading zeros) joined by dots.
+_INDEX = r"\[(?:0|[1-9][0-9]*)\]"
+_PATH = re.compile(rf"[A-Za-z_]\w*(?:{_INDEX})*(?:\.[A-Za-z_]\w*(?:{_INDEX})*)*")
+_STEP = re.compile(r"([A-Za-z_]\w*)|\[([0-9]+)\]")
+
+
+@dataclass(frozen=True)
+class Parameter:
+    """One swept parameter: its path and its ``values`` or its ``range`` (with
+    ``steps`` under grid sampling); ``where`` is its ``file:line``."""
+
+    path: str
+    values: tuple[float, ...] | None = None
+    range: tuple[float, float] | None = None
+    steps: int | None = None
+    where: str = field(default="", compare=False)
+
+    def grid_values(self) -> tuple[float, ...]:
+        """The values of grid sampling: ``values``, or ``steps`` evenly spaced over ``range``."""
+        if self.values is not None:
+            return self.values
+        return tuple(float(v) for v in np.linspace(*self.range, self.steps))
+
+    def draw(self, rng: random.Random) -> float:
+        """One value of random sampling: a choice of ``values`` or uniform over ``range``."""
+        return rng.choice(self.values) if self.values is not None else rng.uniform(*self.range)
+
+
+@dataclass(frozen=True)
+class Sample:
+    """One point of a sweep: its index, the parameter values by path and the scenario they give."""
+
+    index: int
+    values: Mapping[str, float]
+    scenario: Scenario
+
+
+@dataclass(frozen=True)
+class Sweep(FileLocations):
+    """A sweep file (see the module docstring): every sample, ready to fly.
+
+    ``source`` is the file and ``text`` its contents; ``key_lines`` the line
+    of each top-level key, for :meth:`where`.
+    """
+
+    name: str
+    description: str
+    controllers: tuple[str, ...]
+    parameters: tuple[Parameter, ...]
+    success: Mapping[str, float]
+    samples: tuple[Sample, ...]
+    source: str
+    text: str
+    line: int = field(compare=False, repr=False)
+    key_lines: Mapping[str, int] = field(compare=False, repr=False)
+
+
+# --------------------------------------------------------------------------
+# A sample's scenario in the making, and where parameter values go in it
+
+
+@dataclass
+class _Draft:
+    """The YAML of a sample's scenario: the base scenario's mapping and the
+    sweep file's faults, kept apart so that each fault's messages name its
+    own file; :meth:`parse` reads them with the scenario reader."""
+
+    scenario: LocatedDict
+    faults: LocatedList
+    source: str  # the base scenario file
+
+    def copy(self) -> _Draft:
+        return _Draft(copy.deepcopy(self.scenario), copy.deepcopy(self.faults), self.source)
+
+    def all_faults(self) -> list:
+        """Fault mappings of the base scenario, then of the sweep file."""
+        return list(self.scenario.get("faults", ())) + list(self.faults)
+
+    def parse(self) -> Scenario:
+        scenario = parse_scenario(self.scenario, self.source)
+        if not self.faults:
+            return scenario
+        # The sweep's faults are read in place of the base scenario's, then appended.
+        host = copy.copy(self.scenario)
+        host.key_lines = {**self.scenario.key_lines, "faults": self.faults.line}
+        host["faults"] = self.faults
+        return replace(scenario, faults=scenario.faults + parse_scenario(host, self.source).faults)
+
+
+#: Puts one value into a draft; raises ConfigError for a value the target refuses.
+Put = Callable[[_Draft, float], None]
+
+
+def _put_at(node_of: Callable[[_Draft], object], keys: tuple) -> Put:
+    """A put that writes at ``keys`` under the node ``node_of(draft)``."""
+    def put(draft: _Draft, value: float) -> None:
+        node = node_of(draft)
+        for key in keys[:-1]:
+            node = node[key]
+        node[keys[-1]] = value
+    return put
+
+
+def _child(parent: LocatedDict, key: str) -> LocatedDict:
+    """The mapping at ``key`` of ``parent``, made empty if absent."""
+    if key not in parent:
+        parent[key] = LocatedDict(parent.source, parent.line)
+        parent.key_lines[key] = parent.line
+    return parent[key]
+
+
+def _check_number_at(node, keys: tuple) -> None:
+    """Refuse ``keys`` unless they lead to a number under ``node``, or name a key
+    that ``node`` (a mapping) does not have (an optional one, for the reader to judge)."""
+    for depth, key in enumerate(keys):
+        if isinstance(key, str):
+            if not isinstance(node, LocatedDict):
+                raise ConfigError(f"{key!r} is not a key of {format_value(node)}")
+            if key not in node:
+                if depth == 0 and len(keys) == 1:
+                    return
+                raise ConfigError(f"there is no key {key!r} (keys: {', '.join(node)})")
+        elif not isinstance(node, LocatedList) or key >= len(node):
+            raise ConfigError(f"there is no item [{key}] in {format_value(node)}")
+        node = node[key]
+    if not is_number(node):
+        raise ConfigError(f"the target is {format_value(node)}, not a number")
+
+
+def _initial_put(steps: tuple, draft: _Draft) -> Put:
+    names = [f.name for f in fields(InitialCondition)]
+    if len(steps) != 2 or steps[1] not in names:
+        raise ConfigError(f"expected initial.<field>, field one of: {', '.join(names)}")
+    _check_number_at(draft.scenario["initial"], steps[1:])
+    return _put_at(lambda d: d.scenario["initial"], steps[1:])
+
+
+def _duration_put(steps: tuple, draft: _Draft) -> Put:
+    if len(steps) != 1:
+        raise ConfigError("expected duration_s")
+    return _put_at(lambda d: d.scenario, steps)
+
+
+def _command_put(steps: tuple, draft: _Draft) -> Put:
+    commands = draft.scenario.get("commands", {})
+    if len(steps) != 3 or steps[1] not in commands or steps[2] != "scale":
+        raise ConfigError(f"expected commands.<channel>.scale, channel one of the base "
+                          f"scenario's commands: {', '.join(commands) or 'none'}")
+    channel = steps[1]
+    if not any(is_number(v) for v in _knot_values(commands[channel])):
+        raise ConfigError(f"command {channel!r} has no numeric value to scale, only 'trim'")
+
+    def put(d: _Draft, value: float) -> None:
+        block = d.scenario["commands"]
+        if is_number(block[channel]):
+            block[channel] *= value
+            return
+        for point in block[channel]["points"]:
+            if is_number(point[1]):
+                point[1] *= value
+    return put
+
+
+def _knot_values(channel) -> list:
+    """The values of a command as written: a number, 'trim' or a profile's points."""
+    if isinstance(channel, LocatedDict):
+        return [point[1] for point in channel["points"]]
+    return [channel]
+
+
+def _fault_put(steps: tuple, draft: _Draft) -> Put:
+    if len(steps) < 3 or not isinstance(steps[1], int) or not isinstance(steps[2], str):
+        raise ConfigError("expected faults[<i>].<key>, optionally followed by [<j>] indices")
+    index, keys = steps[1], steps[2:]
+    faults = draft.all_faults()
+    if index >= len(faults):
+        base = len(faults) - len(draft.faults)
+        raise ConfigError(f"there is no fault {index}: the base scenario has {base} and the "
+                          f"sweep file {len(draft.faults)} (indices from 0)")
+    _check_number_at(faults[index], keys)
+    return _put_at(lambda d: d.all_faults()[index], keys)
+
+
+def _setting_put(steps: tuple, draft: _Draft) -> Put:
+    part = steps[0]
+    defaults = getattr(ControllerSettings(), part)
+    numeric = [name for name in SETTINGS_PARTS[part].model_fields
+               if is_number(getattr(defaults, name))]
+    if len(steps) != 2 or steps[1] not in numeric:
+        raise ConfigError(f"expected {part}.<field>, field one of the numbers of "
+                          f"{SETTINGS_PARTS[part].__name__}: {', '.join(numeric)}")
+    return _put_at(lambda d: _child(_child(d.scenario, "controller"), part), steps[1:])
+
+
+def _input_scale_put(steps: tuple, draft: _Draft) -> Put:
+    defaults = ControllerSettings().input_scale
+    if len(steps) != 2 or not isinstance(steps[1], int) or steps[1] >= len(defaults):
+        raise ConfigError(f"expected input_scale[<i>] with i < {len(defaults)}")
+    index = steps[1]
+
+    def put(d: _Draft, value: float) -> None:
+        if not value > 0:
+            raise ConfigError("must be > 0: the network's inputs are divided by it")
+        controller = _child(d.scenario, "controller")
+        if "input_scale" not in controller:
+            scales = LocatedList(controller.source, controller.line)
+            scales.extend(defaults)
+            scales.item_lines.extend([controller.line] * len(defaults))
+            controller["input_scale"] = scales
+            controller.key_lines["input_scale"] = controller.line
+        controller["input_scale"][index] = value
+    return put
+
+
+# The first name of a path and how its target is found (a new target is a new entry).
+_ROOTS: dict[str, Callable[[tuple, _Draft], Put]] = {
+    "initial": _initial_put,
+    "duration_s": _duration_put,
+    "commands": _command_put,
+    "faults": _fault_put,
+    **{part: _setting_put for part in SETTINGS_PARTS},
+    "input_scale": _input_scale_put,
+}
+
+
+def _steps(path: str) -> tuple:
+    """``"faults[0].delta_b[1][1]"`` -> ``("faults", 0, "delta_b", 1, 1)``."""
+    if not _PATH.fullmatch(path):
+        raise ConfigError("is not a path like initial.vt_mps or faults[0].scale")
+    return tuple(int(index) if index else name for name, index in _STEP.findall(path))
+
+
+def _target(path: str, draft: _Draft) -> Put:
+    steps = _steps(path)
+    root = _ROOTS.get(steps[0])
+    if root is None:
+        raise ConfigError(f"unknown parameter (paths start with: {', '.join(_ROOTS)})")
+    return root(steps, draft)
+
+
+# --------------------------------------------------------------------------
+# Parsers of the sweep file's blocks
+
+
+def _controllers(doc: LocatedDict) -> tuple[str, ...]:
+    items = _V.list(doc, "controllers", min_items=1)
+    names: list[str] = []
+    for i in range(len(items)):
+        name = _V.choice(items, i, SWEEP_CONTROLLERS, name=f"controller {i + 1}")
+        if name in names:
+            raise ConfigError(f"{_V.where(items, i)}: controller {name!r} is listed twice")
+        names.append(name)
+    return tuple(names)
+
+
+def _sampling(doc: LocatedDict) -> tuple[int, int] | None:
+    """None for grid sampling, else (samples, seed) of random sampling."""
+    raw = doc.get("sampling", "grid")
+    if raw == "grid":
+        return None
+    if not isinstance(raw, LocatedDict):
+        raise ConfigError(f"{_V.where(doc, 'sampling')}: 'sampling' must be 'grid' or "
+                          f"{{random: {{samples: n, seed: s}}}}, got {format_value(raw)}")
+    _V.check_keys(raw, required=("random",), context="sampling")
+    block = _V.mapping(raw, "random")
+    _V.check_keys(block, required=("samples", "seed"), context="random sampling")
+    return _V.integer(block, "samples", minimum=1), _V.integer(block, "seed", minimum=0)
+
+
+def _parameter(block: LocatedDict, path: str, grid: bool) -> Parameter:
+    where = _V.where(block, path)
+    spec = _V.mapping(block, path, name=f"parameter {path!r}")
+    context = f"parameter {path!r}"
+    _V.check_keys(spec, optional=("values", "range", "steps"), context=context)
+    if ("values" in spec) == ("range" in spec):
+        raise ConfigError(f"{where}: {context} needs either values or range")
+    if "values" in spec:
+        _V.check_keys(spec, required=("values",), context=context)
+        items = _V.list(spec, "values", min_items=1, name=f"values of {path!r}")
+        values = tuple(_V.number(items, i, name=f"value {i + 1} of {path!r}")
+                       for i in range(len(items)))
+        return Parameter(path, values=values, where=where)
+    pair = _V.list(spec, "range", min_items=2, max_items=2, name=f"range of {path!r} [low, high]")
+    low, high = (_V.number(pair, i, name=f"{end} end of the range of {path!r}")
+                 for i, end in enumerate(("low", "high")))
+    if low > high:
+        raise ConfigError(f"{_V.where(spec, 'range')}: range of {path!r} must have low <= high, "
+                          f"got {format_value(pair)}")
+    if grid != ("steps" in spec):
+        problem = ("a range needs steps under grid sampling (a range alone is drawn "
+                   "uniformly, by random sampling)" if grid else
+                   "steps are for grid sampling; random sampling draws the range uniformly")
+        raise ConfigError(f"{where}: {context}: {problem}")
+    steps = _V.integer(spec, "steps", minimum=1, name=f"steps of {path!r}") if grid else None
+    return Parameter(path, range=(low, high), steps=steps, where=where)
+
+
+def _parameters(doc: LocatedDict, grid: bool, draft: _Draft) -> tuple[tuple[Parameter, Put], ...]:
+    block = _V.mapping(doc, "parameters")
+    if not block:
+        raise ConfigError(f"{_V.where(doc, 'parameters')}: 'parameters' must name at least "
+                          "one parameter")
+    out = []
+    for path in block:
+        parameter = _parameter(block, path, grid)
+        try:
+            put = _target(path, draft)
+        except ConfigError as exc:
+            raise ConfigError(f"{parameter.where}: parameter {path!r}: {exc}") from exc
+        out.append((parameter, put))
+    return tuple(out)
+
+
+def _success(doc: LocatedDict) -> Mapping[str, float]:
+    if "success" not in doc:
+        return dict(DEFAULT_SUCCESS)
+    block = _V.mapping(doc, "success")
+    _V.check_keys(block, optional=THRESHOLD_METRICS, context="success")
+    return {metric: _V.number(block, metric) for metric in block}
+
+
+def _draft(doc: LocatedDict, source: str) -> _Draft:
+    """The base scenario (a problem in it is located at the sweep's ``base``) and the faults."""
+    base = Path(source).parent / _V.string(doc, "base")
+    try:
+        mapping = load_yaml(base, error=ConfigError)
+        parse_scenario(mapping, base)
+    except ConfigError as exc:
+        raise ConfigError(f"{_V.where(doc, 'base')}: base scenario: {exc}") from exc
+    faults = _V.list(doc, "faults", default=LocatedList(source, doc.line))
+    return _Draft(mapping, faults, str(base))
+
+
+# --------------------------------------------------------------------------
+# Samples
+
+
+def _sample(index: int, values: tuple[float, ...], parameters, template: _Draft) -> Sample:
+    draft = template.copy()
+    scenario = None
+    # Read after each value, so that a refusal names the parameter that caused it.
+    for (parameter, put), value in zip(parameters, values):
+        try:
+            put(draft, value)
+            scenario = draft.parse()
+        except ConfigError as exc:
+            raise ConfigError(f"{parameter.where}: sample {index}: {parameter.path} = "
+                              f"{value:g}: {exc}") from exc
+    return Sample(index, {p.path: v for (p, _), v in zip(parameters, values)}, scenario)
+
+
+def _samples(parameters, sampling: tuple[int, int] | None, template: _Draft) -> tuple[Sample, ...]:
+    if sampling is None:
+        rows = list(itertools.product(*(p.grid_values() for p, _ in parameters)))
+    else:
+        count, seed = sampling
+        rng = random.Random(seed)
+        rows = [tuple(p.draw(rng) for p, _ in parameters) for _ in range(count)]
+    return tuple(_sample(i, row, parameters, template) for i, row in enumerate(rows))
+
+
+def load_sweep(path: str | os.PathLike[str]) -> Sweep:
+    """Load and check the sweep file ``path`` (see the module docstring); raises
+    :class:`~nfc.errors.ConfigError`."""
+    source = str(path)
+    doc = load_yaml(path, error=ConfigError)
+    _V.check_keys(doc, required=("name", "base", "controllers", "parameters"),
+                  optional=("description", "faults", "sampling", "success"), context="sweep")
+    name = _V.string(doc, "name")
+    description = _V.string(doc, "description", default="")
+    controllers = _controllers(doc)
+    sampling = _sampling(doc)
+    template = _draft(doc, source)
+    template.parse()  # the sweep file's faults; their messages name the sweep file
+    parameters = _parameters(doc, sampling is None, template)
+    success = _success(doc)
+    samples = _samples(parameters, sampling, template)
+    return Sweep(name=name, description=description, controllers=controllers,
+                 parameters=tuple(p for p, _ in parameters), success=success, samples=samples,
+                 source=source, text=Path(source).read_text(encoding="utf-8"), line=doc.line,
+                 key_lines=dict(doc.key_lines))

@@ -1,0 +1,51 @@
+"""Controller settings and construction: design point -> K_p, P -> controllers.
+
+:class:`~nfc.control.settings.ControllerSettings` gathers every
+hyper-parameter of the conventional controller and of the two networks;
+:func:`design_for` trims
+and linearizes the aircraft at the design point and designs K_p and P
+(:mod:`nfc.control.design`); :func:`make_controller` builds ``none``, ``p``, ``rbf``
+or ``grbf`` from them.  The defaults are the settings of the reproduction
+(README); one set of settings flies every shipped maneuver.
+"""
+from __future__ import annotations
+
+from .controller import Controller, NeuroFlightController, ProportionalController
+from .design import ProportionalDesign, design_proportional
+from ..errors import ConfigError, DesignError, TrimError
+from ..plant.linearize import linearize
+from .rbf import FixedRBFN, GrowingRBFN, grid_centers
+from .settings import CONTROLLERS, DEFAULTS, ControllerSettings, DesignSettings
+from ..plant.sim import Simulation
+from ..plant.trim import trim
+
+def design_for(sim: Simulation, settings: DesignSettings) -> ProportionalDesign:
+    """Trim and linearize at the design point, then design K_p and P."""
+    try:
+        point = trim(sim, settings.vt_mps, settings.alt_m)
+    except TrimError as exc:
+        raise DesignError(f"design point cannot be trimmed: {exc}") from exc
+    model = linearize(sim, point)
+    return design_proportional(model, settings.Q, settings.R, settings.Q_lyapunov,
+                               design_point=point.to_dict())
+
+
+def make_controller(name: str, design: ProportionalDesign,
+                    settings: ControllerSettings = DEFAULTS) -> Controller | None:
+    """The controller ``name`` (one of :data:`CONTROLLERS`); ``none`` gives None."""
+    if name not in CONTROLLERS:
+        raise ConfigError(f"unknown controller '{name}' (expected one of: {', '.join(CONTROLLERS)})")
+    if name == "none":
+        return None
+    if name == "p":
+        return ProportionalController(design, settings.input_scale)
+    if name == "grbf":
+        g = settings.grbf
+        net = GrowingRBFN(**g.model_dump(exclude={"growth_gain"}))
+        return NeuroFlightController(design, net, name, settings.input_scale, g.growth_gain)
+    else:
+        r = settings.rbf
+        centers = grid_centers({0: r.alpha_levels, 2: r.mu_dot_levels}, len(settings.input_scale))
+        net = FixedRBFN(centers=centers, width=r.width, learning_rate=r.learning_rate,
+                        dead_zone=r.dead_zone, weight_bound=r.weight_bound)
+    return NeuroFlightController(design, net, name, settings.input_scale)

@@ -1,0 +1,155 @@
+"""Controller settings: the one source of every design, controller and network default.
+
+:class:`ControllerSettings` (pydantic, frozen, unknown keys refused) holds the
+design point and weights of K_p and P (:mod:`nfc.control.design`), the
+hyper-parameters of the growing network (:class:`GrbfSettings`, for
+:class:`~nfc.control.rbf.GrowingRBFN`) and of the fixed baseline
+(:class:`RbfSettings`), and the network input scale.  The library's
+constructors, the CLI, scenarios (``controller:``) and sweeps all take their
+defaults from here; :func:`settings_with` applies overrides and validates the
+result.  Importing this module imports neither JSBSim nor numba.
+
+Units: errors e in [deg] and [deg/s] (Eq. 32), network inputs scaled by
+``input_scale`` = [deg, deg, deg/s, deg/s, deg/s, deg/s^2] for
+[alpha_d, beta_d, mu_dot_d, alpha_d', beta_d', mu_dot_d'].
+"""
+from __future__ import annotations
+
+from collections.abc import Mapping
+from typing import Annotated, Any
+
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
+
+from ..errors import HyperParameterError
+
+#: Controllers the package builds by name (``none`` flies open loop).
+CONTROLLERS = ("none", "p", "rbf", "grbf")
+
+Positive = Annotated[float, Field(gt=0, allow_inf_nan=False)]
+NonNegative = Annotated[float, Field(ge=0, allow_inf_nan=False)]
+Finite = Annotated[float, Field(allow_inf_nan=False)]
+Fraction = Annotated[float, Field(ge=0, le=1, allow_inf_nan=False)]
+
+#: Largest network and growth window a run may ask for (each unit and window
+#: slot is preallocated, so a typo such as 1e9 must not reach the allocator).
+MAX_NEURONS = 10_000
+MAX_WINDOW = 100_000
+
+
+def _vector(length: int, default: tuple[float, ...]):
+    return Field(default, min_length=length, max_length=length)
+
+
+class _Settings(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+
+class DesignSettings(_Settings):
+    """Design point of K_p (section 3.3) and the LQR / Lyapunov weights.
+
+    ``Q`` weights the errors [alpha, beta, mu_dot, alpha', beta'], ``R`` the
+    surfaces [elevator, aileron, rudder] (LQR, Eq. 7); ``Q_lyapunov`` is Q_P of
+    J^T P + P J = -Q_P (Eq. 12-13), positive definite.
+    """
+
+    vt_mps: Positive = 70.0
+    alt_m: NonNegative = 1000.0
+    Q: tuple[NonNegative, ...] = _vector(5, (10.0, 10.0, 1.0, 0.1, 0.1))
+    R: tuple[Positive, ...] = _vector(3, (1.0, 1.0, 1.0))
+    Q_lyapunov: tuple[Positive, ...] = _vector(5, (1.0, 30.0, 3.0, 1.0, 30.0))
+
+
+class GrbfSettings(_Settings):
+    """Hyper-parameters of :class:`~nfc.control.rbf.GrowingRBFN` and its NFC.
+
+    Tuning (Eq. 32-34): ``learning_rate`` eta of the weights, ``center_gain``
+    and ``width_gain`` scale eta for centres and widths, ``dead_zone`` e_0 on
+    ||e||, ``weight_bound`` N of ||W|| <= sqrt(h) N.  Growth (MRAN, section 2.7):
+    ``error_threshold`` E_1 on ||e||, ``distance_threshold`` E_2 on the
+    distance to the nearest centre, ``rms_threshold`` E_3 on the RMS of ||e||
+    over ``window`` frames; a new unit has width ``overlap`` (kappa) times that
+    distance (the first ``initial_width``), at least ``min_width``, and weight
+    ``growth_gain`` K_p e.
+    """
+
+    learning_rate: Positive = 0.015
+    center_gain: NonNegative = 0.01
+    width_gain: NonNegative = 0.01
+    dead_zone: NonNegative = 0.2
+    weight_bound: Positive = 10.0
+    error_threshold: NonNegative = 2.0
+    distance_threshold: NonNegative = 0.3
+    rms_threshold: NonNegative = 1.0
+    window: Annotated[int, Field(ge=1, le=MAX_WINDOW)] = 50
+    overlap: Positive = 0.8
+    initial_width: Positive = 0.5
+    min_width: Positive = 0.05
+    max_neurons: Annotated[int, Field(ge=1, le=MAX_NEURONS)] = 50
+    growth_gain: Finite = 0.4
+
+    @model_validator(mode="after")
+    def _width_floor(self) -> GrbfSettings:
+        if self.min_width > self.initial_width:
+            raise ValueError(f"min_width ({self.min_width:g}) must not exceed initial_width "
+                             f"({self.initial_width:g})")
+        return self
+
+
+class RbfSettings(_Settings):
+    """The fixed baseline: a grid of 5 x 3 = 15 units over the scaled
+    (alpha_d, mu_dot_d) plane, the other inputs at 0, one width, weights only."""
+
+    alpha_levels: tuple[Finite, ...] = Field((0.0, 0.25, 0.5, 0.75, 1.0), min_length=1)
+    mu_dot_levels: tuple[Finite, ...] = Field((0.0, 0.5, 1.0), min_length=1)
+    width: Positive = 0.25
+    learning_rate: Positive = 0.015
+    dead_zone: NonNegative = 0.2
+    weight_bound: Positive = 10.0
+
+
+class ControllerSettings(_Settings):
+    """Every setting of the conventional controller and the two networks."""
+
+    design: DesignSettings = DesignSettings()
+    grbf: GrbfSettings = GrbfSettings()
+    rbf: RbfSettings = RbfSettings()
+    input_scale: tuple[Positive, ...] = _vector(6, (30.0, 10.0, 30.0, 15.0, 10.0, 30.0))
+
+    def to_dict(self) -> dict:
+        """Plain JSON-ready values (tuples as lists)."""
+        return self.model_dump(mode="json")
+
+
+#: The parts of :class:`ControllerSettings` that are groups of fields.
+SETTINGS_PARTS = {"design": DesignSettings, "grbf": GrbfSettings, "rbf": RbfSettings}
+DEFAULTS = ControllerSettings()
+
+
+def validation_message(exc: ValidationError) -> tuple[str, str]:
+    """(dotted location, message) of the first error of ``exc``, for one-line errors."""
+    err = exc.errors()[0]
+    loc = ".".join(str(part) for part in err["loc"])
+    msg = err["msg"].removeprefix("Value error, ")
+    if "input" in err and err["type"] != "missing" and not isinstance(err["input"], Mapping):
+        msg += f", got {err['input']!r}"
+    return loc, msg
+
+
+def settings_with(overrides: Mapping[str, Any], base: ControllerSettings = DEFAULTS
+                  ) -> ControllerSettings:
+    """``base`` with ``overrides`` applied and the result validated:
+    ``{"design": {...}, "grbf": {...}, "rbf": {...}, "input_scale": [...]}``.
+
+    Raises :class:`~nfc.errors.HyperParameterError` naming the setting.
+    """
+    merged = base.model_dump()
+    for part, values in overrides.items():
+        if isinstance(values, Mapping) and isinstance(merged.get(part), dict):
+            merged[part] = {**merged[part], **values}
+        else:
+            merged[part] = values
+    try:
+        return ControllerSettings.model_validate(merged)
+    except ValidationError as exc:
+        loc, msg = validation_message(exc)
+        raise HyperParameterError(f"controller setting {loc}: {msg}") from None

@@ -1,0 +1,368 @@
+"""The stepping driver: one JSBSim instance, one frame at a time.
+
+:class:`Simulation` loads an aircraft through its :class:`~nfc.plant.profile.AircraftProfile`,
+sets initial conditions, evaluates state derivatives (for trim and
+linearization), and steps at a fixed frame time, reading outputs and writing
+surface commands through bound property handles.
+
+Frame time.  The default is 1/100 s: the paper's tuning rule is discrete
+(Eq. 32) and a round frame rate keeps the CSV time column exact.  JSBSim's own
+default of 1/120 s can be chosen per profile or per run (``dt_s``); the
+aircraft's actuators and filters take the frame time when the model is
+loaded, so it is fixed for the life of a :class:`Simulation`.
+
+Timing.  ``step()`` runs one JSBSim frame: the commands written before it act
+(through the actuators) over the frame and the state is advanced to
+``time_s``.  Outputs are computed from the propagated state, so all of a
+row -- attitude, rates, angle of attack -- belong to the same instant (JSBSim's
+own ``aero/alpha-deg`` is computed before propagation and lags one frame).
+
+Units.  JSBSim works in feet, pounds and radians; conversion happens here,
+where values cross into Python, and nowhere else: angles [deg], rates
+[deg/s], speeds [m/s], lengths [m].
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import astuple, dataclass, fields, replace
+from pathlib import Path
+
+import jsbsim
+import numpy as np
+
+from . import jsbsim_log
+from ..errors import ConfigError, EnvelopeError, ProfileError
+from .profile import SURFACE_NAMES, AircraftProfile, load_profile
+
+FT_M = 0.3048
+DEFAULT_DT_S = 0.01
+
+#: Outputs of :meth:`Simulation.read`, in order (the profile's read-outs follow).
+OUTPUT_NAMES = ("time_s", "vt_mps", "alt_m", "north_m", "east_m", "alpha_deg", "beta_deg",
+                "mu_dot_dps", "phi_deg", "theta_deg", "psi_deg", "p_dps", "q_dps", "r_dps",
+                "elevator_deg", "aileron_deg", "rudder_deg", "throttle")
+
+
+@dataclass(frozen=True)
+class FlightState:
+    """Rigid-body state in the units nfc uses (angles [deg], rates [deg/s]).
+
+    The field order is the state order of :data:`STATE_NAMES`, used by trim
+    and linearization.
+    """
+
+    vt_mps: float
+    alpha_deg: float = 0.0
+    beta_deg: float = 0.0
+    phi_deg: float = 0.0
+    theta_deg: float = 0.0
+    psi_deg: float = 0.0
+    p_dps: float = 0.0
+    q_dps: float = 0.0
+    r_dps: float = 0.0
+    alt_m: float = 0.0
+
+    def as_array(self) -> np.ndarray:
+        return np.array(astuple(self), dtype=float)
+
+    @classmethod
+    def from_array(cls, x) -> "FlightState":
+        return cls(*(float(v) for v in x))
+
+    def replace(self, **changes) -> "FlightState":
+        return replace(self, **changes)
+
+    @property
+    def mu_dot_dps(self) -> float:
+        """Stability-axis roll rate p cos(alpha) + r sin(alpha), Eq. (43) [deg/s]."""
+        a = math.radians(self.alpha_deg)
+        return self.p_dps * math.cos(a) + self.r_dps * math.sin(a)
+
+
+STATE_NAMES = tuple(f.name for f in fields(FlightState))
+
+
+@dataclass(frozen=True)
+class Controls:
+    """Surface deflections [deg] and throttle [0..1]."""
+
+    elevator_deg: float = 0.0
+    aileron_deg: float = 0.0
+    rudder_deg: float = 0.0
+    throttle: float = 0.0
+
+    def as_array(self) -> np.ndarray:
+        return np.array(astuple(self), dtype=float)
+
+    @classmethod
+    def from_array(cls, u) -> "Controls":
+        return cls(*(float(v) for v in u))
+
+    def replace(self, **changes) -> "Controls":
+        return replace(self, **changes)
+
+
+CONTROL_NAMES = tuple(f.name for f in fields(Controls))
+
+
+class Simulation:
+    """One JSBSim aircraft driven frame by frame.
+
+    Parameters
+    ----------
+    aircraft
+        Profile name (``aircraft/<name>.yaml``), path, or :class:`AircraftProfile`.
+    dt_s
+        Frame time [s]; default 1/100 s.
+    """
+
+    def __init__(self, aircraft: str | Path | AircraftProfile, dt_s: float = DEFAULT_DT_S):
+        self.profile = aircraft if isinstance(aircraft, AircraftProfile) else load_profile(aircraft)
+        if not dt_s > 0:
+            raise ConfigError(f"dt_s must be positive, got {dt_s}")
+        self.dt_s = float(dt_s)
+        self.fdm = self._load()
+        self._pm = self.fdm.get_property_manager()
+        for name, value in self.profile.set_properties.items():
+            self.fdm[name] = value
+        self._bind()
+        self._origin = (0.0, 0.0, 1.0)
+        self.throttle = 0.0
+        #: Horizontal wind [north, east, down = 0] [m/s] at initialisation; the
+        #: airspeed, alpha and beta of a state are relative to the air.
+        self.wind_ned_mps = (0.0, 0.0, 0.0)
+
+    # ------------------------------------------------------------------ setup
+    def _load(self) -> jsbsim.FGFDMExec:
+        p = self.profile
+        model_xml = p.aircraft_dir / p.model / f"{p.model}.xml"
+        if not model_xml.is_file():
+            raise ProfileError(f"{p.source or p.name}: JSBSim model '{p.model}' not found "
+                               f"(no {model_xml})")
+        jsbsim.FGJSBBase().debug_lvl = 0  # no start-up banner on stdout
+        jsbsim_log.install()
+        fdm = jsbsim.FGFDMExec(str(Path(jsbsim.get_default_root_dir())))
+        fdm.set_debug_level(0)
+        fdm.set_dt(self.dt_s)  # before loading: components take the frame time at load
+        root = str(p.aircraft_dir)
+        engines = str(Path(jsbsim.get_default_root_dir()) / "engine")
+        # JSBSim also searches the aircraft's own Systems/ directory.
+        systems = str(Path(jsbsim.get_default_root_dir()) / "systems")
+        if not fdm.load_model_with_paths(p.model, root, engines, systems):
+            raise ProfileError(f"{p.source or p.name}: JSBSim could not load model '{p.model}'")
+        fdm.disable_output()  # a model's own <output> directives: nfc writes its own files
+        return fdm
+
+    def node(self, name: str):
+        """A bound handle to a JSBSim property (raises ProfileError if absent)."""
+        node = self._pm.get_node(name)
+        if node is None:
+            raise ProfileError(f"{self.profile.source or self.profile.name}: the model has no "
+                               f"property '{name}'")
+        return node
+
+    def _bind(self) -> None:
+        get = lambda name: self.node(name).get_double_value  # noqa: E731
+        s = self.profile.surfaces
+        self._cmd_set = tuple(self.node(s[n].command).set_double_value for n in SURFACE_NAMES)
+        self._cmd_conv = tuple(s[n].to_command for n in SURFACE_NAMES)
+        self._pos_get = tuple(get(s[n].position) for n in SURFACE_NAMES)
+        self._pos_conv = tuple(s[n].from_position for n in SURFACE_NAMES)
+        self._throttle_set = self.node(self.profile.throttle).set_double_value
+        self._uvw = tuple(get(f"velocities/{c}-fps") for c in "uvw")
+        self._wind = tuple(get(f"atmosphere/total-wind-{c}-fps") for c in ("north", "east", "down"))
+        self._pqr = tuple(get(f"velocities/{c}-rad_sec") for c in "pqr")
+        self._euler = tuple(get(f"attitude/{c}-rad") for c in ("phi", "theta", "psi"))
+        self._pos = (get("position/lat-geod-rad"), get("position/long-gc-rad"),
+                     get("position/h-sl-ft"), get("position/radius-to-vehicle-ft"))
+        self._time = get("simulation/sim-time-sec")
+        self._readouts = tuple((get(r.property), r.scale) for r in self.profile.readouts.values())
+        self._accel = tuple(get(f"accelerations/{c}dot-ft_sec2") for c in "uvw")
+        self._ang_accel = tuple(get(f"accelerations/{c}dot-rad_sec2") for c in "pqr")
+
+    @property
+    def output_names(self) -> tuple[str, ...]:
+        return OUTPUT_NAMES + tuple(self.profile.readouts)
+
+    @property
+    def time_s(self) -> float:
+        return self._time()
+
+    # ---------------------------------------------------------- conditions
+    def _set_ic(self, state: FlightState) -> None:
+        f = self.fdm
+        f["ic/lat-geod-deg"] = 0.0
+        f["ic/long-gc-deg"] = 0.0
+        f["ic/h-sl-ft"] = state.alt_m / FT_M
+        # JSBSim derives the initial wind from airspeed and ground velocity;
+        # set it first (horizontal: magnitude, direction it blows towards) so
+        # that the attitude and body-velocity setters below keep it.
+        wn, we, _ = (v / FT_M for v in self.wind_ned_mps)
+        f["ic/vw-mag-fps"] = math.hypot(wn, we)
+        f["ic/vw-dir-deg"] = math.degrees(math.atan2(we, wn))
+        f["ic/phi-deg"] = state.phi_deg
+        f["ic/theta-deg"] = state.theta_deg
+        f["ic/psi-true-deg"] = state.psi_deg
+        # Body velocities relative to the ground (air-relative plus wind) fix
+        # airspeed, alpha and beta exactly.
+        a, b = math.radians(state.alpha_deg), math.radians(state.beta_deg)
+        vt_fps = state.vt_mps / FT_M
+        wu, wv, ww = _ned_to_body(wn, we, 0.0, *(math.radians(x) for x in (
+            state.phi_deg, state.theta_deg, state.psi_deg)))
+        f["ic/u-fps"] = vt_fps * math.cos(a) * math.cos(b) + wu
+        f["ic/v-fps"] = vt_fps * math.sin(b) + wv
+        f["ic/w-fps"] = vt_fps * math.sin(a) * math.cos(b) + ww
+        f["ic/p-rad_sec"] = math.radians(state.p_dps)
+        f["ic/q-rad_sec"] = math.radians(state.q_dps)
+        f["ic/r-rad_sec"] = math.radians(state.r_dps)
+
+    def _apply(self, controls: Controls) -> None:
+        self.set_surfaces(controls.elevator_deg, controls.aileron_deg, controls.rudder_deg)
+        self.set_throttle(controls.throttle)
+
+    def _evaluate(self, state: FlightState, controls: Controls) -> None:
+        """Put the model at (state, controls) with every actuator, filter and the
+        engine in steady state, without advancing time."""
+        self._set_ic(state)
+        self._apply(controls)
+        self.fdm.set_trim_status(True)  # actuators pass their input through
+        try:
+            if not self.fdm.run_ic():
+                raise ProfileError(f"{self.profile.name}: JSBSim failed to initialise")
+            if self.profile.engine_steady_state:
+                self.fdm.get_propulsion().get_steady_state()
+                self.fdm.run_ic()
+        finally:
+            self.fdm.set_trim_status(False)
+
+    def _held_frame(self) -> None:
+        """Run the models once without advancing time or the state."""
+        self.fdm.suspend_integration()
+        try:
+            self.fdm.run()
+        finally:
+            self.fdm.resume_integration()
+
+    def derivatives(self, state: FlightState, controls: Controls) -> np.ndarray:
+        """Time derivative of ``state`` (order :data:`STATE_NAMES`, per second)
+        at ``controls``, with actuators, leading-edge flap and engine in
+        steady state.  The simulation is left at that state."""
+        self._evaluate(state, controls)
+        return self._state_derivative()
+
+    def body_accelerations(self) -> np.ndarray:
+        """[u', v', w' (m/s^2), p', q', r' (rad/s^2)] at the current evaluation."""
+        return np.array([g() * FT_M for g in self._accel] + [g() for g in self._ang_accel])
+
+    def _state_derivative(self) -> np.ndarray:
+        u, v, w = (g() for g in self._uvw)
+        du, dv, dw = (g() for g in self._accel)
+        p, q, r = (g() for g in self._pqr)
+        dp, dq, dr = (g() for g in self._ang_accel)
+        phi, theta, _ = (g() for g in self._euler)
+        vt2 = u * u + v * v + w * w
+        vt = math.sqrt(vt2)
+        uw2 = u * u + w * w
+        dvt = (u * du + v * dv + w * dw) / vt
+        dalpha = (u * dw - w * du) / uw2
+        dbeta = (dv * vt - v * dvt) / (vt * math.sqrt(uw2))
+        sp, cp, tt, ct = math.sin(phi), math.cos(phi), math.tan(theta), math.cos(theta)
+        dphi = p + tt * (q * sp + r * cp)
+        dtheta = q * cp - r * sp
+        dpsi = (q * sp + r * cp) / ct
+        dh = u * math.sin(theta) - v * sp * ct - w * cp * ct
+        d = math.degrees
+        return np.array([dvt * FT_M, d(dalpha), d(dbeta), d(dphi), d(dtheta), d(dpsi),
+                         d(dp), d(dq), d(dr), dh * FT_M])
+
+    def initialize(self, state: FlightState, controls: Controls) -> None:
+        """Start a run at ``state`` with ``controls`` in steady state, time 0."""
+        self._evaluate(state, controls)
+        # One held frame marks every actuator initialised at its input, so the
+        # first real frame starts from steady state instead of passing through.
+        self._held_frame()
+        self.fdm.set_sim_time(0.0)
+        lat, lon, _, radius = (g() for g in self._pos)
+        self._origin = (lat, lon, radius)
+
+    # ------------------------------------------------------------ stepping
+    def set_surfaces(self, elevator_deg: float, aileron_deg: float, rudder_deg: float) -> None:
+        """Write the three surface commands [deg]."""
+        s, c = self._cmd_set, self._cmd_conv
+        s[0](c[0](elevator_deg))
+        s[1](c[1](aileron_deg))
+        s[2](c[2](rudder_deg))
+
+    def surface_position_deg(self, surface: str) -> float:
+        """Current deflection of ``surface`` (elevator, aileron, rudder) [deg]."""
+        i = SURFACE_NAMES.index(surface)
+        return self._pos_conv[i](self._pos_get[i]())
+
+    def set_throttle(self, throttle: float) -> None:
+        self.throttle = float(throttle)
+        self._throttle_set(self.throttle)
+
+    def step(self) -> None:
+        """Advance one frame."""
+        self.fdm.run()
+
+    def read(self, out) -> None:
+        """Write the current outputs (order :attr:`output_names`) into ``out``."""
+        u, v, w = self._uvw[0](), self._uvw[1](), self._uvw[2]()
+        phi, theta, psi = self._euler[0](), self._euler[1](), self._euler[2]()
+        wn, we, wd = self._wind[0](), self._wind[1](), self._wind[2]()
+        if wn or we or wd:
+            u, v, w = _air_relative(u, v, w, wn, we, wd, phi, theta, psi)
+        p, q, r = self._pqr[0](), self._pqr[1](), self._pqr[2]()
+        lat, lon, h_ft = self._pos[0](), self._pos[1](), self._pos[2]()
+        lat0, lon0, radius = self._origin
+        vt = math.sqrt(u * u + v * v + w * w)
+        alpha = math.atan2(w, u)
+        beta = math.asin(v / vt) if vt > 0 else 0.0
+        d = 57.29577951308232
+        out[0] = self._time()
+        out[1] = vt * FT_M
+        out[2] = h_ft * FT_M
+        out[3] = (lat - lat0) * radius * FT_M
+        out[4] = (lon - lon0) * math.cos(lat0) * radius * FT_M
+        out[5] = alpha * d
+        out[6] = beta * d
+        out[7] = (p * math.cos(alpha) + r * math.sin(alpha)) * d
+        out[8] = phi * d
+        out[9] = theta * d
+        out[10] = psi * d
+        out[11] = p * d
+        out[12] = q * d
+        out[13] = r * d
+        out[14] = self._pos_conv[0](self._pos_get[0]())
+        out[15] = self._pos_conv[1](self._pos_get[1]())
+        out[16] = self._pos_conv[2](self._pos_get[2]())
+        out[17] = self.throttle
+        for i, (g, scale) in enumerate(self._readouts, 18):
+            out[i] = g() * scale
+
+    def check_envelope(self, alpha_deg: float, beta_deg: float, time_s: float) -> None:
+        """Raise :class:`EnvelopeError` if alpha or beta left the data's range."""
+        (alo, ahi), (blo, bhi) = self.profile.alpha_range_deg, self.profile.beta_range_deg
+        if not alo <= alpha_deg <= ahi:
+            raise EnvelopeError(f"t = {time_s:.2f} s: angle of attack {alpha_deg:.1f} deg left the "
+                                f"range of the aerodynamic data [{alo:g}, {ahi:g}] deg", time_s)
+        if not blo <= beta_deg <= bhi:
+            raise EnvelopeError(f"t = {time_s:.2f} s: sideslip {beta_deg:.1f} deg left the range "
+                                f"of the aerodynamic data [{blo:g}, {bhi:g}] deg", time_s)
+
+
+def _ned_to_body(n, e, d, phi, theta, psi):
+    """A NED vector in body axes (Euler angles [rad])."""
+    sf, cf = math.sin(phi), math.cos(phi)
+    st, ct = math.sin(theta), math.cos(theta)
+    ss, cs = math.sin(psi), math.cos(psi)
+    return (ct * cs * n + ct * ss * e - st * d,
+            (sf * st * cs - cf * ss) * n + (sf * st * ss + cf * cs) * e + sf * ct * d,
+            (cf * st * cs + sf * ss) * n + (cf * st * ss - sf * cs) * e + cf * ct * d)
+
+
+def _air_relative(u, v, w, wn, we, wd, phi, theta, psi):
+    """Body velocity relative to the air: ground velocity minus the wind in body axes."""
+    wu, wv, ww = _ned_to_body(wn, we, wd, phi, theta, psi)
+    return u - wu, v - wv, w - ww

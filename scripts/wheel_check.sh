@@ -1,0 +1,20 @@
+#!/usr/bin/env bash
+# Build the wheel, install it into a fresh venv, and run the shipped aircraft and
+# scenarios from a directory outside the checkout (nfc must not need the repository).
+set -euo pipefail
+python=${1:-python3}
+repo=$(cd "$(dirname "$0")/.." && pwd)
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+"$repo/.venv/bin/pip" wheel --quiet --no-deps --wheel-dir "$work/dist" "$repo"
+"$python" -m venv "$work/venv"
+"$work/venv/bin/pip" install --quiet "$work"/dist/nfc-*.whl
+cd "$work"
+nfc="$work/venv/bin/nfc"
+"$nfc" list
+"$nfc" trim --aircraft f16_tp1538 --vt-mps 152.4 --alt-m 1000 --json > trim.json
+"$nfc" run doublet --out run-doublet
+"$nfc" run stability_axis_roll --out run-roll --controller p
+"$nfc" reproduce --out results --no-plots
+test -s results/report.md && test -s results/grbf/timeseries.csv
+echo "wheel check passed: installed nfc ran trim, run and reproduce from $work"

@@ -1,0 +1,113 @@
+"""The paper's experiment end to end (issue 3), on a shortened maneuver.
+
+``tests/data/maneuvers/short_roll.yaml`` is the stability-axis roll compressed to
+10 s.  The test flies the four runs of :mod:`nfc.campaign.reproduce` and checks what the
+paper reports: the GRBFN tracks better than the proportional controller and the
+weights-only RBFN, with fewer units than the RBFN's 15, and nothing saturates.
+The full maneuver is what ``nfc reproduce`` (``make run``) flies.
+"""
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from nfc.cli import main
+from nfc.plots.plotting import render_paper_figures, render_run
+from nfc.campaign.reproduce import RUNS, run_all, targets, write_reproduction
+from nfc.config.scenario import load_scenario
+
+SHORT = Path(__file__).parents[1] / "data" / "maneuvers" / "short_roll.yaml"
+
+
+@pytest.fixture(scope="module")
+def reproduction():
+    return run_all(load_scenario(SHORT))
+
+
+@pytest.fixture(scope="module")
+def summaries(reproduction):
+    return {k: r.summary() for k, r in reproduction.results.items()}
+
+
+def test_all_four_runs_complete(summaries):
+    assert list(summaries) == list(RUNS)
+    assert all(s["complete"] and not s["diverged"] for s in summaries.values())
+
+
+def test_grbfn_beats_the_proportional_controller(summaries):
+    g, p = summaries["grbf"], summaries["p"]
+    assert g["alpha_rms_err_deg"] < p["alpha_rms_err_deg"]
+    assert g["mu_dot_rms_err_dps"] < 0.75 * p["mu_dot_rms_err_dps"]
+    assert g["beta_max_abs_deg"] < 0.5 * p["beta_max_abs_deg"]
+
+
+def test_grbfn_beats_the_weights_only_rbfn_with_fewer_units(summaries):
+    g, r = summaries["grbf"], summaries["rbf"]
+    assert g["mu_dot_rms_err_dps"] < r["mu_dot_rms_err_dps"]
+    assert g["beta_max_abs_deg"] < r["beta_max_abs_deg"]
+    assert r["neurons_final"] == 15
+    assert 0 < g["neurons_final"] < 15
+
+
+def test_grbfn_keeps_beta_within_one_degree_without_saturation(summaries):
+    g = summaries["grbf"]
+    assert g["beta_max_abs_deg"] < 1.0
+    for surface in ("elevator", "aileron", "rudder"):
+        assert g[f"{surface}_limit_frac"] == 0.0
+
+
+def test_the_linear_model_is_flown_better_than_the_nonlinear_one(summaries):
+    """Fig. 2: the P controller does well on the linearization, worse on JSBSim."""
+    lin, p = summaries["p_linear"], summaries["p"]
+    assert lin["mu_dot_rms_err_dps"] < p["mu_dot_rms_err_dps"]
+    assert lin["beta_max_abs_deg"] < p["beta_max_abs_deg"]
+
+
+def test_targets_are_judged_from_the_metrics(summaries):
+    met = {t: ok for t, _, ok in targets(summaries)}
+    assert met["GRBFN: beta within 1 deg throughout"] == (summaries["grbf"]["beta_max_abs_deg"] < 1)
+
+
+def test_runs_are_deterministic(reproduction):
+    again = run_all(load_scenario(SHORT), runs=("grbf",))
+    assert np.array_equal(again.results["grbf"].data, reproduction.results["grbf"].data)
+
+
+def test_network_parameters_stay_finite_and_bounded(reproduction):
+    data = reproduction.results["grbf"]
+    nn = data.to_frame()[["elevator_nn_deg", "aileron_nn_deg", "rudder_nn_deg"]].to_numpy()
+    assert np.all(np.isfinite(nn))
+    settings = reproduction.settings.grbf
+    h = data.info["neurons_final"]
+    # |g| <= sum_k |w_k| <= sqrt(h) ||W|| <= h N (Eq. 34 and Cauchy-Schwarz)
+    assert np.max(np.abs(nn)) <= h * settings.weight_bound + 1e-9
+
+
+def test_written_outputs(reproduction, tmp_path):
+    summaries = write_reproduction(reproduction, tmp_path, plot_run=render_run,
+                                   plot_figures=render_paper_figures)
+    combined = json.loads((tmp_path / "summary.json").read_text())
+    assert list(combined) == list(RUNS)
+    for key in RUNS:
+        frame = pd.read_csv(tmp_path / key / "timeseries.csv")
+        assert len(frame) == 1001 and frame["time_s"].iloc[0] == 0.0
+        assert combined[key] == json.loads((tmp_path / key / "summary.json").read_text())
+    for name in ("fig2_p_linear_vs_nonlinear.png", "fig3_rbfn_vs_grbfn.png",
+                 "fig4_controls_grbfn.png", "fig5_flight_path_grbfn.png", "neurons.png"):
+        assert (tmp_path / name).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    report = (tmp_path / "report.md").read_text()
+    assert "P + GRBFN" in report and f"{summaries['grbf']['beta_max_abs_deg']:.2f}" in report
+    design = json.loads((tmp_path / "design.json").read_text())
+    assert np.max(np.real([complex(*z) for z in design["design"]["closed_loop_eigenvalues"]])) < 0
+
+
+def test_bench_reports_the_documented_keys(capsys):
+    assert main(["bench", "--scenario", str(SHORT), "--repeat", "1", "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    for key in ("bare_s_per_sim_s", "p_s_per_sim_s", "grbf_s_per_sim_s", "p_ratio", "grbf_ratio"):
+        assert out[key] > 0
+    assert out["p_ratio"] == pytest.approx(out["p_s_per_sim_s"] / out["bare_s_per_sim_s"])

@@ -1,0 +1,228 @@
+"""Tests of nfc.campaign.sweep (and ``nfc sweep``): the same table from 1 worker, 2 workers and a Dask
+cluster; failed runs as rows; resuming flies only the missing runs; the outputs and plots.
+
+The sweep is tests/data/sweeps/tiny.yaml: 4 samples of a 3 s maneuver, 2 controllers.
+"""
+import json
+import re
+import shutil
+from pathlib import Path
+
+import pandas as pd
+import pytest
+
+from nfc.cli import main
+from nfc.errors import ConfigError
+from nfc.plots.sweepplots import render_sweep
+from nfc.campaign.sweep import (RESULTS_CSV, RESULTS_PARQUET, RUNS_DIR, SWEEP_JSON, prepare,
+                       results_table, run_sweep)
+from nfc.config.sweepfile import load_sweep
+
+DATA = Path(__file__).parents[1] / "data" / "sweeps"
+TINY = DATA / "tiny.yaml"
+MEASURED = "wall_time_s"  # the one column that is timed, not computed
+PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
+
+
+def computed(table: pd.DataFrame) -> pd.DataFrame:
+    return table.drop(columns=MEASURED)
+
+
+def copy_sweep(tmp_path, text_change=("", "")) -> Path:
+    """tiny.yaml in ``tmp_path`` (its base made absolute), with one text replacement."""
+    text = TINY.read_text(encoding="utf-8").replace("base: base.yaml",
+                                                    f"base: {DATA / 'base.yaml'}")
+    path = tmp_path / "tiny.yaml"
+    path.write_text(text.replace(*text_change), encoding="utf-8")
+    return path
+
+
+@pytest.fixture(scope="module")
+def plan():
+    return prepare(load_sweep(TINY))
+
+
+@pytest.fixture(scope="module")
+def serial(plan, tmp_path_factory):
+    """The sweep flown by one worker, with plots: (output directory, outcome)."""
+    out = tmp_path_factory.mktemp("serial")
+    return out, run_sweep(plan, out, workers=1, plot=render_sweep, quiet=True)
+
+
+def copy_of(serial, tmp_path) -> Path:
+    out = tmp_path / "copy"
+    shutil.copytree(serial[0], out)
+    return out
+
+
+# --------------------------------------------------------------------------
+# The table
+
+
+def test_plan_lists_sample_major_runs_with_stable_ids(plan):
+    assert [(r.sample.index, r.controller) for r in plan.runs] == [
+        (i, c) for i in range(4) for c in ("p", "grbf")]
+    assert all(re.fullmatch(rf"000{r.sample.index}-{r.controller}-[0-9a-f]{{12}}", r.run_id)
+               for r in plan.runs)
+    assert [r.run_id for r in prepare(load_sweep(TINY)).runs] == [r.run_id for r in plan.runs]
+    assert len(plan.designs) == 1
+
+
+def test_one_row_per_run_with_parameters_status_and_summary(serial):
+    table = serial[1].table
+    assert list(table.columns[:7]) == ["sample", "controller", "initial.vt_mps",
+                                       "faults[1].time_s", "status", "error", "success"]
+    assert {"beta_max_abs_deg", "alpha_rms_err_deg", "mu_dot_rms_err_dps", "neurons_final",
+            "frames", MEASURED} <= set(table.columns)
+    assert list(table["sample"]) == [0, 0, 1, 1, 2, 2, 3, 3]
+    assert list(table["controller"]) == ["p", "grbf"] * 4
+    assert list(table["status"]) == ["ok"] * 2 + ["incomplete"] * 2 + ["error"] * 4
+
+
+def test_a_run_that_cannot_be_trimmed_is_an_error_row(serial):
+    failed = serial[1].table[serial[1].table["initial.vt_mps"] == 40.0]
+    assert len(failed) == 4
+    assert failed["error"].str.startswith("TrimError: no level-flight trim of f16_tp1538 at "
+                                          "V_t = 40 m/s").all()
+    assert not failed["success"].any()
+    assert failed["beta_max_abs_deg"].isna().all()
+
+
+def test_a_run_that_departs_is_incomplete_with_its_stop_reason(serial):
+    departed = serial[1].table.query("sample == 1")
+    assert departed["error"].str.contains("left the range of the aerodynamic data").all()
+    assert (departed["complete"] == False).all()  # noqa: E712 - a column of objects
+    assert not departed["success"].any()
+
+
+def test_success_is_complete_and_within_the_thresholds(serial):
+    table = serial[1].table
+    flown = table.query("status == 'ok'")
+    assert list(flown["success"]) == list(flown["beta_max_abs_deg"] <= 1.0)
+    rows = json.loads(table.drop(columns="success").to_json(orient="records"))
+    strict = results_table(rows, {"beta_max_abs_deg": 0.0})
+    assert not strict["success"].any()
+
+
+def test_one_two_workers_and_dask_give_the_same_table(plan, serial, tmp_path):
+    from dask.distributed import LocalCluster
+
+    two = run_sweep(plan, tmp_path / "two", workers=2, quiet=True)
+    with LocalCluster(n_workers=2, threads_per_worker=1, dashboard_address=None) as cluster:
+        dask = run_sweep(plan, tmp_path / "dask", scheduler=cluster.scheduler_address,
+                         quiet=True)
+    reference = computed(serial[1].table)
+    pd.testing.assert_frame_equal(computed(two.table), reference, check_exact=True)
+    pd.testing.assert_frame_equal(computed(dask.table), reference, check_exact=True)
+    assert (two.flown, dask.flown) == (8, 8)
+
+
+# --------------------------------------------------------------------------
+# Resuming
+
+
+def test_resume_flies_only_the_missing_runs(plan, serial, tmp_path):
+    out = copy_of(serial, tmp_path)
+    files = sorted((out / RUNS_DIR).glob("*.json"))
+    for path in files[:3]:
+        path.unlink()
+    kept = {path: path.stat().st_mtime_ns for path in files[3:]}
+    outcome = run_sweep(plan, out, workers=1, quiet=True)
+    assert (outcome.flown, outcome.reused) == (3, 5)
+    assert {path: path.stat().st_mtime_ns for path in kept} == kept
+    pd.testing.assert_frame_equal(computed(outcome.table), computed(serial[1].table),
+                                  check_exact=True)
+    again = run_sweep(plan, out, quiet=True)
+    assert (again.flown, again.reused) == (0, 8)
+    pd.testing.assert_frame_equal(again.table, outcome.table, check_exact=True)
+
+
+def test_a_changed_sweep_reuses_only_the_unchanged_runs(serial, tmp_path):
+    out = copy_of(serial, tmp_path)
+    changed = prepare(load_sweep(copy_sweep(tmp_path, ("values: [150, 40]", "values: [150, 45]"))))
+    outcome = run_sweep(changed, out, workers=1, quiet=True)
+    assert (outcome.flown, outcome.reused) == (4, 4)
+    assert list(outcome.table["initial.vt_mps"]) == [150.0] * 4 + [45.0] * 4
+    record = json.loads((out / SWEEP_JSON).read_text(encoding="utf-8"))
+    assert "values: [150, 45]" in record["text"] and len(record["sha256"]) == 64
+
+
+def test_a_directory_of_another_sweep_is_refused(serial, tmp_path):
+    out = copy_of(serial, tmp_path)
+    before = sorted(p.name for p in out.rglob("*"))
+    other = prepare(load_sweep(copy_sweep(tmp_path, ("name: tiny", "name: other"))))
+    with pytest.raises(ConfigError, match=r"holds the results of sweep 'tiny', not of 'other' "
+                                          r"\(.*tiny.yaml:4\)"):
+        run_sweep(other, out, quiet=True)
+    assert sorted(p.name for p in out.rglob("*")) == before
+
+
+# --------------------------------------------------------------------------
+# Outputs
+
+
+def test_parquet_and_csv_hold_the_table(serial):
+    out, outcome = serial
+    pd.testing.assert_frame_equal(pd.read_parquet(out / RESULTS_PARQUET), outcome.table,
+                                  check_exact=True, check_dtype=False)
+    csv = pd.read_csv(out / RESULTS_CSV)
+    assert list(csv.columns) == list(outcome.table.columns)
+    pd.testing.assert_series_equal(csv["beta_max_abs_deg"], outcome.table["beta_max_abs_deg"],
+                                   check_exact=True)
+    assert len(list((out / RUNS_DIR).glob("*.json"))) == 8
+
+
+def test_plots_are_written(serial):
+    out, outcome = serial
+    for name in ("metrics.png", "success_map.png"):
+        assert (out / name).read_bytes().startswith(PNG_MAGIC)
+        assert out / name in outcome.files
+
+
+def test_prepare_refuses_a_design_point_that_cannot_be_trimmed(tmp_path):
+    path = copy_sweep(tmp_path, ("  faults[1].time_s: {values: [10, 0.5]}",
+                                 "  design.vt_mps: {values: [20]}"))
+    with pytest.raises(ConfigError, match=rf"^{path}:9: sample 0, controller p: design point "
+                                          r"cannot be trimmed: no level-flight trim"):
+        prepare(load_sweep(path))
+
+
+def test_prepare_refuses_a_network_hyper_parameter_out_of_range(tmp_path):
+    path = copy_sweep(tmp_path, ("  faults[1].time_s: {values: [10, 0.5]}",
+                                 "  grbf.learning_rate: {values: [0.01, 0]}"))
+    with pytest.raises(ConfigError, match=rf"^{path}:9: sample 1, controller p: "
+                                          r"controller setting grbf.learning_rate: Input should be greater than 0, got 0.0$"):
+        prepare(load_sweep(path))
+
+
+# --------------------------------------------------------------------------
+# The command line
+
+
+def test_cli_sweep_writes_the_outputs_and_prints_a_summary(tmp_path, capsys):
+    out = tmp_path / "out"
+    code = main(["sweep", str(TINY), "--out", str(out), "--workers", "2", "--quiet",
+                 "--no-plots"])
+    stdout, stderr = capsys.readouterr()
+    assert code == 0, stderr
+    assert f"wrote {out / RESULTS_PARQUET}\nwrote {out / RESULTS_CSV}\n" in stdout
+    assert "tiny: 8 runs (8 flown now, 0 already in" in stdout
+    assert re.search(r"^p\s+4\s+\d\s", stdout, re.MULTILINE)
+    assert re.search(r"^grbf\s+4\s+\d\s", stdout, re.MULTILINE)
+    assert not (out / "metrics.png").exists()
+
+
+@pytest.mark.parametrize("args, fragment", [
+    (["sweep", str(DATA / "invalid" / "negative_speed.yaml"), "--out", "{out}"],
+     "negative_speed.yaml:6: sample 1: initial.vt_mps = -10: "),
+    (["sweep", str(TINY), "--out", "{out}", "--workers", "0"], "--workers must be >= 1, got 0"),
+    (["sweep", str(TINY), "--out", "{out}", "--workers", "2", "--scheduler", "tcp://x:1"],
+     "not allowed with argument"),
+])
+def test_cli_sweep_errors_are_one_line_and_exit_2(tmp_path, capsys, args, fragment):
+    out = tmp_path / "out"
+    code = main([a.replace("{out}", str(out)) for a in args])
+    stdout, stderr = capsys.readouterr()
+    assert code == 2 and stdout == ""
+    assert stderr.startswith("nfc: error: ") and stderr.count("\n") == 1 and fragment in stderr
+    assert not out.exists()

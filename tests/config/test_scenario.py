@@ -1,0 +1,212 @@
+"""Tests of nfc.config.scenario: the sample scenario files, every kind of error, trim resolution."""
+
+from pathlib import Path
+
+import pytest
+from error_cases import marked_line
+
+from nfc.control.commands import CommandProfile
+from nfc.errors import ScenarioError
+from nfc.config.scenario import (
+    TRIM,
+    InitialCondition,
+    ScenarioProfile,
+    load_scenario,
+    parse_scenario,
+)
+from nfc.io.yamlio import load_yaml
+
+from nfc.resources import SCENARIO_ROOT
+
+DATA = Path(__file__).parents[1] / "data" / "scenarios"
+VALID = DATA / "valid"
+INVALID = DATA / "invalid"
+
+
+# --------------------------------------------------------------------------
+# Valid files
+
+
+def test_doublet_parses():
+    scenario = load_scenario(VALID / "doublet.yaml")
+    assert scenario.name == "elevator-doublet"
+    assert scenario.description == "optional free text"
+    assert scenario.aircraft == "f16_tp1538"
+    assert scenario.initial == InitialCondition(vt_mps=152.4, alt_m=1000.0, psi_deg=0.0)
+    assert scenario.duration_s == 6.0
+    assert scenario.source == str(VALID / "doublet.yaml")
+    assert list(scenario.surfaces) == ["elevator_deg", "aileron_deg"]
+    assert scenario.surfaces["elevator_deg"] == ScenarioProfile(
+        "step", (0.0, 1.0, 1.5, 2.0), (0.0, -2.0, 2.0, 0.0)
+    )
+    assert scenario.surfaces["aileron_deg"] == ScenarioProfile(
+        "step", (0.0, 3.0, 3.5), (0.0, 5.0, 0.0)
+    )
+    assert list(scenario.commands) == ["alpha_deg", "beta_deg", "mu_dot_dps"]
+    assert scenario.commands["alpha_deg"] == ScenarioProfile(
+        "smooth", (0.0, 3.0, 16.0, 18.0), (TRIM, 30.0, 30.0, TRIM)
+    )
+    assert scenario.commands["beta_deg"] == ScenarioProfile.constant(0.0)
+    assert scenario.commands["mu_dot_dps"].values == (0.0, 0.0, 30.0, 30.0, 0.0)
+
+
+def test_open_loop_file_with_every_surface_and_optional_heading():
+    scenario = load_scenario(VALID / "open_loop.yaml")
+    assert scenario.initial == InitialCondition(vt_mps=150.0, alt_m=0.0, psi_deg=90.0)
+    assert scenario.duration_s == 10.0  # written 1e1
+    assert scenario.description == ""
+    assert list(scenario.surfaces) == ["elevator_deg", "aileron_deg", "rudder_deg"]
+    assert scenario.surfaces["rudder_deg"] == ScenarioProfile("smooth", (1.0, 2.0), (0.0, 3.0))
+    assert scenario.throttle.resolve() == CommandProfile.constant(0.1)
+    assert scenario.commands == {}
+
+
+def test_tracking_file_has_commands_only():
+    scenario = load_scenario(VALID / "tracking.yaml")
+    assert scenario.surfaces == {}
+    assert scenario.commands["beta_deg"] == ScenarioProfile.constant(TRIM)
+    assert scenario.commands["mu_dot_dps"] == ScenarioProfile.constant(0.0)
+    assert scenario.description.startswith("Hold the trimmed sideslip")
+
+
+def test_minimal_file_has_neither_surfaces_nor_commands():
+    scenario = load_scenario(VALID / "minimal.yaml")
+    assert (scenario.surfaces, scenario.commands) == ({}, {})
+    assert scenario.duration_s == 2.5
+
+
+def test_where_gives_the_line_of_each_top_level_key():
+    path = VALID / "doublet.yaml"
+    scenario = load_scenario(path)
+    assert scenario.where("aircraft") == f"{path}:4"
+    assert scenario.where("commands") == f"{path}:10"
+    assert scenario.where("nonexistent") == f"{path}:2"  # start of the scenario mapping
+
+
+def test_profiles_remember_where_they_were_written():
+    path = VALID / "doublet.yaml"
+    scenario = load_scenario(path)
+    assert scenario.surfaces["aileron_deg"].location == f"{path}:9"
+    assert scenario.commands["alpha_deg"].location == f"{path}:11"
+
+
+def test_parse_scenario_takes_an_already_loaded_mapping():
+    path = VALID / "minimal.yaml"
+    assert parse_scenario(load_yaml(path), path) == load_scenario(path)
+
+
+# --------------------------------------------------------------------------
+# Trim resolution and constants
+
+
+def test_trim_resolution_replaces_every_trim_value():
+    alpha = load_scenario(VALID / "doublet.yaml").commands["alpha_deg"]
+    assert alpha.uses_trim
+    resolved = alpha.resolve(trim_value=2.5)
+    assert resolved == CommandProfile("smooth", (0.0, 3.0, 16.0, 18.0), (2.5, 30.0, 30.0, 2.5))
+    assert [resolved.value(t_s) for t_s in (0.0, 10.0, 20.0)] == [2.5, 30.0, 2.5]
+
+
+def test_trim_constant_resolves_to_a_constant_profile():
+    beta = load_scenario(VALID / "tracking.yaml").commands["beta_deg"]
+    assert beta.resolve(-0.25) == CommandProfile.constant(-0.25)
+
+
+def test_plain_number_becomes_a_constant_profile():
+    elevator = load_scenario(VALID / "open_loop.yaml").surfaces["elevator_deg"]
+    assert not elevator.uses_trim
+    command = elevator.resolve()
+    assert command == CommandProfile.constant(-0.5)
+    assert command.value(0.0) == command.value(1e3) == -0.5
+
+
+def test_profile_without_trim_ignores_the_trim_value():
+    mu_dot = load_scenario(VALID / "doublet.yaml").commands["mu_dot_dps"]
+    assert mu_dot.resolve(7.0) == mu_dot.resolve()
+
+
+def test_resolving_trim_without_a_trim_value_is_an_error():
+    path = VALID / "doublet.yaml"
+    alpha = load_scenario(path).commands["alpha_deg"]
+    with pytest.raises(ScenarioError) as info:
+        alpha.resolve()
+    assert str(info.value) == f"{path}:11: profile uses 'trim' but no trim value was given"
+
+
+# --------------------------------------------------------------------------
+# Invalid files: each marks the line of its error with "# <- error"
+
+INVALID_CASES = {
+    "unknown_top_key.yaml": "unknown key 'durations_s' in scenario (expected one of: aircraft, commands, "
+    "controller, description, duration_s, faults, initial, name, surfaces, throttle)",
+    "missing_name.yaml": "missing key 'name' in scenario",
+    "unknown_initial_key.yaml": "unknown key 'gamma_deg' in initial (expected one of: alt_m, psi_deg, vt_mps)",
+    "missing_alt.yaml": "missing key 'alt_m' in initial",
+    "initial_not_mapping.yaml": "'initial' must be a mapping of keys, got 152.4",
+    "zero_speed.yaml": "'vt_mps' must be > 0, got 0",
+    "negative_altitude.yaml": "'alt_m' must be >= 0, got -5",
+    "bool_altitude.yaml": "'alt_m' must be a finite number, got true",
+    "negative_duration.yaml": "'duration_s' must be > 0, got -1",
+    "duration_string.yaml": "'duration_s' must be a finite number, got '6 s'",
+    "name_not_string.yaml": "'name' must be a string, got 42",
+    "unknown_surface.yaml": "unknown key 'flap_deg' in surfaces (expected one of: aileron_deg, elevator_deg, "
+    "rudder_deg)",
+    "unknown_command.yaml": "unknown key 'theta_deg' in commands (expected one of: alpha_deg, beta_deg, mu_dot_dps)",
+    "surfaces_not_mapping.yaml": "'surfaces' must be a mapping of keys, got ['elevator_deg']",
+    "channel_bad_value.yaml": "'alpha_deg' must be a number, 'trim' or a profile {interp: ..., points: ...}, got 'up'",
+    "trim_in_surfaces.yaml": "value of point 2 of 'elevator_deg' cannot be 'trim': surfaces are offsets "
+    "added to the trim settings",
+    "unknown_profile_key.yaml": "unknown key 'point' in profile 'elevator_deg' (expected one of: interp, points)",
+    "missing_points.yaml": "missing key 'points' in profile 'alpha_deg'",
+    "bad_interp.yaml": "'interp' must be one of: step, linear, smooth; got 'cubic'",
+    "empty_points.yaml": "'points' must have at least 1 item, got []",
+    "decreasing_times.yaml": "times of 'elevator_deg' must strictly increase, but point 3 at 1.5 s "
+    "is not after point 2 at 2 s",
+    "equal_times.yaml": "times of 'mu_dot_dps' must strictly increase, but point 3 at 2 s is not after point 2 at 2 s",
+    "point_not_pair.yaml": "point 2 of 'elevator_deg' [time_s, value] must be a list of exactly 2 items, got [1, 2, 3]",
+    "point_not_list.yaml": "point 1 of 'elevator_deg' [time_s, value] must be a list, got 0",
+    "point_time_not_number.yaml": "time of point 2 of 'aileron_deg' must be a finite number, got 'one'",
+    "point_negative_time.yaml": "time of point 1 of 'aileron_deg' must be >= 0, got -1",
+    "point_value_not_number.yaml": "value of point 2 of 'alpha_deg' must be a finite number, got 'thirty'",
+    "duplicate_key.yaml": "duplicate key 'aircraft' (first defined at line 3)",
+    "syntax_error.yaml": "invalid YAML: mapping values are not allowed here",
+    "top_level_list.yaml": "the top level must be a mapping of keys, got [{'name': 'doublet', 'aircraft': 'f16_tp1538'}]",
+    "empty.yaml": "file is empty, expected a mapping of keys",
+}
+
+
+def test_every_invalid_file_has_a_case():
+    assert sorted(path.name for path in INVALID.glob("*.yaml")) == sorted(INVALID_CASES)
+
+
+@pytest.mark.parametrize("file_name", sorted(INVALID_CASES))
+def test_invalid_file_gives_located_one_line_message(file_name):
+    path = INVALID / file_name
+    with pytest.raises(ScenarioError) as info:
+        load_scenario(path)
+    assert str(info.value) == f"{path}:{marked_line(path)}: {INVALID_CASES[file_name]}"
+
+
+def test_missing_scenario_file_is_a_scenario_error(tmp_path):
+    with pytest.raises(ScenarioError, match="absent.yaml: cannot read file"):
+        load_scenario(tmp_path / "absent.yaml")
+
+
+def test_resolving_trim_of_a_profile_built_in_code_is_an_error():
+    with pytest.raises(ScenarioError) as info:
+        ScenarioProfile.constant(TRIM).resolve()
+    assert str(info.value) == "profile uses 'trim' but no trim value was given"
+
+
+def test_issue7_reading_a_scenario_imports_no_jsbsim_or_numba():
+    """The config layer reads files without loading the simulation or the compiler."""
+    import subprocess
+    import sys
+
+    code = ("import sys, nfc.config.scenario as s, nfc.config.sweepfile\n"
+            "s.load_scenario(sys.argv[1])\n"
+            "print(sorted(m for m in ('jsbsim', 'numba', 'scipy', 'matplotlib') "
+            "if m in sys.modules))")
+    out = subprocess.run([sys.executable, "-c", code, str(SCENARIO_ROOT / "stability_axis_roll.yaml")],
+                         capture_output=True, text=True, check=True).stdout
+    assert out.strip() == "[]"

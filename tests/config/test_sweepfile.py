@@ -1,0 +1,268 @@
+"""Tests of nfc.config.sweepfile: expansion of grid and random sweeps, every refusal with its line,
+and faults the aircraft cannot take refused before anything flies."""
+import random
+from pathlib import Path
+
+import numpy as np
+import pytest
+from error_cases import marked_line
+
+from nfc.errors import ConfigError
+from nfc.control.settings import settings_with
+from nfc.plant.faults import Fault, check
+from nfc.plant.profile import load_profile
+from nfc.config.scenario import TRIM, InitialCondition
+from nfc.campaign.sweep import prepare
+from nfc.config.sweepfile import DEFAULT_SUCCESS, load_sweep
+
+ROOT = Path(__file__).resolve().parents[2]
+DATA = Path(__file__).parents[1] / "data" / "sweeps"
+BASE = DATA / "base.yaml"
+INVALID = DATA / "invalid"
+
+
+def write_sweep(tmp_path, body: str, name="sweep.yaml") -> Path:
+    """A sweep file in ``tmp_path`` over tests/data/sweeps/base.yaml unless ``body`` has a base."""
+    path = tmp_path / name
+    head = "" if "base:" in body else f"base: {BASE}\n"
+    path.write_text(f"name: test\n{head}{body}", encoding="utf-8")
+    return path
+
+
+# --------------------------------------------------------------------------
+# Valid files
+
+
+def test_grid_is_the_cartesian_product_in_file_order():
+    sweep = load_sweep(DATA / "grid.yaml")
+    assert sweep.name == "grid-test"
+    assert sweep.controllers == ("p", "grbf")
+    assert [p.path for p in sweep.parameters] == [
+        "faults[0].scale", "faults[1].delta_b[1][1]", "commands.alpha_deg.scale",
+        "initial.psi_deg", "grbf.learning_rate", "grbf.max_neurons", "input_scale[2]"]
+    pairs = [(s.values["faults[0].scale"], s.values["faults[1].delta_b[1][1]"])
+             for s in sweep.samples]
+    assert pairs == [(1.0, -0.3), (1.0, 0.0), (1.0, 0.3), (0.5, -0.3), (0.5, 0.0), (0.5, 0.3)]
+    assert [s.index for s in sweep.samples] == list(range(6))
+
+
+def test_grid_values_reach_the_scenario():
+    sample = load_sweep(DATA / "grid.yaml").samples[5]
+    scenario = sample.scenario
+    elevator, mixing = scenario.faults
+    assert (elevator.kind, elevator.scale, elevator.time_s) == ("effectiveness", 0.5, 1.0)
+    assert mixing.kind == "mixing"
+    assert mixing.delta_b == ((0.0, 0.0, 0.0), (0.0, 0.3, 0.0), (0.0, 0.0, 0.0))
+    assert scenario.initial == InitialCondition(vt_mps=150.0, alt_m=1000.0, psi_deg=90.0)
+
+
+def test_command_scale_multiplies_the_numbers_and_keeps_trim():
+    scenario = load_sweep(DATA / "grid.yaml").samples[0].scenario
+    assert scenario.commands["alpha_deg"].values == (TRIM, 8.0, TRIM)  # [trim, 10, trim] x 0.8
+    assert scenario.commands["mu_dot_dps"].values == (0.0, 20.0)  # not swept
+
+
+def test_settings_parameters_go_into_the_controller_block():
+    scenario = load_sweep(DATA / "grid.yaml").samples[0].scenario
+    settings = settings_with(scenario.controller)
+    assert settings.grbf.learning_rate == 0.01
+    assert settings.grbf.max_neurons == 20 and isinstance(settings.grbf.max_neurons, int)
+    assert settings.input_scale == (30.0, 10.0, 45.0, 15.0, 10.0, 30.0)
+    assert settings.design == settings_with({}).design
+
+
+def test_faults_remember_their_own_file():
+    elevator, mixing = load_sweep(DATA / "grid.yaml").samples[0].scenario.faults
+    assert elevator.where == f"{BASE}:12"
+    assert mixing.where == f"{DATA / 'grid.yaml'}:6"
+
+
+def test_success_thresholds_and_their_default():
+    assert load_sweep(DATA / "grid.yaml").success == {"beta_max_abs_deg": 0.5,
+                                                      "alpha_rms_err_deg": 2.0}
+    assert load_sweep(DATA / "random.yaml").success == DEFAULT_SUCCESS == {"beta_max_abs_deg": 1.0}
+
+
+def test_range_with_steps_is_a_linspace(tmp_path):
+    path = write_sweep(tmp_path, "controllers: [p]\nparameters:\n"
+                                 "  initial.vt_mps: {range: [130, 170], steps: 5}\n"
+                                 "  initial.alt_m: {range: [1000, 2000], steps: 1}\n")
+    samples = load_sweep(path).samples
+    assert [s.values["initial.vt_mps"] for s in samples] == list(np.linspace(130, 170, 5))
+    assert {s.scenario.initial.alt_m for s in samples} == {1000.0}
+
+
+def test_random_sampling_is_seeded_and_reproducible():
+    sweep = load_sweep(DATA / "random.yaml")
+    rng = random.Random(8)  # each sample draws the parameters in file order
+    expected = [(rng.uniform(0.5, 2.0), rng.choice((140.0, 150.0, 160.0))) for _ in range(20)]
+    drawn = [(s.values["faults[0].time_s"], s.values["initial.vt_mps"]) for s in sweep.samples]
+    assert drawn == expected
+    assert [s.scenario.faults[0].time_s for s in sweep.samples] == [t for t, _ in expected]
+    assert load_sweep(DATA / "random.yaml").samples == sweep.samples
+
+
+def test_another_seed_draws_other_samples(tmp_path):
+    text = (DATA / "random.yaml").read_text(encoding="utf-8").replace("seed: 8", "seed: 9")
+    path = tmp_path / "random.yaml"
+    path.write_text(text.replace("base: base.yaml", f"base: {BASE}"), encoding="utf-8")
+    values = [s.values for s in load_sweep(path).samples]
+    assert values != [s.values for s in load_sweep(DATA / "random.yaml").samples]
+
+
+def test_a_fault_key_left_at_its_default_can_be_swept(tmp_path):
+    path = write_sweep(tmp_path, "controllers: [p]\nfaults:\n  - {type: wind, north_mps: 5}\n"
+                                 "parameters:\n  faults[1].time_s: {values: [2]}\n"
+                                 "  faults[1].east_mps: {values: [-3]}\n")
+    wind = load_sweep(path).samples[0].scenario.faults[1]
+    assert (wind.time_s, wind.wind_mps) == (2.0, (5.0, -3.0, 0.0))
+
+
+def test_the_base_is_relative_to_the_sweep_file(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    assert len(load_sweep(DATA / "grid.yaml").samples) == 6
+
+
+def test_the_sweep_remembers_its_text_and_lines():
+    path = DATA / "grid.yaml"
+    sweep = load_sweep(path)
+    assert sweep.text == path.read_text(encoding="utf-8")
+    assert sweep.where("parameters") == f"{path}:7"
+    assert sweep.parameters[1].where == f"{path}:9"
+
+
+# --------------------------------------------------------------------------
+# Refusals: each invalid file marks its line with "# <- error"
+
+BASE_SEEN = f"{INVALID}/../base.yaml"
+INVALID_CASES = {
+    "unknown_top_key.yaml": "unknown key 'parameter' in sweep (expected one of: base, "
+    "controllers, description, faults, name, parameters, sampling, success)",
+    "missing_base.yaml": "missing key 'base' in sweep",
+    "base_missing_file.yaml": f"base scenario: {INVALID}/../no_such_scenario.yaml: cannot "
+    "read file",
+    "unknown_controller.yaml": "controller 2 must be one of: p, rbf, grbf; got 'lqr'",
+    "controller_none.yaml": "controller 1 must be one of: p, rbf, grbf; got 'none'",
+    "duplicate_controller.yaml": "controller 'p' is listed twice",
+    "bad_sampling.yaml": "'sampling' must be 'grid' or {random: {samples: n, seed: s}}, "
+    "got 'latin-hypercube'",
+    "random_without_seed.yaml": "missing key 'seed' in random sampling",
+    "zero_samples.yaml": "'samples' must be >= 1, got 0",
+    "empty_parameters.yaml": "'parameters' must name at least one parameter",
+    "unknown_path_root.yaml": "parameter 'wind.speed_mps': unknown parameter (paths start with: "
+    "initial, duration_s, commands, faults, design, grbf, rbf, input_scale)",
+    "unknown_initial_field.yaml": "parameter 'initial.gamma_deg': expected initial.<field>, "
+    "field one of: vt_mps, alt_m, psi_deg",
+    "bad_path_syntax.yaml": "parameter 'faults[01].scale': is not a path like initial.vt_mps "
+    "or faults[0].scale",
+    "non_numeric_fault_target.yaml": "parameter 'faults[0].surface': the target is 'elevator', "
+    "not a number",
+    "fault_index_out_of_range.yaml": "parameter 'faults[2].north_mps': there is no fault 2: the "
+    "base scenario has 1 and the sweep file 1 (indices from 0)",
+    "fault_list_index_out_of_range.yaml": "parameter 'faults[1].delta_b[3][0]': there is no item "
+    "[3] in [[0, 0, 0], [0, 0, 0], [0, 0, 0]]",
+    "empty_values.yaml": "values of 'faults[0].scale' must have at least 1 item, got []",
+    "value_not_number.yaml": "value 2 of 'faults[0].scale' must be a finite number, got 'half'",
+    "zero_steps.yaml": "steps of 'initial.vt_mps' must be >= 1, got 0",
+    "fractional_steps.yaml": "steps of 'initial.vt_mps' must be an integer, got 2.5",
+    "range_reversed.yaml": "range of 'initial.vt_mps' must have low <= high, got [170, 130]",
+    "range_without_steps_under_grid.yaml": "parameter 'initial.vt_mps': a range needs steps "
+    "under grid sampling (a range alone is drawn uniformly, by random sampling)",
+    "steps_under_random.yaml": "parameter 'initial.vt_mps': steps are for grid sampling; "
+    "random sampling draws the range uniformly",
+    "values_and_range.yaml": "parameter 'initial.vt_mps' needs either values or range",
+    "unknown_spec_key.yaml": "unknown key 'value' in parameter 'initial.vt_mps' (expected one "
+    "of: range, steps, values)",
+    "trim_command_scale.yaml": "parameter 'commands.beta_deg.scale': command 'beta_deg' has no "
+    "numeric value to scale, only 'trim'",
+    "unknown_command_scale.yaml": "parameter 'commands.throttle.scale': expected "
+    "commands.<channel>.scale, channel one of the base scenario's commands: alpha_deg, "
+    "beta_deg, mu_dot_dps",
+    "design_list_field.yaml": "parameter 'design.Q': expected design.<field>, field one of the "
+    "numbers of DesignSettings: vt_mps, alt_m",
+    "unknown_grbf_field.yaml": "parameter 'grbf.learning_rates': expected grbf.<field>, field "
+    "one of the numbers of GrbfSettings: learning_rate, center_gain",
+    "input_scale_index.yaml": "parameter 'input_scale[6]': expected input_scale[<i>] with i < 6",
+    "input_scale_zero.yaml": "sample 1: input_scale[0] = 0: must be > 0: the network's inputs "
+    "are divided by it",
+    "negative_speed.yaml": f"sample 1: initial.vt_mps = -10: {BASE_SEEN}:5: 'vt_mps' must be > 0, "
+    "got -10.0",
+    "negative_fault_scale.yaml": f"sample 0: faults[0].scale = -0.5: {BASE_SEEN}:12: 'scale' "
+    "must be >= 0, got -0.5",
+    "integer_setting.yaml": "sample 0: grbf.max_neurons = 10.5: ",
+    "unknown_fault_key.yaml": f"sample 0: faults[0].lag_radps = 5: {BASE_SEEN}:12: unknown key "
+    "'lag_radps' in effectiveness fault (expected one of: scale, surface, time_s, type)",
+    "bad_sweep_fault.yaml": "'surface' must be one of: elevator, aileron, rudder; got 'flap'",
+    "unknown_success_metric.yaml": "unknown key 'beta_rms_deg' in success (expected one of: "
+    "aileron_limit_frac,",
+}
+
+
+def test_every_invalid_file_has_a_case():
+    assert sorted(path.name for path in INVALID.glob("*.yaml")) == sorted(INVALID_CASES)
+
+
+@pytest.mark.parametrize("file_name", sorted(INVALID_CASES))
+def test_invalid_sweep_gives_a_located_one_line_message(file_name):
+    path = INVALID / file_name
+    with pytest.raises(ConfigError) as info:
+        load_sweep(path)
+    message = str(info.value)
+    assert "\n" not in message
+    assert message.startswith(f"{path}:{marked_line(path)}: {INVALID_CASES[file_name]}"), message
+
+
+def test_integer_setting_message_comes_from_the_scenario_reader():
+    with pytest.raises(ConfigError, match="max_neurons must be an integer, got 10.5$"):
+        load_sweep(INVALID / "integer_setting.yaml")
+
+
+def test_a_missing_sweep_file_is_a_config_error(tmp_path):
+    with pytest.raises(ConfigError, match="absent.yaml: cannot read file"):
+        load_sweep(tmp_path / "absent.yaml")
+
+
+# --------------------------------------------------------------------------
+# Faults against the aircraft, before anything flies
+
+
+def profile_without_hooks(tmp_path, hooks: str = "") -> Path:
+    """The f16_tp1538 profile without its fault hooks (or with ``hooks`` instead)."""
+    text = (ROOT / "aircraft" / "f16_tp1538.yaml").read_text(encoding="utf-8")
+    text = text[:text.index("fault_hooks:")].replace("aircraft_dir: .",
+                                                     f"aircraft_dir: {ROOT / 'aircraft'}")
+    path = tmp_path / "f16_no_hooks.yaml"
+    path.write_text(text + hooks, encoding="utf-8")
+    return path
+
+
+def sweep_on(tmp_path, profile: Path) -> Path:
+    base = BASE.read_text(encoding="utf-8").replace("aircraft: f16_tp1538", f"aircraft: {profile}")
+    (tmp_path / "base.yaml").write_text(base, encoding="utf-8")
+    return write_sweep(tmp_path, "base: base.yaml\ncontrollers: [p]\nparameters:\n"
+                                 "  faults[0].scale: {values: [0.5, 0.3]}\n")
+
+
+def test_a_fault_the_aircraft_has_no_hook_for_is_refused(tmp_path):
+    path = sweep_on(tmp_path, profile_without_hooks(tmp_path))
+    with pytest.raises(ConfigError) as info:
+        prepare(load_sweep(path))
+    assert str(info.value) == (
+        f"{path}:2: sample 0: {tmp_path / 'base.yaml'}:12: aircraft f16_tp1538 does not support "
+        "fault 'effectiveness' (its profile has no 'effectiveness' fault hook)")
+
+
+def test_a_fault_property_the_model_lacks_is_refused(tmp_path):
+    hooks = "fault_hooks:\n  effectiveness: fcs/no-such/{to}-from-{from}\n"
+    path = sweep_on(tmp_path, profile_without_hooks(tmp_path, hooks))
+    with pytest.raises(ConfigError, match=rf"^{path}:2: sample 0: .*effectiveness elevator at "
+                                          r"1 s: .*the model has no property "
+                                          r"'fcs/no-such/elevator-from-elevator'"):
+        prepare(load_sweep(path))
+
+
+def test_check_refuses_the_fault_on_the_profile_without_hooks(tmp_path):
+    profile = load_profile(profile_without_hooks(tmp_path))
+    with pytest.raises(ConfigError, match="does not support fault 'stuck'"):
+        check([Fault("stuck", surface="rudder")], profile)
+    check([Fault("wind", wind_mps=(1.0, 0.0, 0.0))], profile)  # JSBSim's own: always there

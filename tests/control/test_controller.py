@@ -1,0 +1,351 @@
+"""Tests of nfc.control.controller: the error vector, the proportional controller, the
+neuro-flight-controller (Eq. 7, 10, 32 and the MRAN growth with the weight
+K_p e), and short closed-loop runs on the JSBSim F-16.
+
+The per-frame tests use a synthetic design (random K_p, B, P) and synthetic
+output rows, so every expectation is written here from the definitions in the
+module docstring of :mod:`nfc.control.controller`:
+
+    e = [alpha - alpha_d, beta - beta_d, mu_dot - mu_dot_d,
+         alpha' - alpha_d', beta' - beta_d']
+
+with backward-difference alpha', beta' (zero at frame 0, the trimmed start).
+"""
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import numpy as np
+import pytest
+from numpy.testing import assert_allclose
+
+from nfc.control.controller import (EXTRA_COLUMNS, MEASURED, NeuroFlightController,
+                            ProportionalController, build_reference)
+from nfc.control.design import ProportionalDesign
+from nfc.control.factory import design_for, make_controller
+from nfc.control.settings import ControllerSettings, settings_with
+from nfc.control.rbf import FixedRBFN, GrowingRBFN
+from nfc.campaign.runner import run_scenario
+from nfc.config.scenario import load_scenario
+from nfc.plant.sim import Simulation
+
+DT = 0.01
+SCALE = (30.0, 10.0, 30.0, 15.0, 10.0, 30.0)
+IDX = [5, 1, 7]  # positions of alpha, beta, mu_dot in the synthetic output rows
+N_ROW = 9
+
+
+def synthetic_design(seed=0):
+    rng = np.random.default_rng(seed)
+    A = rng.normal(size=(5, 5))
+    B = rng.normal(size=(5, 3))
+    K = rng.normal(size=(3, 5))
+    M = rng.normal(size=(5, 5))
+    P = M @ M.T + 5 * np.eye(5)
+    return ProportionalDesign(A, B, K, P, (1.0,) * 5, (1.0,) * 3, (1.0,) * 5)
+
+
+def synthetic_run(n, seed=1):
+    """Output rows, commands and their rates, and the trimmed tracked values."""
+    rng = np.random.default_rng(seed)
+    rows = rng.normal(size=(n, N_ROW))
+    tracked0 = np.array([rows[0, IDX[0]], rows[0, IDX[1]], 0.0])
+    # smooth measured alpha, beta, mu_dot around the trim
+    t = np.arange(n) * DT
+    rows[:, IDX[0]] = tracked0[0] + 3.0 * np.sin(2.0 * t) + 0.05 * rng.normal(size=n)
+    rows[:, IDX[1]] = tracked0[1] + 0.5 * np.sin(3.0 * t) + 0.05 * rng.normal(size=n)
+    rows[:, IDX[2]] = 10.0 * np.sin(1.5 * t) + 0.5 * rng.normal(size=n)
+    rows[0, IDX[0]], rows[0, IDX[1]], rows[0, IDX[2]] = tracked0[0], tracked0[1], 0.3
+    tracked = tracked0 + np.column_stack([4.0 * t, 0.2 * np.sin(t), 15.0 * t])
+    rates = np.column_stack([np.full(n, 4.0), 0.2 * np.cos(t), np.full(n, 15.0)])
+    return rows, tracked, rates, tracked0
+
+
+def expected_errors(rows, tracked, rates):
+    """e(k) for every frame, from the definition."""
+    alpha, beta, mu_dot = rows[:, IDX[0]], rows[:, IDX[1]], rows[:, IDX[2]]
+    alpha_rate = np.r_[0.0, np.diff(alpha) / DT]
+    beta_rate = np.r_[0.0, np.diff(beta) / DT]
+    return np.column_stack([alpha - tracked[:, 0], beta - tracked[:, 1], mu_dot - tracked[:, 2],
+                            alpha_rate - rates[:, 0], beta_rate - rates[:, 1]])
+
+
+def gaussian_output(zeta, centers, widths, weights):
+    """Eq. (10)."""
+    g = np.zeros(weights.shape[1])
+    for k in range(len(widths)):
+        g += weights[k] * math.exp(-float(np.sum((zeta - centers[k]) ** 2)) / widths[k] ** 2)
+    return g
+
+
+def gaussian_gradient(zeta, centers, widths, weights):
+    """Eq. (33): d g / d chi, rows in the order [w_k, mu_k, sigma_k] per unit."""
+    rows = []
+    for k in range(len(widths)):
+        diff = zeta - centers[k]
+        d2 = float(diff @ diff)
+        phi = math.exp(-d2 / widths[k] ** 2)
+        rows.extend(phi * np.eye(weights.shape[1]))
+        rows.extend(phi * 2.0 * np.outer(diff, weights[k]) / widths[k] ** 2)
+        rows.append(phi * 2.0 * weights[k] * d2 / widths[k] ** 3)
+    return np.array(rows)
+
+
+def chi(net):
+    return np.concatenate([np.r_[net.weights_[k], net.centers_[k], net.widths_[k]]
+                           for k in range(net.n_neurons_)])
+
+
+# --------------------------------------------------------------------------
+# Reference and proportional controller
+
+
+def test_build_reference():
+    rows, tracked, rates, tracked0 = synthetic_run(20)
+    ref = build_reference(tracked, rates, tracked0, DT, SCALE)
+    assert_allclose(ref.tracked, tracked)
+    assert_allclose(ref.rates, rates)
+    assert ref.dt_s == DT
+    assert ref.zeta.shape == (20, 6)
+    for k in (0, 7, 19):
+        expected = np.r_[tracked[k] - tracked0, rates[k]] / np.array(SCALE)
+        assert_allclose(ref.zeta[k], expected, rtol=1e-14)
+
+
+def test_proportional_controller_u_is_u0_plus_K_e():
+    n = 60
+    design = synthetic_design(2)
+    rows, tracked, rates, tracked0 = synthetic_run(n, 3)
+    u0 = np.array([-1.5, 0.2, -0.4, 0.7])  # trim controls; the throttle is not used
+    ctrl = ProportionalController(design, SCALE)
+    ctrl.start(build_reference(tracked, rates, tracked0, DT, SCALE), u0, IDX)
+    E = expected_errors(rows, tracked, rates)
+    # frame 0: measured rates are zero
+    assert_allclose(E[0, 3], -rates[0, 0])
+    assert_allclose(E[0, 4], -rates[0, 1])
+    for k in range(n):
+        u = ctrl.command(k, rows[k]).copy()
+        expected = u0[:3] + design.K @ E[k]
+        assert_allclose(u, expected, rtol=1e-10, atol=1e-10)
+        extra = ctrl.extra
+        assert len(extra) == len(EXTRA_COLUMNS)
+        assert_allclose(extra[:3], expected, rtol=1e-10, atol=1e-10)
+        assert np.all(extra[3:] == 0.0)
+    assert ctrl.summary() == {"neurons_final": 0}
+
+
+def test_proportional_controller_restart_forgets_the_previous_frame():
+    design = synthetic_design(4)
+    rows, tracked, rates, tracked0 = synthetic_run(10, 5)
+    ref = build_reference(tracked, rates, tracked0, DT, SCALE)
+    ctrl = ProportionalController(design, SCALE)
+    ctrl.start(ref, np.zeros(4), IDX)
+    first = [ctrl.command(k, rows[k]).copy() for k in range(10)]
+    ctrl.start(ref, np.zeros(4), IDX)
+    second = [ctrl.command(k, rows[k]).copy() for k in range(10)]
+    assert np.array_equal(np.array(first), np.array(second))
+
+
+def test_measured_names():
+    assert MEASURED == ("alpha_deg", "beta_deg", "mu_dot_dps")
+
+
+# --------------------------------------------------------------------------
+# Neuro-flight-controller
+
+
+def test_nfc_growth_weight_and_output():
+    """Every frame grows (thresholds zero, inputs far apart): the new unit sits
+    at zeta(k) with weight growth_gain * K e(k); u = u0 + u_nn + K e with u_nn
+    computed before the new unit."""
+    n, gain = 6, 0.4
+    design = synthetic_design(6)
+    rows, tracked, rates, tracked0 = synthetic_run(n, 7)
+    tracked = tracked + np.arange(n)[:, None] * 3.0  # zeta 0.1..0.3 apart per frame
+    # weight_bound out of reach: the bound's projection is tested in test_rbf.py
+    net = GrowingRBFN(learning_rate=0.01, error_threshold=0.0, distance_threshold=0.0,
+                      rms_threshold=0.0, initial_width=0.7, overlap=0.9, max_neurons=50,
+                      weight_bound=1e9)
+    ctrl = NeuroFlightController(design, net, "grbf", SCALE, growth_gain=gain)
+    u0 = np.array([1.0, -2.0, 0.5, 0.9])
+    ctrl.start(build_reference(tracked, rates, tracked0, DT, SCALE), u0, IDX)
+    assert net.n_neurons_ == 0 and net.n_inputs_ == 6 and net.n_outputs_ == 3
+    E = expected_errors(rows, tracked, rates)
+    zetas = np.hstack([tracked - tracked0, rates]) / np.array(SCALE)
+    for k in range(n):
+        c, s, w = net.centers_.copy(), net.widths_.copy(), net.weights_.copy()
+        u_nn = gaussian_output(zetas[k], c, s, w)
+        u = ctrl.command(k, rows[k]).copy()
+        fb = design.K @ E[k]
+        assert_allclose(u, u0[:3] + u_nn + fb, rtol=1e-10, atol=1e-10)
+        assert_allclose(ctrl.extra[3:6], u_nn, rtol=1e-10, atol=1e-12)
+        assert ctrl.extra[6] == k + 1
+        assert net.n_neurons_ == k + 1
+        assert_allclose(net.centers_[k], zetas[k], rtol=1e-14)
+        assert_allclose(net.weights_[k], gain * fb, rtol=1e-10, atol=1e-12)
+        nearest = np.min(np.linalg.norm(c - zetas[k], axis=1)) if k else None
+        assert_allclose(net.widths_[k], 0.7 if k == 0 else 0.9 * nearest, rtol=1e-12)
+        # a growing frame does not tune the existing units
+        assert np.array_equal(net.weights_[:k], w)
+    assert u_nn.any()
+    assert ctrl.summary() == {"neurons_final": n}
+
+
+@pytest.mark.parametrize("gains", [(1.0, 1.0), (0.0, 0.0)])
+def test_nfc_learning_direction_is_BT_P_e(gains):
+    """After two units (max_neurons = 2 stops growth) every frame is one step of
+    Eq. (32) with s = B^T P e(k) and eta = learning_rate."""
+    n, eta = 40, 2e-4
+    design = synthetic_design(8)
+    rows, tracked, rates, tracked0 = synthetic_run(n, 9)
+    net = GrowingRBFN(learning_rate=eta, center_gain=gains[0], width_gain=gains[1],
+                      dead_zone=0.0, weight_bound=1e9, error_threshold=0.0,
+                      distance_threshold=0.0, rms_threshold=0.0, initial_width=0.5,
+                      overlap=100.0, min_width=1e-6, max_neurons=2)  # frames 0, 1 are close
+    ctrl = NeuroFlightController(design, net, "grbf", SCALE, growth_gain=0.1)
+    u0 = np.zeros(4)
+    ctrl.start(build_reference(tracked, rates, tracked0, DT, SCALE), u0, IDX)
+    E = expected_errors(rows, tracked, rates)
+    zetas = np.hstack([tracked - tracked0, rates]) / np.array(SCALE)
+    S = design.B.T @ design.P
+    p, d = 3, 6
+    rate = np.tile(np.r_[np.full(p, eta), np.full(d, eta * gains[0]), eta * gains[1]], 2)
+    moved = 0
+    for k in range(n):
+        if k < 2:
+            ctrl.command(k, rows[k])
+            continue
+        c, s, w = net.centers_.copy(), net.widths_.copy(), net.weights_.copy()
+        before = chi(net)
+        s_dir = S @ E[k]
+        u = ctrl.command(k, rows[k]).copy()
+        assert net.n_neurons_ == 2
+        assert_allclose(u, u0[:3] + gaussian_output(zetas[k], c, s, w) + design.K @ E[k],
+                        rtol=1e-10, atol=1e-10)
+        expected = before - rate * (gaussian_gradient(zetas[k], c, s, w) @ s_dir)
+        assert_allclose(chi(net), expected, rtol=1e-10, atol=1e-13)
+        moved += not np.array_equal(chi(net), before)
+    assert moved > n // 2
+    assert np.all(net.widths_ > 0.1)  # the width clamp never acted
+    if gains == (0.0, 0.0):
+        assert np.array_equal(net.centers_, zetas[:2])
+
+
+def test_nfc_with_fixed_network_tunes_weights_along_BT_P_e():
+    n, eta, width = 30, 0.01, 0.6
+    design = synthetic_design(10)
+    rows, tracked, rates, tracked0 = synthetic_run(n, 11)
+    zetas = np.hstack([tracked - tracked0, rates]) / np.array(SCALE)
+    centers = zetas[::6] + 0.05
+    net = FixedRBFN(centers=centers, width=width, learning_rate=eta)
+    ctrl = NeuroFlightController(design, net, "rbf", SCALE)
+    ctrl.start(build_reference(tracked, rates, tracked0, DT, SCALE), np.zeros(4), IDX)
+    E = expected_errors(rows, tracked, rates)
+    S = design.B.T @ design.P
+    for k in range(n):
+        w = net.weights_.copy()
+        phi = np.exp(-np.sum((zetas[k] - centers) ** 2, axis=1) / width ** 2)
+        u = ctrl.command(k, rows[k]).copy()
+        assert_allclose(u, phi @ w + design.K @ E[k], rtol=1e-10, atol=1e-10)
+        assert_allclose(net.weights_, w - eta * np.outer(phi, S @ E[k]), rtol=1e-10, atol=1e-12)
+        assert ctrl.extra[6] == len(centers)
+    assert np.array_equal(net.centers_, centers)
+
+
+def test_nfc_dead_zone_freezes_the_network():
+    design = synthetic_design(12)
+    rows, tracked, rates, tracked0 = synthetic_run(10, 13)
+    net = FixedRBFN(centers=np.zeros((3, 6)), width=5.0, learning_rate=0.1, dead_zone=1e9)
+    ctrl = NeuroFlightController(design, net, "rbf", SCALE)
+    ctrl.start(build_reference(tracked, rates, tracked0, DT, SCALE), np.zeros(4), IDX)
+    for k in range(10):
+        ctrl.command(k, rows[k])
+    assert np.array_equal(net.weights_, np.zeros((3, 3)))
+
+
+# --------------------------------------------------------------------------
+# Closed loop on the JSBSim F-16
+
+SCENARIO = """\
+name: short-pitch-up
+description: pitch up from trim to 12 deg by 2 s at full throttle
+aircraft: f16_tp1538
+initial: {vt_mps: 152.4, alt_m: 1000}
+duration_s: 4
+commands:
+  alpha_deg: {interp: smooth, points: [[0, trim], [2, 12]]}
+  beta_deg: 0
+  mu_dot_dps: 0
+throttle: {interp: linear, points: [[0, trim], [1, 1]]}
+"""
+
+
+@pytest.fixture(scope="module")
+def scenario(tmp_path_factory):
+    path = tmp_path_factory.mktemp("scenario") / "short.yaml"
+    path.write_text(SCENARIO)
+    return load_scenario(path)
+
+
+@pytest.fixture(scope="module")
+def default_design():
+    return design_for(Simulation("f16_tp1538"), ControllerSettings().design)
+
+
+LOW_THRESHOLDS = settings_with({"grbf": {"error_threshold": 0.2, "rms_threshold": 0.1,
+                                          "dead_zone": 0.05}})
+
+
+@pytest.mark.parametrize("name,settings", [("p", ControllerSettings()),
+                                           ("grbf", ControllerSettings()),
+                                           ("rbf", ControllerSettings()),
+                                           ("grbf", LOW_THRESHOLDS)],
+                         ids=["p", "grbf", "rbf", "grbf-growing"])
+def test_closed_loop_run(scenario, default_design, name, settings):
+    runs, controllers = [], []
+    for _ in range(2):
+        ctrl = make_controller(name, default_design, settings)
+        runs.append(run_scenario(scenario, ctrl))
+        controllers.append(ctrl)
+    r1, r2 = runs
+    assert r1.complete and r1.stop_reason is None, r1.stop_reason
+    assert r1.data.shape == (401, len(r1.columns))
+    assert r1.controller == name
+    assert np.array_equal(r1.data, r2.data)  # bit-identical
+    assert np.all(np.isfinite(r1.data))
+    t = r1.column("time_s")
+    assert_allclose(t, np.arange(401) * 0.01, atol=1e-9)
+    alpha, alpha_cmd = r1.column("alpha_deg"), r1.column("alpha_cmd_deg")
+    assert alpha_cmd[-1] == pytest.approx(12.0)
+    assert abs(alpha[-1] - 12.0) < 1.5  # tracks the pitch-up
+    # the logged command is the sum of its parts: u0 + u_nn + K e  => cmd - nn is the P part
+    cmd = np.column_stack([r1.column(c) for c in ("elevator_cmd_deg", "aileron_cmd_deg",
+                                                  "rudder_cmd_deg")])
+    nn = np.column_stack([r1.column(c) for c in ("elevator_nn_deg", "aileron_nn_deg",
+                                                 "rudder_nn_deg")])
+    u0 = r1.trim.controls.as_array()[:3]
+    assert_allclose(cmd[0] - nn[0], u0 + default_design.K @ _frame0_error(r1), atol=1e-9)
+    if name == "p":
+        assert np.all(nn == 0)
+    else:
+        net = controllers[0].network
+        for a in (net.centers_, net.widths_, net.weights_):
+            assert np.all(np.isfinite(a))
+        for a, b in zip((net.centers_, net.widths_, net.weights_),
+                        (controllers[1].network.centers_, controllers[1].network.widths_,
+                         controllers[1].network.weights_)):
+            assert np.array_equal(a, b)
+        assert r1.info["neurons_final"] == net.n_neurons_ == r1.column("neurons")[-1]
+        if settings is LOW_THRESHOLDS or name == "rbf":
+            assert net.n_neurons_ > 0 and np.any(net.weights_ != 0)
+            assert np.any(nn != 0)
+            bound = math.sqrt(net.n_neurons_) * settings.grbf.weight_bound
+            assert np.linalg.norm(net.weights_) <= bound * (1 + 1e-12)
+
+
+def _frame0_error(run):
+    """e(0): trimmed start, measured rates zero."""
+    a, b, m = (run.column(c)[0] for c in ("alpha_deg", "beta_deg", "mu_dot_dps"))
+    ac, bc, mc = (run.column(c)[0] for c in ("alpha_cmd_deg", "beta_cmd_deg", "mu_dot_cmd_dps"))
+    return np.array([a - ac, b - bc, m - mc, 0.0, 0.0])  # smooth command: zero rate at t = 0

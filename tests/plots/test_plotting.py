@@ -1,0 +1,104 @@
+"""Tests of nfc.plots.plotting on synthetic time histories (no simulation needed)."""
+import io
+import math
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+from matplotlib.figure import Figure
+from PIL import Image
+
+from nfc.plots import plotting
+from nfc.plots.plotting import DPI, PANEL_SIZE_IN, plot_run, render_run
+
+ROOT = Path(__file__).resolve().parents[2]
+OPEN_LOOP = ("time_s", "vt_mps", "alt_m", "north_m", "east_m", "alpha_deg", "beta_deg",
+             "mu_dot_dps", "phi_deg", "theta_deg", "psi_deg", "p_dps", "q_dps", "r_dps",
+             "elevator_deg", "aileron_deg", "rudder_deg", "throttle", "lef_deg")
+CLOSED_LOOP = OPEN_LOOP + ("alpha_cmd_deg", "beta_cmd_deg", "mu_dot_cmd_dps",
+                           "elevator_cmd_deg", "aileron_cmd_deg", "rudder_cmd_deg",
+                           "elevator_nn_deg", "aileron_nn_deg", "rudder_nn_deg", "neurons")
+LIMITS = {"elevator": (-25.0, 25.0), "aileron": (-20.0, 20.0), "rudder": (-30.0, 30.0)}
+
+
+def frame_of(columns, n=201):
+    time_s = np.linspace(0.0, 2.0, n)
+    data = {name: np.sin(time_s * (k + 1)) for k, name in enumerate(columns)}
+    data["time_s"] = time_s
+    if "neurons" in data:
+        data["neurons"] = np.floor(time_s * 3)
+    return pd.DataFrame(data)
+
+
+def summary_of(complete=True):
+    return {"scenario": "test-maneuver", "controller": "grbf", "complete": complete,
+            "stop_reason": None if complete else "t = 2.00 s: angle of attack 90.1 deg left "
+                                                 "the range"}
+
+
+def png_size(data: bytes):
+    assert data[:8] == b"\x89PNG\r\n\x1a\n"
+    return Image.open(io.BytesIO(data)).size
+
+
+def test_closed_loop_plot_has_every_panel():
+    # 12 panels in two columns: 6 rows; an incomplete run's last row lacks the controller's
+    frame = frame_of(CLOSED_LOOP)
+    frame.loc[frame.index[-1], ["elevator_cmd_deg", "elevator_nn_deg", "neurons"]] = np.nan
+    width, height = png_size(render_run(frame, summary_of(complete=False), LIMITS))
+    assert width == round(2 * PANEL_SIZE_IN[0] * DPI)
+    assert height == round((6 * PANEL_SIZE_IN[1] + 0.8) * DPI)
+
+
+def test_panels_of_absent_columns_are_left_out():
+    # open loop without the flap: 10 panels, 5 rows; a run stopped after its first frame
+    columns = tuple(c for c in OPEN_LOOP if c != "lef_deg")
+    _, height = png_size(render_run(frame_of(columns, n=2), summary_of()))
+    assert height == round((5 * PANEL_SIZE_IN[1] + 0.8) * DPI)
+
+
+def test_title_marks_an_incomplete_run():
+    assert "incomplete" not in plotting._title(summary_of())
+    title = plotting._title(summary_of(complete=False))
+    assert "test-maneuver" in title and "grbf" in title
+    assert "incomplete: t = 2.00 s" in title
+
+
+@pytest.mark.parametrize("peak_deg, shown", [(22.0, True), (2.0, False)])
+def test_limits_in_view_only_near_the_data(peak_deg, shown):
+    ax = Figure().add_subplot()
+    ax.plot([0.0, 1.0, 2.0], [0.0, peak_deg, -1.0])
+    plotting._draw_limits(ax, (-25.0, 25.0))
+    lo, hi = ax.get_ylim()
+    assert bool(lo <= -25.0 and hi >= 25.0) == shown
+    assert lo <= -1.0 and hi >= peak_deg
+    assert "limits [-25, 25] deg" in [line.get_label() for line in ax.get_lines()]
+
+
+def test_an_unlimited_side_is_not_drawn():
+    ax = Figure().add_subplot()
+    ax.plot([0.0, 1.0], [0.0, 1.0])
+    plotting._draw_limits(ax, (-math.inf, 2.0))
+    assert [line.get_ydata()[0] for line in ax.get_lines()[1:]] == [2.0]
+    assert ax.get_ylim()[0] > -1.0
+
+
+def test_plot_run_writes_a_png_whole_or_not_at_all(tmp_path):
+    plot_run(frame_of(OPEN_LOOP), summary_of(), tmp_path / "run.png", LIMITS)
+    assert png_size((tmp_path / "run.png").read_bytes())[0] > 0
+    with pytest.raises(KeyError):
+        plot_run(frame_of(OPEN_LOOP), {"complete": True}, tmp_path / "broken.png")
+    assert os.listdir(tmp_path) == ["run.png"]
+
+
+def test_library_does_not_import_plotting_or_matplotlib():
+    code = ("import sys, nfc.cli, nfc.io.output, nfc.campaign.runner, nfc.control.factory; "
+            "bad = [m for m in ('nfc.plots.plotting', 'matplotlib') if m in sys.modules]; "
+            "sys.exit(str(bad) if bad else 0)")
+    proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                          cwd=ROOT, timeout=60)
+    assert proc.returncode == 0, proc.stderr
