@@ -7,11 +7,16 @@ surface commands through bound property handles.
 
 Frame time.  The default is 1/100 s: the paper's tuning rule is discrete
 (Eq. 32) and a round frame rate keeps the CSV time column exact.  JSBSim's own
-default of 1/120 s can be chosen per profile or per run (``dt_s``); the
-aircraft's actuators and filters take the frame time when the model is
-loaded, so it is fixed for the life of a :class:`Simulation`.
+default of 1/120 s can be chosen per profile or per run (``dt_s``).
 
-Timing.  ``step()`` runs one JSBSim frame: the commands written before it act
+Sub-steps.  The controller's frame and JSBSim's integration step are
+separate: JSBSim integrates ``substeps`` steps of ``dt_s / substeps`` per
+frame, with the commands held over the frame (a zero-order hold, as a
+digital flight computer would).  The aircraft's actuators and filters take
+the integration step when the model is loaded, so both are fixed for the
+life of a :class:`Simulation`.
+
+Timing.  ``step()`` runs one frame: the commands written before it act
 (through the actuators) over the frame and the state is advanced to
 ``time_s``.  Outputs are computed from the propagated state, so all of a
 row -- attitude, rates, angle of attack -- belong to the same instant (JSBSim's
@@ -36,6 +41,8 @@ from .profile import SURFACE_NAMES, AircraftProfile, load_profile
 
 FT_M = 0.3048
 DEFAULT_DT_S = 0.01
+#: Most JSBSim integration steps per frame.
+MAX_SUBSTEPS = 64
 
 #: Outputs of :meth:`Simulation.read`, in order (the profile's read-outs follow).
 OUTPUT_NAMES = ("time_s", "vt_mps", "alt_m", "north_m", "east_m", "alpha_deg", "beta_deg",
@@ -113,14 +120,22 @@ class Simulation:
     aircraft
         Profile name (``aircraft/<name>.yaml``), path, or :class:`AircraftProfile`.
     dt_s
-        Frame time [s]; default 1/100 s.
+        Frame time [s] of the controller; default 1/100 s.
+    substeps
+        JSBSim integration steps per frame; the integration step is
+        ``dt_s / substeps``.
     """
 
-    def __init__(self, aircraft: str | Path | AircraftProfile, dt_s: float = DEFAULT_DT_S):
+    def __init__(self, aircraft: str | Path | AircraftProfile, dt_s: float = DEFAULT_DT_S,
+                 substeps: int = 1):
         self.profile = aircraft if isinstance(aircraft, AircraftProfile) else load_profile(aircraft)
         if not dt_s > 0:
             raise ConfigError(f"dt_s must be positive, got {dt_s}")
+        if not (isinstance(substeps, int) and 1 <= substeps <= MAX_SUBSTEPS):
+            raise ConfigError(f"substeps must be an integer from 1 to {MAX_SUBSTEPS}, "
+                              f"got {substeps!r}")
         self.dt_s = float(dt_s)
+        self.substeps = substeps
         self.fdm = self._load()
         self._pm = self.fdm.get_property_manager()
         for name, value in self.profile.set_properties.items():
@@ -143,7 +158,7 @@ class Simulation:
         jsbsim_log.install()
         fdm = jsbsim.FGFDMExec(str(Path(jsbsim.get_default_root_dir())))
         fdm.set_debug_level(0)
-        fdm.set_dt(self.dt_s)  # before loading: components take the frame time at load
+        fdm.set_dt(self.dt_s / self.substeps)  # before loading: components take it at load
         root = str(p.aircraft_dir)
         engines = str(Path(jsbsim.get_default_root_dir()) / "engine")
         # JSBSim also searches the aircraft's own Systems/ directory.
@@ -303,8 +318,10 @@ class Simulation:
         self._throttle_set(self.throttle)
 
     def step(self) -> None:
-        """Advance one frame."""
-        self.fdm.run()
+        """Advance one frame (:attr:`substeps` JSBSim steps)."""
+        run = self.fdm.run
+        for _ in range(self.substeps):
+            run()
 
     def read(self, out) -> None:
         """Write the current outputs (order :attr:`output_names`) into ``out``."""
