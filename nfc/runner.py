@@ -197,6 +197,8 @@ def _fly(scenario: Scenario, controller: Controller | None, sim: Simulation, lin
     loop_time_s = time.perf_counter() - loop_start
     name = controller.name if closed_loop else "none"
     info = controller.summary() if closed_loop else {"neurons_final": 0}
+    if not closed_loop:  # what was commanded (the time series has the positions only)
+        info["surface_cmd_deg"] = {s.removesuffix("_deg"): inputs[s][:len(data)] for s in SURFACES}
     info["loop_time_s"] = loop_time_s
     info["limits"] = {n: (s.limits_deg, s.rate_limit_dps) for n, s in sim.profile.surfaces.items()}
     return RunResult(scenario.name, scenario.aircraft, name + ("_linear" if linear else ""),

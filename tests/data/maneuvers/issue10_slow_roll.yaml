@@ -1,0 +1,14 @@
+# Issue 10: the GRBFN limit-cycles after a fast roll at low speed and high alpha.
+# The paper's stability-axis roll (scenarios/stability_axis_roll.yaml) from
+# 130 m/s, 1500 m: alpha to 25 deg by 3 s and held; from 5 s roll at 40 deg/s
+# (1 s rise, 3.5 s hold, 1 s arrest).  After the roll the GRBFN's aileron
+# command swings far past its +-20 deg stops to the end; P alone settles.
+name: issue10-slow-high-alpha-roll
+aircraft: f16_tp1538
+initial: {vt_mps: 130, alt_m: 1500}
+duration_s: 20
+throttle: {interp: linear, points: [[0, trim], [1, 1]]}   # full power
+commands:
+  alpha_deg: {interp: smooth, points: [[0, trim], [3, 25]]}
+  beta_deg: 0
+  mu_dot_dps: {interp: smooth, points: [[5, 0], [6, 40], [9.5, 40], [10.5, 0]]}
