@@ -35,7 +35,8 @@ every run.  :func:`run_sweep` flies the runs that ``DIR`` does not hold yet:
 The results, ``DIR/results.parquet`` and ``DIR/results.csv``, have one row per
 run in the order above: ``sample``, ``controller``, one column per parameter
 (named by its path), ``status`` (``ok``, ``incomplete`` or ``error``),
-``error``, ``success`` (complete and within the sweep's thresholds) and every
+``error``, ``success`` (complete and within the sweep's thresholds, e.g.
+``unstable: false``) and every
 key of the run's summary (:mod:`nfc.metrics`) that is not a nested value; a
 failed run leaves the summary columns empty.  The table is built from the run files, so it is
 the same however the runs were spread over workers, and whether they were
@@ -192,17 +193,21 @@ def results_table(rows: Sequence[Mapping], success: Mapping[str, float]) -> pd.D
     table = pd.DataFrame(list(rows))
     ok = table["status"] == "ok"
     for metric, bound in success.items():
-        # A metric no run has (every run failed) is no success.
-        ok &= (table[metric].astype(float) <= bound) if metric in table else False
+        # A metric no run has (every run failed) is no success; a flag (unstable)
+        # compares as 0/1, null as NaN (no success).
+        ok &= (table[metric].astype(float) <= float(bound)) if metric in table else False
     table.insert(table.columns.get_loc("error") + 1, "success", ok)
     return table
 
 
 def format_summary(table: pd.DataFrame) -> str:
-    """Per controller: runs, successes and the median of :data:`KEY_METRICS` over the
-    runs that have them."""
+    """Per controller: runs, successes, runs flagged unstable (:mod:`nfc.metrics`) and
+    the median of :data:`KEY_METRICS` over the runs that have them."""
     groups = table.groupby("controller", sort=False)
     summary = pd.DataFrame({"runs": groups.size(), "successes": groups["success"].sum()})
+    if "unstable" in table:
+        summary["unstable"] = (table["unstable"] == True).groupby(  # noqa: E712 - objects
+            table["controller"], sort=False).sum()
     for metric in KEY_METRICS:
         if metric in table:
             summary[f"median {metric}"] = table[metric].astype(float).groupby(

@@ -19,6 +19,7 @@ unknown keys are errors)::
       initial.vt_mps: {range: [130, 170], steps: 3}
     success:                               # optional, upper bounds on summary metrics
       beta_max_abs_deg: 1.0                #   (the default)
+      unstable: false                      #   optional: no limit cycle, not on a stop
 
 ``faults`` has the syntax of a scenario's ``faults`` block (:mod:`nfc.scenario`,
 :mod:`nfc.faults`).
@@ -65,8 +66,11 @@ choice, ``range``: a seeded uniform), so a file always gives the same samples.
 
 ``success`` maps summary metrics (:data:`THRESHOLD_METRICS`, see
 :mod:`nfc.metrics`) to upper bounds: a run is a success if it is complete and
-each of these metrics is at most its bound.  The block replaces the default
-``{beta_max_abs_deg: 1.0}``.
+each of these metrics is at most its bound.  It may also hold ``unstable:
+false`` (:data:`SUCCESS_FLAGS`): the run must not be flagged unstable (it
+oscillates or ends with a surface command on a stop; ``true`` allows either).
+The block replaces the default ``{beta_max_abs_deg: 1.0}``, which does not
+look at stability.
 
 Implemented here: :func:`load_sweep` reads a sweep file into a
 :class:`Sweep` whose :attr:`Sweep.samples` hold every sample's
@@ -97,7 +101,7 @@ import numpy as np
 from nfc.errors import ConfigError
 from nfc.factory import CONTROLLERS, SETTINGS_PARTS, ControllerSettings
 from nfc.faults import FaultSchedule
-from nfc.metrics import SURFACES
+from nfc.metrics import CHANNELS, SURFACES
 from nfc.runner import scenario_simulation
 from nfc.scenario import InitialCondition, Scenario, parse_scenario
 from nfc.yamlio import (FileLocations, LocatedDict, LocatedList, Validator, format_value,
@@ -105,12 +109,19 @@ from nfc.yamlio import (FileLocations, LocatedDict, LocatedList, Validator, form
 
 #: Controllers a sweep may fly (open loop, ``none``, has nothing to compare).
 SWEEP_CONTROLLERS: tuple[str, ...] = tuple(c for c in CONTROLLERS if c != "none")
-#: Summary metrics that ``success`` may bound (each is better when smaller).
+_SATURATION = ("max_abs_deg", "position_limit_frac", "rate_limit_frac", "limit_frac")
+#: Summary metrics that ``success`` may bound (each is better when smaller; the
+#: settle times are not among them: they are null when judged on the final window).
 THRESHOLD_METRICS: tuple[str, ...] = (
     "alpha_rms_err_deg", "alpha_max_err_deg", "mu_dot_rms_err_dps", "mu_dot_max_err_dps",
     "beta_rms_err_deg", "beta_max_abs_deg", "neurons_final",
-) + tuple(f"{s}_{m}" for s in SURFACES
-          for m in ("max_abs_deg", "position_limit_frac", "rate_limit_frac", "limit_frac"))
+) + tuple(f"{s}_{m}" for s in SURFACES for m in _SATURATION) \
+  + tuple(f"{s}_cmd_{m}" for s in SURFACES for m in _SATURATION) \
+  + tuple(f"{c}_final_err_{m}" for c, (_, _, unit) in CHANNELS.items()
+          for m in (f"max_{unit}", "swings")) \
+  + tuple(f"{s}_final_cmd_{m}" for s in SURFACES for m in ("ptp_deg", "swings"))
+#: Summary flags that ``success`` may require to be false (``unstable: false``).
+SUCCESS_FLAGS: tuple[str, ...] = ("unstable",)
 DEFAULT_SUCCESS: Mapping[str, float] = {"beta_max_abs_deg": 1.0}
 
 _V = Validator(ConfigError)
@@ -431,8 +442,10 @@ def _success(doc: LocatedDict) -> Mapping[str, float]:
     if "success" not in doc:
         return dict(DEFAULT_SUCCESS)
     block = _V.mapping(doc, "success")
-    _V.check_keys(block, optional=THRESHOLD_METRICS, context="success")
-    return {metric: _V.number(block, metric) for metric in block}
+    _V.check_keys(block, optional=THRESHOLD_METRICS + SUCCESS_FLAGS, context="success")
+    # A flag is a bound too: false (0) requires it false, true (1) allows either.
+    return {metric: _V.boolean(block, metric) if metric in SUCCESS_FLAGS
+            else _V.number(block, metric) for metric in block}
 
 
 def _draft(doc: LocatedDict, source: str) -> _Draft:

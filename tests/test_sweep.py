@@ -13,7 +13,7 @@ import pytest
 
 from nfc.cli import main
 from nfc.errors import ConfigError
-from nfc.sweep import (RESULTS_CSV, RESULTS_PARQUET, RUNS_DIR, SWEEP_JSON, prepare,
+from nfc.sweep import (RESULTS_CSV, RESULTS_PARQUET, RUNS_DIR, SWEEP_JSON, format_summary, prepare,
                        results_table, run_sweep)
 from nfc.sweepfile import load_sweep
 
@@ -101,6 +101,21 @@ def test_success_is_complete_and_within_the_thresholds(serial):
     rows = json.loads(table.drop(columns="success").to_json(orient="records"))
     strict = results_table(rows, {"beta_max_abs_deg": 0.0})
     assert not strict["success"].any()
+
+
+def test_success_may_require_a_run_not_flagged_unstable():
+    rows = [{"sample": i, "controller": "grbf", "status": status, "error": None,
+             "beta_max_abs_deg": 0.5, "unstable": unstable}
+            for i, (status, unstable) in enumerate([("ok", False), ("ok", True), ("ok", None),
+                                                    ("error", None)])]
+    assert list(results_table(rows, {"beta_max_abs_deg": 1.0})["success"]) == [True, True, True,
+                                                                               False]
+    table = results_table(rows, {"beta_max_abs_deg": 1.0, "unstable": False})
+    assert list(table["success"]) == [True, False, False, False]
+    assert list(results_table(rows, {"unstable": True})["success"]) == [True, True, False, False]
+    summary = format_summary(table)
+    assert summary.splitlines()[0].split()[:3] == ["runs", "successes", "unstable"]
+    assert summary.splitlines()[-1].split()[:4] == ["grbf", "4", "1", "1"]
 
 
 def test_one_two_workers_and_dask_give_the_same_table(plan, serial, tmp_path):

@@ -82,6 +82,20 @@ def test_success_thresholds_and_their_default():
     assert load_sweep(DATA / "random.yaml").success == DEFAULT_SUCCESS == {"beta_max_abs_deg": 1.0}
 
 
+def test_success_may_bound_command_saturation_and_require_stability(tmp_path):
+    path = write_sweep(tmp_path, "controllers: [p]\nparameters:\n"
+                                 "  initial.vt_mps: {values: [150]}\nsuccess:\n"
+                                 "  aileron_cmd_limit_frac: 0\n  unstable: false\n"
+                                 "  rudder_final_cmd_swings: 3\n")
+    assert load_sweep(path).success == {"aileron_cmd_limit_frac": 0.0, "unstable": False,
+                                        "rudder_final_cmd_swings": 3}
+    bad = write_sweep(tmp_path, "controllers: [p]\nparameters:\n"
+                                "  initial.vt_mps: {values: [150]}\nsuccess:\n  unstable: 0\n",
+                      name="bad.yaml")
+    with pytest.raises(ConfigError, match=r"bad.yaml:7: 'unstable' must be true or false, got 0$"):
+        load_sweep(bad)
+
+
 def test_range_with_steps_is_a_linspace(tmp_path):
     path = write_sweep(tmp_path, "controllers: [p]\nparameters:\n"
                                  "  initial.vt_mps: {range: [130, 170], steps: 5}\n"
@@ -193,7 +207,7 @@ INVALID_CASES = {
     "'lag_radps' in effectiveness fault (expected one of: scale, surface, time_s, type)",
     "bad_sweep_fault.yaml": "'surface' must be one of: elevator, aileron, rudder; got 'flap'",
     "unknown_success_metric.yaml": "unknown key 'beta_rms_deg' in success (expected one of: "
-    "aileron_limit_frac,",
+    "aileron_cmd_limit_frac,",
 }
 
 
