@@ -165,13 +165,17 @@ def format_linear_model(trim_dict: dict, model) -> str:
 
 
 def format_run(summary: dict) -> str:
-    """A short summary of a run: outcome, size and a few metrics."""
+    """A short summary of a run: outcome, size, a few metrics and, for a run flagged
+    unstable (:mod:`nfc.metrics`), why."""
     outcome = "complete" if summary["complete"] else "incomplete"
     head = (f"{summary['scenario']} (controller {summary['controller']}): {outcome}, "
             f"{summary['frames']} frames, {summary['sim_time_s']:g} s simulated in "
             f"{summary['wall_time_s']:.2f} s")
     rows = [(k, summary[k]) for k in RUN_METRICS if summary[k] is not None]
-    return f"{head}\n{_table(rows, '.4g')}"
+    text = f"{head}\n{_table(rows, '.4g')}"
+    if summary.get("unstable"):
+        text += f"\n  unstable: {summary['unstable_reason']}"
+    return text
 
 
 # ------------------------------------------------------------- subcommands

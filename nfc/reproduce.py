@@ -18,7 +18,7 @@ from dataclasses import dataclass
 
 from .design import ProportionalDesign
 from .factory import ControllerSettings, design_for, make_controller, settings_with
-from .metrics import SURFACES
+from .metrics import FINAL_WINDOW_S, SURFACES
 from .runner import RunResult, run_scenario, scenario_simulation
 from .scenario import Scenario
 
@@ -65,10 +65,19 @@ def targets(summaries: dict[str, dict]) -> list[tuple[str, str, bool]]:
     if g:
         out.append(("GRBFN: beta within 1 deg throughout", f"max abs(beta) = {g['beta_max_abs_deg']:.2f} deg",
                     g["beta_max_abs_deg"] < 1.0))
-        sat = {s: g[f"{s}_limit_frac"] for s in SURFACES}
+        # The positions lag the commands: a command past a stop (or faster than the
+        # rate limit) is saturation even while the surface has not reached the stop.
+        pos = ", ".join(f"{s} {100 * g[f'{s}_limit_frac']:.1f} %" for s in SURFACES)
+        cmd = ", ".join(f"{s} {100 * g[f'{s}_cmd_limit_frac']:.1f} % (peak "
+                        f"{g[f'{s}_cmd_max_abs_deg']:.1f} deg)" for s in SURFACES)
+        saturated = any(g[f"{s}_limit_frac"] or g[f"{s}_cmd_limit_frac"] for s in SURFACES)
         out.append(("GRBFN without actuator saturation",
-                    ", ".join(f"{s} {100 * v:.1f} % of frames at a limit" for s, v in sat.items()),
-                    max(sat.values()) == 0.0))
+                    f"frames with the position at a limit: {pos}; with the command beyond "
+                    f"one: {cmd}", not saturated))
+        out.append(("GRBFN ends stable: no limit cycle, no surface command on a stop",
+                    g["unstable_reason"] or "no oscillation in the final "
+                    f"{FINAL_WINDOW_S:g} s, no command on a stop at the end",
+                    g["unstable"] is False))
         out.append(("GRBFN about 12 neurons, fewer than the RBFN's 15",
                     f"{g['neurons_final']} neurons", g["neurons_final"] < 15))
     for other, label in ((r, "weights-only RBFN"), (p, "P controller")):
@@ -108,6 +117,13 @@ ROWS = [("alpha RMS error [deg]", "alpha_rms_err_deg"), ("alpha max error [deg]"
         ("elevator frames at a limit [%]", "elevator_limit_frac"),
         ("aileron frames at a limit [%]", "aileron_limit_frac"),
         ("rudder frames at a limit [%]", "rudder_limit_frac"),
+        ("peak elevator command [deg]", "elevator_cmd_max_abs_deg"),
+        ("peak aileron command [deg]", "aileron_cmd_max_abs_deg"),
+        ("peak rudder command [deg]", "rudder_cmd_max_abs_deg"),
+        ("elevator command beyond a limit [% of frames]", "elevator_cmd_limit_frac"),
+        ("aileron command beyond a limit [% of frames]", "aileron_cmd_limit_frac"),
+        ("rudder command beyond a limit [% of frames]", "rudder_cmd_limit_frac"),
+        ("unstable (limit cycle or on a stop)", "unstable"),
         ("diverged", "diverged"), ("wall time [s]", "wall_time_s")]
 
 

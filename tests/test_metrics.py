@@ -311,3 +311,14 @@ def test_issue10_grbf_limit_cycle_flagged_unstable(design):
     assert grbf["settled"] is False
     assert p["complete"] and p["unstable"] is False and p["unstable_reason"] is None
     assert p["aileron_cmd_limit_frac"] == 0.0
+
+
+def test_issue10_nfc_run_prints_why_the_run_is_unstable(tmp_path, capsys):
+    from nfc.cli import main
+
+    assert main(["run", str(ISSUE10), "--out", str(tmp_path / "grbf"), "--controller",
+                 "grbf"]) == 0
+    out = capsys.readouterr().out
+    assert "\n  unstable: " in out and "aileron command oscillates" in out
+    assert main(["run", str(ISSUE10), "--out", str(tmp_path / "p"), "--controller", "p"]) == 0
+    assert "unstable" not in capsys.readouterr().out

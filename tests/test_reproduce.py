@@ -68,7 +68,14 @@ def test_the_linear_model_is_flown_better_than_the_nonlinear_one(summaries):
 
 def test_targets_are_judged_from_the_metrics(summaries):
     met = {t: ok for t, _, ok in targets(summaries)}
-    assert met["GRBFN: beta within 1 deg throughout"] == (summaries["grbf"]["beta_max_abs_deg"] < 1)
+    g = summaries["grbf"]
+    assert met["GRBFN: beta within 1 deg throughout"] == (g["beta_max_abs_deg"] < 1)
+    # saturation: the positions and (issue 10) the commands, which the positions lag
+    assert met["GRBFN without actuator saturation"] == all(
+        g[f"{s}_limit_frac"] == 0 and g[f"{s}_cmd_limit_frac"] == 0
+        for s in ("elevator", "aileron", "rudder"))
+    assert met["GRBFN ends stable: no limit cycle, no surface command on a stop"] == (
+        g["unstable"] is False)
 
 
 def test_runs_are_deterministic(reproduction):
@@ -99,6 +106,9 @@ def test_written_outputs(reproduction, tmp_path):
         assert (tmp_path / name).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     report = (tmp_path / "report.md").read_text()
     assert "P + GRBFN" in report and f"{summaries['grbf']['beta_max_abs_deg']:.2f}" in report
+    assert (f"| peak rudder command [deg] | {summaries['p_linear']['rudder_cmd_max_abs_deg']:.2f}"
+            in report)
+    assert "| unstable (limit cycle or on a stop) | no |" in report
     design = json.loads((tmp_path / "design.json").read_text())
     assert np.max(np.real([complex(*z) for z in design["design"]["closed_loop_eigenvalues"]])) < 0
 
