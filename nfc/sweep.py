@@ -36,9 +36,8 @@ The results, ``DIR/results.parquet`` and ``DIR/results.csv``, have one row per
 run in the order above: ``sample``, ``controller``, one column per parameter
 (named by its path), ``status`` (``ok``, ``incomplete`` or ``error``),
 ``error``, ``success`` (complete and within the sweep's thresholds, e.g.
-``unstable: false``) and every
-key of the run's summary (:mod:`nfc.metrics`) that is not a nested value; a
-failed run leaves the summary columns empty.  The table is built from the run files, so it is
+``unstable: false``) and every key of the run's summary (:mod:`nfc.metrics`)
+that is not a nested value; a failed run leaves the summary columns empty.  The table is built from the run files, so it is
 the same however the runs were spread over workers, and whether they were
 flown now or before, except for ``wall_time_s``, the one measured column.
 With ``plots``, :mod:`nfc.sweepplots` draws ``DIR/metrics.png`` and, when

@@ -113,13 +113,13 @@ _SATURATION = ("max_abs_deg", "position_limit_frac", "rate_limit_frac", "limit_f
 #: Summary metrics that ``success`` may bound (each is better when smaller; the
 #: settle times are not among them: they are null when judged on the final window).
 THRESHOLD_METRICS: tuple[str, ...] = (
-    "alpha_rms_err_deg", "alpha_max_err_deg", "mu_dot_rms_err_dps", "mu_dot_max_err_dps",
-    "beta_rms_err_deg", "beta_max_abs_deg", "neurons_final",
-) + tuple(f"{s}_{m}" for s in SURFACES for m in _SATURATION) \
-  + tuple(f"{s}_cmd_{m}" for s in SURFACES for m in _SATURATION) \
-  + tuple(f"{c}_final_err_{m}" for c, (_, _, unit) in CHANNELS.items()
-          for m in (f"max_{unit}", "swings")) \
-  + tuple(f"{s}_final_cmd_{m}" for s in SURFACES for m in ("ptp_deg", "swings"))
+    ("alpha_rms_err_deg", "alpha_max_err_deg", "mu_dot_rms_err_dps", "mu_dot_max_err_dps",
+     "beta_rms_err_deg", "beta_max_abs_deg", "neurons_final")
+    + tuple(f"{s}_{m}" for s in SURFACES for m in _SATURATION)
+    + tuple(f"{s}_cmd_{m}" for s in SURFACES for m in _SATURATION)
+    + tuple(f"{c}_final_err_{m}" for c, (_, _, unit) in CHANNELS.items()
+            for m in (f"max_{unit}", "swings"))
+    + tuple(f"{s}_final_cmd_{m}" for s in SURFACES for m in ("ptp_deg", "swings")))
 #: Summary flags that ``success`` may require to be false (``unstable: false``).
 SUCCESS_FLAGS: tuple[str, ...] = ("unstable",)
 DEFAULT_SUCCESS: Mapping[str, float] = {"beta_max_abs_deg": 1.0}
