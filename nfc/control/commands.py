@@ -145,3 +145,10 @@ def _sample_smooth(
     # d/dt of 3s^2 - 2s^3 is 6 s (1 - s) / span; it vanishes where s is clamped
     slope_per_s = 6.0 * fraction * (1.0 - fraction) / span_s
     return knot_values[index] + rise * shape, rise * slope_per_s
+
+
+#: The tracked command channels: name -> (measured column, commanded column,
+#: unit suffix of their error) -- alpha and beta [deg], mu_dot [deg/s].
+CHANNELS = {"alpha": ("alpha_deg", "alpha_cmd_deg", "deg"),
+            "beta": ("beta_deg", "beta_cmd_deg", "deg"),
+            "mu_dot": ("mu_dot_dps", "mu_dot_cmd_dps", "dps")}
