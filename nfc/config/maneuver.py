@@ -1,0 +1,99 @@
+"""Parametric maneuvers: a stability-axis roll from a handful of numbers.
+
+A scenario may give ``maneuver:`` instead of ``commands:``, ``throttle:`` and
+``duration_s:``; :func:`expand` writes those three from it, so everything
+downstream (the runner, sweeps, metrics) sees an ordinary scenario, and a
+sweep can vary ``maneuver.<field>`` like any other number.
+
+The roll (the paper's maneuver, section 3.4, generalised)::
+
+    maneuver:
+      type: stability_axis_roll
+      alpha_deg: 30        # alpha held through the roll [deg]
+      mu_dot_dps: 30       # roll rate about the velocity vector [deg/s]
+      roll_deg: 180        # roll angle about the velocity vector [deg]
+      shape: smooth        # smooth (C1 cubic ramps) or sharp (linear ramps)
+      throttle: full       # full (to 1 in the first second) or trim (held)
+
+Timeline: alpha from trim to ``alpha_deg`` over ``pull_s`` (from t = 0);
+the roll starts ``hold_s`` later: mu_dot ramps to ``mu_dot_dps`` over
+``ramp_s``, holds, and ramps back to 0 over ``ramp_s``, the hold chosen so
+that the roll angle, the integral of the commanded mu_dot, is exactly
+``roll_deg`` (each ramp contributes half its duration at full rate, for both
+shapes); alpha is held ``hold_s`` past the roll and returns to trim over
+``recover_s``; the run ends ``settle_s`` after that.  beta is commanded 0.
+"""
+from __future__ import annotations
+
+from typing import Annotated, Literal
+
+from pydantic import BaseModel, ConfigDict, Field, model_validator
+
+Positive = Annotated[float, Field(gt=0, allow_inf_nan=False)]
+NonNegative = Annotated[float, Field(ge=0, allow_inf_nan=False)]
+#: Interpolation of each shape (:mod:`nfc.control.commands`).
+SHAPES = {"smooth": "smooth", "sharp": "linear"}
+
+
+class StabilityAxisRoll(BaseModel):
+    """The parameters of the module docstring; times [s], angles [deg], rates [deg/s]."""
+
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+    type: Literal["stability_axis_roll"] = "stability_axis_roll"
+    alpha_deg: Annotated[float, Field(ge=-20, le=60, allow_inf_nan=False)] = 30.0
+    mu_dot_dps: Annotated[float, Field(gt=0, le=360, allow_inf_nan=False)] = 30.0
+    roll_deg: Annotated[float, Field(gt=0, le=3600, allow_inf_nan=False)] = 180.0
+    shape: Literal["smooth", "sharp"] = "smooth"
+    throttle: Literal["full", "trim"] = "full"
+    pull_s: Positive = 3.0
+    hold_s: NonNegative = 2.0
+    ramp_s: Positive = 1.0
+    recover_s: Positive = 4.0
+    settle_s: Positive = 7.0
+
+    @model_validator(mode="after")
+    def _roll_fits_its_ramps(self) -> StabilityAxisRoll:
+        if self.roll_deg <= self.mu_dot_dps * self.ramp_s:
+            raise ValueError(f"roll_deg {self.roll_deg:g} must exceed mu_dot_dps x ramp_s "
+                             f"= {self.mu_dot_dps * self.ramp_s:g} deg, the roll of the two "
+                             "ramps alone: lower ramp_s or mu_dot_dps")
+        return self
+
+    @property
+    def roll_hold_s(self) -> float:
+        """Time at full roll rate: roll_deg / mu_dot_dps minus one ramp [s]."""
+        return self.roll_deg / self.mu_dot_dps - self.ramp_s
+
+    def times_s(self) -> dict[str, float]:
+        """The events of the timeline [s]."""
+        roll_start = self.pull_s + self.hold_s
+        roll_end = roll_start + 2 * self.ramp_s + self.roll_hold_s
+        recover = roll_end + self.hold_s
+        return {"roll_start": roll_start, "roll_end": roll_end, "recover": recover,
+                "end": recover + self.recover_s + self.settle_s}
+
+    def expand(self) -> dict:
+        """``commands``, ``throttle`` and ``duration_s`` in the scenario file's format."""
+        t = self.times_s()
+        interp = SHAPES[self.shape]
+        r0, r1 = t["roll_start"], t["roll_end"]
+        rate = self.mu_dot_dps
+        commands = {
+            "alpha_deg": {"interp": interp, "points": [
+                [0.0, "trim"], [self.pull_s, self.alpha_deg], [t["recover"], self.alpha_deg],
+                [t["recover"] + self.recover_s, "trim"]]},
+            "beta_deg": 0.0,
+            "mu_dot_dps": {"interp": interp, "points": [
+                [0.0, 0.0], [r0, 0.0], [r0 + self.ramp_s, rate], [r1 - self.ramp_s, rate],
+                [r1, 0.0]]},
+        }
+        throttle = ({"interp": "linear", "points": [[0.0, "trim"], [1.0, 1.0]]}
+                    if self.throttle == "full" else "trim")
+        return {"commands": commands, "throttle": throttle, "duration_s": t["end"]}
+
+
+#: The maneuver types by their ``type:``.
+MANEUVERS = {"stability_axis_roll": StabilityAxisRoll}
+#: Scenario keys a maneuver writes (a scenario with ``maneuver:`` may not give them).
+EXPANDED_KEYS = ("commands", "throttle", "duration_s")
