@@ -5,8 +5,9 @@ The XML is built from the NASA TP-1538 wind-tunnel tables kept in
 ``aircraft/f16_tp1538/data`` and encodes the complete coefficient build-up of
 the Stevens & Lewis F-16 model (body axes, moments about 0.35 c̄), the
 automatic leading-edge flap, first-order control actuators with position and
-rate limits, the F100 engine with its power lag, the engine angular momentum,
-and the mass and inertias of the data.
+rate limits in the Stevens & Lewis form (the rate limit on the lag's own rate,
+integrated exactly over each frame), the F100 engine with its power lag, the
+engine angular momentum, and the mass and inertias of the data.
 
 Run it again after changing the data or this script; the result is committed
 and a test fails while the committed file is stale::
@@ -49,6 +50,11 @@ X_REF_IN = X_REF_MAC * CBAR_FT * 12.0
 # Control actuators: first order, position clip [deg], rate limit [deg/s].
 ACTUATOR_LAG_RADPS = 20.2
 SURFACES = {"elevator": (25.0, 60.0), "aileron": (20.0, 80.0), "rudder": (30.0, 120.0)}
+# Leading-edge flap actuator: 1/(0.136 s + 1), 25 deg/s, 0..25 deg.
+LEF_TAU_S, LEF_RATE_DPS, LEF_MAX_DEG = 0.136, 25.0, 25.0
+# 1 (default): while integration is suspended (run_ic) the rate-limited actuators are put
+# in steady state at their clipped commands; 0: they keep their positions.
+INIT_STEADY = "fcs/actuators-init-steady"
 
 # Planet: the data's equations of motion assume a flat, non-rotating Earth with
 # constant gravity; a non-rotating sphere with standard gravity at sea level is
@@ -400,37 +406,106 @@ def clip(w: Writer, lo: float, hi: float) -> None:
     w.close("clipto")
 
 
-def actuator(w: Writer, name: str, source: str, lag, rate=None, limits=None, output=None):
+def actuator(w: Writer, name: str, source: str, lag, output=None):
+    """A plain first-order lag as a JSBSim ``<actuator>`` (Tustin discretisation;
+    with the trim flag set it passes its input through, i.e. starts in steady
+    state).  Not for rate-limited actuators: an ``<actuator>`` rate-limits the
+    output of an unlimited lag (see :func:`rate_limited_actuator`)."""
     w.open("actuator", name=name)
     w.leaf("input", source)
     w.leaf("lag", lag)
-    if rate is not None:
-        w.leaf("rate_limit", rate)
-    if limits is not None:
-        clip(w, *limits)
     if output:
         w.leaf("output", output)
     w.close("actuator")
 
 
-def surface_channel(w: Writer, surface: str, limit: float) -> None:
-    """Command [deg] -> clip to the stops -> lag 20.2 rad/s -> rate limit -> clip,
-    then the stuck-surface switch.
+def rate_limited_actuator(w: Writer, prefix: str, command: str, lag, rate, limits,
+                          output: str | None = None) -> None:
+    """The actuator of the Stevens & Lewis F-16 model with the TP-1538 limits,
 
-    The command is clipped before the lag so that the lag cannot wind up past
-    the stops.  Lag and rate limit are properties so a scenario can slow the
-    actuator down; ``fcs/<surface>-stuck`` = 1 holds the surface at
+        x' = clip(w (u_c - x), +-r),  u_c = clip(u, stops),  x within the stops,
+
+    integrated exactly over each frame for the command held over the frame.
+
+    Components, in this order (each frame reads the position x of the previous
+    frame before it is overwritten):
+
+    - ``<prefix>-cmd-clipped-deg`` (``<pure_gain>``, the stops): u_c;
+    - ``<prefix>-error-deg`` (``<summer>``): e = u_c - x at the start of the frame;
+    - ``<prefix>-error-next-deg`` (``<fcs_function>``): |e| at the end of the frame
+      of length h.  While w |e| > r the surface moves at the rate limit, so |e|
+      falls linearly until it reaches the knee b = r/w (after t_r = (|e| - b)/r);
+      from there on it decays as exp(-w t).  In one expression:
+      |e|' = max(|e| - r h, min(|e|, b) exp(-w max(0, h - max(0, |e| - b)/r)))
+      (the first term is the ramp through the whole frame, the second the
+      exponential, entered after t_r or at once if |e| <= b; degenerate w = 0 or
+      r = 0 leaves x where it is);
+    - ``<prefix>-actuator-deg`` (``<fcs_function>``, clipped to the stops):
+      x' = u_c - clip(e, +-|e|').  While integration is suspended
+      (``simulation/dt`` = 0: JSBSim's run_ic, nfc's held frames) x' = u_c, the
+      steady state, so a run starts with every actuator at its trimmed position
+      and the first frame moves nothing -- unless :data:`INIT_STEADY` is 0, when
+      x' = x (the actuator keeps its position through a run_ic).
+
+    The only state is x itself, within the stops: nothing runs ahead while the
+    rate limit holds the surface back, nothing winds up at a stop.  ``lag`` [rad/s]
+    and ``rate`` [deg/s] are expressions (numbers, properties), read every frame.
+
+    Not JSBSim's ``<actuator>``: it rate-limits the output of an unlimited lag,
+    whose state runs on while the output is held back (the surface then catches
+    up faster than a rate-saturated actuator).  Not an ``<integrator>`` fed with
+    clip(w e, +-r) either: that is a ``<pid>`` with ki = c1 stepping from the
+    rates of past frames only -- at w dt = 0.2 the first frame of a step moves
+    10 % too far with type="rect" (explicit Euler) and about half as far as it
+    should with the default "trap" (which averages with the previous frame's
+    rate); its ``<clipto>`` clips the output, not the accumulated state, and its
+    state is set only through ``<name>/initial-integrator-value`` or reset to
+    zero by a trigger.
+    """
+    cmd, err = f"{prefix}-cmd-clipped-deg", f"{prefix}-error-deg"
+    err_next, pos = f"{prefix}-error-next-deg", f"{prefix}-actuator-deg"
+    h = "simulation/dt"
+    w.comment("x' = clip(w (clip(u, stops) - x), +-r), x within the stops, integrated exactly "
+              "over the frame (scripts/generate_f16_tp1538.py: rate_limited_actuator)")
+    w.open("pure_gain", name=cmd)
+    w.leaf("input", command)
+    w.leaf("gain", 1)
+    clip(w, *limits)
+    w.close("pure_gain")
+    w.open("summer", name=err)
+    w.leaf("input", cmd)
+    w.leaf("input", "-" + pos)
+    w.close("summer")
+    a, knee = ("abs", err), ("quotient", rate, lag)
+    ramp_s = ("quotient", ("max", 0.0, ("difference", a, knee)), rate)
+    fcs_function(w, err_next, ("max", ("difference", a, ("product", rate, h)),
+                               ("product", ("min", a, knee),
+                                ("exp", ("product", -1.0, lag,
+                                         ("max", 0.0, ("difference", h, ramp_s)))))))
+    w.open("fcs_function", name=pos)
+    w.open("function")
+    w.expr(("ifthen", ("eq", h, 0.0), ("ifthen", ("ge", INIT_STEADY, 0.5), cmd, pos),
+            ("difference", cmd, ("max", ("product", -1.0, err_next), ("min", err_next, err)))))
+    w.close("function")
+    clip(w, *limits)
+    if output:
+        w.leaf("output", output)
+    w.close("fcs_function")
+
+
+def surface_channel(w: Writer, surface: str, limit: float) -> None:
+    """Command [deg] -> the rate-limited first-order actuator of Stevens & Lewis
+    (20.2 rad/s, TP-1538 limits; :func:`rate_limited_actuator`) -> the
+    stuck-surface switch.
+
+    Lag and rate limit are properties so a scenario can slow the actuator
+    down; ``fcs/<surface>-stuck`` = 1 holds the surface at
     ``fcs/<surface>-stuck-deg`` whatever the actuator does.
     """
     w.open("channel", name=surface)
-    w.open("pure_gain", name=f"fcs/{surface}-cmd-clipped-deg")
-    w.leaf("input", f"fcs/{surface}-cmd-deg")
-    w.leaf("gain", 1)
-    clip(w, -limit, limit)
-    w.close("pure_gain")
-    actuator(w, f"fcs/{surface}-actuator", f"fcs/{surface}-cmd-clipped-deg",
-             f"fcs/{surface}-lag-radps", f"fcs/{surface}-rate-limit-dps", (-limit, limit),
-             f"fcs/{surface}-actuator-deg")
+    rate_limited_actuator(w, f"fcs/{surface}", f"fcs/{surface}-cmd-deg",
+                          f"fcs/{surface}-lag-radps", f"fcs/{surface}-rate-limit-dps",
+                          (-limit, limit))
     w.open("switch", name=f"fcs/{surface}-position")
     w.open("default", value=f"fcs/{surface}-actuator-deg")
     w.close("default")
@@ -460,12 +535,15 @@ def effectiveness_channel(w: Writer) -> None:
 
 def lef_channel(w: Writer) -> None:
     """delta_lef = 1.38 (2s+7.25)/(s+7.25) alpha - 9.05 qbar/ps + 1.45, limited
-    to 0..25 deg, through 1/(0.136 s + 1) with a 25 deg/s rate limit.
+    to 0..25 deg, through 1/(0.136 s + 1) with a 25 deg/s rate limit (TP-1538,
+    Stevens & Lewis), the flap actuator in the same form as the surfaces'
+    (:func:`rate_limited_actuator`).
 
     (2s+7.25)/(s+7.25) = 2 - 7.25/(s+7.25): the lead-lag is twice alpha minus
-    alpha through a first-order lag, the lag written as an ``<actuator>`` so
-    that an initialisation with JSBSim's trim flag set starts it in steady
-    state (a ``<lead_lag_filter>`` always starts from zero).
+    alpha through a first-order lag, the lag written as an ``<actuator>`` (it
+    has no rate limit, so JSBSim's form is exact up to its Tustin
+    discretisation) so that an initialisation with JSBSim's trim flag set
+    starts it in steady state (a ``<lead_lag_filter>`` always starts from zero).
     """
     w.open("channel", name="leading-edge-flap")
     actuator(w, "fcs/lef-alpha-lag-deg", ALPHA, 7.25)
@@ -473,13 +551,8 @@ def lef_channel(w: Writer) -> None:
                  ("sum", ("product", 1.38, ("difference", ("product", 2.0, ALPHA),
                                             "fcs/lef-alpha-lag-deg")),
                   ("product", -9.05, ("quotient", "aero/qbar-psf", "atmosphere/P-psf")), 1.45))
-    w.open("pure_gain", name="fcs/lef-cmd-clipped-deg")
-    w.leaf("input", "fcs/lef-cmd-deg")
-    w.leaf("gain", 1)
-    clip(w, 0.0, 25.0)
-    w.close("pure_gain")
-    actuator(w, "fcs/lef-actuator", "fcs/lef-cmd-clipped-deg", fmt(1 / 0.136), 25.0,
-             (0.0, 25.0), "fcs/lef-pos-deg")
+    rate_limited_actuator(w, "fcs/lef", "fcs/lef-cmd-deg", ("quotient", 1.0, LEF_TAU_S),
+                          LEF_RATE_DPS, (0.0, LEF_MAX_DEG), "fcs/lef-pos-deg")
     w.close("channel")
 
 
@@ -520,6 +593,7 @@ def flight_control(w: Writer) -> None:
             w.leaf("property", f"fcs/effectiveness/{surface}-from-{fr}",
                    value=1 if fr == surface else 0)
     w.leaf("property", "metrics/xcg-mac", value=X_REF_MAC)
+    w.leaf("property", INIT_STEADY, value=1)
     for surface, (limit, _) in SURFACES.items():
         surface_channel(w, surface, limit)
     effectiveness_channel(w)

@@ -321,7 +321,7 @@ def time_to_63(r, t0=0.5):
 
 def test_actuator_lag_fault_slows_the_elevator(tmp_path):
     """First order: 63 % of a step after 1/lag; nominal 1/20.2 = 0.05 s, faulted
-    1/5 = 0.2 s (JSBSim's Tustin lag is about half a frame later; frames are 0.01 s)."""
+    1/5 = 0.2 s (frames are 0.01 s)."""
     nominal = run_scenario(scenario(tmp_path, duration=1.2, surfaces=ELEVATOR_STEP, name="n.yaml"))
     r = run_scenario(scenario(tmp_path, duration=1.2, surfaces=ELEVATOR_STEP, faults=[
         "{type: actuator, surface: elevator, lag_radps: 5}"]))
@@ -329,12 +329,14 @@ def test_actuator_lag_fault_slows_the_elevator(tmp_path):
     assert t_nom == pytest.approx(1 / 20.2, abs=0.011)
     assert t_slow == pytest.approx(1 / 5, abs=0.011)
     assert t_slow / t_nom == pytest.approx(20.2 / 5, rel=0.25)
-    # the whole response is the 5 rad/s lag, half a frame late
+    # the whole response is the 5 rad/s lag (5 deg/s for the 1 deg step, below the rate
+    # limit): the command of the frame at 0.5 s acts from 0.5 s on, and the model's
+    # actuator integrates it exactly (tests/aircraft/test_actuators.py)
     t = column(r, "time_s")
-    after = t > 0.5
-    expected = 1 - np.exp(-5 * np.maximum(t[after] - 0.5 - 0.005, 0))
+    after = t >= 0.5
+    expected = 1 - np.exp(-5 * (t[after] - 0.5))
     moved = column(r, "elevator_deg")[after] - r.trim.controls.elevator_deg
-    assert_allclose(moved, expected, atol=0.01)
+    assert_allclose(moved, expected, rtol=0, atol=1e-9)
     # the other surfaces keep their nominal actuators: the trim is unchanged
     assert_allclose(r.trim.controls.elevator_deg, nominal.trim.controls.elevator_deg, atol=1e-9)
 

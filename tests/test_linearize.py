@@ -358,10 +358,10 @@ def test_linear_model_matches_nonlinear_step_response(f16, points, vt, surface):
 
     Tolerance of a primary output y: max |y_nl - y_lin| <= max one-frame change of
     y_nl + 5 % of peak |y_nl|.  The first term is the timing offset between the two
-    plants: JSBSim's actuator is a Tustin lag (half a frame behind a continuous lag
-    with a held input, see test_sim) while the linear plant integrates the continuous
-    one exactly, and the aerodynamics see the surface at frame boundaries -- about
-    one frame, i.e. dt * max|y'|.  The 5 % covers the genuine nonlinearity over a
+    plants: both integrate the actuator exactly for the held command, but JSBSim's
+    aerodynamics see the surface at frame boundaries and its rigid body is integrated
+    with its own (explicit) schemes, while the linear plant's zero-order hold is exact
+    -- up to about one frame, i.e. dt * max|y'|.  The 5 % covers the genuine nonlinearity over a
     step of this size (LEF dynamics vs its quasi-static schedule in the model, the
     table kinks), observed 0-4 %.  The total must stay within 10 % of the peak.
 

@@ -100,17 +100,14 @@ def test_other_frame_time_is_honoured_by_time_and_actuators():
     step = t.controls.replace(elevator_deg=t.controls.elevator_deg + 1.0)
     rows, _ = fly(sim, step, 120)
     assert_allclose(rows[:, 0], np.arange(121) / 120, atol=1e-12)
-    # The actuators take the frame time at load.  The elevator is a first-order lag of
-    # 20.2 rad/s (README) that JSBSim discretises with the bilinear (Tustin) rule
-    # y_n = ca (x_n + x_{n-1}) + cb y_{n-1}, ca = dt a / (2 + dt a), cb = (2 - dt a) / (2 + dt a):
-    # after a held unit step, 1 - y_n = cb^(n-1) * 2 / (2 + dt a) -- to first order the
-    # continuous response delayed by half a frame.  After 6 frames at 1/120 s that is
-    # 0.603; had the actuator kept 1/100 s it would be at 0.670.
+    # The elevator is a first-order lag of 20.2 rad/s (README) that the model integrates
+    # exactly over each frame of simulation/dt (tests/aircraft/test_actuators.py): after
+    # n frames of a held 1 deg step it has moved 1 - exp(-a n dt), 0.636 after 6 frames
+    # at 1/120 s; had the actuator stepped 1/100 s per frame it would be at 0.702.
     a, dt, n = 20.2, 1 / 120, 6
-    cb = (2 - dt * a) / (2 + dt * a)
     moved = rows[n, col(sim, "elevator_deg")] - t.controls.elevator_deg
-    assert moved == pytest.approx(1 - cb ** (n - 1) * 2 / (2 + dt * a), abs=1e-3)
-    assert moved == pytest.approx(1 - math.exp(-a * (n * dt - dt / 2)), abs=5e-3)
+    assert moved == pytest.approx(1 - math.exp(-a * n * dt), abs=1e-12)
+    assert abs(moved - (1 - math.exp(-a * n * 0.01))) > 0.05
 
 
 @pytest.mark.parametrize("dt", [0.0, -0.01, math.nan])

@@ -283,7 +283,9 @@
     <property value="0">fcs/effectiveness/rudder-from-aileron</property>
     <property value="1">fcs/effectiveness/rudder-from-rudder</property>
     <property value="0.35">metrics/xcg-mac</property>
+    <property value="1">fcs/actuators-init-steady</property>
     <channel name="elevator">
+      <!-- x' = clip(w (clip(u, stops) - x), +-r), x within the stops, integrated exactly over the frame (scripts/generate_f16_tp1538.py: rate_limited_actuator) -->
       <pure_gain name="fcs/elevator-cmd-clipped-deg">
         <input>fcs/elevator-cmd-deg</input>
         <gain>1</gain>
@@ -292,16 +294,98 @@
           <max>25</max>
         </clipto>
       </pure_gain>
-      <actuator name="fcs/elevator-actuator">
+      <summer name="fcs/elevator-error-deg">
         <input>fcs/elevator-cmd-clipped-deg</input>
-        <lag>fcs/elevator-lag-radps</lag>
-        <rate_limit>fcs/elevator-rate-limit-dps</rate_limit>
+        <input>-fcs/elevator-actuator-deg</input>
+      </summer>
+      <fcs_function name="fcs/elevator-error-next-deg">
+        <function>
+          <max>
+            <difference>
+              <abs>
+                <property>fcs/elevator-error-deg</property>
+              </abs>
+              <product>
+                <property>fcs/elevator-rate-limit-dps</property>
+                <property>simulation/dt</property>
+              </product>
+            </difference>
+            <product>
+              <min>
+                <abs>
+                  <property>fcs/elevator-error-deg</property>
+                </abs>
+                <quotient>
+                  <property>fcs/elevator-rate-limit-dps</property>
+                  <property>fcs/elevator-lag-radps</property>
+                </quotient>
+              </min>
+              <exp>
+                <product>
+                  <value>-1</value>
+                  <property>fcs/elevator-lag-radps</property>
+                  <max>
+                    <value>0</value>
+                    <difference>
+                      <property>simulation/dt</property>
+                      <quotient>
+                        <max>
+                          <value>0</value>
+                          <difference>
+                            <abs>
+                              <property>fcs/elevator-error-deg</property>
+                            </abs>
+                            <quotient>
+                              <property>fcs/elevator-rate-limit-dps</property>
+                              <property>fcs/elevator-lag-radps</property>
+                            </quotient>
+                          </difference>
+                        </max>
+                        <property>fcs/elevator-rate-limit-dps</property>
+                      </quotient>
+                    </difference>
+                  </max>
+                </product>
+              </exp>
+            </product>
+          </max>
+        </function>
+      </fcs_function>
+      <fcs_function name="fcs/elevator-actuator-deg">
+        <function>
+          <ifthen>
+            <eq>
+              <property>simulation/dt</property>
+              <value>0</value>
+            </eq>
+            <ifthen>
+              <ge>
+                <property>fcs/actuators-init-steady</property>
+                <value>0.5</value>
+              </ge>
+              <property>fcs/elevator-cmd-clipped-deg</property>
+              <property>fcs/elevator-actuator-deg</property>
+            </ifthen>
+            <difference>
+              <property>fcs/elevator-cmd-clipped-deg</property>
+              <max>
+                <product>
+                  <value>-1</value>
+                  <property>fcs/elevator-error-next-deg</property>
+                </product>
+                <min>
+                  <property>fcs/elevator-error-next-deg</property>
+                  <property>fcs/elevator-error-deg</property>
+                </min>
+              </max>
+            </difference>
+          </ifthen>
+        </function>
         <clipto>
           <min>-25</min>
           <max>25</max>
         </clipto>
-        <output>fcs/elevator-actuator-deg</output>
-      </actuator>
+      </fcs_function>
       <switch name="fcs/elevator-position">
         <default value="fcs/elevator-actuator-deg">
         </default>
@@ -312,6 +396,7 @@
       </switch>
     </channel>
     <channel name="aileron">
+      <!-- x' = clip(w (clip(u, stops) - x), +-r), x within the stops, integrated exactly over the frame (scripts/generate_f16_tp1538.py: rate_limited_actuator) -->
       <pure_gain name="fcs/aileron-cmd-clipped-deg">
         <input>fcs/aileron-cmd-deg</input>
         <gain>1</gain>
@@ -320,16 +405,98 @@
           <max>20</max>
         </clipto>
       </pure_gain>
-      <actuator name="fcs/aileron-actuator">
+      <summer name="fcs/aileron-error-deg">
         <input>fcs/aileron-cmd-clipped-deg</input>
-        <lag>fcs/aileron-lag-radps</lag>
-        <rate_limit>fcs/aileron-rate-limit-dps</rate_limit>
+        <input>-fcs/aileron-actuator-deg</input>
+      </summer>
+      <fcs_function name="fcs/aileron-error-next-deg">
+        <function>
+          <max>
+            <difference>
+              <abs>
+                <property>fcs/aileron-error-deg</property>
+              </abs>
+              <product>
+                <property>fcs/aileron-rate-limit-dps</property>
+                <property>simulation/dt</property>
+              </product>
+            </difference>
+            <product>
+              <min>
+                <abs>
+                  <property>fcs/aileron-error-deg</property>
+                </abs>
+                <quotient>
+                  <property>fcs/aileron-rate-limit-dps</property>
+                  <property>fcs/aileron-lag-radps</property>
+                </quotient>
+              </min>
+              <exp>
+                <product>
+                  <value>-1</value>
+                  <property>fcs/aileron-lag-radps</property>
+                  <max>
+                    <value>0</value>
+                    <difference>
+                      <property>simulation/dt</property>
+                      <quotient>
+                        <max>
+                          <value>0</value>
+                          <difference>
+                            <abs>
+                              <property>fcs/aileron-error-deg</property>
+                            </abs>
+                            <quotient>
+                              <property>fcs/aileron-rate-limit-dps</property>
+                              <property>fcs/aileron-lag-radps</property>
+                            </quotient>
+                          </difference>
+                        </max>
+                        <property>fcs/aileron-rate-limit-dps</property>
+                      </quotient>
+                    </difference>
+                  </max>
+                </product>
+              </exp>
+            </product>
+          </max>
+        </function>
+      </fcs_function>
+      <fcs_function name="fcs/aileron-actuator-deg">
+        <function>
+          <ifthen>
+            <eq>
+              <property>simulation/dt</property>
+              <value>0</value>
+            </eq>
+            <ifthen>
+              <ge>
+                <property>fcs/actuators-init-steady</property>
+                <value>0.5</value>
+              </ge>
+              <property>fcs/aileron-cmd-clipped-deg</property>
+              <property>fcs/aileron-actuator-deg</property>
+            </ifthen>
+            <difference>
+              <property>fcs/aileron-cmd-clipped-deg</property>
+              <max>
+                <product>
+                  <value>-1</value>
+                  <property>fcs/aileron-error-next-deg</property>
+                </product>
+                <min>
+                  <property>fcs/aileron-error-next-deg</property>
+                  <property>fcs/aileron-error-deg</property>
+                </min>
+              </max>
+            </difference>
+          </ifthen>
+        </function>
         <clipto>
           <min>-20</min>
           <max>20</max>
         </clipto>
-        <output>fcs/aileron-actuator-deg</output>
-      </actuator>
+      </fcs_function>
       <switch name="fcs/aileron-position">
         <default value="fcs/aileron-actuator-deg">
         </default>
@@ -340,6 +507,7 @@
       </switch>
     </channel>
     <channel name="rudder">
+      <!-- x' = clip(w (clip(u, stops) - x), +-r), x within the stops, integrated exactly over the frame (scripts/generate_f16_tp1538.py: rate_limited_actuator) -->
       <pure_gain name="fcs/rudder-cmd-clipped-deg">
         <input>fcs/rudder-cmd-deg</input>
         <gain>1</gain>
@@ -348,16 +516,98 @@
           <max>30</max>
         </clipto>
       </pure_gain>
-      <actuator name="fcs/rudder-actuator">
+      <summer name="fcs/rudder-error-deg">
         <input>fcs/rudder-cmd-clipped-deg</input>
-        <lag>fcs/rudder-lag-radps</lag>
-        <rate_limit>fcs/rudder-rate-limit-dps</rate_limit>
+        <input>-fcs/rudder-actuator-deg</input>
+      </summer>
+      <fcs_function name="fcs/rudder-error-next-deg">
+        <function>
+          <max>
+            <difference>
+              <abs>
+                <property>fcs/rudder-error-deg</property>
+              </abs>
+              <product>
+                <property>fcs/rudder-rate-limit-dps</property>
+                <property>simulation/dt</property>
+              </product>
+            </difference>
+            <product>
+              <min>
+                <abs>
+                  <property>fcs/rudder-error-deg</property>
+                </abs>
+                <quotient>
+                  <property>fcs/rudder-rate-limit-dps</property>
+                  <property>fcs/rudder-lag-radps</property>
+                </quotient>
+              </min>
+              <exp>
+                <product>
+                  <value>-1</value>
+                  <property>fcs/rudder-lag-radps</property>
+                  <max>
+                    <value>0</value>
+                    <difference>
+                      <property>simulation/dt</property>
+                      <quotient>
+                        <max>
+                          <value>0</value>
+                          <difference>
+                            <abs>
+                              <property>fcs/rudder-error-deg</property>
+                            </abs>
+                            <quotient>
+                              <property>fcs/rudder-rate-limit-dps</property>
+                              <property>fcs/rudder-lag-radps</property>
+                            </quotient>
+                          </difference>
+                        </max>
+                        <property>fcs/rudder-rate-limit-dps</property>
+                      </quotient>
+                    </difference>
+                  </max>
+                </product>
+              </exp>
+            </product>
+          </max>
+        </function>
+      </fcs_function>
+      <fcs_function name="fcs/rudder-actuator-deg">
+        <function>
+          <ifthen>
+            <eq>
+              <property>simulation/dt</property>
+              <value>0</value>
+            </eq>
+            <ifthen>
+              <ge>
+                <property>fcs/actuators-init-steady</property>
+                <value>0.5</value>
+              </ge>
+              <property>fcs/rudder-cmd-clipped-deg</property>
+              <property>fcs/rudder-actuator-deg</property>
+            </ifthen>
+            <difference>
+              <property>fcs/rudder-cmd-clipped-deg</property>
+              <max>
+                <product>
+                  <value>-1</value>
+                  <property>fcs/rudder-error-next-deg</property>
+                </product>
+                <min>
+                  <property>fcs/rudder-error-next-deg</property>
+                  <property>fcs/rudder-error-deg</property>
+                </min>
+              </max>
+            </difference>
+          </ifthen>
+        </function>
         <clipto>
           <min>-30</min>
           <max>30</max>
         </clipto>
-        <output>fcs/rudder-actuator-deg</output>
-      </actuator>
+      </fcs_function>
       <switch name="fcs/rudder-position">
         <default value="fcs/rudder-actuator-deg">
         </default>
@@ -452,6 +702,7 @@
           </sum>
         </function>
       </fcs_function>
+      <!-- x' = clip(w (clip(u, stops) - x), +-r), x within the stops, integrated exactly over the frame (scripts/generate_f16_tp1538.py: rate_limited_actuator) -->
       <pure_gain name="fcs/lef-cmd-clipped-deg">
         <input>fcs/lef-cmd-deg</input>
         <gain>1</gain>
@@ -460,16 +711,108 @@
           <max>25</max>
         </clipto>
       </pure_gain>
-      <actuator name="fcs/lef-actuator">
+      <summer name="fcs/lef-error-deg">
         <input>fcs/lef-cmd-clipped-deg</input>
-        <lag>7.3529412</lag>
-        <rate_limit>25</rate_limit>
+        <input>-fcs/lef-actuator-deg</input>
+      </summer>
+      <fcs_function name="fcs/lef-error-next-deg">
+        <function>
+          <max>
+            <difference>
+              <abs>
+                <property>fcs/lef-error-deg</property>
+              </abs>
+              <product>
+                <value>25</value>
+                <property>simulation/dt</property>
+              </product>
+            </difference>
+            <product>
+              <min>
+                <abs>
+                  <property>fcs/lef-error-deg</property>
+                </abs>
+                <quotient>
+                  <value>25</value>
+                  <quotient>
+                    <value>1</value>
+                    <value>0.136</value>
+                  </quotient>
+                </quotient>
+              </min>
+              <exp>
+                <product>
+                  <value>-1</value>
+                  <quotient>
+                    <value>1</value>
+                    <value>0.136</value>
+                  </quotient>
+                  <max>
+                    <value>0</value>
+                    <difference>
+                      <property>simulation/dt</property>
+                      <quotient>
+                        <max>
+                          <value>0</value>
+                          <difference>
+                            <abs>
+                              <property>fcs/lef-error-deg</property>
+                            </abs>
+                            <quotient>
+                              <value>25</value>
+                              <quotient>
+                                <value>1</value>
+                                <value>0.136</value>
+                              </quotient>
+                            </quotient>
+                          </difference>
+                        </max>
+                        <value>25</value>
+                      </quotient>
+                    </difference>
+                  </max>
+                </product>
+              </exp>
+            </product>
+          </max>
+        </function>
+      </fcs_function>
+      <fcs_function name="fcs/lef-actuator-deg">
+        <function>
+          <ifthen>
+            <eq>
+              <property>simulation/dt</property>
+              <value>0</value>
+            </eq>
+            <ifthen>
+              <ge>
+                <property>fcs/actuators-init-steady</property>
+                <value>0.5</value>
+              </ge>
+              <property>fcs/lef-cmd-clipped-deg</property>
+              <property>fcs/lef-actuator-deg</property>
+            </ifthen>
+            <difference>
+              <property>fcs/lef-cmd-clipped-deg</property>
+              <max>
+                <product>
+                  <value>-1</value>
+                  <property>fcs/lef-error-next-deg</property>
+                </product>
+                <min>
+                  <property>fcs/lef-error-next-deg</property>
+                  <property>fcs/lef-error-deg</property>
+                </min>
+              </max>
+            </difference>
+          </ifthen>
+        </function>
         <clipto>
           <min>0</min>
           <max>25</max>
         </clipto>
         <output>fcs/lef-pos-deg</output>
-      </actuator>
+      </fcs_function>
     </channel>
     <channel name="cg">
       <fcs_function name="fcs/aero-rp-x-in">

@@ -46,8 +46,10 @@ def set_state(
 ):
     """Set an initial condition and the commands, then ``run_ic`` (with the trim flag by default).
 
-    With the trim flag, ``run_ic`` passes the actuators through (positions = clipped
-    commands), puts the LEF at its steady-state schedule and the engine at steady power.
+    With the trim flag, ``run_ic`` puts the actuators at their clipped commands and the LEF
+    at its steady-state schedule (``fcs/actuators-init-steady`` = 1), the engine at steady
+    power.  Without it, the surface and flap actuators keep their positions
+    (``fcs/actuators-init-steady`` = 0; the model's default is 1, whatever the trim flag).
     """
     # Attitude first: JSBSim's IC keeps the NED velocity when the attitude is changed
     # (so setting theta after alpha would change alpha).  Then body velocities, which
@@ -68,9 +70,11 @@ def set_state(
     fdm["fcs/rudder-cmd-deg"] = dr
     fdm["fcs/throttle-cmd-norm"] = throttle
     fdm["metrics/xcg-mac"] = xcg
+    fdm["fcs/actuators-init-steady"] = 1.0 if trim else 0.0
     fdm.set_trim_status(bool(trim))
     fdm.run_ic()
     fdm.set_trim_status(False)
+    fdm["fcs/actuators-init-steady"] = 1.0
 
 
 def read(fdm, names):

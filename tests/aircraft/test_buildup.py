@@ -67,8 +67,8 @@ def run_states(fdm, xcg):
 def run_transient_states(fdm, xcg, seed=4711, n=N_STATES):
     """States the trim flag cannot produce: LEF away from its schedule (e.g. alpha > 45 with the
     LEF < 25 deg, as after a fast pitch-up).  A trimmed run_ic at a random alpha_0 in -20..25
-    sets the LEF anywhere in 0..25; an un-trimmed run_ic at the target state then moves the
-    LEF (and the surfaces) by one actuator step only.  alpha here spans -20..90."""
+    sets the LEF anywhere in 0..25; an un-trimmed run_ic at the target state then leaves the
+    LEF (and the surfaces) where they were.  alpha here spans -20..90."""
     rng = np.random.default_rng(seed)
     rows = []
     for k in range(n):
