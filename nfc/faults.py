@@ -32,7 +32,8 @@ Faults at ``time_s = 0`` are part of the aircraft the run starts with: they
 are applied before the trim (a constant wind is then trimmed in, i.e. the
 initial airspeed is relative to the air) -- except a surface stuck "where it
 is", which is stuck at its trimmed position in the first frame.  Later faults
-are applied at the first frame at or after their time.
+are applied at the first frame at or after their time (frame k is at k dt
+exactly), before the step from it: they act from that frame's time on.
 """
 from __future__ import annotations
 
@@ -233,16 +234,18 @@ class FaultSchedule:
             else:
                 self.apply(fault)
 
-    def apply_due(self, time_s: float) -> None:
-        """Apply every pending fault whose time has come and set the gust wind
-        (call once per frame while :attr:`next_time_s` <= ``time_s``)."""
+    def apply_due(self, frame: int) -> None:
+        """Before the step from frame ``frame`` (at t_k = k dt exactly) to the
+        next: apply every pending fault whose time has come and set the gust
+        wind for the coming frame (call while :attr:`next_time_s` <= t_k)."""
+        time_s = frame * self.sim.dt_s
         while self._pending and self._pending[0].time_s <= time_s + 1e-9:
             fault = self._pending.pop(0)
             if fault.kind != "gust":
                 self.apply(fault)
         if self._gusts:
             # JSBSim's models see the time at the end of the coming frame.
-            t = time_s + self.sim.dt_s
+            t = (frame + 1) * self.sim.dt_s
             wind = [0.0, 0.0, 0.0]
             for fault in self._gusts:
                 for i, v in enumerate(gust_mps(fault, t)):

@@ -6,6 +6,17 @@ trim deflections; closed-loop commands are flown by a controller.  The result
 is a :class:`RunResult` with one row per frame, the first being the trimmed
 state at t = 0.
 
+Time axis.  Frame k is at t_k = k dt exactly (:func:`frame_times`,
+``np.arange(n + 1) * dt``): the ``time_s`` column, the times at which the
+command, surface and throttle profiles are evaluated, the times faults are
+due and the times in envelope and divergence messages are all k dt, computed
+as such rather than accumulated.  The command computed at frame k (from the
+outputs at t_k, row k) acts over (t_k, t_k+1]: it is written before the step
+from t_k to t_k+1 and held over it (a zero-order hold), so row k still shows
+the state the previous commands produced and row k+1 the surface positions
+the actuators reached under it (the aerodynamics, and so the rigid body, feel
+those positions from then on).
+
 A run that leaves the aerodynamic data's range or diverges stops there; its
 result keeps every frame computed so far and is marked incomplete.
 """
@@ -68,6 +79,7 @@ class RunResult:
 
 
 def frame_times(duration_s: float, dt_s: float) -> np.ndarray:
+    """t_k = k dt for the frames k = 0 .. round(duration_s / dt_s) [s]."""
     n = int(round(duration_s / dt_s))
     return np.arange(n + 1) * dt_s
 
@@ -181,7 +193,7 @@ def _fly(scenario: Scenario, controller: Controller | None, sim: Simulation, lin
             if k == len(times) - 1:
                 break
             if times[k] >= faults.next_time_s - 1e-9:
-                faults.apply_due(times[k])
+                faults.apply_due(k)
             plant.set_surfaces(e, a, r)
             plant.set_throttle(inputs["throttle"][k])
             plant.step()

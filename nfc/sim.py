@@ -6,16 +6,21 @@ linearization), and steps at a fixed frame time, reading outputs and writing
 surface commands through bound property handles.
 
 Frame time.  The default is 1/100 s: the paper's tuning rule is discrete
-(Eq. 32) and a round frame rate keeps the CSV time column exact.  JSBSim's own
+(Eq. 32) and a round frame rate keeps the CSV time column short.  JSBSim's own
 default of 1/120 s can be chosen per profile or per run (``dt_s``); the
 aircraft's actuators and filters take the frame time when the model is
 loaded, so it is fixed for the life of a :class:`Simulation`.
 
-Timing.  ``step()`` runs one JSBSim frame: the commands written before it act
-(through the actuators) over the frame and the state is advanced to
-``time_s``.  Outputs are computed from the propagated state, so all of a
-row -- attitude, rates, angle of attack -- belong to the same instant (JSBSim's
-own ``aero/alpha-deg`` is computed before propagation and lags one frame).
+Timing.  Frame k is at t_k = k dt exactly: :meth:`initialize` starts at frame
+0, every :meth:`step` advances one frame, and ``time_s`` (the first output) is
+the frame number times ``dt_s`` -- not JSBSim's ``simulation/sim-time-sec``,
+which adds dt every frame and drifts by rounding (2.99999999999998 s after 300
+frames of 0.01 s).  ``step()`` runs one JSBSim frame: the commands written
+before it are held over (t_k, t_k+1] and act through the actuators, and the
+state is advanced to t_k+1.  Outputs are computed from the propagated state, so
+all of a row -- attitude, rates, angle of attack -- belong to the same instant
+(JSBSim's own ``aero/alpha-deg`` is computed before propagation and lags one
+frame).
 
 Units.  JSBSim works in feet, pounds and radians; conversion happens here,
 where values cross into Python, and nowhere else: angles [deg], rates
@@ -126,6 +131,7 @@ class Simulation:
         for name, value in self.profile.set_properties.items():
             self.fdm[name] = value
         self._bind()
+        self._frame = 0
         self._origin = (0.0, 0.0, 1.0)
         self.throttle = 0.0
         #: Horizontal wind [north, east, down = 0] [m/s] at initialisation; the
@@ -175,7 +181,6 @@ class Simulation:
         self._euler = tuple(get(f"attitude/{c}-rad") for c in ("phi", "theta", "psi"))
         self._pos = (get("position/lat-geod-rad"), get("position/long-gc-rad"),
                      get("position/h-sl-ft"), get("position/radius-to-vehicle-ft"))
-        self._time = get("simulation/sim-time-sec")
         self._readouts = tuple((get(r.property), r.scale) for r in self.profile.readouts.values())
         self._accel = tuple(get(f"accelerations/{c}dot-ft_sec2") for c in "uvw")
         self._ang_accel = tuple(get(f"accelerations/{c}dot-rad_sec2") for c in "pqr")
@@ -185,8 +190,14 @@ class Simulation:
         return OUTPUT_NAMES + tuple(self.profile.readouts)
 
     @property
+    def frame(self) -> int:
+        """Frames stepped since :meth:`initialize`."""
+        return self._frame
+
+    @property
     def time_s(self) -> float:
-        return self._time()
+        """Time of the current frame, exactly ``frame * dt_s`` [s]."""
+        return self._frame * self.dt_s
 
     # ---------------------------------------------------------- conditions
     def _set_ic(self, state: FlightState) -> None:
@@ -282,6 +293,7 @@ class Simulation:
         # first real frame starts from steady state instead of passing through.
         self._held_frame()
         self.fdm.set_sim_time(0.0)
+        self._frame = 0
         lat, lon, _, radius = (g() for g in self._pos)
         self._origin = (lat, lon, radius)
 
@@ -303,8 +315,9 @@ class Simulation:
         self._throttle_set(self.throttle)
 
     def step(self) -> None:
-        """Advance one frame."""
+        """Advance one frame (the commands written before it are held over it)."""
         self.fdm.run()
+        self._frame += 1
 
     def read(self, out) -> None:
         """Write the current outputs (order :attr:`output_names`) into ``out``."""
@@ -320,7 +333,7 @@ class Simulation:
         alpha = math.atan2(w, u)
         beta = math.asin(v / vt) if vt > 0 else 0.0
         d = 57.29577951308232
-        out[0] = self._time()
+        out[0] = self._frame * self.dt_s
         out[1] = vt * FT_M
         out[2] = h_ft * FT_M
         out[3] = (lat - lat0) * radius * FT_M

@@ -538,7 +538,7 @@ def test_gust_follows_the_one_minus_cosine_profile(f16, nominal_trim):
         for k in range(130):
             t = k * 0.01
             if t >= schedule.next_time_s - 1e-9:
-                schedule.apply_due(t)
+                schedule.apply_due(k)
             f16.step()
             times.append(f16.time_s)
             winds.append([f16.fdm[f"atmosphere/total-wind-{c}-fps"] * FT

@@ -15,6 +15,9 @@ import pytest
 from numpy.testing import assert_allclose
 
 from nfc.errors import EnvelopeError, NfcError
+from nfc.output import TIMESERIES_CSV, write_run
+from nfc.runner import run_scenario
+from nfc.scenario import load_scenario
 from nfc.sim import OUTPUT_NAMES, STATE_NAMES, Controls, FlightState, Simulation
 from nfc.trim import trim
 
@@ -88,8 +91,8 @@ def test_default_frame_time_is_one_hundredth(f16, trim152):
     assert f16.fdm.get_delta_t() == pytest.approx(0.01, abs=1e-15)
     f16.initialize(trim152.state, trim152.controls)
     rows, _ = fly(f16, trim152.controls, 37)
-    assert_allclose(rows[:, 0], np.arange(38) * 0.01, atol=1e-12)
-    assert f16.time_s == pytest.approx(0.37, abs=1e-12)
+    assert np.array_equal(rows[:, 0], np.arange(38) * 0.01)  # exactly k dt
+    assert f16.frame == 37 and f16.time_s == 37 * 0.01
 
 
 def test_other_frame_time_is_honoured_by_time_and_actuators():
@@ -99,7 +102,7 @@ def test_other_frame_time_is_honoured_by_time_and_actuators():
     t = trim(sim, VT, ALT)
     step = t.controls.replace(elevator_deg=t.controls.elevator_deg + 1.0)
     rows, _ = fly(sim, step, 120)
-    assert_allclose(rows[:, 0], np.arange(121) / 120, atol=1e-12)
+    assert np.array_equal(rows[:, 0], np.arange(121) * (1 / 120))
     # The elevator is a first-order lag of 20.2 rad/s (README) that the model integrates
     # exactly over each frame of simulation/dt (tests/aircraft/test_actuators.py): after
     # n frames of a held 1 deg step it has moved 1 - exp(-a n dt), 0.636 after 6 frames
@@ -108,6 +111,47 @@ def test_other_frame_time_is_honoured_by_time_and_actuators():
     moved = rows[n, col(sim, "elevator_deg")] - t.controls.elevator_deg
     assert moved == pytest.approx(1 - math.exp(-a * n * dt), abs=1e-12)
     assert abs(moved - (1 - math.exp(-a * n * 0.01))) > 0.05
+
+
+STEP_AT_3S = """\
+name: {name}
+aircraft: f16_tp1538
+initial: {{vt_mps: 152.4, alt_m: 1000}}
+duration_s: 3.5
+"""
+
+
+def test_time_is_k_dt_and_a_command_acts_over_the_next_frame(tmp_path):
+    """Frame k is at exactly k dt, also in the CSV (row 300 reads 3.0, not JSBSim's
+    accumulated 2.99999999999998), and the command computed at frame k acts over
+    (t_k, t_k+1]: a -1 deg elevator step at t = 3 s leaves row 300 (t = 3.00) exactly
+    as without the step, moves the elevator in row 301 by the actuator's first frame,
+    1 - exp(-20.2 dt) of the step, and reaches the airframe from the frame after."""
+    dt = 0.01
+    (tmp_path / "nominal.yaml").write_text(STEP_AT_3S.format(name="nominal"))
+    (tmp_path / "step.yaml").write_text(STEP_AT_3S.format(name="step") + (
+        "surfaces:\n  elevator_deg: {interp: step, points: [[0, 0], [3, -1]]}\n"))
+    nominal = run_scenario(load_scenario(tmp_path / "nominal.yaml"))
+    r = run_scenario(load_scenario(tmp_path / "step.yaml"))
+    t = r.column("time_s")
+    assert len(t) == 351
+    assert all(t[k] == k * dt for k in range(len(t)))
+    assert t[300] == 3.0 and r.summary()["sim_time_s"] == 3.5
+    write_run(r, tmp_path / "out")
+    lines = (tmp_path / "out" / TIMESERIES_CSV).read_text().splitlines()
+    assert lines[0].split(",")[0] == "time_s"
+    assert lines[1 + 300].split(",")[0] == "3.0"
+    assert all(float(line.split(",")[0]) == k * dt for k, line in enumerate(lines[1:]))
+    # up to t = 3.00 the run is the nominal one, bit for bit
+    np.testing.assert_array_equal(r.data[:301], nominal.data[:301])
+    # the step is written before the step from 3.00 to 3.01
+    moved = r.column("elevator_deg") - r.trim.controls.elevator_deg
+    assert moved[301] == pytest.approx(-(1 - math.exp(-20.2 * dt)), abs=1e-12)
+    # JSBSim integrates the rigid body with the forces at the start of each frame: the
+    # new deflection's forces act from t = 3.01 on
+    i_q = r.columns.index("q_dps")
+    assert r.data[301, i_q] == nominal.data[301, i_q]
+    assert r.data[302, i_q] != nominal.data[302, i_q]
 
 
 @pytest.mark.parametrize("dt", [0.0, -0.01, math.nan])
