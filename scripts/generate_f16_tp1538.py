@@ -419,8 +419,8 @@ def actuator(w: Writer, name: str, source: str, lag, output=None):
     w.close("actuator")
 
 
-def rate_limited_actuator(w: Writer, prefix: str, command: str, lag, rate, limits,
-                          output: str | None = None) -> None:
+def rate_limited_actuator(w: Writer, prefix: str, command: str, lag_radps, rate_dps,
+                          limits_deg, output: str | None = None) -> None:
     """The actuator of the Stevens & Lewis F-16 model with the TP-1538 limits,
 
         x' = clip(w (u_c - x), +-r),  u_c = clip(u, stops),  x within the stops,
@@ -448,8 +448,8 @@ def rate_limited_actuator(w: Writer, prefix: str, command: str, lag, rate, limit
       x' = x (the actuator keeps its position through a run_ic).
 
     The only state is x itself, within the stops: nothing runs ahead while the
-    rate limit holds the surface back, nothing winds up at a stop.  ``lag`` [rad/s]
-    and ``rate`` [deg/s] are expressions (numbers, properties), read every frame.
+    rate limit holds the surface back, nothing winds up at a stop.  ``lag_radps``
+    and ``rate_dps`` are expressions (numbers, properties), read every frame.
 
     Not JSBSim's ``<actuator>``: it rate-limits the output of an unlimited lag,
     whose state runs on while the output is held back (the surface then catches
@@ -464,30 +464,30 @@ def rate_limited_actuator(w: Writer, prefix: str, command: str, lag, rate, limit
     """
     cmd, err = f"{prefix}-cmd-clipped-deg", f"{prefix}-error-deg"
     err_next, pos = f"{prefix}-error-next-deg", f"{prefix}-actuator-deg"
-    h = "simulation/dt"
+    h_s = "simulation/dt"
     w.comment("x' = clip(w (clip(u, stops) - x), +-r), x within the stops, integrated exactly "
               "over the frame (scripts/generate_f16_tp1538.py: rate_limited_actuator)")
     w.open("pure_gain", name=cmd)
     w.leaf("input", command)
     w.leaf("gain", 1)
-    clip(w, *limits)
+    clip(w, *limits_deg)
     w.close("pure_gain")
     w.open("summer", name=err)
     w.leaf("input", cmd)
     w.leaf("input", "-" + pos)
     w.close("summer")
-    a, knee = ("abs", err), ("quotient", rate, lag)
-    ramp_s = ("quotient", ("max", 0.0, ("difference", a, knee)), rate)
-    fcs_function(w, err_next, ("max", ("difference", a, ("product", rate, h)),
-                               ("product", ("min", a, knee),
-                                ("exp", ("product", -1.0, lag,
-                                         ("max", 0.0, ("difference", h, ramp_s)))))))
+    abs_err_deg, knee_deg = ("abs", err), ("quotient", rate_dps, lag_radps)
+    ramp_s = ("quotient", ("max", 0.0, ("difference", abs_err_deg, knee_deg)), rate_dps)
+    fcs_function(w, err_next, ("max", ("difference", abs_err_deg, ("product", rate_dps, h_s)),
+                               ("product", ("min", abs_err_deg, knee_deg),
+                                ("exp", ("product", -1.0, lag_radps,
+                                         ("max", 0.0, ("difference", h_s, ramp_s)))))))
     w.open("fcs_function", name=pos)
     w.open("function")
-    w.expr(("ifthen", ("eq", h, 0.0), ("ifthen", ("ge", INIT_STEADY, 0.5), cmd, pos),
+    w.expr(("ifthen", ("eq", h_s, 0.0), ("ifthen", ("ge", INIT_STEADY, 0.5), cmd, pos),
             ("difference", cmd, ("max", ("product", -1.0, err_next), ("min", err_next, err)))))
     w.close("function")
-    clip(w, *limits)
+    clip(w, *limits_deg)
     if output:
         w.leaf("output", output)
     w.close("fcs_function")

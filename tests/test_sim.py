@@ -204,7 +204,10 @@ def test_trim_is_held_for_one_second(f16, trim152):
     f16.initialize(trim152.state, trim152.controls)
     rows, raw = fly(f16, trim152.controls, 100, raw=("position/radius-to-vehicle-ft",))
     first, last = rows[0], rows[-1]
-    assert last[0] == pytest.approx(1.0, abs=1e-12)
+    assert last[0] == 1.0
+    # the actuators start in steady state at the trim: not a bit of motion, first frame on
+    for name in ("elevator_deg", "aileron_deg", "rudder_deg"):
+        assert np.all(rows[:, col(f16, name)] == getattr(trim152.controls, name)), name
     for name, tol in (("alpha_deg", 1e-4), ("beta_deg", 1e-5), ("vt_mps", 1e-3),
                       ("p_dps", 1e-4), ("q_dps", 1e-4), ("r_dps", 1e-4), ("phi_deg", 1e-4)):
         k = col(f16, name)

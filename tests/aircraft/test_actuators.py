@@ -42,8 +42,8 @@ SURFACES = {
     "aileron": (ref.AILERON_LIMIT_DEG, ref.AILERON_RATE_DPS),
     "rudder": (ref.RUDDER_LIMIT_DEG, ref.RUDDER_RATE_DPS),
 }
-OMEGA = ref.ACTUATOR_BANDWIDTH_RADPS
-LEF_OMEGA = 1 / 0.136
+OMEGA = ref.ACTUATOR_BANDWIDTH_RADPS  # rad/s
+LEF_OMEGA = 1 / 0.136  # rad/s
 TOL = 1e-9  # deg: round-off only (module docstring)
 CMDS = {"elevator": "de", "aileron": "da", "rudder": "dr"}
 
@@ -53,28 +53,29 @@ def fdm():
     return load_fdm(DT)
 
 
-def held(x0, u, omega, rate, t):
+def held(x0_deg, u_deg, omega_radps, rate_dps, t_s):
     """x(t) of x' = clip(omega (u - x), +-rate) from x(0) = x0 with u held (module docstring)."""
-    t = np.asarray(t, float)
-    e0 = u - x0
-    s, a0, knee = math.copysign(1.0, e0), abs(e0), rate / omega
-    if a0 <= knee:
-        return u - e0 * np.exp(-omega * t)
-    t1 = (a0 - knee) / rate
-    return np.where(t < t1, x0 + s * rate * t, u - s * knee * np.exp(-omega * (t - t1)))
+    t_s = np.asarray(t_s, float)
+    e0_deg = u_deg - x0_deg
+    sign, knee_deg = math.copysign(1.0, e0_deg), rate_dps / omega_radps
+    if abs(e0_deg) <= knee_deg:
+        return u_deg - e0_deg * np.exp(-omega_radps * t_s)
+    t1_s = (abs(e0_deg) - knee_deg) / rate_dps
+    return np.where(t_s < t1_s, x0_deg + sign * rate_dps * t_s,
+                    u_deg - sign * knee_deg * np.exp(-omega_radps * (t_s - t1_s)))
 
 
-def piecewise(x0, commands, omega, rate, times):
+def piecewise(x0_deg, commands, omega_radps, rate_dps, times_s):
     """The continuous solution for a command held piecewise: ``commands`` is
-    [(t_start, u), ...], the first at t = 0; the solution is evaluated at ``times``."""
-    out = np.empty(len(times))
-    starts = [c[0] for c in commands] + [math.inf]
-    x = x0
-    for (t0, u), t_next in zip(commands, starts[1:]):
-        sel = (times >= t0) & (times <= t_next)
-        out[sel] = held(x, u, omega, rate, times[sel] - t0)
-        if math.isfinite(t_next):
-            x = float(held(x, u, omega, rate, t_next - t0))
+    [(t_start_s, u_deg), ...], the first at t = 0; evaluated at ``times_s``."""
+    out = np.empty(len(times_s))
+    starts_s = [c[0] for c in commands] + [math.inf]
+    x_deg = x0_deg
+    for (t0_s, u_deg), t_next_s in zip(commands, starts_s[1:]):
+        sel = (times_s >= t0_s) & (times_s <= t_next_s)
+        out[sel] = held(x_deg, u_deg, omega_radps, rate_dps, times_s[sel] - t0_s)
+        if math.isfinite(t_next_s):
+            x_deg = float(held(x_deg, u_deg, omega_radps, rate_dps, t_next_s - t0_s))
     return out
 
 
@@ -137,17 +138,17 @@ def test_large_step_is_a_ramp_then_the_exponential_tail(fdm, surface, sign):
     limit, rate = SURFACES[surface]
     x0, u = -sign * 0.8 * limit, sign * 0.8 * limit
     x, t = fly(fdm, surface, x0, {0: u}, 200)
-    knee = rate / OMEGA
-    t1 = (abs(u - x0) - knee) / rate
-    ramp, tail = t <= t1, t >= t1
+    knee_deg = rate / OMEGA
+    t1_s = (abs(u - x0) - knee_deg) / rate
+    ramp, tail = t <= t1_s, t >= t1_s
     assert ramp.sum() >= 10 and tail.sum() >= 100
     np.testing.assert_allclose(x[ramp], x0 + sign * rate * t[ramp], rtol=0, atol=TOL)
-    np.testing.assert_allclose(x[tail], u - sign * knee * np.exp(-OMEGA * (t[tail] - t1)),
+    np.testing.assert_allclose(x[tail], u - sign * knee_deg * np.exp(-OMEGA * (t[tail] - t1_s)),
                                rtol=0, atol=TOL)
     # frames wholly on the ramp move by exactly r dt; none moves faster
     steps = np.diff(x) * sign
     assert np.all(steps <= rate * DT + TOL)
-    assert np.sum(np.abs(steps - rate * DT) < TOL) == math.floor(t1 / DT + 1e-9)
+    assert np.sum(np.abs(steps - rate * DT) < TOL) == math.floor(t1_s / DT + 1e-9)
 
 
 def test_aileron_step_and_rudder_doublet_do_not_run_ahead(fdm):
