@@ -6,10 +6,9 @@ linearization), and steps at a fixed frame time, reading outputs and writing
 surface commands through bound property handles.
 
 Frame time.  The default is 1/100 s: the paper's tuning rule is discrete
-(Eq. 32) and a round frame rate keeps the CSV time column short.  JSBSim's own
-default of 1/120 s can be chosen per profile or per run (``dt_s``); the
-aircraft's actuators and filters take the frame time when the model is
-loaded, so it is fixed for the life of a :class:`Simulation`.
+(Eq. 32).  JSBSim's own default of 1/120 s can be chosen per profile or per
+run (``dt_s``); the aircraft's actuators and filters take the frame time when
+the model is loaded, so it is fixed for the life of a :class:`Simulation`.
 
 Timing.  Frame k is at t_k = k dt exactly: :meth:`initialize` starts at frame
 0, every :meth:`step` advances one frame, and ``time_s`` (the first output) is
