@@ -15,7 +15,7 @@ import numpy as np
 import pytest
 
 from nfc.control.factory import design_for, make_controller
-from nfc.control.settings import ControllerSettings
+from nfc.control.settings import ControllerSettings, settings_with
 from nfc.campaign.metrics import (COMMAND_CHANGE_TOL, ERROR_THRESHOLDS, FINAL_WINDOW_S, MIN_SWINGS,
                          SETTLE_TIME_S, SURFACES, command_saturation, count_swings,
                          last_change_index, settle_time, settling_and_stability, settling_keys)
@@ -301,7 +301,8 @@ def test_issue10_grbf_limit_cycle_flagged_unstable(design):
     +-20 deg stops (the position, lagging, never within 1e-6 of them); it must be
     flagged unstable, and P on the same maneuver must not."""
     scenario = load_scenario(ISSUE10)
-    grbf = run_scenario(scenario, make_controller("grbf", design)).summary()
+    settings = settings_with(scenario.controller)  # learning rate 0.02 (the file says why)
+    grbf = run_scenario(scenario, make_controller("grbf", design, settings)).summary()
     p = run_scenario(scenario, make_controller("p", design)).summary()
     assert grbf["complete"] and not grbf["diverged"]
     assert grbf["unstable"] is True
