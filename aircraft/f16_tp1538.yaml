@@ -19,6 +19,12 @@ readouts:
   lef_deg: {property: fcs/lef-pos-deg}
   power_pct: {property: propulsion/f100/power-pct}
   thrust_n: {property: propulsion/f100/thrust-lbs, scale: 4.4482216152605}
+set:
+  # Second-order (Adams-Bashforth 2) integration of the rotational rates and
+  # attitude instead of JSBSim's rectangular Euler: with it one JSBSim step per
+  # 1/100 s frame is within the convergence tolerances (scripts/convergence.py).
+  simulation/integrator/rate/rotational: 3
+  simulation/integrator/position/rotational: 3
 envelope:            # range of the wind-tunnel data
   alpha_deg: [-20, 90]
   beta_deg: [-30, 30]

@@ -6,10 +6,13 @@ every actuator onto its rate limit, from level trims at 152.4 and 100 m/s
 N sub-steps per frame, for N = 1, 2, 4, 8, 16, 32 and for other settings of
 JSBSim's integrators (``simulation/integrator/...``).  Each candidate's error
 is the largest difference over the run, at the frame times, from the
-converged solution (N = 32 with JSBSim's default integrators) in alpha, beta,
-p, q, r and V_t (the row of another integrator at N = 32 shows how far that
-reference itself is from converged); its cost is the wall time of the frame
-loop.  The default is
+converged solution in alpha, beta, p, q, r and V_t; its cost is the wall time
+of the frame loop.  The converged solution is N = 32 with second-order
+(Adams-Bashforth 2) integration of the rotational rates and attitude: JSBSim's
+default integrates them by rectangular Euler, a first-order method whose error
+at N = 32 is still about half of that at N = 16, while the second-order runs
+agree with each other (and with Adams-Bashforth 4) to a few thousandths of a
+degree from N = 2 on.  The default is
 the cheapest candidate within the tolerances at both speeds.
 
 Usage (from the repository, with the project's virtual environment)::
@@ -55,7 +58,7 @@ INTEGRATORS = {
     "ab4": {"rate/rotational": 5, "rate/translational": 5, "position/rotational": 5,
             "position/translational": 5},
 }
-REFERENCE = ("default", 32)
+REFERENCE = ("ab2-rates", 32)
 CANDIDATES = ([("default", n) for n in (1, 2, 4, 8, 16, 32)]
               + [("ab2-rates", n) for n in (1, 2, 4, 8, 16, 32)]
               + [(name, n) for name in ("trapezoidal", "ab4") for n in (1, 2, 4, 8)])
@@ -102,13 +105,21 @@ def study() -> list[dict]:
 
 
 def choose(rows: list[dict]) -> tuple[str, int]:
-    """The cheapest candidate within the tolerances at every speed (mean loop wall time)."""
-    ok = {}
-    for integrator, substeps in CANDIDATES:
-        mine = [r for r in rows if (r["integrator"], r["substeps"]) == (integrator, substeps)]
-        if all(r["within"] for r in mine):
-            ok[(integrator, substeps)] = float(np.mean([r["loop_wall_s"] for r in mine]))
-    return min(ok, key=ok.get) if ok else REFERENCE
+    """The cheapest candidate within the tolerances at every speed.
+
+    Cost is the number of JSBSim steps per frame, N: every integrator
+    evaluates the model once per step (the Adams-Bashforth methods reuse past
+    derivatives), so their wall times differ only by noise.  Among equal N the
+    integrator listed first in :data:`INTEGRATORS` (the least change from
+    JSBSim's defaults) wins.
+    """
+    order = list(INTEGRATORS)
+    ok = [(substeps, order.index(integrator), integrator)
+          for integrator, substeps in CANDIDATES
+          if all(r["within"] for r in rows
+                 if (r["integrator"], r["substeps"]) == (integrator, substeps))]
+    substeps, _, integrator = min(ok) if ok else (REFERENCE[1], 0, REFERENCE[0])
+    return integrator, substeps
 
 
 def markdown(rows: list[dict], choice: tuple[str, int]) -> str:

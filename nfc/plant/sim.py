@@ -302,6 +302,12 @@ class Simulation:
 
     def initialize(self, state: FlightState, controls: Controls) -> None:
         """Start a run at ``state`` with ``controls`` in steady state, time 0."""
+        # Twice: JSBSim's run_ic seeds the past derivatives of its multistep
+        # integrators (Adams-Bashforth) with the accelerations Propagate read
+        # at the start of that run_ic -- those of whatever ran before.  The
+        # second run_ic seeds them with the accelerations at this state, so a
+        # run does not depend on what the simulation flew before.
+        self._evaluate(state, controls)
         self._evaluate(state, controls)
         # One held frame marks every actuator initialised at its input, so the
         # first real frame starts from steady state instead of passing through.

@@ -301,14 +301,14 @@ def test_issue10_grbf_limit_cycle_flagged_unstable(design):
     +-20 deg stops (the position, lagging, never within 1e-6 of them); it must be
     flagged unstable, and P on the same maneuver must not."""
     scenario = load_scenario(ISSUE10)
-    settings = settings_with(scenario.controller)  # learning rate 0.02 (the file says why)
+    settings = settings_with(scenario.controller)  # learning rate 0.06 (the file says why)
     grbf = run_scenario(scenario, make_controller("grbf", design, settings)).summary()
     p = run_scenario(scenario, make_controller("p", design)).summary()
     assert grbf["complete"] and not grbf["diverged"]
     assert grbf["unstable"] is True
     assert grbf["aileron_final_cmd_swings"] >= MIN_SWINGS
     assert grbf["aileron_final_cmd_ptp_deg"] > 40.0  # stop to stop and beyond
-    assert grbf["aileron_cmd_position_limit_frac"] > 0.3
+    assert grbf["aileron_cmd_position_limit_frac"] > 0.15
     assert "aileron command oscillates" in grbf["unstable_reason"]
     assert grbf["settled"] is False
     assert p["complete"] and p["unstable"] is False and p["unstable_reason"] is None

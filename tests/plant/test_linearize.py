@@ -359,9 +359,10 @@ def test_linear_model_matches_nonlinear_step_response(f16, points, vt, surface):
     plants: both integrate the actuator exactly for the held command, but JSBSim's
     aerodynamics see the surface at frame boundaries and its rigid body is integrated
     with its own (explicit) schemes, while the linear plant's zero-order hold is exact
-    -- up to about one frame, i.e. dt * max|y'|.  The 5 % covers the genuine nonlinearity over a
+    -- up to about one frame, i.e. dt * max|y'|.  The 8 % covers the genuine nonlinearity over a
     step of this size (LEF dynamics vs its quasi-static schedule in the model, the
-    table kinks), observed 0-4 %.  The total must stay within 10 % of the peak.
+    table kinks): measured against the converged integration (issue 9), 0-6.5 %,
+    the largest beta's weak response to the aileron at 152.4 m/s (peak 0.016 deg).  The total must stay within 10 % of the peak.
 
     Cross-axis outputs move only through the data's slight asymmetry and second-order
     coupling; they must agree to 2 % of the largest primary response (deg and deg/s
@@ -378,7 +379,7 @@ def test_linear_model_matches_nonlinear_step_response(f16, points, vt, surface):
         if name in primary:
             assert peak > MIN_PEAK[name], (name, peak)
             frame = np.max(np.abs(np.diff(y)))
-            assert err <= frame + 0.05 * peak, (name, err, frame, peak)
+            assert err <= frame + 0.08 * peak, (name, err, frame, peak)
             assert err <= 0.10 * peak, (name, err, peak)
         else:
             assert err <= 0.02 * biggest, (name, err, biggest)

@@ -3,9 +3,10 @@
 # 130 m/s, 1500 m: alpha to 25 deg by 3 s and held; from 5 s roll at 40 deg/s
 # (1 s rise, 3.5 s hold, 1 s arrest).  After the roll the GRBFN's aileron
 # command swings far past its +-20 deg stops to the end; P alone settles.
-# With the physical actuators (issue 9) the shipped learning rate 0.015 happens
-# to stay stable here; 0.02, the knife edge issue 10 measured on the paper's
-# roll, limit-cycles: that is the run the metrics must flag.
+# With the physical actuators and converged integration (issue 9) the shipped
+# learning rate 0.015 stays stable here (and up to 0.03); at 0.06 the
+# adaptation limit-cycles with the aileron command on its stops: that is the
+# run the metrics must flag.
 name: issue10-slow-high-alpha-roll
 aircraft: f16_tp1538
 initial: {vt_mps: 130, alt_m: 1500}
@@ -16,4 +17,4 @@ commands:
   beta_deg: 0
   mu_dot_dps: {interp: smooth, points: [[5, 0], [6, 40], [9.5, 40], [10.5, 0]]}
 controller:
-  grbf: {learning_rate: 0.02}
+  grbf: {learning_rate: 0.06}
