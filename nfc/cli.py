@@ -298,7 +298,10 @@ def add_run(commands) -> None:
                    help="output directory (created if missing; its files are replaced)")
     p.add_argument("--controller", choices=CONTROLLERS, default="none",
                    help="none: open loop (default); p: the proportional controller; rbf: with "
-                        "the fixed RBF network; grbf: with the growing RBF network")
+                        "the fixed RBF network; grbf: with the growing RBF network; "
+                        "grbf_paper: the GRBFN with the paper's rule as written (Eq. 34); "
+                        "p_sched: P with K_p scheduled on the dynamic pressure; grbf_sched: "
+                        "the GRBFN on top of p_sched")
     p.add_argument("--plots", action="store_true", help="also write the plot of the run")
     p.set_defaults(handler=_run)
 
@@ -309,7 +312,8 @@ def _run(args: argparse.Namespace) -> int:
     controller, settings = None, None
     if args.controller != "none":
         settings = settings_with(scenario.controller)
-        controller = make_controller(args.controller, design_for(sim, settings.design), settings)
+        controller = make_controller(args.controller, design_for(sim, settings.design), settings,
+                                     sim=sim)
     try:
         result = run_scenario(scenario, controller)
     except TrimError as exc:  # the only trim of run_scenario: the initial condition

@@ -1,12 +1,15 @@
 """Reproduction of the paper's experiment (section 3.3).
 
-Four runs of the high-alpha stability-axis roll, keyed as in ``summary.json``:
+Six runs of the high-alpha stability-axis roll, keyed as in ``summary.json``:
 
 ``p_linear``  the proportional controller on the linearization about the
               maneuver's initial trim (point A) -- Fig. 2, dashed;
 ``p``         the proportional controller alone on the JSBSim model -- Fig. 2;
 ``rbf``       P + the fixed 15-unit RBFN, weights only -- Fig. 3;
-``grbf``      P + the growing, fully tuned RBFN -- Fig. 3, 4, 5.
+``grbf``      P + the growing, fully tuned RBFN -- Fig. 3, 4, 5;
+``grbf_paper`` the same with Eq. (34) as written (no update beyond the weight bound);
+``p_sched``   P with K_p interpolated on the dynamic pressure over LQR designs at
+              several trims (not in the paper; a baseline for the adaptive ones).
 
 :func:`run_all` flies them; :func:`targets` checks the paper's statements
 against the measured metrics; :func:`report_markdown` writes the report.
@@ -25,15 +28,18 @@ from .metrics import FINAL_WINDOW_S, SURFACES
 from .runner import RunResult, run_scenario, scenario_simulation
 from ..config.scenario import Scenario
 
-RUNS = ("p_linear", "p", "rbf", "grbf")
+RUNS = ("p_linear", "p", "rbf", "grbf", "grbf_paper", "p_sched")
 RUN_TITLES = {"p_linear": "P, linear model", "p": "P, nonlinear", "rbf": "P + RBFN (15, weights)",
-              "grbf": "P + GRBFN (fully tuned)"}
+              "grbf": "P + GRBFN (fully tuned)", "grbf_paper": "P + GRBFN, Eq. 34 as written",
+              "p_sched": "P, K_p scheduled on q_bar"}
 PAPER = {
     "p_linear": "performs quite well on the linear model (Fig. 2)",
     "p": "tracking deteriorates greatly on the nonlinear model; beta about 5 deg (Fig. 2)",
     "rbf": "poor performance with weights-only tuning, 15 fixed units (Fig. 3)",
     "grbf": "good alpha and mu_dot tracking, beta within 1 deg, no saturation, 12 units "
             "(Fig. 3-4)",
+    "grbf_paper": "the tuning rule of Eq. (34): no update while ||W|| > sqrt(h) N",
+    "p_sched": "(not in the paper: K_p from LQR designs at several trims)",
 }
 
 
@@ -50,13 +56,14 @@ def run_all(scenario: Scenario, settings: ControllerSettings | None = None,
     """Fly ``runs`` of :data:`RUNS` on ``scenario`` with one design of K_p and P;
     ``settings`` default to the scenario's (``controller:`` block over the defaults)."""
     settings = settings or settings_with(scenario.controller)
-    design = design_for(scenario_simulation(scenario), settings.design)
+    sim = scenario_simulation(scenario)
+    design = design_for(sim, settings.design)
     results = {}
     for key in runs:
         name = "p" if key == "p_linear" else key
         if progress:
             progress(key)
-        results[key] = run_scenario(scenario, make_controller(name, design, settings),
+        results[key] = run_scenario(scenario, make_controller(name, design, settings, sim=sim),
                                     linear=key == "p_linear")
     return Reproduction(results, design, settings, scenario)
 

@@ -167,7 +167,8 @@ def _fly(scenario: Scenario, controller: Controller | None, sim: Simulation, lin
         try:
             controller.start(build_reference(cmd_values, cmd_rates, tracked0, plant.dt_s,
                                              controller.input_scale),
-                             point.controls.as_array(), [names.index(m) for m in MEASURED])
+                             point.controls.as_array(), [names.index(m) for m in MEASURED],
+                             [sim.profile.surfaces[s[:-4]].limits_deg for s in SURFACES])
         except HyperParameterError as exc:
             raise HyperParameterError(f"{scenario.where('controller')}: {exc}") from exc
         columns += EXTRA_COLUMNS

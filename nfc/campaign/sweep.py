@@ -142,7 +142,8 @@ def _check_controller(run: Run, design: ProportionalDesign) -> None:
     """Build the run's controller and start its network: refuses its hyper-parameters
     as a run would, at its first frame."""
     settings = settings_with(run.sample.scenario.controller)
-    controller = make_controller(run.controller, design, settings)
+    controller = make_controller(run.controller, design, settings,
+                                 sim=scenario_simulation(run.sample.scenario))
     if isinstance(controller, NeuroFlightController):
         controller.network.start(len(settings.input_scale), _SURFACE_COUNT)
 
@@ -197,7 +198,8 @@ def fly(run: Run, design: ProportionalDesign) -> dict:
     row = {"sample": run.sample.index, "controller": run.controller, **run.sample.values}
     try:
         settings = settings_with(scenario.controller)
-        result = run_scenario(scenario, make_controller(run.controller, design, settings))
+        result = run_scenario(scenario, make_controller(run.controller, design, settings,
+                                                        sim=scenario_simulation(scenario)))
     except Exception as exc:  # a failed run is a result of the sweep, not its end
         return {**row, "status": "error",
                 "error": " ".join(f"{type(exc).__name__}: {exc}".split())}

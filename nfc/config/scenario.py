@@ -63,6 +63,7 @@ import os
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from functools import partial
+from typing import get_args
 
 from nfc.control.commands import INTERPOLATIONS, CommandProfile
 from nfc.errors import ScenarioError
@@ -341,9 +342,12 @@ def _numbers(node: LocatedDict, key: str, length: int | None) -> tuple[float, ..
 
 def _setting(node: LocatedDict, key: str, default, part: str):
     """A setting like its default: a list (of the default's length for the
-    design weights), an integer, or a number."""
+    design weights), a string (a choice), an integer, or a number."""
     if isinstance(default, tuple):
         return _numbers(node, key, len(default) if part == "design" else None)
+    if isinstance(default, str):
+        choices = get_args(SETTINGS_PARTS[part].model_fields[key].annotation)
+        return _V.choice(node, key, choices)
     if isinstance(default, int) and not isinstance(default, bool):
         return _V.integer(node, key, name=key)
     return _V.number(node, key)

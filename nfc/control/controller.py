@@ -21,6 +21,26 @@ Everything a controller needs per frame is precomputed by :meth:`start`
 (commands and their rates, network inputs for every frame), so
 :meth:`command` only does arithmetic on the current outputs, in one
 compiled call.
+
+Gain scheduling (``p_sched``, ``grbf_sched``): with a
+:class:`~nfc.control.design.GainSchedule`, K_p(t), P(t) and B(t) are
+interpolated linearly each frame on the measured dynamic pressure
+q_bar = rho(h) V_t^2 / 2 (or V_t) between LQR designs at several trims --
+K_p(t) and P(t) of Eq. (10)-(13) -- and held at the end points outside them.
+
+Options of the NFC (issue 10, :class:`~nfc.control.settings.GrbfSettings`; off by default):
+
+* ``qbar_exponent`` m: the learning direction s = k^m B_0^T P e with
+  k(t) = q_bar(t) / q_bar_design, the control effectiveness relative to the
+  design point's (B(t) = k(t) B_0): m = 1 is Case 1 of section 2.5 (Eq. 24-25),
+  m = -1 keeps the adaptation's loop gain eta k s constant instead;
+* ``output_filter_radps`` omega: u_nn passes a first-order lag,
+  u_nn(n+1) = u_nn(n) + (1 - exp(-omega dt)) (g(n) - u_nn(n)), keeping the
+  network's bandwidth below the actuators' (20.2 rad/s);
+* ``saturation``: ``freeze`` zeroes s_i while surface i is commanded beyond a
+  stop and the step would push it further (anti-windup of the adaptation:
+  the network output moves by -eta phi^2 s); ``clip`` also cuts the network's
+  share of such a command back to the stop (never reversing its sign).
 """
 from __future__ import annotations
 
@@ -30,12 +50,19 @@ from dataclasses import dataclass
 import numpy as np
 from numba import njit
 
-from .design import ProportionalDesign
-from .rbf import RBFNetwork, _kernel
+from ..plant.atmosphere import dynamic_pressure_pa
+from .design import GainSchedule, ProportionalDesign
+from .rbf import _E0P, RBFNetwork, _forward, _learn
 from .settings import DEFAULTS
 
 #: Outputs a controller reads (names of the plant's output row).
-MEASURED = ("alpha_deg", "beta_deg", "mu_dot_dps")
+MEASURED = ("alpha_deg", "beta_deg", "mu_dot_dps", "vt_mps", "alt_m")
+_qbar_pa = njit(cache=True)(dynamic_pressure_pa)
+#: Layout of the NFC's option vector: q_bar exponent, q_bar at the design point,
+#: output-filter coefficient, saturation mode (0 ignore, 1 freeze, 2 clip), growth
+#: gain, schedule variable (0 q_bar, 1 V_t), lower and upper stops [deg].
+_QEXP, _QDES, _FILT, _SAT, _GROWTH, _VAR, _LO, _HI = 0, 1, 2, 3, 4, 5, 6, 9
+SATURATION_MODES = ("ignore", "freeze", "clip")
 #: Network input scale [deg, deg, deg/s, deg/s, deg/s, deg/s^2] for
 #: [alpha_d, beta_d, mu_dot_d, alpha_d', beta_d', mu_dot_d'] (nfc.control.settings).
 DEFAULT_INPUT_SCALE = DEFAULTS.input_scale
@@ -66,17 +93,24 @@ def build_reference(tracked: np.ndarray, rates: np.ndarray, tracked0: np.ndarray
 
 
 class Controller:
-    """Base: a controller that turns plant outputs into surface commands."""
+    """Base: a controller that turns plant outputs into surface commands.
+
+    With a ``schedule`` (:class:`~nfc.control.design.GainSchedule`) the gains are
+    interpolated each frame; without, they are the ``design``'s.
+    """
 
     name = "none"
 
-    def __init__(self, design: ProportionalDesign, input_scale=DEFAULT_INPUT_SCALE):
+    def __init__(self, design: ProportionalDesign, input_scale=DEFAULT_INPUT_SCALE,
+                 schedule: GainSchedule | None = None):
         self.design = design
         self.input_scale = tuple(float(s) for s in input_scale)
+        self.schedule = schedule
 
-    def start(self, reference: Reference, u0, measured_index) -> None:
+    def start(self, reference: Reference, u0, measured_index, limits_deg=None) -> None:
         """Prepare a run; ``measured_index`` are the positions of :data:`MEASURED`
-        in the plant's output row.  The plant starts in trim (rates zero)."""
+        in the plant's output row, ``limits_deg`` the surfaces' (lo, hi) stops
+        (unbounded by default).  The plant starts in trim (rates zero)."""
         self.reference = reference
         self.u0 = np.asarray(u0, float)[:3].copy()
         self._idx = np.asarray(measured_index, dtype=np.int64)
@@ -84,6 +118,15 @@ class Controller:
         self._u = np.zeros(3)
         self._e = np.zeros(5)
         self._extra = np.zeros(len(EXTRA_COLUMNS))
+        self._limits = np.array(limits_deg if limits_deg is not None else [(-np.inf, np.inf)] * 3,
+                                float)
+        d, sch = self.design, self.schedule
+        self._knots = sch.knots if sch else np.zeros(1)
+        self._var = int(sch is not None and sch.variable == "vt_mps")
+        self._Ks = sch.K if sch else d.K[None]
+        self._Ss = sch.S if sch else np.ascontiguousarray(d.B.T @ d.P)[None]
+        self._Ps = sch.P if sch else d.P[None]
+        self._K, self._S, self._P = self._Ks[0].copy(), self._Ss[0].copy(), self._Ps[0].copy()
 
     def command(self, k: int, y) -> np.ndarray:
         """Surface commands [deg] at frame ``k`` from the output row ``y``."""
@@ -105,13 +148,18 @@ class Controller:
 
 
 class ProportionalController(Controller):
-    """u = u_0 + K_p (x - x_d): the conventional controller alone."""
+    """u = u_0 + K_p (x - x_d): the conventional controller alone (``p``), or with
+    K_p(t) from a gain schedule (``p_sched``)."""
 
-    name = "p"
+    def __init__(self, design: ProportionalDesign, input_scale=DEFAULT_INPUT_SCALE,
+                 schedule: GainSchedule | None = None):
+        super().__init__(design, input_scale, schedule)
+        self.name = "p_sched" if schedule else "p"
 
     def _frame(self, k: int, y) -> None:
         r = self.reference
-        _p_frame(y, self._idx, r.tracked[k], r.rates[k], self._prev, r.dt_s, self.design.K,
+        _schedule(y, self._idx, self._var, self._knots, self._Ks, self._K)
+        _p_frame(y, self._idx, r.tracked[k], r.rates[k], self._prev, r.dt_s, self._K,
                  self.u0, self._e, self._u, self._extra)
 
 
@@ -119,26 +167,42 @@ class NeuroFlightController(Controller):
     """u = u_0 + g(zeta) + K_p e with the network learning on-line (Fig. 1)."""
 
     def __init__(self, design: ProportionalDesign, network: RBFNetwork, name: str,
-                 input_scale=DEFAULT_INPUT_SCALE, growth_gain: float = 1.0):
-        super().__init__(design, input_scale)
+                 input_scale=DEFAULT_INPUT_SCALE, growth_gain: float = 1.0, *,
+                 schedule: GainSchedule | None = None, qbar_exponent: float = 0.0,
+                 output_filter_radps: float = 0.0, saturation: str = "ignore"):
+        super().__init__(design, input_scale, schedule)
         self.network = network
         self.name = name
         self.growth_gain = float(growth_gain)
-        self._S = np.ascontiguousarray(design.B.T @ design.P)
+        self.qbar_exponent = float(qbar_exponent)
+        self.output_filter_radps = float(output_filter_radps)
+        self.saturation = saturation
 
-    def start(self, reference: Reference, u0, measured_index) -> None:
-        super().start(reference, u0, measured_index)
+    def start(self, reference: Reference, u0, measured_index, limits_deg=None) -> None:
+        super().start(reference, u0, measured_index, limits_deg)
         self.network.start(reference.zeta.shape[1], 3)
         self._fb = np.zeros(3)
         self._s = np.zeros(3)
         self._new_w = np.zeros(3)
+        self._unn = np.zeros(3)
+        dp = self.design.design_point
+        self._opt = np.zeros(12)
+        self._opt[[_QEXP, _FILT, _SAT, _GROWTH, _VAR]] = [
+            self.qbar_exponent, 1.0 - math.exp(-self.output_filter_radps * reference.dt_s),
+            SATURATION_MODES.index(self.saturation), self.growth_gain, self._var]
+        if self.qbar_exponent:
+            self._opt[_QDES] = dynamic_pressure_pa(dp["vt_mps"], dp["alt_m"])
+        self._opt[_LO:_LO + 3], self._opt[_HI:_HI + 3] = self._limits[:, 0], self._limits[:, 1]
 
     def _frame(self, k: int, y) -> None:
         n, r = self.network, self.reference
+        _schedule(y, self._idx, self._var, self._knots, self._Ks, self._K)
+        _schedule(y, self._idx, self._var, self._knots, self._Ss, self._S)
+        _schedule(y, self._idx, self._var, self._knots, self._Ps, self._P)
         _nfc_frame(y, self._idx, r.tracked[k], r.rates[k], self._prev, r.dt_s, r.zeta[k],
-                   self.design.K, self._S, self.u0, self.growth_gain, self._e, self._u,
-                   self._extra, self._fb, self._s, self._new_w, n._c, n._s, n._w, n._work,
-                   n._window, n._hp, n._st, n._out)
+                   self._K, self._S, self._P, self.u0, self._opt, self._e, self._u,
+                   self._extra, self._fb, self._s, self._new_w, self._unn, n._c, n._s, n._w,
+                   n._work, n._window, n._idle, n._hp, n._st, n._out)
 
     def summary(self) -> dict:
         return {"neurons_final": self.network.n_neurons_}
@@ -172,8 +236,27 @@ def _p_frame(y, idx, xd, xd_dot, prev, dt, K, u0, e, u, extra):  # pragma: no co
 
 
 @njit(cache=True)
-def _nfc_frame(y, idx, xd, xd_dot, prev, dt, zeta, K, S, u0, growth_gain, e, u, extra, fb, s,
-               new_w, c, sig, w, work, window, hp, st, out):  # pragma: no cover - compiled
+def _schedule(y, idx, var, knots, stack, out):  # pragma: no cover - compiled
+    """out = the stack's matrices interpolated linearly at the measured q_bar
+    (``var`` 0) or V_t (1) between ``knots``, held at the end points; a
+    one-knot stack is constant (nothing to do)."""
+    m = knots.shape[0]
+    if m < 2:
+        return
+    x = y[idx[3]] if var == 1 else _qbar_pa(y[idx[3]], y[idx[4]])
+    i = 0
+    while i < m - 2 and x > knots[i + 1]:
+        i += 1
+    t = min(max((x - knots[i]) / (knots[i + 1] - knots[i]), 0.0), 1.0)
+    for a in range(out.shape[0]):
+        for b in range(out.shape[1]):
+            out[a, b] = (1.0 - t) * stack[i, a, b] + t * stack[i + 1, a, b]
+
+
+@njit(cache=True)
+def _nfc_frame(y, idx, xd, xd_dot, prev, dt, zeta, K, S, P, u0, opt, e, u, extra, fb, s,
+               new_w, unn, c, sig, w, work, window, idle, hp, st,
+               out):  # pragma: no cover - compiled
     _error(y, idx, xd, xd_dot, prev, dt, e)
     norm2 = 0.0
     for j in range(5):
@@ -186,10 +269,45 @@ def _nfc_frame(y, idx, xd, xd_dot, prev, dt, zeta, K, S, u0, growth_gain, e, u, 
             acc_s += S[i, j] * e[j]
         fb[i] = acc_fb
         s[i] = acc_s
-        new_w[i] = growth_gain * acc_fb
-    _kernel(zeta, s, math.sqrt(norm2), new_w, c, sig, w, work, window, hp, st, out)
+        new_w[i] = opt[_GROWTH] * acc_fb
+    err_p = 0.0
+    if hp[_E0P] > 0.0:  # dead zone on ||e||_P = sqrt(e^T P e)
+        for i in range(5):
+            for j in range(5):
+                err_p += e[i] * P[i, j] * e[j]
+        err_p = math.sqrt(max(err_p, 0.0))
+    if opt[_QEXP] != 0.0:  # B(t) = k(t) B_0, k = q_bar / q_bar_design (section 2.5, Case 1)
+        k = (_qbar_pa(y[idx[3]], y[idx[4]]) / opt[_QDES]) ** opt[_QEXP]
+        for i in range(3):
+            s[i] *= k
+    dmin = _forward(zeta, c, sig, w, work, st, out)
+    _command(u0, fb, out, unn, s, opt, u)
+    _learn(zeta, s, math.sqrt(norm2), err_p, new_w, dmin, c, sig, w, work, window, idle, hp, st)
     for i in range(3):
-        u[i] = u0[i] + out[i] + fb[i]
         extra[i] = u[i]
-        extra[3 + i] = out[i]
+        extra[3 + i] = unn[i]
     extra[6] = st[0]
+
+
+@njit(cache=True)
+def _command(u0, fb, g, unn, s, opt, u):  # pragma: no cover - compiled
+    """u = u_0 + u_nn + K_p e with u_nn = g or its filtered value; with a saturation
+    mode, s_i is zeroed when the step would push surface i further beyond a stop,
+    and (``clip``) the network's share of a command beyond a stop is cut back."""
+    a, mode = opt[_FILT], opt[_SAT]
+    for i in range(3):
+        v = g[i]
+        if a > 0.0:
+            v = unn[i] + a * (g[i] - unn[i])
+        ui = u0[i] + v + fb[i]
+        lo, hi = opt[_LO + i], opt[_HI + i]
+        if mode > 0.0 and ((ui >= hi and s[i] < 0.0) or (ui <= lo and s[i] > 0.0)):
+            s[i] = 0.0
+        if mode > 1.0:
+            if ui > hi and v > 0.0:
+                v = max(hi - u0[i] - fb[i], 0.0)
+            elif ui < lo and v < 0.0:
+                v = min(lo - u0[i] - fb[i], 0.0)
+            ui = u0[i] + v + fb[i]
+        unn[i] = v
+        u[i] = ui

@@ -133,3 +133,36 @@ def design_proportional(lm: LinearModel, Q=_DEFAULT.Q, R=_DEFAULT.R,
     P = np.asarray(control.lyap(J.T, np.diag(Q_lyapunov)))
     P = 0.5 * (P + P.T)
     return ProportionalDesign(A, B, K, P, Q, R, Q_lyapunov, dict(design_point or {}))
+
+
+@dataclass(frozen=True)
+class GainSchedule:
+    """LQR designs at several trims and the scheduling variable at each.
+
+    ``knots`` are q_bar [Pa] (``variable`` ``qbar_pa``) or V_t [m/s] (``vt_mps``) at the
+    design points, increasing; ``K``, ``S`` = B^T P and ``P`` their matrices stacked
+    along the first axis, for interpolation each frame (:mod:`nfc.control.controller`).
+    """
+
+    designs: tuple[ProportionalDesign, ...]
+    variable: str
+    knots: np.ndarray
+    K: np.ndarray
+    S: np.ndarray
+    P: np.ndarray
+
+    @classmethod
+    def from_designs(cls, designs, variable: str) -> GainSchedule:
+        from ..plant.atmosphere import dynamic_pressure_pa
+
+        def knot(d: ProportionalDesign) -> float:
+            vt, alt = d.design_point["vt_mps"], d.design_point["alt_m"]
+            return vt if variable == "vt_mps" else dynamic_pressure_pa(vt, alt)
+
+        knots = np.array([knot(d) for d in designs])
+        if len(knots) < 2 or np.any(np.diff(knots) <= 0):
+            raise DesignError(f"a gain schedule needs at least two design points with "
+                              f"increasing {variable}, got {knots.tolist()}")
+        K, S, P = (np.ascontiguousarray(np.stack(m)) for m in zip(
+            *[(d.K, d.B.T @ d.P, d.P) for d in designs]))
+        return cls(tuple(designs), variable, knots, K, S, P)

@@ -4,17 +4,19 @@
 hyper-parameter of the conventional controller and of the two networks;
 :func:`design_for` trims
 and linearizes the aircraft at the design point and designs K_p and P
-(:mod:`nfc.control.design`); :func:`make_controller` builds ``none``, ``p``, ``rbf``
-or ``grbf`` from them.  The defaults are the settings of the reproduction
+(:mod:`nfc.control.design`); :func:`schedule_for` designs them at every point of
+the gain schedule; :func:`make_controller` builds the controllers of
+:data:`~nfc.control.settings.CONTROLLERS` from them.  The defaults are the settings of the reproduction
 (README); one set of settings flies every shipped maneuver.
 """
 from __future__ import annotations
 
 from .controller import Controller, NeuroFlightController, ProportionalController
-from .design import ProportionalDesign, design_proportional
+from .design import GainSchedule, ProportionalDesign, design_proportional
 from ..errors import ConfigError, DesignError, TrimError
 from ..plant.linearize import linearize
 from .rbf import FixedRBFN, GrowingRBFN, grid_centers
+from .rbf import CONTROLLER_OPTIONS
 from .settings import CONTROLLERS, DEFAULTS, ControllerSettings, DesignSettings
 from ..plant.sim import Simulation
 from ..plant.trim import trim
@@ -30,19 +32,41 @@ def design_for(sim: Simulation, settings: DesignSettings) -> ProportionalDesign:
                                design_point=point.to_dict())
 
 
+def schedule_for(sim: Simulation, settings: ControllerSettings) -> GainSchedule:
+    """K_p, P and B designed (:func:`design_for`, the design weights) at every point
+    of ``settings.schedule``."""
+    sch = settings.schedule
+    designs = [design_for(sim, settings.design.model_copy(update={"vt_mps": v, "alt_m": sch.alt_m}))
+               for v in sch.vt_mps]
+    return GainSchedule.from_designs(designs, sch.variable)
+
+
 def make_controller(name: str, design: ProportionalDesign,
-                    settings: ControllerSettings = DEFAULTS) -> Controller | None:
-    """The controller ``name`` (one of :data:`CONTROLLERS`); ``none`` gives None."""
+                    settings: ControllerSettings = DEFAULTS, *,
+                    sim: Simulation | None = None) -> Controller | None:
+    """The controller ``name`` (one of :data:`CONTROLLERS`); ``none`` gives None.
+
+    The scheduled ones (``p_sched``, ``grbf_sched``) design their schedule on ``sim``.
+    """
     if name not in CONTROLLERS:
         raise ConfigError(f"unknown controller '{name}' (expected one of: {', '.join(CONTROLLERS)})")
     if name == "none":
         return None
-    if name == "p":
-        return ProportionalController(design, settings.input_scale)
-    if name == "grbf":
-        g = settings.grbf
-        net = GrowingRBFN(**g.model_dump(exclude={"growth_gain"}))
-        return NeuroFlightController(design, net, name, settings.input_scale, g.growth_gain)
+    schedule = None
+    if name.endswith("_sched"):
+        if sim is None:
+            raise ConfigError(f"controller '{name}' designs its gain schedule on the aircraft: "
+                              "make_controller needs sim")
+        schedule = schedule_for(sim, settings)
+    if name in ("p", "p_sched"):
+        return ProportionalController(design, settings.input_scale, schedule)
+    if name in ("grbf", "grbf_paper", "grbf_sched"):
+        g = settings.grbf.paper() if name == "grbf_paper" else settings.grbf
+        net = GrowingRBFN(**g.model_dump(exclude=CONTROLLER_OPTIONS))
+        return NeuroFlightController(design, net, name, settings.input_scale, g.growth_gain,
+                                     schedule=schedule, qbar_exponent=g.qbar_exponent,
+                                     output_filter_radps=g.output_filter_radps,
+                                     saturation=g.saturation)
     else:
         r = settings.rbf
         centers = grid_centers({0: r.alpha_levels, 2: r.mu_dot_levels}, len(settings.input_scale))

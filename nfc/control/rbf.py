@@ -55,11 +55,16 @@ from ..errors import HyperParameterError
 from .settings import DEFAULTS, GrbfSettings, RbfSettings, validation_message
 
 _G, _R = DEFAULTS.grbf, DEFAULTS.rbf
+#: Settings of :class:`~nfc.control.settings.GrbfSettings` that the controller, not the
+#: network, applies (:class:`~nfc.control.controller.NeuroFlightController`).
+CONTROLLER_OPTIONS = frozenset({"growth_gain", "qbar_exponent", "output_filter_radps",
+                                "saturation"})
 
 # Layout of the float hyper-parameter vector handed to the kernel.
-_ETA, _ETA_C, _ETA_S, _E0, _BOUND, _E1, _E2, _E3, _KAPPA, _W0, _WMIN = range(11)
+(_ETA, _ETA_C, _ETA_S, _E0, _BOUND, _E1, _E2, _E3, _KAPPA, _W0, _WMIN, _NORM, _LEAK, _EMOD,
+ _CBOX, _WMAX, _E0P, _E2_DECAY, _E2_MIN, _PRUNE) = range(20)
 # Layout of the integer state vector.
-_N, _GROW, _TUNE_ALL, _WIN_POS, _WIN_LEN, _MAX = range(6)
+_N, _GROW, _TUNE_ALL, _WIN_POS, _WIN_LEN, _MAX, _FRAME, _FREEZE, _PRUNE_M = range(9)
 
 
 def network_output(zeta, centers, widths, weights) -> np.ndarray:
@@ -96,7 +101,18 @@ def pack_parameters(centers, widths, weights) -> np.ndarray:
 
 
 @njit(cache=True, fastmath=False)
-def _kernel(zeta, s_dir, err_norm, new_w, c, sig, w, work, window, hp, st, out):  # pragma: no cover
+def _kernel(zeta, s_dir, err_norm, err_p, new_w, c, sig, w, work, window, idle, hp, st,
+            out):  # pragma: no cover
+    """One step: :func:`_forward` (g with chi(n)) then :func:`_learn` (chi(n+1))."""
+    dmin = _forward(zeta, c, sig, w, work, st, out)
+    return _learn(zeta, s_dir, err_norm, err_p, new_w, dmin, c, sig, w, work, window, idle, hp,
+                  st)
+
+
+@njit(cache=True, fastmath=False)
+def _forward(zeta, c, sig, w, work, st, out):  # pragma: no cover
+    """out = g(zeta) (Eq. 10); work[k] = (||zeta - mu_k||^2, phi_k); returns the
+    distance to the nearest centre (inf without units)."""
     n = st[_N]
     d = zeta.shape[0]
     p = out.shape[0]
@@ -115,14 +131,27 @@ def _kernel(zeta, s_dir, err_norm, new_w, c, sig, w, work, window, hp, st, out):
             out[j] += phi * w[k, j]
         if d2 < dmin:
             dmin = d2
-    dmin = math.sqrt(dmin) if n > 0 else np.inf
+    return math.sqrt(dmin) if n > 0 else np.inf
+
+
+@njit(cache=True, fastmath=False)
+def _learn(zeta, s_dir, err_norm, err_p, new_w, dmin, c, sig, w, work, window, idle, hp,
+           st):  # pragma: no cover
+    """Grow (MRAN, section 2.7) or tune (Eq. 32-34), bound W, prune; after :func:`_forward`."""
+    n = st[_N]
+    d = zeta.shape[0]
+    p = w.shape[1]
     # windowed squared error for the third MRAN criterion
     win_len = st[_WIN_LEN]
     if win_len > 0:
         window[st[_WIN_POS]] = err_norm * err_norm
         st[_WIN_POS] = (st[_WIN_POS] + 1) % win_len
+    e2 = hp[_E2]
+    if hp[_E2_DECAY] < 1.0:  # MRAN: E_2(n) = max(E_2,max gamma^n, E_2,min)
+        e2 = max(e2 * hp[_E2_DECAY] ** st[_FRAME], hp[_E2_MIN])
+    st[_FRAME] += 1
     grew = 0
-    if st[_GROW] == 1 and n < st[_MAX] and err_norm > hp[_E1] and dmin > hp[_E2]:
+    if st[_GROW] == 1 and n < st[_MAX] and err_norm > hp[_E1] and dmin > e2:
         total = 0.0
         for i in range(win_len):
             total += window[i]
@@ -132,37 +161,125 @@ def _kernel(zeta, s_dir, err_norm, new_w, c, sig, w, work, window, hp, st, out):
             sig[n] = max(hp[_W0] if n == 0 else hp[_KAPPA] * dmin, hp[_WMIN])
             for j in range(p):
                 w[n, j] = new_w[j]
+            idle[n] = 0
             st[_N] = n + 1
             grew = 1
-    if grew == 0 and n > 0 and err_norm >= hp[_E0]:
-        eta = hp[_ETA]
-        for k in range(n):
-            phi = work[k, 1]
-            ws = 0.0
-            for j in range(p):
-                ws += w[k, j] * s_dir[j]
-            if st[_TUNE_ALL] == 1:
-                sk = sig[k]
-                gc = hp[_ETA_C] * phi * 2.0 * ws / (sk * sk)
-                for i in range(d):
-                    c[k, i] -= gc * (zeta[i] - c[k, i])
-                sig[k] = max(sk - hp[_ETA_S] * phi * 2.0 * ws * work[k, 0] / (sk * sk * sk),
-                             hp[_WMIN])
-            for j in range(p):
-                w[k, j] -= eta * phi * s_dir[j]
-    # ||W|| <= sqrt(h) N after any step, tuning or growth (Eq. 34).
-    n = st[_N]
-    wnorm2 = 0.0
-    for k in range(n):
-        for j in range(p):
-            wnorm2 += w[k, j] * w[k, j]
     bound = math.sqrt(n) * hp[_BOUND]
-    if wnorm2 > bound * bound:
-        shrink = bound / math.sqrt(wnorm2)
-        for k in range(n):
-            for j in range(p):
-                w[k, j] *= shrink
+    if (grew == 0 and n > 0 and err_norm >= hp[_E0] and err_p >= hp[_E0P]
+            and (st[_FREEZE] == 0 or _weight_norm2(w, n) <= bound * bound)):
+        _tune(zeta, s_dir, c, sig, w, work, hp, st)
+    n = st[_N]
+    if st[_FREEZE] == 0:  # ||W|| <= sqrt(h) N after any step, tuning or growth
+        wnorm2 = _weight_norm2(w, n)
+        bound = math.sqrt(n) * hp[_BOUND]
+        if wnorm2 > bound * bound:
+            shrink = bound / math.sqrt(wnorm2)
+            for k in range(n):
+                for j in range(p):
+                    w[k, j] *= shrink
+    if hp[_PRUNE] > 0.0:
+        _prune(n - grew, c, sig, w, work, idle, hp, st)
     return grew
+
+
+@njit(cache=True, fastmath=False)
+def _weight_norm2(w, n):  # pragma: no cover
+    total = 0.0
+    for k in range(n):
+        for j in range(w.shape[1]):
+            total += w[k, j] * w[k, j]
+    return total
+
+
+@njit(cache=True, fastmath=False)
+def _regressor_norm2(zeta, c, sig, w, work, hp, st):  # pragma: no cover
+    """||alpha(n)||^2 of Eq. (33), the centre and width blocks weighted by their
+    gains relative to the weights' (the norm of the step actually taken)."""
+    n, p = st[_N], w.shape[1]
+    gc, gs = hp[_ETA_C] / hp[_ETA], hp[_ETA_S] / hp[_ETA]
+    total = 0.0
+    for k in range(n):
+        phi, d2 = work[k, 1], work[k, 0]
+        total += p * phi * phi
+        if st[_TUNE_ALL] == 1:
+            wk2 = 0.0
+            for j in range(p):
+                wk2 += w[k, j] * w[k, j]
+            sk2 = sig[k] * sig[k]
+            a = 2.0 * phi / sk2
+            total += wk2 * a * a * (gc * d2 + gs * d2 * d2 / sk2)
+    return total
+
+
+@njit(cache=True, fastmath=False)
+def _tune(zeta, s_dir, c, sig, w, work, hp, st):  # pragma: no cover
+    """chi(n+1) = chi(n) - eta/m^2 alpha(n) s - eta (sigma + nu ||s||) [W, 0, 0] (Eq. 32),
+    m^2 = 1 + gamma ||alpha||^2, with the centres and widths projected on their sets."""
+    n = st[_N]
+    d = zeta.shape[0]
+    p = w.shape[1]
+    eta = hp[_ETA]
+    m2 = 1.0
+    if hp[_NORM] > 0.0:
+        m2 = 1.0 + hp[_NORM] * _regressor_norm2(zeta, c, sig, w, work, hp, st)
+    leak = hp[_LEAK]
+    if hp[_EMOD] > 0.0:
+        snorm2 = 0.0
+        for j in range(p):
+            snorm2 += s_dir[j] * s_dir[j]
+        leak += hp[_EMOD] * math.sqrt(snorm2)
+    box, wmax = hp[_CBOX], hp[_WMAX]
+    for k in range(n):
+        phi = work[k, 1]
+        ws = 0.0
+        for j in range(p):
+            ws += w[k, j] * s_dir[j]
+        if st[_TUNE_ALL] == 1:
+            sk = sig[k]
+            gc = hp[_ETA_C] * phi * 2.0 * ws / (sk * sk) / m2
+            for i in range(d):
+                c[k, i] -= gc * (zeta[i] - c[k, i])
+                if box > 0.0:
+                    c[k, i] = min(max(c[k, i], -box), box)
+            sig[k] = max(sk - hp[_ETA_S] * phi * 2.0 * ws * work[k, 0] / (sk * sk * sk) / m2,
+                         hp[_WMIN])
+            if wmax > 0.0:
+                sig[k] = min(sig[k], wmax)
+        for j in range(p):
+            wkj = w[k, j]
+            w[k, j] -= eta * phi * s_dir[j] / m2
+            if leak > 0.0:
+                w[k, j] -= eta * leak * wkj
+
+
+@njit(cache=True, fastmath=False)
+def _prune(n_seen, c, sig, w, work, idle, hp, st):  # pragma: no cover
+    """MRAN pruning (Lu et al. 1998): a unit whose contribution phi_k ||w_k||, relative
+    to the largest, stays below delta for M consecutive steps is removed (the last
+    unit takes its place).  Units recruited this step (index >= n_seen) are not judged."""
+    n, p = st[_N], w.shape[1]
+    largest = 0.0
+    for k in range(n_seen):
+        wk2 = 0.0
+        for j in range(p):
+            wk2 += w[k, j] * w[k, j]
+        work[k, 0] = work[k, 1] * math.sqrt(wk2)
+        largest = max(largest, work[k, 0])
+    for k in range(n_seen):
+        idle[k] = idle[k] + 1 if work[k, 0] < hp[_PRUNE] * largest else 0
+    k = 0
+    while k < n:
+        if idle[k] >= st[_PRUNE_M]:
+            last = n - 1
+            for i in range(c.shape[1]):
+                c[k, i] = c[last, i]
+            for j in range(p):
+                w[k, j] = w[last, j]
+            sig[k], idle[k] = sig[last], idle[last]
+            n -= 1
+        else:
+            k += 1
+    st[_N] = n
 
 
 def _check(settings_class, values: dict) -> None:
@@ -216,15 +333,17 @@ class RBFNetwork:
         self._w = np.zeros((capacity, self.n_outputs_))
         self._work = np.zeros((capacity, 2))
         self._out = np.zeros(self.n_outputs_)
-        self._hp = np.zeros(11)
-        self._hp[[_ETA, _ETA_C, _ETA_S, _E0, _BOUND]] = [
+        self._idle = np.zeros(capacity, dtype=np.int64)
+        self._hp = np.zeros(20)
+        self._hp[[_ETA, _ETA_C, _ETA_S, _E0, _BOUND, _E2_DECAY]] = [
             self.learning_rate, self.learning_rate * getattr(self, "center_gain", 0.0),
             self.learning_rate * getattr(self, "width_gain", 0.0), self.dead_zone,
-            self.weight_bound]
-        self._st = np.zeros(6, dtype=np.int64)
+            self.weight_bound, 1.0]
+        self._st = np.zeros(9, dtype=np.int64)
         self._st[_GROW] = int(self._grow)
         self._st[_TUNE_ALL] = int(self._tune_all)
         self._st[_MAX] = capacity
+        self._st[_PRUNE_M] = 1
         self._window = np.zeros(1)
         self._no_weight = np.zeros(self.n_outputs_)
 
@@ -232,13 +351,16 @@ class RBFNetwork:
         """g(zeta) with the current parameters (no learning)."""
         return network_output(np.asarray(zeta, float), self.centers_, self.widths_, self.weights_)
 
-    def step(self, zeta, s_dir, err_norm: float, new_weight=None) -> np.ndarray:
+    def step(self, zeta, s_dir, err_norm: float, new_weight=None,
+             err_p: float | None = None) -> np.ndarray:
         """Output g(zeta(n)) with chi(n), then one learning step to chi(n+1).
 
-        Returns a view of an internal buffer (overwritten by the next step).
+        ``err_p`` is the norm the ``dead_zone_p`` applies to (||e||_P; by default
+        ``err_norm``).  Returns a view of an internal buffer (overwritten by the next step).
         """
-        _kernel(zeta, s_dir, float(err_norm), self._no_weight if new_weight is None else new_weight,
-                self._c, self._s, self._w, self._work, self._window, self._hp, self._st, self._out)
+        _kernel(zeta, s_dir, float(err_norm), float(err_norm if err_p is None else err_p),
+                self._no_weight if new_weight is None else new_weight, self._c, self._s, self._w,
+                self._work, self._window, self._idle, self._hp, self._st, self._out)
         return self._out
 
 
@@ -268,6 +390,29 @@ class GrowingRBFN(RBFNetwork):
         Lower bound keeping the tuned widths positive.
     max_neurons
         Capacity of the network.
+    weight_bound_mode
+        ``project``: W scaled back onto ||W|| <= sqrt(h) N after every step;
+        ``freeze``: Eq. (34) as written, no tuning step while ||W|| > sqrt(h) N.
+    normalization
+        gamma of the normalised step eta / m^2, m^2 = 1 + gamma ||alpha(n)||^2
+        (Ioannou & Sun 1996, normalised gradient laws, section 4.3); 0: none.
+    leakage, e_modification
+        sigma and nu of the leakage -eta (sigma + nu ||s||) W added to the weight
+        step: sigma-modification (Ioannou & Kokotovic 1983) and e-modification
+        (Narendra & Annaswamy 1987), ||s|| = ||B^T P e|| the signal driving the law.
+    center_bound, max_width
+        Projection of every centre coordinate onto [-b, b] (the compact set of the
+        scaled inputs, section 2.3) and of the widths onto [min_width, max_width]
+        (0: no bound).
+    dead_zone_p
+        e_0 on ||e||_P = sqrt(e^T P e), the error norm of the Lyapunov function
+        (Eq. 12) in which e_0 has one unit (passed as ``err_p``); 0: none.
+    distance_decay, distance_min
+        MRAN's decaying distance threshold E_2(n) = max(E_2 gamma^n, E_2,min)
+        (Lu et al. 1998, eq. 9), n counted in steps; decay 1: constant E_2.
+    prune_threshold, prune_window
+        MRAN pruning: a unit whose phi_k ||w_k|| / max_j phi_j ||w_j|| stays below
+        delta for M consecutive steps is removed (Lu et al. 1998); 0: none.
     """
 
     _tune_all = True
@@ -280,7 +425,15 @@ class GrowingRBFN(RBFNetwork):
                  distance_threshold: float = _G.distance_threshold,
                  rms_threshold: float = _G.rms_threshold, window: int = _G.window,
                  overlap: float = _G.overlap, initial_width: float = _G.initial_width,
-                 min_width: float = _G.min_width, max_neurons: int = _G.max_neurons):
+                 min_width: float = _G.min_width, max_neurons: int = _G.max_neurons,
+                 weight_bound_mode: str = _G.weight_bound_mode,
+                 normalization: float = _G.normalization, leakage: float = _G.leakage,
+                 e_modification: float = _G.e_modification,
+                 center_bound: float = _G.center_bound, max_width: float = _G.max_width,
+                 dead_zone_p: float = _G.dead_zone_p, distance_decay: float = _G.distance_decay,
+                 distance_min: float = _G.distance_min,
+                 prune_threshold: float = _G.prune_threshold,
+                 prune_window: int = _G.prune_window):
         super().__init__(learning_rate=learning_rate, dead_zone=dead_zone,
                          weight_bound=weight_bound)
         self.center_gain = center_gain
@@ -293,16 +446,32 @@ class GrowingRBFN(RBFNetwork):
         self.initial_width = initial_width
         self.min_width = min_width
         self.max_neurons = max_neurons
+        self.weight_bound_mode = weight_bound_mode
+        self.normalization = normalization
+        self.leakage = leakage
+        self.e_modification = e_modification
+        self.center_bound = center_bound
+        self.max_width = max_width
+        self.dead_zone_p = dead_zone_p
+        self.distance_decay = distance_decay
+        self.distance_min = distance_min
+        self.prune_threshold = prune_threshold
+        self.prune_window = prune_window
 
     def start(self, n_inputs: int, n_outputs: int) -> "GrowingRBFN":
         """Validate the hyper-parameters and begin with no units."""
-        _check(GrbfSettings, self._params(set(GrbfSettings.model_fields) - {"growth_gain"}))
+        _check(GrbfSettings, self._params(set(GrbfSettings.model_fields) - CONTROLLER_OPTIONS))
         self._allocate(n_inputs, n_outputs, int(self.max_neurons))
-        self._hp[[_E1, _E2, _E3, _KAPPA, _W0, _WMIN]] = [
+        self._hp[[_E1, _E2, _E3, _KAPPA, _W0, _WMIN, _NORM, _LEAK, _EMOD, _CBOX, _WMAX, _E0P,
+                  _E2_DECAY, _E2_MIN, _PRUNE]] = [
             self.error_threshold, self.distance_threshold, self.rms_threshold, self.overlap,
-            self.initial_width, self.min_width]
+            self.initial_width, self.min_width, self.normalization, self.leakage,
+            self.e_modification, self.center_bound, self.max_width, self.dead_zone_p,
+            self.distance_decay, self.distance_min, self.prune_threshold]
         self._window = np.zeros(int(self.window))
         self._st[_WIN_LEN] = int(self.window)
+        self._st[_FREEZE] = int(self.weight_bound_mode == "freeze")
+        self._st[_PRUNE_M] = int(self.prune_window)
         return self
 
 

@@ -16,14 +16,17 @@ Units: errors e in [deg] and [deg/s] (Eq. 32), network inputs scaled by
 from __future__ import annotations
 
 from collections.abc import Mapping
-from typing import Annotated, Any
+from typing import Annotated, Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
 
 from ..errors import HyperParameterError
 
-#: Controllers the package builds by name (``none`` flies open loop).
-CONTROLLERS = ("none", "p", "rbf", "grbf")
+#: Controllers the package builds by name (``none`` flies open loop).  ``p_sched`` is P
+#: with K_p(t) interpolated over a gain schedule (:class:`ScheduleSettings`);
+#: ``grbf_sched`` the GRBFN on top of it (K_p(t), P(t), B(t)); ``grbf_paper`` the GRBFN
+#: with the paper's rule as written (:meth:`GrbfSettings.paper`).
+CONTROLLERS = ("none", "p", "rbf", "grbf", "grbf_paper", "p_sched", "grbf_sched")
 
 Positive = Annotated[float, Field(gt=0, allow_inf_nan=False)]
 NonNegative = Annotated[float, Field(ge=0, allow_inf_nan=False)]
@@ -70,6 +73,26 @@ class GrbfSettings(_Settings):
     over ``window`` frames; a new unit has width ``overlap`` (kappa) times that
     distance (the first ``initial_width``), at least ``min_width``, and weight
     ``growth_gain`` K_p e.
+
+    Robust adaptation (issue 10), every option off by default (the shipped
+    rule): ``weight_bound_mode`` ``project`` (W scaled back onto the bound after
+    every step) or ``freeze`` (Eq. 34 as written: no tuning step while
+    ||W|| > sqrt(h) N); ``normalization`` gamma of the normalised step
+    eta / (1 + gamma ||alpha||^2); ``leakage`` sigma and ``e_modification`` nu
+    of -eta (sigma + nu ||B^T P e||) W on the weights; ``center_bound``
+    (the box |mu_i| <= b of the scaled inputs) and ``max_width`` projections
+    (0: none); ``dead_zone_p`` e_0 on ||e||_P = sqrt(e^T P e); MRAN's decaying
+    distance threshold E_2(n) = max(E_2 ``distance_decay``^n, ``distance_min``)
+    and pruning of units whose normalised contribution stays below
+    ``prune_threshold`` for ``prune_window`` frames (0: none);
+    ``qbar_exponent`` m of the learning direction (q_bar / q_bar_design)^m B_0^T P e
+    (Case 1 of section 2.5 with k(t) from the dynamic pressure: m = 1; a step
+    inversely proportional to the control effectiveness: m = -1);
+    ``output_filter_radps`` a first-order lag on the network's output (0:
+    none); ``saturation`` ``freeze`` stops learning in the direction of a
+    surface command beyond its stop, ``clip`` also removes the network's
+    share of a command beyond a stop.  The equations and references are in
+    :mod:`nfc.control.rbf` and :mod:`nfc.control.controller`.
     """
 
     learning_rate: Positive = 0.015
@@ -86,13 +109,53 @@ class GrbfSettings(_Settings):
     min_width: Positive = 0.05
     max_neurons: Annotated[int, Field(ge=1, le=MAX_NEURONS)] = 50
     growth_gain: Finite = 0.4
+    weight_bound_mode: Literal["project", "freeze"] = "project"
+    normalization: NonNegative = 0.0
+    leakage: NonNegative = 0.0
+    e_modification: NonNegative = 0.0
+    center_bound: NonNegative = 0.0
+    max_width: NonNegative = 0.0
+    dead_zone_p: NonNegative = 0.0
+    distance_decay: Annotated[float, Field(gt=0, le=1, allow_inf_nan=False)] = 1.0
+    distance_min: NonNegative = 0.0
+    prune_threshold: Annotated[float, Field(ge=0, lt=1, allow_inf_nan=False)] = 0.0
+    prune_window: Annotated[int, Field(ge=1, le=MAX_WINDOW)] = 50
+    qbar_exponent: Annotated[float, Field(ge=-2, le=2, allow_inf_nan=False)] = 0.0
+    output_filter_radps: NonNegative = 0.0
+    saturation: Literal["ignore", "freeze", "clip"] = "ignore"
 
     @model_validator(mode="after")
     def _width_floor(self) -> GrbfSettings:
         if self.min_width > self.initial_width:
             raise ValueError(f"min_width ({self.min_width:g}) must not exceed initial_width "
                              f"({self.initial_width:g})")
+        if self.max_width and self.max_width < self.initial_width:
+            raise ValueError(f"max_width ({self.max_width:g}) must be 0 (no bound) or at least "
+                             f"initial_width ({self.initial_width:g})")
+        if self.distance_min > self.distance_threshold:
+            raise ValueError(f"distance_min ({self.distance_min:g}) must not exceed "
+                             f"distance_threshold ({self.distance_threshold:g})")
         return self
+
+    def paper(self) -> GrbfSettings:
+        """These settings with the paper's rule as written: the update frozen while
+        ||W|| > sqrt(h) N (Eq. 34), a constant E_2, no modification (``grbf_paper``)."""
+        return self.model_copy(update=PAPER_RULE)
+
+    def robust(self) -> GrbfSettings:
+        """These settings with the proposed robust options (:data:`ROBUST_OPTIONS`)."""
+        return GrbfSettings.model_validate({**self.model_dump(), **ROBUST_OPTIONS})
+
+
+#: What :meth:`GrbfSettings.paper` sets: every robust option off, Eq. (34) as written.
+PAPER_RULE = {name: GrbfSettings.model_fields[name].default for name in (
+    "normalization", "leakage", "e_modification", "center_bound", "max_width", "dead_zone_p",
+    "distance_decay", "distance_min", "prune_threshold", "qbar_exponent",
+    "output_filter_radps", "saturation")} | {"weight_bound_mode": "freeze"}
+
+#: The proposed robust combination (issue 10), measured in README "Robust adaptation";
+#: not yet the default.
+ROBUST_OPTIONS: dict[str, Any] = {}
 
 
 class RbfSettings(_Settings):
@@ -107,10 +170,33 @@ class RbfSettings(_Settings):
     weight_bound: Positive = 10.0
 
 
+class ScheduleSettings(_Settings):
+    """The gain schedule of ``p_sched`` and ``grbf_sched``: K_p, P and B designed
+    (as :class:`DesignSettings`' point, with its weights) at trims at each of
+    ``vt_mps`` (increasing) and ``alt_m``, interpolated linearly each frame on
+    ``variable``: the measured dynamic pressure ``qbar_pa`` (to which the
+    control effectiveness is proportional) or the airspeed ``vt_mps``; held at
+    the end points outside the schedule."""
+
+    vt_mps: tuple[Positive, ...] = (70.0, 100.0, 130.0, 160.0, 200.0)
+    alt_m: NonNegative = 1000.0
+    variable: Literal["qbar_pa", "vt_mps"] = "qbar_pa"
+
+    @model_validator(mode="after")
+    def _increasing(self) -> ScheduleSettings:
+        v = self.vt_mps
+        if len(v) < 2:
+            raise ValueError(f"a schedule needs at least two design points, got {list(v)}")
+        if any(b <= a for a, b in zip(v, v[1:])):
+            raise ValueError(f"the design points must increase, got {list(v)}")
+        return self
+
+
 class ControllerSettings(_Settings):
     """Every setting of the conventional controller and the two networks."""
 
     design: DesignSettings = DesignSettings()
+    schedule: ScheduleSettings = ScheduleSettings()
     grbf: GrbfSettings = GrbfSettings()
     rbf: RbfSettings = RbfSettings()
     input_scale: tuple[Positive, ...] = _vector(6, (30.0, 10.0, 30.0, 15.0, 10.0, 30.0))
@@ -121,7 +207,8 @@ class ControllerSettings(_Settings):
 
 
 #: The parts of :class:`ControllerSettings` that are groups of fields.
-SETTINGS_PARTS = {"design": DesignSettings, "grbf": GrbfSettings, "rbf": RbfSettings}
+SETTINGS_PARTS = {"design": DesignSettings, "schedule": ScheduleSettings, "grbf": GrbfSettings,
+                  "rbf": RbfSettings}
 DEFAULTS = ControllerSettings()
 
 

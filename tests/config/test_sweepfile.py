@@ -155,8 +155,8 @@ INVALID_CASES = {
     "missing_base.yaml": "missing key 'base' in sweep",
     "base_missing_file.yaml": f"base scenario: {INVALID}/../no_such_scenario.yaml: cannot "
     "read file",
-    "unknown_controller.yaml": "controller 2 must be one of: p, rbf, grbf; got 'lqr'",
-    "controller_none.yaml": "controller 1 must be one of: p, rbf, grbf; got 'none'",
+    "unknown_controller.yaml": "controller 2 must be one of: p, rbf, grbf, grbf_paper, p_sched, grbf_sched; got 'lqr'",
+    "controller_none.yaml": "controller 1 must be one of: p, rbf, grbf, grbf_paper, p_sched, grbf_sched; got 'none'",
     "duplicate_controller.yaml": "controller 'p' is listed twice",
     "bad_sampling.yaml": "'sampling' must be 'grid' or {random: {samples: n, seed: s}}, "
     "got 'latin-hypercube'",
@@ -164,7 +164,7 @@ INVALID_CASES = {
     "zero_samples.yaml": "'samples' must be >= 1, got 0",
     "empty_parameters.yaml": "'parameters' must name at least one parameter",
     "unknown_path_root.yaml": "parameter 'wind.speed_mps': unknown parameter (paths start with: "
-    "initial, duration_s, commands, faults, design, grbf, rbf, input_scale)",
+    "initial, duration_s, commands, faults, design, schedule, grbf, rbf, input_scale)",
     "unknown_initial_field.yaml": "parameter 'initial.gamma_deg': expected initial.<field>, "
     "field one of: vt_mps, alt_m, psi_deg",
     "bad_path_syntax.yaml": "parameter 'faults[01].scale': is not a path like initial.vt_mps "

@@ -148,7 +148,7 @@ def test_proportional_controller_restart_forgets_the_previous_frame():
 
 
 def test_measured_names():
-    assert MEASURED == ("alpha_deg", "beta_deg", "mu_dot_dps")
+    assert MEASURED == ("alpha_deg", "beta_deg", "mu_dot_dps", "vt_mps", "alt_m")
 
 
 # --------------------------------------------------------------------------

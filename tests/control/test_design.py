@@ -238,7 +238,7 @@ def test_make_controller_unknown_name(design):
     assert "nonsense" in msg
     for name in CONTROLLERS:
         assert f"{name}" in msg
-    assert set(CONTROLLERS) == {"none", "p", "rbf", "grbf"}
+    assert set(CONTROLLERS) == {"none", "p", "rbf", "grbf", "grbf_paper", "p_sched", "grbf_sched"}
 
 
 def test_make_controller_known_names(design):
