@@ -155,7 +155,7 @@ PAPER_RULE = {name: GrbfSettings.model_fields[name].default for name in (
 
 #: The proposed robust combination (issue 10), measured in README "Robust adaptation";
 #: not yet the default.
-ROBUST_OPTIONS: dict[str, Any] = {}
+ROBUST_OPTIONS: dict[str, Any] = {"normalization": 1.0, "saturation": "clip"}
 
 
 class RbfSettings(_Settings):

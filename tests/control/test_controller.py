@@ -29,6 +29,7 @@ from nfc.control.rbf import FixedRBFN, GrowingRBFN
 from nfc.campaign.runner import run_scenario
 from nfc.config.scenario import load_scenario
 from nfc.plant.sim import Simulation
+from nfc.errors import ConfigError, HyperParameterError
 
 DT = 0.01
 SCALE = (30.0, 10.0, 30.0, 15.0, 10.0, 30.0)
@@ -349,3 +350,137 @@ def _frame0_error(run):
     a, b, m = (run.column(c)[0] for c in ("alpha_deg", "beta_deg", "mu_dot_dps"))
     ac, bc, mc = (run.column(c)[0] for c in ("alpha_cmd_deg", "beta_cmd_deg", "mu_dot_cmd_dps"))
     return np.array([a - ac, b - bc, m - mc, 0.0, 0.0])  # smooth command: zero rate at t = 0
+
+
+# --------------------------------------------------------------------------
+# Robust adaptation (issue 10): the controller's options
+
+IDX5 = IDX + [2, 3]  # and of vt_mps, alt_m
+
+
+def frozen_fixed_net(eta=0.05, dead_zone=0.0):
+    """One unit at the origin of zeta, wide: phi ~ 1 everywhere the tests go."""
+    return FixedRBFN(centers=np.zeros((1, 6)), width=50.0, learning_rate=eta, dead_zone=dead_zone,
+                     weight_bound=1e9)
+
+
+def rows_at(n, vt_mps, alt_m, seed=20):
+    rows, tracked, rates, tracked0 = synthetic_run(n, seed)
+    rows[:, IDX5[3]], rows[:, IDX5[4]] = vt_mps, alt_m
+    return rows, tracked, rates, tracked0
+
+
+@pytest.mark.parametrize("m", [1.0, -1.0])
+def test_issue10_qbar_scales_the_learning_direction(m):
+    """Case 1 of section 2.5: s = (q_bar / q_bar_design)^m B_0^T P e, q_bar = rho V^2 / 2."""
+    design = dataclasses.replace(synthetic_design(21), design_point={"vt_mps": 70.0,
+                                                                      "alt_m": 1000.0})
+    rows, tracked, rates, tracked0 = rows_at(5, 140.0, 1000.0)
+    net = frozen_fixed_net()
+    ctrl = NeuroFlightController(design, net, "rbf", SCALE, qbar_exponent=m)
+    ctrl.start(build_reference(tracked, rates, tracked0, DT, SCALE), np.zeros(4), IDX5)
+    E = expected_errors(rows, tracked, rates)
+    zetas = np.hstack([tracked - tracked0, rates]) / np.array(SCALE)
+    k = (140.0 / 70.0) ** 2  # same altitude: the density cancels
+    for j in range(5):
+        w = net.weights_.copy()
+        ctrl.command(j, rows[j])
+        phi = math.exp(-float(zetas[j] @ zetas[j]) / 50.0**2)
+        assert_allclose(net.weights_[0], w[0] - 0.05 * phi * k**m * (design.B.T @ design.P
+                                                                      @ E[j]), rtol=1e-10)
+
+
+def test_issue10_output_filter_is_a_first_order_lag():
+    """u_nn(n) = u_nn(n-1) + (1 - exp(-omega dt)) (g - u_nn(n-1)) from u_nn = 0."""
+    design = synthetic_design(22)
+    rows, tracked, rates, tracked0 = synthetic_run(30, 23)
+    tracked[:], rates[:] = tracked0, 0.0  # zeta = 0 every frame
+    net = frozen_fixed_net(dead_zone=1e9)  # no learning: g constant
+    omega = 8.0
+    ctrl = NeuroFlightController(design, net, "rbf", SCALE, output_filter_radps=omega)
+    ctrl.start(build_reference(tracked, rates, tracked0, DT, SCALE), np.zeros(4), IDX)
+    net._w[0] = [2.0, -1.0, 0.5]
+    for n in range(30):
+        ctrl.command(n, rows[n])
+        assert_allclose(ctrl.extra[3:6], net._w[0] * (1 - math.exp(-omega * DT) ** (n + 1)),
+                        rtol=1e-12)
+
+
+@pytest.mark.parametrize("mode", ["freeze", "clip"])
+def test_issue10_no_learning_towards_a_stop_and_clipped_network_share(mode):
+    """A command beyond a stop: s_i = 0 if the step would push it further; with
+    ``clip`` the network's share is cut back to the stop (never reversed)."""
+    design = dataclasses.replace(synthetic_design(24), K=np.zeros((3, 5)))  # u = u_0 + u_nn
+    rows, tracked, rates, tracked0 = synthetic_run(1, 25)
+    S = design.B.T @ design.P
+    E = expected_errors(rows, tracked, rates)
+    s = S @ E[0]
+    net = frozen_fixed_net()
+    ctrl = NeuroFlightController(design, net, "rbf", SCALE, saturation=mode)
+    limits = [(-1.0, 1.0)] * 3
+    ctrl.start(build_reference(tracked, rates, tracked0, DT, SCALE), np.zeros(4), IDX, limits)
+    # the network commands 5 deg on every surface, 4 beyond the upper stop: learning
+    # towards it (s_i < 0 raises u_nn) is off, away from it (s_i > 0) on
+    net._w[0] = 5.0
+    phi = math.exp(-float(np.sum(ctrl.reference.zeta[0] ** 2)) / 50.0**2)
+    u = ctrl.command(0, rows[0]).copy()
+    step = np.where(s < 0, 0.0, -0.05 * phi * s)
+    assert_allclose(net.weights_[0], 5.0 + step, rtol=1e-12)
+    assert_allclose(u, 1.0 if mode == "clip" else 5.0 * phi, rtol=1e-12)
+    assert (s < 0).any() and (s > 0).any()
+
+
+def test_issue10_p_sched_gain_is_the_lqr_gain_at_a_design_point_and_linear_between():
+    sim = Simulation("f16_tp1538")
+    settings = settings_with({"schedule": {"vt_mps": [100.0, 160.0], "alt_m": 2000.0}})
+    design = design_for(sim, settings.design)
+    ctrl = make_controller("p_sched", design, settings, sim=sim)
+    assert ctrl.name == "p_sched"
+    K = [design_for(sim, settings.design.model_copy(update={"vt_mps": v, "alt_m": 2000.0})).K
+         for v in (100.0, 160.0)]
+    mid = math.sqrt((100.0**2 + 160.0**2) / 2)  # q_bar halfway at one altitude
+    for vt, expected in [(100.0, K[0]), (160.0, K[1]), (mid, (K[0] + K[1]) / 2),
+                         (60.0, K[0]), (250.0, K[1])]:
+        rows, tracked, rates, tracked0 = rows_at(2, vt, 2000.0, seed=26)
+        ctrl.start(build_reference(tracked, rates, tracked0, DT, SCALE), np.zeros(4), IDX5)
+        E = expected_errors(rows, tracked, rates)
+        for n in range(2):
+            assert_allclose(ctrl.command(n, rows[n]), expected @ E[n], rtol=1e-9, atol=1e-12)
+
+
+def test_issue10_grbf_paper_freezes_at_the_bound_and_grbf_sched_schedules(default_design):
+    sim = Simulation("f16_tp1538")
+    paper = make_controller("grbf_paper", default_design, ControllerSettings())
+    assert paper.network.weight_bound_mode == "freeze" and paper.name == "grbf_paper"
+    sched = make_controller("grbf_sched", default_design, ControllerSettings(), sim=sim)
+    assert len(sched.schedule.designs) == len(ControllerSettings().schedule.vt_mps)
+    with pytest.raises(ConfigError, match="needs sim"):
+        make_controller("p_sched", default_design, ControllerSettings())
+
+
+@pytest.mark.parametrize("overrides,message", [
+    ({"grbf": {"leakage": -0.1}},
+     "controller setting grbf.leakage: Input should be greater than or equal to 0"),
+    ({"schedule": {"vt_mps": [70.0]}},
+     "controller setting schedule: a schedule needs at least two design points, got [70.0]"),
+    ({"schedule": {"vt_mps": [100.0, 70.0]}},
+     "controller setting schedule: the design points must increase, got [100.0, 70.0]"),
+    ({"grbf": {"min_width": 0.6}},
+     "controller setting grbf: min_width (0.6) must not exceed initial_width (0.5)"),
+    ({"grbf": {"saturation": "sometimes"}}, "controller setting grbf.saturation: Input should be"),
+])
+def test_issue10_invalid_options_are_one_line_errors(overrides, message):
+    with pytest.raises(HyperParameterError) as info:
+        settings_with(overrides)
+    assert str(info.value).startswith(message), str(info.value)
+    assert "\n" not in str(info.value)
+
+
+def test_issue10_robust_preset_is_valid_and_options_default_off():
+    from nfc.control.settings import PAPER_RULE, ROBUST_OPTIONS, GrbfSettings
+    g = GrbfSettings()
+    assert g.paper().weight_bound_mode == "freeze"
+    assert {k: getattr(g, k) for k in PAPER_RULE if k != "weight_bound_mode"} == \
+        {k: v for k, v in PAPER_RULE.items() if k != "weight_bound_mode"}
+    robust = g.robust()
+    assert ROBUST_OPTIONS and all(getattr(robust, k) == v for k, v in ROBUST_OPTIONS.items())

@@ -102,13 +102,15 @@ def grow_units(net, zetas, weights, err_norm=100.0):
 
 
 def tuning_net(d, p, h, rng, *, center_gain=1.0, width_gain=1.0, learning_rate=0.05,
-               dead_zone=0.0, error_threshold=10.0):
+               dead_zone=0.0, error_threshold=10.0, weight_bound=1e6, **options):
     """A GrowingRBFN with h units grown at random inputs; a later step with
-    err_norm <= error_threshold cannot grow, so it only tunes."""
+    err_norm <= error_threshold cannot grow, so it only tunes.  ``options``: the
+    robust-adaptation hyper-parameters."""
     net = GrowingRBFN(learning_rate=learning_rate, center_gain=center_gain, width_gain=width_gain,
-                      dead_zone=dead_zone, weight_bound=1e6, error_threshold=error_threshold,
-                      distance_threshold=0.0, rms_threshold=0.0, window=5, overlap=1.2,
-                      initial_width=0.9, min_width=1e-3, max_neurons=h + 5).start(d, p)
+                      dead_zone=dead_zone, weight_bound=weight_bound,
+                      error_threshold=error_threshold, distance_threshold=0.0, rms_threshold=0.0,
+                      window=5, overlap=1.2, initial_width=0.9, min_width=1e-3,
+                      max_neurons=h + 5, **options).start(d, p)
     zetas = rng.uniform(-1.0, 1.0, (h, d))
     grow_units(net, zetas, rng.normal(0.0, 1.0, (h, p)))
     return net
@@ -653,3 +655,133 @@ def test_first_unit_width_respects_min_width():
     net.step(np.zeros(2), np.zeros(1), 10.0, np.ones(1))
     assert net.n_neurons_ == 1
     assert np.all(net.widths_ >= 0.05)
+
+
+# --------------------------------------------------------------------------
+# Robust adaptation (issue 10): each option against its equation
+
+
+def weighted_regressor_norm2(zeta, c, s, w, gc, gs):
+    """||alpha||^2 with the centre rows weighted by gc and the width rows by gs."""
+    d, p = c.shape[1], w.shape[1]
+    rows = ref_gradient(zeta, c, s, w).reshape(len(s), p + d + 1, p)
+    gains = np.r_[np.ones(p), np.full(d, gc), gs]
+    return float(np.sum(gains[None, :, None] * rows ** 2))
+
+
+@pytest.mark.parametrize("gamma", [0.5, 20.0])
+def test_issue10_normalised_step(gamma):
+    """chi(n+1) = chi(n) - eta / (1 + gamma ||alpha||^2) Gamma alpha s (Ioannou & Sun)."""
+    rng = np.random.default_rng(31)
+    h, d, p, eta, gc, gs = 3, 4, 3, 0.05, 0.3, 0.6
+    net = tuning_net(d, p, h, rng, learning_rate=eta, center_gain=gc, width_gain=gs,
+                     normalization=gamma)
+    rate = np.tile(np.r_[np.full(p, eta), np.full(d, eta * gc), eta * gs], h)
+    for _ in range(3):
+        c, s, w = snapshot(net)
+        zeta = c[rng.integers(h)] + rng.normal(0.0, 0.3, d)
+        s_dir = rng.normal(0.0, 1.0, p)
+        m2 = 1.0 + gamma * weighted_regressor_norm2(zeta, c, s, w, gc, gs)
+        expected = pack(c, s, w) - rate / m2 * (ref_gradient(zeta, c, s, w) @ s_dir)
+        net.step(zeta, s_dir, 1.0)
+        assert_allclose(pack(*snapshot(net)), expected, rtol=1e-12, atol=1e-14)
+
+
+@pytest.mark.parametrize("sigma,nu", [(0.3, 0.0), (0.0, 0.2), (0.1, 0.05)])
+def test_issue10_leakage_sigma_and_e_modification(sigma, nu):
+    """w(n+1) = w(n) - eta (phi s^T + (sigma + nu ||s||) w(n)); centres and widths
+    follow Eq. (32) unmodified."""
+    rng = np.random.default_rng(32)
+    h, d, p, eta = 3, 2, 3, 0.05
+    net = tuning_net(d, p, h, rng, learning_rate=eta, leakage=sigma, e_modification=nu)
+    c, s, w = snapshot(net)
+    zeta, s_dir = c[0] + 0.1, rng.normal(0.0, 1.0, p)
+    phi = np.exp(-np.sum((zeta - c) ** 2, axis=1) / s ** 2)
+    grad = ref_gradient(zeta, c, s, w) @ s_dir
+    plain = pack(c, s, w) - eta * grad
+    net.step(zeta, s_dir, 1.0)
+    leak = sigma + nu * np.linalg.norm(s_dir)
+    assert_allclose(net.weights_, w - eta * (np.outer(phi, s_dir) + leak * w), rtol=1e-12)
+    c1, s1, _ = snapshot(net)
+    _, c_plain, s_plain = unpack(plain, d, p)[0], *unpack(plain, d, p)[:2]
+    assert_allclose(c1, c_plain, rtol=1e-12)
+    assert_allclose(s1, s_plain, rtol=1e-12)
+
+
+def test_issue10_centres_projected_on_the_input_box_and_widths_on_their_interval():
+    rng = np.random.default_rng(33)
+    d, p, box, wmax = 2, 1, 0.8, 1.0
+    net = tuning_net(d, p, 4, rng, learning_rate=5.0, center_bound=box, max_width=wmax)
+    for _ in range(200):
+        net.step(rng.uniform(-3, 3, d), rng.normal(0.0, 50.0, p), 1.0)
+        assert np.all(np.abs(net.centers_) <= box)
+        assert np.all((net.widths_ >= 1e-3) & (net.widths_ <= wmax))
+    assert np.any(np.isclose(np.abs(net.centers_), box))  # the box acted
+    assert np.any(np.isclose(net.widths_, wmax)) or np.any(np.isclose(net.widths_, 1e-3))
+
+
+def test_issue10_dead_zone_on_the_p_norm():
+    """No tuning while err_p < dead_zone_p, whatever ||e||; tuning from err_p = e0."""
+    rng = np.random.default_rng(34)
+    net = tuning_net(2, 2, 3, rng, dead_zone_p=0.7)
+    before = pack(*snapshot(net))
+    net.step(np.zeros(2), np.ones(2), 5.0, err_p=0.6999)
+    assert np.array_equal(pack(*snapshot(net)), before)
+    net.step(np.zeros(2), np.ones(2), 5.0, err_p=0.7)
+    assert not np.array_equal(pack(*snapshot(net)), before)
+
+
+def test_issue10_freeze_at_the_weight_bound_is_eq34_as_written():
+    """weight_bound_mode freeze: no step while ||W|| > sqrt(h) N, and W is not projected."""
+    rng = np.random.default_rng(35)
+    h, bound = 3, 0.5
+    net = tuning_net(2, 2, h, rng, weight_bound=bound, weight_bound_mode="freeze")
+    net._w[:h] = 1.0  # ||W|| = sqrt(6) > sqrt(3) * 0.5
+    before = pack(*snapshot(net))
+    net.step(np.zeros(2), np.ones(2), 1.0)
+    assert np.array_equal(pack(*snapshot(net)), before)
+    net._w[:h] = 0.2  # ||W|| = sqrt(6) * 0.2 < sqrt(3) * 0.5: Eq. (32)
+    c, s, w = snapshot(net)
+    zeta, s_dir = np.zeros(2), np.ones(2)
+    net.step(zeta, s_dir, 1.0)
+    assert_allclose(pack(*snapshot(net)), pack(c, s, w) - 0.05 * ref_gradient(zeta, c, s, w)
+                    @ s_dir, rtol=1e-12)
+    projected = tuning_net(2, 2, h, np.random.default_rng(35), weight_bound=bound)
+    projected._w[:h] = 1.0
+    projected.step(np.zeros(2), np.zeros(2), 1.0)
+    assert_allclose(np.linalg.norm(projected.weights_), math.sqrt(h) * bound, rtol=1e-12)
+
+
+def test_issue10_decaying_distance_threshold():
+    """MRAN: E_2(n) = max(E_2 gamma^n, E_2,min), n counting the steps from 0."""
+    e2, gamma, e2min = 1.0, 0.5, 0.3
+    net = mran(distance_threshold=e2, distance_decay=gamma, distance_min=e2min).start(1, 1)
+    grow_units(net, [[0.0]], [[1.0]])  # step 0 (no unit yet: any distance)
+    # step 1: E_2 = 0.5, a distance of 0.45 is too close; step 2: E_2 = 0.3
+    for n, (zeta, grows) in enumerate([(0.45, False), (0.31, True), (0.31 + 0.299, False),
+                                       (0.31 + 0.301, True)], start=1):
+        assert max(e2 * gamma**n, e2min) == (0.5 if n == 1 else 0.3)
+        units = net.n_neurons_
+        net.step(np.array([zeta]), np.zeros(1), 100.0, np.ones(1))
+        assert net.n_neurons_ == units + grows, n
+
+
+def test_issue10_pruning_of_inactive_units():
+    """A unit whose phi ||w|| / max_j phi_j ||w_j|| < delta for M consecutive steps goes."""
+    M, delta = 4, 0.01
+    net = mran(learning_rate=1e-12, distance_threshold=0.2, error_threshold=1.0,
+               prune_threshold=delta, prune_window=M, initial_width=0.3,
+               overlap=1.0).start(1, 1)
+    grow_units(net, [[0.0], [3.0]], [[1.0], [2.0]])
+    assert net.n_neurons_ == 2
+    far = np.array([2.9])  # the unit at 0 contributes exp(-2.9^2/0.3^2) ~ 0 there
+    for i in range(M - 1):
+        net.step(far, np.zeros(1), 0.0)
+        assert net.n_neurons_ == 2, i
+    net.step(np.array([0.0]), np.zeros(1), 0.0)  # unit 0 active again: its count restarts
+    for i in range(M):
+        assert net.n_neurons_ == 2, i
+        net.step(far, np.zeros(1), 0.0)
+    assert net.n_neurons_ == 1
+    assert_allclose(net.centers_, [[3.0]])
+    assert_allclose(net.weights_, [[2.0]], rtol=1e-9)
