@@ -23,7 +23,13 @@ computed with chi(n) and leaves chi(n+1):
 with alpha(n) = d g / d chi (Eq. 33).  The weight bound ||W|| <= sqrt(h) N of
 Eq. (34) is kept by projecting W back onto the bound after every step, tuning
 or growth (rather than freezing the network there), so it holds at every
-step.  Widths, the first unit's included, are kept at or above ``min_width``.
+step; ``weight_bound_mode="freeze"`` is Eq. (34) as written instead.  Widths,
+the first unit's included, are kept at or above ``min_width``.
+
+Robust-adaptation options of :class:`GrowingRBFN` (issue 10, all off by
+default; see its parameters): the normalised step, sigma- and
+e-modification of the weights, projection of centres and widths, a dead zone
+on ||e||_P, MRAN's decaying distance threshold and pruning.
 
 A step that recruits a unit does not also tune (MRAN: grow or adapt).  The
 new unit gets mu = zeta(n), sigma = kappa d(n) (the first unit
