@@ -5,7 +5,7 @@ Implemented subcommands (``nfc <command> --help`` for each)::
     nfc list [--json]
     nfc trim --aircraft NAME --vt-mps V --alt-m H [--psi-deg X] [--lateral beta|phi] [--json]
     nfc linearize --aircraft NAME --vt-mps V --alt-m H [--throttle] [--json]
-    nfc run SCENARIO --out DIR [--controller none|p|rbf|grbf] [--plots]
+    nfc run SCENARIO --out DIR [--controller none|p|rbf|grbf|module:Class|file.py:Class] [--plots]
     nfc reproduce --out DIR [--scenario SCENARIO] [--no-plots]
     nfc bench [--scenario SCENARIO] [--repeat N] [--json]
     nfc sweep SWEEP --out DIR [--workers N | --scheduler ADDRESS] [--no-plots] [--quiet]
@@ -19,7 +19,10 @@ early (left the aerodynamic data's range), whose outputs are still written;
 Each subcommand is a function in :data:`COMMANDS` that adds its parser and
 sets its handler, ``handler(args) -> exit code``; a new subcommand is one more
 such function.  SCENARIO and SWEEP are files or the names of shipped ones
-(:mod:`nfc.resources`, ``nfc list``).
+(:mod:`nfc.resources`, ``nfc list``).  ``--controller`` takes a built-in name or
+the user's own controller class, ``package.module:Class`` (imported with the
+current directory on the import path) or ``path/to/file.py:Class``, following
+:mod:`nfc.control.protocol` (README, "Bring your own controller").
 """
 from __future__ import annotations
 
@@ -34,7 +37,8 @@ import pandas as pd
 
 from .errors import ConfigError, NfcError, TrimError
 from .control.factory import design_for, make_controller
-from .control.settings import CONTROLLERS, settings_with
+from .control.plugins import check_controller_spec
+from .control.settings import settings_with
 from .plant.linearize import linearize
 from .io.output import json_text, run_files, write_run
 from .campaign.runner import run_scenario, scenario_simulation
@@ -111,6 +115,14 @@ def non_negative(unit_text: str) -> Callable[[str], float]:
 def finite(unit_text: str) -> Callable[[str], float]:
     """Argument type: any finite number in ``unit_text``."""
     return lambda text: _number(text, unit_text, -math.inf, strict=False)
+
+
+def controller_spec(text: str) -> str:
+    """Argument type: a controller name or ``module:Class`` spec (syntax only)."""
+    try:
+        return check_controller_spec(text)
+    except ConfigError as exc:
+        raise argparse.ArgumentTypeError(str(exc)) from exc
 
 
 # ------------------------------------------------------------ text output
@@ -286,19 +298,25 @@ def add_run(commands) -> None:
     p = commands.add_parser(
         "run", help="fly a scenario and write its time series and summary",
         description="Trim at the scenario's initial condition and fly it, open loop (surface "
-                    "offsets; --controller none) or closed loop with a controller designed at "
-                    "the default design point.  Writes DIR/timeseries.csv (one row per frame) "
+                    "offsets; --controller none) or closed loop with a built-in controller "
+                    "designed at the design point, or with your own controller class.  Writes DIR/timeseries.csv (one row per frame) "
                     "and DIR/summary.json, with --plots also DIR/timeseries.png.  A run that "
                     "leaves the range of the aerodynamic data is still written; it exits with "
                     "code 3 and prints the stop reason on stderr.",
-        epilog="example: nfc run scenarios/doublet.yaml --out results/doublet --plots")
+        epilog="examples: nfc run scenarios/doublet.yaml --out results/doublet --plots; "
+               "nfc run scenarios/pid_doublet.yaml --out results/pid "
+               "--controller examples.pid_controller:PidController")
     p.add_argument("scenario", metavar="SCENARIO",
                    help="scenario file, or the name of a shipped scenario (see 'nfc list')")
     p.add_argument("--out", required=True, metavar="DIR",
                    help="output directory (created if missing; its files are replaced)")
-    p.add_argument("--controller", choices=CONTROLLERS, default="none",
+    p.add_argument("--controller", type=controller_spec, default="none", metavar="CONTROLLER",
                    help="none: open loop (default); p: the proportional controller; rbf: with "
-                        "the fixed RBF network; grbf: with the growing RBF network")
+                        "the fixed RBF network; grbf: with the growing RBF network; "
+                        "package.module:Class or path/to/file.py:Class: your own controller "
+                        "class (see nfc.control.protocol), constructed as Class(design, "
+                        "settings), e.g. examples.pid_controller:PidController from the "
+                        "repository's root")
     p.add_argument("--plots", action="store_true", help="also write the plot of the run")
     p.set_defaults(handler=_run)
 

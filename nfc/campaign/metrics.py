@@ -55,6 +55,9 @@ unstable_reason                 why ``unstable`` is true, one line; null if fals
 sim_time_s                      simulated time [s]
 frames                          rows of the time series
 wall_time_s                     wall-clock time of the run [s]
+*(controller keys)*             what the controller's ``summary()`` adds besides
+                                ``neurons_final`` (:mod:`nfc.control.protocol`;
+                                none for the built-in controllers)
 =============================== ================================================
 
 Tracking metrics are ``null`` for a run without commands.
@@ -68,8 +71,9 @@ has.  The command keys see that.  A command *at* a stop is not beyond it
 frame (none in the first frame).  Under a controller the commands are the
 ``<s>_cmd_deg`` columns; open loop they are trim plus the scenario's offsets,
 which :func:`~nfc.campaign.runner.run_scenario` keeps in ``result.info["surface_cmd_deg"]``
-(the time series has the positions only); a result with neither has these keys
-``null``.
+(the time series has the positions only), as it keeps what a controller without
+those columns returned (a user's controller); a result with neither has these
+keys ``null``.
 
 **Settling.**  A flight-test engineer steps a command and watches whether the
 aircraft settles.  Here the reference is the last change of any tracked
@@ -110,9 +114,9 @@ purpose (doublets to the end) would be flagged too.  In turbulence the
 surface commands chatter frame to frame (rate-limited positions show it as
 well): such runs are flagged.
 ``unstable`` is judged on the frames flown, independently of ``diverged``
-(which says that the run stopped early).  Open loop (no ``<s>_cmd_deg``
-columns: nothing tracks the commands) every settling key, ``settled`` and
-``unstable`` are ``null``.
+(which says that the run stopped early).  Open loop (no controller: nothing
+tracks the commands; ``result.info["closed_loop"]`` false) every settling key,
+``settled`` and ``unstable`` are ``null``.
 
 The checks are small pure functions on arrays (:func:`command_saturation`,
 :func:`last_change_index`, :func:`settle_time`, :func:`count_swings`,
@@ -126,6 +130,7 @@ from collections.abc import Mapping
 import numpy as np
 
 from ..control.commands import CHANNELS
+from ..errors import ConfigError
 from ..plant.profile import SURFACE_NAMES as SURFACES
 
 #: Settling thresholds on |measured - commanded| [deg, deg, deg/s].
@@ -371,8 +376,8 @@ def summarize(result, limits: dict | None = None) -> dict:
         sat = command_saturation(commands[s], dt, lim, rate) if commands else {}
         for key in ("max_abs_deg", "position_limit_frac", "rate_limit_frac", "limit_frac"):
             out[f"{s}_cmd_{key}"] = sat.get(key)
-    closed_loop = all(f"{s}_cmd_deg" in result.columns for s in SURFACES)
-    if closed_loop and all(CHANNELS[c][1] in result.columns for c in CHANNELS):
+    closed_loop = result.info.get("closed_loop", False)
+    if closed_loop and commands and all(CHANNELS[c][1] in result.columns for c in CHANNELS):
         errors = {name: result.column(m) - result.column(c) for name, (m, c, _) in CHANNELS.items()}
         tracked = np.column_stack([result.column(c) for _, c, _ in CHANNELS.values()])
         out.update(settling_and_stability(
@@ -381,4 +386,16 @@ def summarize(result, limits: dict | None = None) -> dict:
         out.update(dict.fromkeys(settling_keys()))
     out.update({"sim_time_s": float(t[-1]), "frames": int(len(t)),
                 "wall_time_s": float(result.wall_time_s)})
+    out.update(_controller_keys(result, out))
     return out
+
+
+def _controller_keys(result, metrics: dict) -> dict:
+    """The keys of the controller's ``summary()`` besides ``neurons_final``; one that
+    would replace a metric of the run is refused."""
+    keys = {k: v for k, v in result.controller_summary.items() if k != "neurons_final"}
+    clash = sorted(set(keys) & set(metrics))
+    if clash:
+        raise ConfigError(f"controller {result.controller}: summary() keys {clash} are "
+                          "metrics of the run")
+    return keys

@@ -30,8 +30,8 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..control.commands import CommandProfile
-from ..control.controller import EXTRA_COLUMNS, MEASURED, Controller, build_reference
-from ..errors import EnvelopeError, HyperParameterError, ProfileError, ScenarioError
+from ..control.protocol import ControllerProtocol, build_reference, check_controller
+from ..errors import ConfigError, EnvelopeError, HyperParameterError, ProfileError, ScenarioError
 from ..plant.faults import FaultSchedule
 from ..plant.linearize import linearize
 from ..plant.linsim import LinearPlant
@@ -59,6 +59,8 @@ class RunResult:
     stop_reason: str | None = None
     wall_time_s: float = 0.0
     info: dict = field(default_factory=dict)
+    #: What the controller's ``summary()`` returned ({} open loop), in ``summary.json``.
+    controller_summary: dict = field(default_factory=dict)
 
     def to_frame(self):
         """The time histories as a :class:`pandas.DataFrame`, one row per frame."""
@@ -122,9 +124,10 @@ def scenario_simulation(scenario: Scenario) -> Simulation:
         raise ScenarioError(f"{scenario.where('aircraft')}: {exc}") from exc
 
 
-def run_scenario(scenario: Scenario, controller: Controller | None = None, *,
+def run_scenario(scenario: Scenario, controller: ControllerProtocol | None = None, *,
                  sim: Simulation | None = None, linear: bool = False) -> RunResult:
-    """Fly ``scenario``; ``controller=None`` flies the surface profiles open loop.
+    """Fly ``scenario``; ``controller=None`` flies the surface profiles open loop, else
+    ``controller`` (:mod:`nfc.control.protocol`) flies the scenario's commands.
 
     ``linear=True`` flies the linearization about the initial trim instead of
     the nonlinear model (:class:`~nfc.plant.linsim.LinearPlant`).
@@ -148,7 +151,7 @@ def run_scenario(scenario: Scenario, controller: Controller | None = None, *,
         faults.restore()
 
 
-def _fly(scenario: Scenario, controller: Controller | None, sim: Simulation, linear: bool,
+def _fly(scenario: Scenario, controller: ControllerProtocol | None, sim: Simulation, linear: bool,
          faults: FaultSchedule, start: float) -> RunResult:
     ic = scenario.initial
     point = trim(sim, ic.vt_mps, ic.alt_m, psi_deg=ic.psi_deg)
@@ -163,15 +166,11 @@ def _fly(scenario: Scenario, controller: Controller | None, sim: Simulation, lin
         cmd_values, cmd_rates = tracked_commands(scenario, point, times)
         columns += COMMAND_COLUMNS
     if closed_loop:
-        tracked0 = np.array([point.state.alpha_deg, point.state.beta_deg, 0.0])
-        try:
-            controller.start(build_reference(cmd_values, cmd_rates, tracked0, plant.dt_s,
-                                             controller.input_scale),
-                             point.controls.as_array(), [names.index(m) for m in MEASURED])
-        except HyperParameterError as exc:
-            raise HyperParameterError(f"{scenario.where('controller')}: {exc}") from exc
-        columns += EXTRA_COLUMNS
+        columns = _start(scenario, controller, point, cmd_values, cmd_rates, plant.dt_s,
+                         names, columns)
     data = np.full((len(times), len(columns)), np.nan)
+    outputs = data[:, :n_out]
+    commanded = np.full((len(times), 3), np.nan)  # what the controller returned
     if len(columns) > n_out:
         data[:, n_out:n_out + 3] = cmd_values
     extra = slice(n_out + 3, len(columns))
@@ -184,7 +183,8 @@ def _fly(scenario: Scenario, controller: Controller | None, sim: Simulation, lin
     try:
         for k in range(len(times)):
             if closed_loop:
-                u = controller.command(k, data[k])
+                u = controller.command(k, outputs[k])
+                commanded[k] = u
                 data[k, extra] = controller.extra
                 e, a, r = u[0], u[1], u[2]
             else:
@@ -208,10 +208,37 @@ def _fly(scenario: Scenario, controller: Controller | None, sim: Simulation, lin
         data = data[:k + 2]
     loop_time_s = time.perf_counter() - loop_start
     name = controller.name if closed_loop else "none"
-    info = controller.summary() if closed_loop else {"neurons_final": 0}
-    if not closed_loop:  # what was commanded (the time series has the positions only)
-        info["surface_cmd_deg"] = {s.removesuffix("_deg"): inputs[s][:len(data)] for s in SURFACES}
-    info["loop_time_s"] = loop_time_s
-    info["limits"] = {n: (s.limits_deg, s.rate_limit_dps) for n, s in sim.profile.surfaces.items()}
+    controller_summary = dict(controller.summary()) if closed_loop else {}
+    # what was commanded (the time series has the positions only)
+    flown = commanded[:len(data)].T if closed_loop else [inputs[s][:len(data)] for s in SURFACES]
+    info = {"closed_loop": closed_loop,
+            "neurons_final": controller_summary.get("neurons_final", 0),
+            "surface_cmd_deg": {s.removesuffix("_deg"): c for s, c in zip(SURFACES, flown)},
+            "loop_time_s": loop_time_s,
+            "limits": {n: (s.limits_deg, s.rate_limit_dps) for n, s in sim.profile.surfaces.items()}}
     return RunResult(scenario.name, scenario.aircraft, name + ("_linear" if linear else ""),
-                     columns, data, point, complete, reason, time.perf_counter() - start, info)
+                     columns, data, point, complete, reason, time.perf_counter() - start, info,
+                     controller_summary)
+
+
+def _start(scenario: Scenario, controller: ControllerProtocol, point: TrimResult, cmd_values,
+           cmd_rates, dt_s: float, names: tuple[str, ...], columns: tuple[str, ...]
+           ) -> tuple[str, ...]:
+    """Check and start ``controller`` on the run's reference (``names``: the plant's
+    outputs); ``columns`` with the controller's extra columns appended."""
+    what = f"controller {type(controller).__name__}"
+    check_controller(controller, what)
+    tracked0 = np.array([point.state.alpha_deg, point.state.beta_deg, 0.0])
+    try:
+        controller.start(build_reference(cmd_values, cmd_rates, tracked0, dt_s),
+                         point.controls.as_array()[:3], names)
+    except HyperParameterError as exc:
+        raise HyperParameterError(f"{scenario.where('controller')}: {exc}") from exc
+    extra_columns = controller.extra_columns
+    if len(controller.extra) != len(extra_columns):
+        raise ConfigError(f"{what}: extra has {len(controller.extra)} values for the "
+                          f"{len(extra_columns)} extra_columns")
+    if set(extra_columns) & set(columns):
+        raise ConfigError(f"{what}: extra_columns {sorted(set(extra_columns) & set(columns))} "
+                          "repeat columns of the run")
+    return columns + extra_columns

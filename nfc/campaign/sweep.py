@@ -27,7 +27,10 @@ every run.  :func:`run_sweep` flies the runs that ``DIR`` does not hold yet:
   (:func:`run_digest`), so a re-run with the same ``DIR`` flies only the runs
   without a file, and a changed sweep or base scenario does not reuse stale
   results (the table holds only the current runs; files of others stay in
-  ``runs/``);
+  ``runs/``).  A user's controller (``module:Class``, :mod:`nfc.control.plugins`)
+  is named in ``run_id`` with every character but letters, digits, ``_``, ``.``
+  and ``-`` as ``_``; its code is not hashed, so a changed class reuses the runs
+  of the old one: use another ``DIR``;
 * ``DIR/sweep.json`` records the sweep's name, file, contents and their
   SHA-256; a ``DIR`` that holds another sweep (by name) is refused;
 * a progress bar on stderr (tqdm), unless ``quiet`` or stderr is not a terminal.
@@ -54,6 +57,7 @@ import io
 import json
 import multiprocessing
 import os
+import re
 import signal
 import sys
 from collections.abc import Callable, Iterator, Mapping, Sequence
@@ -138,6 +142,12 @@ def run_digest(sample: Sample, controller: str) -> str:
     return hashlib.sha256(text.encode("utf-8")).hexdigest()
 
 
+def run_id(sample: Sample, controller: str) -> str:
+    """``<sample>-<controller>-<hash>``, a file name (:func:`run_digest`)."""
+    name = re.sub(r"[^A-Za-z0-9_.-]", "_", controller)
+    return f"{sample.index:04d}-{name}-{run_digest(sample, controller)[:12]}"
+
+
 def _check_controller(run: Run, design: ProportionalDesign) -> None:
     """Build the run's controller and start its network: refuses its hyper-parameters
     as a run would, at its first frame."""
@@ -169,8 +179,7 @@ def prepare(sweep: Sweep) -> Plan:
     """The runs of ``sweep`` with every distinct design computed and every distinct
     controller built once; a problem is a :class:`~nfc.errors.ConfigError` at the
     sweep file's ``parameters`` naming the sample and the controller."""
-    runs = tuple(Run(sample, controller,
-                     f"{sample.index:04d}-{controller}-{run_digest(sample, controller)[:12]}")
+    runs = tuple(Run(sample, controller, run_id(sample, controller))
                  for sample in sweep.samples for controller in sweep.controllers)
     _check_faults(sweep)
     designs: dict[DesignSettings, ProportionalDesign] = {}

@@ -25,17 +25,17 @@ compiled call.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
 
 import numpy as np
 from numba import njit
 
 from .design import ProportionalDesign
+from .protocol import TRACKED, Reference
 from .rbf import RBFNetwork, _kernel
 from .settings import DEFAULTS
 
-#: Outputs a controller reads (names of the plant's output row).
-MEASURED = ("alpha_deg", "beta_deg", "mu_dot_dps")
+#: Outputs the built-in controllers read (names of the plant's output row).
+MEASURED = TRACKED
 #: Network input scale [deg, deg, deg/s, deg/s, deg/s, deg/s^2] for
 #: [alpha_d, beta_d, mu_dot_d, alpha_d', beta_d', mu_dot_d'] (nfc.control.settings).
 DEFAULT_INPUT_SCALE = DEFAULTS.input_scale
@@ -43,43 +43,29 @@ EXTRA_COLUMNS = ("elevator_cmd_deg", "aileron_cmd_deg", "rudder_cmd_deg", "eleva
                  "aileron_nn_deg", "rudder_nn_deg", "neurons")
 
 
-@dataclass(frozen=True)
-class Reference:
-    """Per-frame reference of a run (rows = frames)."""
-
-    tracked: np.ndarray  # (n, 3) commanded [alpha, beta, mu_dot]
-    rates: np.ndarray  # (n, 3) their time derivatives
-    zeta: np.ndarray  # (n, 6) scaled network inputs
-    dt_s: float
-
-
-def build_reference(tracked: np.ndarray, rates: np.ndarray, tracked0: np.ndarray, dt_s: float,
-                    input_scale=DEFAULT_INPUT_SCALE) -> Reference:
-    """The per-frame commands and zeta = [x_t,d - x_t,0, x_t,d'] / input_scale.
-
-    ``tracked``/``rates`` are (n, 3) commanded [alpha, beta, mu_dot] and their
-    derivatives; ``tracked0`` the trimmed values at the start.
-    """
-    zeta = np.hstack([tracked - tracked0, rates]) / np.asarray(input_scale, float)
-    return Reference(np.ascontiguousarray(tracked), np.ascontiguousarray(rates),
-                     np.ascontiguousarray(zeta), float(dt_s))
+def network_inputs(reference: Reference, input_scale=DEFAULT_INPUT_SCALE) -> np.ndarray:
+    """zeta = [x_t,d - x_t,0, x_t,d'] / input_scale for every frame, (n, 6)."""
+    zeta = np.hstack([reference.tracked - reference.tracked0, reference.rates])
+    return np.ascontiguousarray(zeta / np.asarray(input_scale, float))
 
 
 class Controller:
-    """Base: a controller that turns plant outputs into surface commands."""
+    """Base: a controller that turns plant outputs into surface commands
+    (:class:`~nfc.control.protocol.ControllerProtocol`)."""
 
     name = "none"
+    extra_columns = EXTRA_COLUMNS
 
     def __init__(self, design: ProportionalDesign, input_scale=DEFAULT_INPUT_SCALE):
         self.design = design
         self.input_scale = tuple(float(s) for s in input_scale)
 
-    def start(self, reference: Reference, u0, measured_index) -> None:
-        """Prepare a run; ``measured_index`` are the positions of :data:`MEASURED`
-        in the plant's output row.  The plant starts in trim (rates zero)."""
+    def start(self, reference: Reference, u0, columns) -> None:
+        """Prepare a run; ``columns`` names the plant's output row (:data:`MEASURED`
+        are read from it).  The plant starts in trim (rates zero)."""
         self.reference = reference
         self.u0 = np.asarray(u0, float)[:3].copy()
-        self._idx = np.asarray(measured_index, dtype=np.int64)
+        self._idx = np.array([list(columns).index(m) for m in MEASURED], dtype=np.int64)
         self._prev = np.zeros(2)  # alpha, beta of the previous frame
         self._u = np.zeros(3)
         self._e = np.zeros(5)
@@ -126,16 +112,17 @@ class NeuroFlightController(Controller):
         self.growth_gain = float(growth_gain)
         self._S = np.ascontiguousarray(design.B.T @ design.P)
 
-    def start(self, reference: Reference, u0, measured_index) -> None:
-        super().start(reference, u0, measured_index)
-        self.network.start(reference.zeta.shape[1], 3)
+    def start(self, reference: Reference, u0, columns) -> None:
+        super().start(reference, u0, columns)
+        self._zeta = network_inputs(reference, self.input_scale)
+        self.network.start(self._zeta.shape[1], 3)
         self._fb = np.zeros(3)
         self._s = np.zeros(3)
         self._new_w = np.zeros(3)
 
     def _frame(self, k: int, y) -> None:
         n, r = self.network, self.reference
-        _nfc_frame(y, self._idx, r.tracked[k], r.rates[k], self._prev, r.dt_s, r.zeta[k],
+        _nfc_frame(y, self._idx, r.tracked[k], r.rates[k], self._prev, r.dt_s, self._zeta[k],
                    self.design.K, self._S, self.u0, self.growth_gain, self._e, self._u,
                    self._extra, self._fb, self._s, self._new_w, n._c, n._s, n._w, n._work,
                    n._window, n._hp, n._st, n._out)

@@ -5,17 +5,22 @@ hyper-parameter of the conventional controller and of the two networks;
 :func:`design_for` trims
 and linearizes the aircraft at the design point and designs K_p and P
 (:mod:`nfc.control.design`); :func:`make_controller` builds ``none``, ``p``, ``rbf``
-or ``grbf`` from them.  The defaults are the settings of the reproduction
-(README); one set of settings flies every shipped maneuver.
+or ``grbf`` from them, or a user's controller class named ``module:Class``
+(:mod:`nfc.control.plugins`, :mod:`nfc.control.protocol`): the one place that
+resolves controllers, for the CLI, sweeps and the reproduction.  The defaults
+are the settings of the reproduction (README); one set of settings flies every
+shipped maneuver.
 """
 from __future__ import annotations
 
-from .controller import Controller, NeuroFlightController, ProportionalController
+from .controller import NeuroFlightController, ProportionalController
 from .design import ProportionalDesign, design_proportional
-from ..errors import ConfigError, DesignError, TrimError
+from ..errors import DesignError, TrimError
 from ..plant.linearize import linearize
+from .plugins import build_controller, check_controller_spec, is_builtin
+from .protocol import ControllerProtocol
 from .rbf import FixedRBFN, GrowingRBFN, grid_centers
-from .settings import CONTROLLERS, DEFAULTS, ControllerSettings, DesignSettings
+from .settings import DEFAULTS, ControllerSettings, DesignSettings
 from ..plant.sim import Simulation
 from ..plant.trim import trim
 
@@ -31,10 +36,12 @@ def design_for(sim: Simulation, settings: DesignSettings) -> ProportionalDesign:
 
 
 def make_controller(name: str, design: ProportionalDesign,
-                    settings: ControllerSettings = DEFAULTS) -> Controller | None:
-    """The controller ``name`` (one of :data:`CONTROLLERS`); ``none`` gives None."""
-    if name not in CONTROLLERS:
-        raise ConfigError(f"unknown controller '{name}' (expected one of: {', '.join(CONTROLLERS)})")
+                    settings: ControllerSettings = DEFAULTS) -> ControllerProtocol | None:
+    """The controller ``name``: a built-in name (:data:`~nfc.control.settings.CONTROLLERS`;
+    ``none`` gives None) or a user spec ``module:Class`` / ``file.py:Class``, constructed
+    as ``Class(design, settings)`` (:func:`~nfc.control.plugins.build_controller`)."""
+    if not is_builtin(check_controller_spec(name)):
+        return build_controller(name, design, settings)
     if name == "none":
         return None
     if name == "p":

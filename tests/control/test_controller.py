@@ -21,7 +21,8 @@ import pytest
 from numpy.testing import assert_allclose
 
 from nfc.control.controller import (EXTRA_COLUMNS, MEASURED, NeuroFlightController,
-                            ProportionalController, build_reference)
+                                    ProportionalController, network_inputs)
+from nfc.control.protocol import build_reference
 from nfc.control.design import ProportionalDesign
 from nfc.control.factory import design_for, make_controller
 from nfc.control.settings import ControllerSettings, settings_with
@@ -34,6 +35,8 @@ DT = 0.01
 SCALE = (30.0, 10.0, 30.0, 15.0, 10.0, 30.0)
 IDX = [5, 1, 7]  # positions of alpha, beta, mu_dot in the synthetic output rows
 N_ROW = 9
+COLUMNS = tuple({5: "alpha_deg", 1: "beta_deg", 7: "mu_dot_dps"}.get(i, f"y{i}")
+                for i in range(N_ROW))  # the names of the synthetic rows
 
 
 def synthetic_design(seed=0):
@@ -103,14 +106,16 @@ def chi(net):
 
 def test_build_reference():
     rows, tracked, rates, tracked0 = synthetic_run(20)
-    ref = build_reference(tracked, rates, tracked0, DT, SCALE)
+    ref = build_reference(tracked, rates, tracked0, DT)
     assert_allclose(ref.tracked, tracked)
     assert_allclose(ref.rates, rates)
+    assert_allclose(ref.tracked0, tracked0)
     assert ref.dt_s == DT
-    assert ref.zeta.shape == (20, 6)
+    zeta = network_inputs(ref, SCALE)
+    assert zeta.shape == (20, 6)
     for k in (0, 7, 19):
         expected = np.r_[tracked[k] - tracked0, rates[k]] / np.array(SCALE)
-        assert_allclose(ref.zeta[k], expected, rtol=1e-14)
+        assert_allclose(zeta[k], expected, rtol=1e-14)
 
 
 def test_proportional_controller_u_is_u0_plus_K_e():
@@ -119,7 +124,7 @@ def test_proportional_controller_u_is_u0_plus_K_e():
     rows, tracked, rates, tracked0 = synthetic_run(n, 3)
     u0 = np.array([-1.5, 0.2, -0.4, 0.7])  # trim controls; the throttle is not used
     ctrl = ProportionalController(design, SCALE)
-    ctrl.start(build_reference(tracked, rates, tracked0, DT, SCALE), u0, IDX)
+    ctrl.start(build_reference(tracked, rates, tracked0, DT), u0, COLUMNS)
     E = expected_errors(rows, tracked, rates)
     # frame 0: measured rates are zero
     assert_allclose(E[0, 3], -rates[0, 0])
@@ -138,11 +143,11 @@ def test_proportional_controller_u_is_u0_plus_K_e():
 def test_proportional_controller_restart_forgets_the_previous_frame():
     design = synthetic_design(4)
     rows, tracked, rates, tracked0 = synthetic_run(10, 5)
-    ref = build_reference(tracked, rates, tracked0, DT, SCALE)
+    ref = build_reference(tracked, rates, tracked0, DT)
     ctrl = ProportionalController(design, SCALE)
-    ctrl.start(ref, np.zeros(4), IDX)
+    ctrl.start(ref, np.zeros(4), COLUMNS)
     first = [ctrl.command(k, rows[k]).copy() for k in range(10)]
-    ctrl.start(ref, np.zeros(4), IDX)
+    ctrl.start(ref, np.zeros(4), COLUMNS)
     second = [ctrl.command(k, rows[k]).copy() for k in range(10)]
     assert np.array_equal(np.array(first), np.array(second))
 
@@ -169,7 +174,7 @@ def test_nfc_growth_weight_and_output():
                       weight_bound=1e9)
     ctrl = NeuroFlightController(design, net, "grbf", SCALE, growth_gain=gain)
     u0 = np.array([1.0, -2.0, 0.5, 0.9])
-    ctrl.start(build_reference(tracked, rates, tracked0, DT, SCALE), u0, IDX)
+    ctrl.start(build_reference(tracked, rates, tracked0, DT), u0, COLUMNS)
     assert net.n_neurons_ == 0 and net.n_inputs_ == 6 and net.n_outputs_ == 3
     E = expected_errors(rows, tracked, rates)
     zetas = np.hstack([tracked - tracked0, rates]) / np.array(SCALE)
@@ -205,7 +210,7 @@ def test_nfc_learning_direction_is_BT_P_e(gains):
                       overlap=100.0, min_width=1e-6, max_neurons=2)  # frames 0, 1 are close
     ctrl = NeuroFlightController(design, net, "grbf", SCALE, growth_gain=0.1)
     u0 = np.zeros(4)
-    ctrl.start(build_reference(tracked, rates, tracked0, DT, SCALE), u0, IDX)
+    ctrl.start(build_reference(tracked, rates, tracked0, DT), u0, COLUMNS)
     E = expected_errors(rows, tracked, rates)
     zetas = np.hstack([tracked - tracked0, rates]) / np.array(SCALE)
     S = design.B.T @ design.P
@@ -240,7 +245,7 @@ def test_nfc_with_fixed_network_tunes_weights_along_BT_P_e():
     centers = zetas[::6] + 0.05
     net = FixedRBFN(centers=centers, width=width, learning_rate=eta)
     ctrl = NeuroFlightController(design, net, "rbf", SCALE)
-    ctrl.start(build_reference(tracked, rates, tracked0, DT, SCALE), np.zeros(4), IDX)
+    ctrl.start(build_reference(tracked, rates, tracked0, DT), np.zeros(4), COLUMNS)
     E = expected_errors(rows, tracked, rates)
     S = design.B.T @ design.P
     for k in range(n):
@@ -258,7 +263,7 @@ def test_nfc_dead_zone_freezes_the_network():
     rows, tracked, rates, tracked0 = synthetic_run(10, 13)
     net = FixedRBFN(centers=np.zeros((3, 6)), width=5.0, learning_rate=0.1, dead_zone=1e9)
     ctrl = NeuroFlightController(design, net, "rbf", SCALE)
-    ctrl.start(build_reference(tracked, rates, tracked0, DT, SCALE), np.zeros(4), IDX)
+    ctrl.start(build_reference(tracked, rates, tracked0, DT), np.zeros(4), COLUMNS)
     for k in range(10):
         ctrl.command(k, rows[k])
     assert np.array_equal(net.weights_, np.zeros((3, 3)))
