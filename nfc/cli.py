@@ -298,11 +298,13 @@ def add_run(commands) -> None:
     p = commands.add_parser(
         "run", help="fly a scenario and write its time series and summary",
         description="Trim at the scenario's initial condition and fly it, open loop (surface "
-                    "offsets; --controller none) or closed loop with a built-in controller "
-                    "designed at the design point, or with your own controller class.  Writes DIR/timeseries.csv (one row per frame) "
-                    "and DIR/summary.json, with --plots also DIR/timeseries.png.  A run that "
-                    "leaves the range of the aerodynamic data is still written; it exits with "
-                    "code 3 and prints the stop reason on stderr.",
+                    "offsets; --controller none) or closed loop: with a built-in controller "
+                    "designed at the scenario's design point, or with your own controller "
+                    "class (README, 'Bring your own controller').  Writes DIR/timeseries.csv "
+                    "(one row per frame) and DIR/summary.json, with --plots also "
+                    "DIR/timeseries.png.  A run that leaves the range of the aerodynamic data "
+                    "is still written; it exits with code 3 and prints the stop reason on "
+                    "stderr.",
         epilog="examples: nfc run scenarios/doublet.yaml --out results/doublet --plots; "
                "nfc run scenarios/pid_doublet.yaml --out results/pid "
                "--controller examples.pid_controller:PidController")

@@ -4,7 +4,7 @@
 # gives the PID something to track at the same 152.4 m/s, 1000 m trim: an
 # alpha doublet (trim 2.56 deg -> 6 -> 0 -> trim, over 1..4.5 s) and a small
 # roll-rate doublet (+15 then -15 deg/s about the velocity vector, 5.5..9 s;
-# bank up to about 22 deg and back to wings level), sideslip held at 0.
+# bank up to about 21 deg and back to wings level), sideslip held at 0.
 # The design point is the flight condition, so the PID's gains, divided by the
 # design's control effectiveness (B), are those of this condition.  Fly it with
 #   nfc run scenarios/pid_doublet.yaml --out results/pid \
