@@ -6,7 +6,7 @@ end-to-end test flies scenarios/pid_doublet.yaml through the command line, as
 a user would, from the repository's root.
 
 Tracking bounds (measured with the shipped gains on the F-16: alpha RMS error
-0.51 deg, mu_dot RMS error 1.20 deg/s, max |beta| 0.23 deg, the trim's own
+0.49 deg, mu_dot RMS error 1.19 deg/s, max |beta| 0.23 deg, the trim's own
 sideslip): alpha RMS below 1 deg and mu_dot RMS below 2.5 deg/s, about twice
 the measured values and well below what holding the trim deflections would
 leave (the RMS of the commands' departure from trim, 1.42 deg and 7.0 deg/s,
