@@ -45,18 +45,18 @@ Options of the NFC (issue 10, :class:`~nfc.control.settings.GrbfSettings`; off b
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
 
 import numpy as np
 from numba import njit
 
 from ..plant.atmosphere import dynamic_pressure_pa
 from .design import GainSchedule, ProportionalDesign
+from .protocol import TRACKED, Reference
 from .rbf import _E0P, RBFNetwork, _forward, _learn
 from .settings import DEFAULTS
 
-#: Outputs a controller reads (names of the plant's output row).
-MEASURED = ("alpha_deg", "beta_deg", "mu_dot_dps", "vt_mps", "alt_m")
+#: Outputs the built-in controllers read (names of the plant's output row).
+MEASURED = TRACKED + ("vt_mps", "alt_m")
 _qbar_pa = njit(cache=True)(dynamic_pressure_pa)
 #: Layout of the NFC's option vector: q_bar exponent, q_bar at the design point,
 #: output-filter coefficient, saturation mode (0 ignore, 1 freeze, 2 clip), growth
@@ -70,36 +70,22 @@ EXTRA_COLUMNS = ("elevator_cmd_deg", "aileron_cmd_deg", "rudder_cmd_deg", "eleva
                  "aileron_nn_deg", "rudder_nn_deg", "neurons")
 
 
-@dataclass(frozen=True)
-class Reference:
-    """Per-frame reference of a run (rows = frames)."""
-
-    tracked: np.ndarray  # (n, 3) commanded [alpha, beta, mu_dot]
-    rates: np.ndarray  # (n, 3) their time derivatives
-    zeta: np.ndarray  # (n, 6) scaled network inputs
-    dt_s: float
-
-
-def build_reference(tracked: np.ndarray, rates: np.ndarray, tracked0: np.ndarray, dt_s: float,
-                    input_scale=DEFAULT_INPUT_SCALE) -> Reference:
-    """The per-frame commands and zeta = [x_t,d - x_t,0, x_t,d'] / input_scale.
-
-    ``tracked``/``rates`` are (n, 3) commanded [alpha, beta, mu_dot] and their
-    derivatives; ``tracked0`` the trimmed values at the start.
-    """
-    zeta = np.hstack([tracked - tracked0, rates]) / np.asarray(input_scale, float)
-    return Reference(np.ascontiguousarray(tracked), np.ascontiguousarray(rates),
-                     np.ascontiguousarray(zeta), float(dt_s))
+def network_inputs(reference: Reference, input_scale=DEFAULT_INPUT_SCALE) -> np.ndarray:
+    """zeta = [x_t,d - x_t,0, x_t,d'] / input_scale for every frame, (n, 6)."""
+    zeta = np.hstack([reference.tracked - reference.tracked0, reference.rates])
+    return np.ascontiguousarray(zeta / np.asarray(input_scale, float))
 
 
 class Controller:
-    """Base: a controller that turns plant outputs into surface commands.
+    """Base: a controller that turns plant outputs into surface commands
+    (:class:`~nfc.control.protocol.ControllerProtocol`).
 
     With a ``schedule`` (:class:`~nfc.control.design.GainSchedule`) the gains are
     interpolated each frame; without, they are the ``design``'s.
     """
 
     name = "none"
+    extra_columns = EXTRA_COLUMNS
 
     def __init__(self, design: ProportionalDesign, input_scale=DEFAULT_INPUT_SCALE,
                  schedule: GainSchedule | None = None):
@@ -107,19 +93,17 @@ class Controller:
         self.input_scale = tuple(float(s) for s in input_scale)
         self.schedule = schedule
 
-    def start(self, reference: Reference, u0, measured_index, limits_deg=None) -> None:
-        """Prepare a run; ``measured_index`` are the positions of :data:`MEASURED`
-        in the plant's output row, ``limits_deg`` the surfaces' (lo, hi) stops
-        (unbounded by default).  The plant starts in trim (rates zero)."""
+    def start(self, reference: Reference, u0, columns) -> None:
+        """Prepare a run; ``columns`` names the plant's output row (:data:`MEASURED`
+        are read from it).  The plant starts in trim (rates zero)."""
         self.reference = reference
         self.u0 = np.asarray(u0, float)[:3].copy()
-        self._idx = np.asarray(measured_index, dtype=np.int64)
+        self._idx = np.array([list(columns).index(m) for m in MEASURED], dtype=np.int64)
         self._prev = np.zeros(2)  # alpha, beta of the previous frame
         self._u = np.zeros(3)
         self._e = np.zeros(5)
         self._extra = np.zeros(len(EXTRA_COLUMNS))
-        self._limits = np.array(limits_deg if limits_deg is not None else [(-np.inf, np.inf)] * 3,
-                                float)
+        self._limits = np.array(reference.limits_deg, float)
         d, sch = self.design, self.schedule
         self._knots = sch.knots if sch else np.zeros(1)
         self._var = int(sch is not None and sch.variable == "vt_mps")
@@ -178,9 +162,10 @@ class NeuroFlightController(Controller):
         self.output_filter_radps = float(output_filter_radps)
         self.saturation = saturation
 
-    def start(self, reference: Reference, u0, measured_index, limits_deg=None) -> None:
-        super().start(reference, u0, measured_index, limits_deg)
-        self.network.start(reference.zeta.shape[1], 3)
+    def start(self, reference: Reference, u0, columns) -> None:
+        super().start(reference, u0, columns)
+        self._zeta = network_inputs(reference, self.input_scale)
+        self.network.start(self._zeta.shape[1], 3)
         self._fb = np.zeros(3)
         self._s = np.zeros(3)
         self._new_w = np.zeros(3)
@@ -199,7 +184,7 @@ class NeuroFlightController(Controller):
         _schedule(y, self._idx, self._var, self._knots, self._Ks, self._K)
         _schedule(y, self._idx, self._var, self._knots, self._Ss, self._S)
         _schedule(y, self._idx, self._var, self._knots, self._Ps, self._P)
-        _nfc_frame(y, self._idx, r.tracked[k], r.rates[k], self._prev, r.dt_s, r.zeta[k],
+        _nfc_frame(y, self._idx, r.tracked[k], r.rates[k], self._prev, r.dt_s, self._zeta[k],
                    self._K, self._S, self._P, self.u0, self._opt, self._e, self._u,
                    self._extra, self._fb, self._s, self._new_w, self._unn, n._c, n._s, n._w,
                    n._work, n._window, n._idle, n._hp, n._st, n._out)

@@ -6,18 +6,23 @@ hyper-parameter of the conventional controller and of the two networks;
 and linearizes the aircraft at the design point and designs K_p and P
 (:mod:`nfc.control.design`); :func:`schedule_for` designs them at every point of
 the gain schedule; :func:`make_controller` builds the controllers of
-:data:`~nfc.control.settings.CONTROLLERS` from them.  The defaults are the settings of the reproduction
-(README); one set of settings flies every shipped maneuver.
+:data:`~nfc.control.settings.CONTROLLERS` from them, or a user's controller class
+named ``module:Class`` (:mod:`nfc.control.plugins`, :mod:`nfc.control.protocol`):
+the one place that resolves controllers, for the CLI, sweeps and the
+reproduction.  The defaults are the settings of the reproduction (README); one
+set of settings flies every shipped maneuver.
 """
 from __future__ import annotations
 
-from .controller import Controller, NeuroFlightController, ProportionalController
+from .controller import NeuroFlightController, ProportionalController
 from .design import GainSchedule, ProportionalDesign, design_proportional
 from ..errors import ConfigError, DesignError, TrimError
 from ..plant.linearize import linearize
 from .rbf import FixedRBFN, GrowingRBFN, grid_centers
 from .rbf import CONTROLLER_OPTIONS
-from .settings import CONTROLLERS, DEFAULTS, ControllerSettings, DesignSettings
+from .plugins import build_controller, check_controller_spec, is_builtin
+from .protocol import ControllerProtocol
+from .settings import DEFAULTS, ControllerSettings, DesignSettings
 from ..plant.sim import Simulation
 from ..plant.trim import trim
 
@@ -43,13 +48,15 @@ def schedule_for(sim: Simulation, settings: ControllerSettings) -> GainSchedule:
 
 def make_controller(name: str, design: ProportionalDesign,
                     settings: ControllerSettings = DEFAULTS, *,
-                    sim: Simulation | None = None) -> Controller | None:
-    """The controller ``name`` (one of :data:`CONTROLLERS`); ``none`` gives None.
+                    sim: Simulation | None = None) -> ControllerProtocol | None:
+    """The controller ``name``: a built-in name (:data:`~nfc.control.settings.CONTROLLERS`;
+    ``none`` gives None) or a user spec ``module:Class`` / ``file.py:Class``, constructed
+    as ``Class(design, settings)`` (:func:`~nfc.control.plugins.build_controller`).
 
     The scheduled ones (``p_sched``, ``grbf_sched``) design their schedule on ``sim``.
     """
-    if name not in CONTROLLERS:
-        raise ConfigError(f"unknown controller '{name}' (expected one of: {', '.join(CONTROLLERS)})")
+    if not is_builtin(check_controller_spec(name)):
+        return build_controller(name, design, settings)
     if name == "none":
         return None
     schedule = None
