@@ -29,7 +29,6 @@ from ..config.scenario import Scenario
 from ..plant.sim import Simulation
 from ..plant.trim import TrimResult, trim
 
-SURFACES = ("elevator_deg", "aileron_deg", "rudder_deg")
 TRACKED = ("alpha_deg", "beta_deg", "mu_dot_dps")
 COMMAND_COLUMNS = ("alpha_cmd_deg", "beta_cmd_deg", "mu_dot_cmd_dps")
 

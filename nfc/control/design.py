@@ -37,7 +37,6 @@ from ..plant.linearize import LinearModel
 from .settings import DEFAULTS
 
 ERROR_STATES = ("alpha_deg", "beta_deg", "mu_dot_dps", "alpha_dot_dps", "beta_dot_dps")
-TRACKED = ERROR_STATES[:3]
 INPUTS = ("elevator_deg", "aileron_deg", "rudder_deg")
 
 _DEFAULT = DEFAULTS.design

@@ -22,7 +22,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .sim import CONTROL_NAMES, STATE_NAMES, Controls, FlightState, Simulation
+from .sim import CONTROL_NAMES, STATE_NAMES, Controls, FlightState, Simulation, mu_dot
 from .trim import TrimResult
 
 OUTPUT_NAMES = ("alpha_deg", "beta_deg", "mu_dot_dps", "p_dps", "q_dps", "r_dps", "vt_mps")
@@ -106,9 +106,8 @@ class LinearModel:
 def outputs(x: np.ndarray) -> np.ndarray:
     """y(x) for a state vector in :data:`STATE_NAMES` order."""
     s = dict(zip(STATE_NAMES, x))
-    a = math.radians(s["alpha_deg"])
-    mu_dot = s["p_dps"] * math.cos(a) + s["r_dps"] * math.sin(a)
-    return np.array([s["alpha_deg"], s["beta_deg"], mu_dot, s["p_dps"], s["q_dps"], s["r_dps"],
+    rate = mu_dot(s["p_dps"], s["r_dps"], math.radians(s["alpha_deg"]))
+    return np.array([s["alpha_deg"], s["beta_deg"], rate, s["p_dps"], s["q_dps"], s["r_dps"],
                      s["vt_mps"]])
 
 

@@ -16,7 +16,7 @@ from scipy.linalg import expm
 
 from .linearize import LinearModel
 from .profile import AircraftProfile
-from .sim import OUTPUT_NAMES
+from .sim import OUTPUT_NAMES, mu_dot
 
 
 class LinearPlant:
@@ -63,11 +63,10 @@ class LinearPlant:
         i = self._state_index
         alpha = x[i["alpha_deg"]]
         p, r = x[i["p_dps"]], x[i["r_dps"]]
-        a = math.radians(alpha)
         values = {
             "time_s": self.time_s, "vt_mps": x[i["vt_mps"]], "alt_m": x[i["alt_m"]],
             "alpha_deg": alpha, "beta_deg": x[i["beta_deg"]],
-            "mu_dot_dps": p * math.cos(a) + r * math.sin(a),
+            "mu_dot_dps": mu_dot(p, r, math.radians(alpha)),
             "phi_deg": x[i["phi_deg"]], "theta_deg": x[i["theta_deg"]], "psi_deg": x[i["psi_deg"]],
             "p_dps": p, "q_dps": x[i["q_dps"]], "r_dps": r,
             "elevator_deg": x[i["elevator_pos_deg"]], "aileron_deg": x[i["aileron_pos_deg"]],

@@ -32,9 +32,9 @@ import numpy as np
 
 from . import jsbsim_log
 from ..errors import ConfigError, EnvelopeError, ProfileError
+from ..units import DEG_PER_RAD, FT_M
 from .profile import SURFACE_NAMES, AircraftProfile, load_profile
 
-FT_M = 0.3048
 DEFAULT_DT_S = 0.01
 
 #: Outputs of :meth:`Simulation.read`, in order (the profile's read-outs follow).
@@ -74,9 +74,14 @@ class FlightState:
 
     @property
     def mu_dot_dps(self) -> float:
-        """Stability-axis roll rate p cos(alpha) + r sin(alpha), Eq. (43) [deg/s]."""
-        a = math.radians(self.alpha_deg)
-        return self.p_dps * math.cos(a) + self.r_dps * math.sin(a)
+        """Stability-axis roll rate, Eq. (43) [deg/s] (:func:`mu_dot`)."""
+        return mu_dot(self.p_dps, self.r_dps, math.radians(self.alpha_deg))
+
+
+def mu_dot(p: float, r: float, alpha_rad: float) -> float:
+    """Stability-axis (velocity-vector) roll rate p cos(alpha) + r sin(alpha), Eq. (43),
+    in the unit of the body rates ``p`` and ``r``; the one place nfc computes it."""
+    return p * math.cos(alpha_rad) + r * math.sin(alpha_rad)
 
 
 STATE_NAMES = tuple(f.name for f in fields(FlightState))
@@ -319,7 +324,7 @@ class Simulation:
         vt = math.sqrt(u * u + v * v + w * w)
         alpha = math.atan2(w, u)
         beta = math.asin(v / vt) if vt > 0 else 0.0
-        d = 57.29577951308232
+        d = DEG_PER_RAD
         out[0] = self._time()
         out[1] = vt * FT_M
         out[2] = h_ft * FT_M
@@ -327,7 +332,7 @@ class Simulation:
         out[4] = (lon - lon0) * math.cos(lat0) * radius * FT_M
         out[5] = alpha * d
         out[6] = beta * d
-        out[7] = (p * math.cos(alpha) + r * math.sin(alpha)) * d
+        out[7] = mu_dot(p, r, alpha) * d
         out[8] = phi * d
         out[9] = theta * d
         out[10] = psi * d
