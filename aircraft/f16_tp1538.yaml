@@ -31,3 +31,6 @@ fault_hooks:         # properties of the model that faults write (nfc/faults.py)
   aero_scale: aero/scale/{term}
   xcg_mac: metrics/xcg-mac
   payload_lbs: inertia/pointmass-weight-lbs[0]
+# The aero/scale/<term> factors of the model (scripts/generate_f16_tp1538.py), the
+# terms an aero_scale fault may scale.
+aero_scale_terms: [Cxq, Czq, Cmq, Cyp, Cyr, Clp, Clr, Cnp, Cnr, Clbeta, Cnbeta]

@@ -34,7 +34,7 @@ import pandas as pd
 
 from .errors import ConfigError, NfcError, TrimError
 from .control.factory import design_for, make_controller
-from .control.settings import CONTROLLERS, settings_with
+from .control.settings import CONTROLLERS
 from .plant.linearize import linearize
 from .io.output import json_text, run_files, write_run
 from .campaign.runner import run_scenario, scenario_simulation
@@ -304,7 +304,7 @@ def _run(args: argparse.Namespace) -> int:
     sim = scenario_simulation(scenario)  # an unknown aircraft fails here, before any design
     controller, settings = None, None
     if args.controller != "none":
-        settings = settings_with(scenario.controller)
+        settings = scenario.controller
         controller = make_controller(args.controller, design_for(sim, settings.design), settings)
     try:
         result = run_scenario(scenario, controller)

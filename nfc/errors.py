@@ -11,7 +11,19 @@ class NfcError(Exception):
 
 
 class ConfigError(NfcError, ValueError):
-    """A configuration file or argument is invalid (key, value, file, line)."""
+    """A configuration file or argument is invalid (key, value, file, line).
+
+    ``source`` is the file, ``line`` the 1-based line and ``key`` the dotted
+    path of the offending key (e.g. ``faults[0].scale``), each ``None`` when
+    not known, so that callers need not parse the message.
+    """
+
+    def __init__(self, message: str = "", *, source: str | None = None,
+                 line: int | None = None, key: str | None = None):
+        super().__init__(message)
+        self.source = source
+        self.line = line
+        self.key = key
 
 
 class ScenarioError(ConfigError):

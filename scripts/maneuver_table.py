@@ -16,7 +16,6 @@ import argparse
 import sys
 
 from nfc.control.factory import design_for, make_controller
-from nfc.control.settings import settings_with
 from nfc.campaign.runner import run_scenario, scenario_simulation
 from nfc.config.scenario import load_scenario
 
@@ -43,7 +42,7 @@ def main(argv=None) -> int:
     print("|---|---|" + "---|" * len(COLUMNS))
     for path in args.scenarios:
         scenario = load_scenario(path)
-        settings = settings_with(scenario.controller)
+        settings = scenario.controller
         design = design_for(scenario_simulation(scenario), settings.design)
         for name in args.controllers.split(","):
             result = run_scenario(scenario, make_controller(name, design, settings))

@@ -21,7 +21,6 @@ import dataclasses
 import time
 
 from ..control.factory import design_for, make_controller
-from ..control.settings import settings_with
 from .runner import run_scenario, scenario_simulation
 from ..config.scenario import Scenario, ScenarioProfile, TRIM
 
@@ -43,7 +42,7 @@ def _jsbsim_only(sim, seconds: float) -> float:
 
 def run_bench(scenario: Scenario, repeat: int = 3) -> dict:
     """The benchmark of the module docstring on ``scenario`` (its controller settings)."""
-    settings = settings_with(scenario.controller)
+    settings = scenario.controller
     sim = scenario_simulation(scenario)
     design = design_for(sim, settings.design)
     bare = dataclasses.replace(scenario, commands={}, surfaces={},

@@ -20,7 +20,7 @@ from dataclasses import dataclass
 from ..control.design import ProportionalDesign
 from ..io.output import RunPlot, write_bytes, write_json, write_run, write_text
 from ..control.factory import design_for, make_controller
-from ..control.settings import ControllerSettings, settings_with
+from ..control.settings import ControllerSettings
 from .metrics import SURFACES
 from .runner import RunResult, run_scenario, scenario_simulation
 from ..config.scenario import Scenario
@@ -49,7 +49,7 @@ def run_all(scenario: Scenario, settings: ControllerSettings | None = None,
             runs=RUNS, progress=None) -> Reproduction:
     """Fly ``runs`` of :data:`RUNS` on ``scenario`` with one design of K_p and P;
     ``settings`` default to the scenario's (``controller:`` block over the defaults)."""
-    settings = settings or settings_with(scenario.controller)
+    settings = settings or scenario.controller
     design = design_for(scenario_simulation(scenario), settings.design)
     results = {}
     for key in runs:

@@ -31,6 +31,9 @@ from ..plant.trim import TrimResult, trim
 
 TRACKED = ("alpha_deg", "beta_deg", "mu_dot_dps")
 COMMAND_COLUMNS = ("alpha_cmd_deg", "beta_cmd_deg", "mu_dot_cmd_dps")
+#: Most frames a run may have: every frame's row is allocated before the first one
+#: flies (360,000 frames is the longest scenario, 3600 s, at the default 100 Hz).
+MAX_FRAMES = 360_000
 
 
 @dataclass
@@ -67,7 +70,12 @@ class RunResult:
 
 
 def frame_times(duration_s: float, dt_s: float) -> np.ndarray:
+    """The time of every frame of a run of ``duration_s``, from 0 (at most
+    :data:`MAX_FRAMES` + 1 of them; more raise ScenarioError)."""
     n = int(round(duration_s / dt_s))
+    if n > MAX_FRAMES:
+        raise ScenarioError(f"'duration_s' {duration_s:g} s is {n} frames of {dt_s:g} s, more "
+                            f"than the limit of {MAX_FRAMES}")
     return np.arange(n + 1) * dt_s
 
 
@@ -93,7 +101,7 @@ def open_loop_inputs(scenario: Scenario, trim_result: TrimResult, times_s: np.nd
     for name, value in trims.items():
         spec = scenario.surfaces.get(name)
         out[name] = value + (spec.resolve().sample(times_s)[0] if spec else 0.0 * times_s)
-    out["throttle"] = np.clip(scenario.throttle.resolve(c.throttle).sample(times_s)[0], 0.0, 1.0)
+    out["throttle"] = scenario.throttle.resolve(c.throttle).sample(times_s)[0]  # 0..1: checked
     return out
 
 
@@ -127,6 +135,11 @@ def run_scenario(scenario: Scenario, controller: Controller | None = None, *,
     if linear and scenario.faults:
         raise ScenarioError(f"{scenario.where('faults')}: faults act on the JSBSim model, "
                             "not on its linearization")
+    try:
+        frame_times(scenario.duration_s, sim.dt_s)  # refused before anything runs
+    except ScenarioError as exc:
+        raise ScenarioError(f"{scenario.where('duration_s')}: {exc}", source=scenario.source,
+                            line=scenario.key_lines.get("duration_s"), key="duration_s") from exc
     faults = FaultSchedule(scenario.faults, sim)
     try:
         faults.apply_initial()

@@ -60,13 +60,14 @@ from collections.abc import Callable, Iterator, Mapping, Sequence
 from pathlib import Path
 
 import pandas as pd
+from pydantic import BaseModel
 from tqdm import tqdm
 
 from ..control.controller import NeuroFlightController
 from ..control.design import ProportionalDesign
 from ..errors import ConfigError, NfcError
 from ..control.factory import design_for, make_controller
-from ..control.settings import DesignSettings, settings_with
+from ..control.settings import DesignSettings
 from ..io.output import write_bytes, write_csv, write_json
 from ..plant.faults import FaultSchedule
 from .runner import run_scenario, scenario_simulation
@@ -101,7 +102,7 @@ class Plan:
     designs: Mapping[DesignSettings, ProportionalDesign]
 
     def design(self, run: Run) -> ProportionalDesign:
-        return self.designs[settings_with(run.sample.scenario.controller).design]
+        return self.designs[run.sample.scenario.controller.design]
 
 
 @dataclasses.dataclass(frozen=True)
@@ -116,7 +117,10 @@ class Outcome:
 
 
 def _canonical(obj):
-    """``obj`` as plain JSON data: dataclasses by their compared fields, enums by value."""
+    """``obj`` as plain JSON data: dataclasses by their compared fields, pydantic models
+    by their fields (:meth:`~pydantic.BaseModel.model_dump`), enums by value."""
+    if isinstance(obj, BaseModel):
+        return _canonical(obj.model_dump())
     if dataclasses.is_dataclass(obj):
         return {f.name: _canonical(getattr(obj, f.name))
                 for f in dataclasses.fields(obj) if f.compare}
@@ -141,7 +145,7 @@ def run_digest(sample: Sample, controller: str) -> str:
 def _check_controller(run: Run, design: ProportionalDesign) -> None:
     """Build the run's controller and start its network: refuses its hyper-parameters
     as a run would, at its first frame."""
-    settings = settings_with(run.sample.scenario.controller)
+    settings = run.sample.scenario.controller
     controller = make_controller(run.controller, design, settings)
     if isinstance(controller, NeuroFlightController):
         controller.network.start(len(settings.input_scale), _SURFACE_COUNT)
@@ -177,7 +181,7 @@ def prepare(sweep: Sweep) -> Plan:
     built = set()
     for run in runs:
         try:
-            settings = settings_with(run.sample.scenario.controller)
+            settings = run.sample.scenario.controller
             key = (run.controller, settings)
             if settings.design not in designs:
                 designs[settings.design] = design_for(scenario_simulation(run.sample.scenario),
@@ -196,8 +200,8 @@ def fly(run: Run, design: ProportionalDesign) -> dict:
     scenario = run.sample.scenario
     row = {"sample": run.sample.index, "controller": run.controller, **run.sample.values}
     try:
-        settings = settings_with(scenario.controller)
-        result = run_scenario(scenario, make_controller(run.controller, design, settings))
+        result = run_scenario(scenario, make_controller(run.controller, design,
+                                                        scenario.controller))
     except Exception as exc:  # a failed run is a result of the sweep, not its end
         return {**row, "status": "error",
                 "error": " ".join(f"{type(exc).__name__}: {exc}".split())}

@@ -57,22 +57,31 @@ plus a field of :class:`Scenario` with the same name.
 
 from __future__ import annotations
 
-import dataclasses
 import enum
+import math
 import os
-from collections.abc import Callable, Mapping
+from collections.abc import Mapping
 from dataclasses import dataclass, field
-from functools import partial
+from typing import Annotated, Any, Literal
+
+from pydantic import BeforeValidator, Field, PlainValidator, create_model, field_validator
 
 from nfc.control.commands import INTERPOLATIONS, CommandProfile
+from nfc.control.settings import ControllerSettings
 from nfc.errors import ScenarioError
-from nfc.control.settings import SETTINGS_PARTS, ControllerSettings
-from nfc.plant.faults import FAULT_TYPES, SURFACES, Fault
-from nfc.io.yamlio import (FileLocations, LocatedDict, LocatedList, Validator, format_value,
-                        is_number, load_yaml)
+from nfc.io.schema import Model, invalid, number, validate
+from nfc.io.yamlio import FileLocations, LocatedDict, format_value, is_number, load_yaml, where
+from nfc.plant.faults import AnyFault, Fault
 
 SURFACE_CHANNELS: tuple[str, ...] = ("elevator_deg", "aileron_deg", "rudder_deg")
 COMMAND_CHANNELS: tuple[str, ...] = ("alpha_deg", "beta_deg", "mu_dot_dps")
+
+#: Longest scenario [s]: the runner preallocates every frame's row
+#: (3600 s is 360,000 frames at the default 100 Hz).
+MAX_DURATION_S = 3600.0
+#: Fastest and highest initial condition [m/s], [m]: beyond them no aircraft flies.
+MAX_SPEED_MPS = 1000.0
+MAX_ALT_M = 30_000.0
 
 
 class Trim(enum.Enum):
@@ -123,13 +132,12 @@ class ScenarioProfile:
         return CommandProfile(self.interp, self.times_s, values)  # type: ignore[arg-type]
 
 
-@dataclass(frozen=True)
-class InitialCondition:
+class InitialCondition(Model):
     """Trimmed wings-level start: true airspeed, altitude and heading."""
 
-    vt_mps: float
-    alt_m: float
-    psi_deg: float = 0.0
+    vt_mps: number(gt=0, le=MAX_SPEED_MPS)
+    alt_m: number(ge=0, le=MAX_ALT_M)
+    psi_deg: number(ge=-360, le=360) = 0.0
 
 
 @dataclass(frozen=True)
@@ -151,234 +159,111 @@ class Scenario(FileLocations):
     commands: dict[str, ScenarioProfile]
     throttle: ScenarioProfile
     faults: tuple[Fault, ...]
-    controller: dict
+    controller: ControllerSettings
     source: str
     line: int = field(compare=False, repr=False)
     key_lines: Mapping[str, int] = field(compare=False, repr=False)
 
 
 # --------------------------------------------------------------------------
-# Parsers of the top-level keys: each takes the scenario mapping and its key.
-
-_V = Validator(ScenarioError)
+# The file as written: pydantic models (nfc.io.schema) of every block
 
 
-def _initial(mapping: LocatedDict, key: str) -> InitialCondition:
-    block = _V.mapping(mapping, key)
-    _V.check_keys(block, required=("vt_mps", "alt_m"), optional=("psi_deg",), context=key)
-    return InitialCondition(
-        vt_mps=_V.positive_number(block, "vt_mps"),
-        alt_m=_V.number(block, "alt_m", minimum=0.0),
-        psi_deg=_V.number(block, "psi_deg", default=0.0),
-    )
+def _knot(allow_trim: bool, low: float = -math.inf, high: float = math.inf) -> Any:
+    """A point's value: a finite number in [low, high], or 'trim' if ``allow_trim``."""
+    def check(value: Any) -> float | Trim:
+        if value == TRIM.value:
+            if allow_trim:
+                return TRIM
+            raise invalid("cannot be 'trim': surfaces are offsets added to the trim settings")
+        if not is_number(value) or not math.isfinite(value):
+            accepted = "a finite number or 'trim'" if allow_trim else "a finite number"
+            raise invalid(f"must be {accepted}, got {format_value(value)}")
+        if not low <= value <= high:
+            raise invalid(f"must be within [{low:g}, {high:g}], got {format_value(value)}")
+        return float(value)
+    return Annotated[Any, PlainValidator(check)]
 
 
-def _channels(
-    mapping: LocatedDict, key: str, *, channels: tuple[str, ...], allow_trim: bool
-) -> dict[str, ScenarioProfile]:
-    block = _V.mapping(mapping, key)
-    _V.check_keys(block, optional=channels, context=key)
-    return {channel: _channel(block, channel, allow_trim) for channel in block}
+def _pair(value: Any) -> Any:
+    if not isinstance(value, list) or len(value) != 2:
+        raise invalid(f"must be a point [time_s, value], got {format_value(value)}")
+    return value
 
 
-def _channel(block: LocatedDict, channel: str, allow_trim: bool) -> ScenarioProfile:
-    raw = block[channel]
-    location = _V.where(block, channel)
-    if isinstance(raw, LocatedDict):
-        return _profile(raw, channel, allow_trim, location)
-    if is_number(raw) or raw == TRIM.value:
-        value = _knot_value(block, channel, repr(channel), allow_trim)
-        return ScenarioProfile.constant(value, location)
-    accepted = "a number, 'trim'" if allow_trim else "a number"
-    raise ScenarioError(
-        f"{location}: {channel!r} must be {accepted} or a profile "
-        f"{{interp: ..., points: ...}}, got {format_value(raw)}"
-    )
+class _Profile(Model):
+    """A channel's profile as written: ``{interp: ..., points: [[t0_s, v0], ...]}``."""
+
+    interp: Literal[INTERPOLATIONS]
+    points: tuple
+
+    @field_validator("points")
+    @classmethod
+    def _increasing(cls, points: tuple) -> tuple:
+        for index in range(1, len(points)):
+            if points[index][0] <= points[index - 1][0]:
+                raise invalid(f"at {points[index][0]:g} s is not after points[{index - 1}] "
+                              f"at {points[index - 1][0]:g} s: times must strictly increase",
+                              index)
+        return points
+
+    def resolve(self, location: str) -> ScenarioProfile:
+        return ScenarioProfile(self.interp, tuple(t for t, _ in self.points),
+                               tuple(v for _, v in self.points), location)
 
 
-def _profile(
-    profile: LocatedDict, channel: str, allow_trim: bool, location: str
-) -> ScenarioProfile:
-    _V.check_keys(profile, required=("interp", "points"), context=f"profile {channel!r}")
-    interp = _V.choice(profile, "interp", INTERPOLATIONS)
-    points = _V.list(profile, "points", min_items=1)
-    knots = [_point(points, index, channel, allow_trim) for index in range(len(points))]
-    times_s = tuple(time_s for time_s, _ in knots)
-    _check_increasing(points, times_s, channel)
-    return ScenarioProfile(interp, times_s, tuple(value for _, value in knots), location)
+def _channel(name: str, knot: Any, accepted: str) -> Any:
+    """A channel: a profile whose points have ``knot`` values, or a plain value
+    (``accepted`` describes it), which is the constant profile of that value."""
+    point = Annotated[tuple[number(ge=0), knot], BeforeValidator(_pair)]
+    profile = create_model(name, __base__=_Profile,
+                           points=(Annotated[tuple[point, ...], Field(min_length=1)], ...))
+
+    def constant(value: Any) -> Any:
+        if isinstance(value, Mapping):
+            return value
+        if is_number(value) or value == TRIM.value:
+            return {"interp": "step", "points": [[0.0, value]]}
+        raise invalid(f"must be {accepted} or a profile {{interp: ..., points: ...}}, "
+                      f"got {format_value(value)}")
+    return Annotated[profile, BeforeValidator(constant)] | None
 
 
-def _point(
-    points: LocatedList, index: int, channel: str, allow_trim: bool
-) -> tuple[float, KnotValue]:
-    label = f"point {index + 1} of {channel!r}"
-    pair = _V.list(points, index, min_items=2, max_items=2, name=f"{label} [time_s, value]")
-    time_s = _V.number(pair, 0, minimum=0.0, name=f"time of {label}")
-    return time_s, _knot_value(pair, 1, f"value of {label}", allow_trim)
+_SurfaceChannel = _channel("_SurfaceProfile", _knot(False), "a number")
+_CommandChannel = _channel("_CommandProfile", _knot(True), "a number, 'trim'")
+_ThrottleChannel = _channel("_ThrottleProfile", _knot(True, 0.0, 1.0), "a number, 'trim'")
 
 
-def _knot_value(
-    node: LocatedDict | LocatedList, key: str | int, label: str, allow_trim: bool
-) -> KnotValue:
-    if node[key] == TRIM.value:  # type: ignore[index]
-        if allow_trim:
-            return TRIM
-        raise ScenarioError(
-            f"{_V.where(node, key)}: {label} cannot be 'trim': surfaces are offsets "
-            "added to the trim settings"
-        )
-    return _V.number(node, key, name=label)
+class _Surfaces(Model):
+    elevator_deg: _SurfaceChannel = None
+    aileron_deg: _SurfaceChannel = None
+    rudder_deg: _SurfaceChannel = None
 
 
-def _check_increasing(points: LocatedList, times_s: tuple[float, ...], channel: str) -> None:
-    for index in range(1, len(times_s)):
-        if times_s[index] <= times_s[index - 1]:
-            raise ScenarioError(
-                f"{_V.where(points, index)}: times of {channel!r} must strictly increase, "
-                f"but point {index + 1} at {times_s[index]:g} s is not after "
-                f"point {index} at {times_s[index - 1]:g} s"
-            )
+class _Commands(Model):
+    alpha_deg: _CommandChannel = None
+    beta_deg: _CommandChannel = None
+    mu_dot_dps: _CommandChannel = None
 
 
-# Keys of each fault type: (required, optional); every fault also has ``type``
-# and an optional ``time_s`` (default 0).
-_FAULT_KEYS: dict[str, tuple[tuple[str, ...], tuple[str, ...]]] = {
-    "effectiveness": (("surface", "scale"), ()),
-    "mixing": (("delta_b",), ()),
-    "stuck": (("surface",), ("position_deg",)),
-    "actuator": (("surface",), ("lag_radps", "rate_limit_dps")),
-    "aero_scale": (("term", "scale"), ()),
-    "cg": (("xcg_mac",), ()),
-    "mass": (("delta_kg",), ()),
-    "wind": ((), ("north_mps", "east_mps", "down_mps")),
-    "gust": (("magnitude_mps", "direction"), ("ramp_s", "hold_s")),
-    "turbulence": (("severity", "wind_20ft_mps"), ("seed",)),
-}
+class _ScenarioFile(Model):
+    """A scenario file as written (module docstring)."""
+
+    name: str
+    description: str = ""
+    aircraft: str
+    initial: InitialCondition
+    duration_s: number(gt=0, le=MAX_DURATION_S)
+    surfaces: _Surfaces = _Surfaces()
+    commands: _Commands = _Commands()
+    throttle: _ThrottleChannel = None
+    faults: tuple[AnyFault, ...] = ()
+    controller: ControllerSettings = ControllerSettings()
 
 
-def _faults(mapping: LocatedDict, key: str) -> tuple[Fault, ...]:
-    items = _V.list(mapping, key)
-    return tuple(_fault(items, i) for i in range(len(items)))
-
-
-def _fault(items: LocatedList, index: int) -> Fault:
-    block = _V.mapping(items, index, name=f"fault {index + 1}")
-    kind = _V.choice(block, "type", FAULT_TYPES)
-    required, optional = _FAULT_KEYS[kind]
-    context = f"{kind} fault"
-    _V.check_keys(block, required=("type",) + required, optional=("time_s",) + optional,
-                  context=context)
-    values: dict[str, object] = {"kind": kind, "where": _V.where(items, index),
-                                 "time_s": _V.number(block, "time_s", minimum=0.0, default=0.0)}
-    for name in required + optional:
-        if name in block:
-            values[name] = _fault_value(block, name)
-    if kind == "actuator" and not set(optional) & set(block):
-        raise ScenarioError(f"{_V.where(block)}: actuator fault needs lag_radps and/or "
-                            "rate_limit_dps")
-    if kind == "wind":
-        values = {k: v for k, v in values.items() if not k.endswith("_mps")}
-        values["wind_mps"] = tuple(_V.number(block, f"{axis}_mps", default=0.0)
-                                   for axis in ("north", "east", "down"))
-    if kind == "gust":
-        values.setdefault("ramp_s", 1.0)
-        values.setdefault("hold_s", 0.0)
-    return Fault(**values)  # type: ignore[arg-type]
-
-
-def _fault_value(block: LocatedDict, name: str) -> object:
-    if name == "surface":
-        return _V.choice(block, name, SURFACES)
-    if name == "term":
-        return _V.string(block, name)
-    if name in ("severity", "seed"):
-        return _V.integer(block, name, minimum=1.0 if name == "severity" else 0.0,
-                          maximum=7.0 if name == "severity" else None, name=name)
-    if name == "delta_b":
-        rows = _V.list(block, name, min_items=3, max_items=3)
-        return tuple(tuple(_V.number(_V.list(rows, i, min_items=3, max_items=3,
-                                             name=f"row {i + 1} of delta_b"), j,
-                                     name=f"delta_b[{i}][{j}]") for j in range(3))
-                     for i in range(3))
-    if name == "direction":
-        vec = _V.list(block, name, min_items=3, max_items=3)
-        direction = tuple(_V.number(vec, j, name=f"direction[{j}]") for j in range(3))
-        if not any(direction):
-            raise ScenarioError(f"{_V.where(block, name)}: direction must not be zero")
-        return direction
-    if name in ("scale", "ramp_s", "hold_s", "wind_20ft_mps"):
-        return _V.number(block, name, minimum=0.0)
-    if name in ("lag_radps", "rate_limit_dps", "magnitude_mps"):
-        return _V.positive_number(block, name)
-    if name == "xcg_mac":
-        return _V.number(block, name, minimum=0.0, maximum=1.0)
-    return _V.number(block, name)
-
-
-def _controller(mapping: LocatedDict, key: str) -> dict:
-    """Overrides of the controller settings (:mod:`nfc.control.factory`): each part a
-    mapping of its fields to numbers or lists of numbers of the default's kind."""
-    block = _V.mapping(mapping, key)
-    _V.check_keys(block, optional=tuple(SETTINGS_PARTS) + ("input_scale",), context=key)
-    defaults = ControllerSettings()
-    out: dict = {}
-    for part in block:
-        if part == "input_scale":
-            out[part] = _numbers(block, part, len(defaults.input_scale))
-            continue
-        values = _V.mapping(block, part)
-        known = {name: getattr(getattr(defaults, part), name)
-                 for name in SETTINGS_PARTS[part].model_fields}
-        _V.check_keys(values, optional=tuple(known), context=f"controller {part}")
-        out[part] = {name: _setting(values, name, known[name], part) for name in values}
-    return out
-
-
-def _numbers(node: LocatedDict, key: str, length: int | None) -> tuple[float, ...]:
-    items = _V.list(node, key, min_items=length or 1, max_items=length)
-    return tuple(_V.number(items, i, name=f"{key}[{i}]") for i in range(len(items)))
-
-
-def _setting(node: LocatedDict, key: str, default, part: str):
-    """A setting like its default: a list (of the default's length for the
-    design weights), an integer, or a number."""
-    if isinstance(default, tuple):
-        return _numbers(node, key, len(default) if part == "design" else None)
-    if isinstance(default, int) and not isinstance(default, bool):
-        return _V.integer(node, key, name=key)
-    return _V.number(node, key)
-
-
-@dataclass(frozen=True)
-class _Block:
-    """How one top-level key is read; ``absent`` makes its value when the key is missing.
-
-    ``absent`` is None for a required key.
-    """
-
-    parse: Callable[[LocatedDict, str], object]
-    absent: Callable[[], object] | None = None
-
-
-# Top-level keys in the order of Scenario's fields; each key is a field name.
-_BLOCKS: dict[str, _Block] = {
-    "name": _Block(_V.string),
-    "description": _Block(_V.string, absent=str),
-    "aircraft": _Block(_V.string),
-    "initial": _Block(_initial),
-    "duration_s": _Block(_V.positive_number),
-    "surfaces": _Block(
-        partial(_channels, channels=SURFACE_CHANNELS, allow_trim=False), absent=dict
-    ),
-    "commands": _Block(
-        partial(_channels, channels=COMMAND_CHANNELS, allow_trim=True), absent=dict
-    ),
-    "throttle": _Block(
-        partial(_channel, allow_trim=True), absent=partial(ScenarioProfile.constant, TRIM)
-    ),
-    "faults": _Block(lambda mapping, key: _faults(mapping, key), absent=tuple),
-    "controller": _Block(lambda mapping, key: _controller(mapping, key), absent=dict),
-}
+def _profiles(block: Model, written: Mapping) -> dict[str, ScenarioProfile]:
+    """The channels of ``block`` in the order of the file (``written``)."""
+    return {name: getattr(block, name).resolve(where(written, name)) for name in written}
 
 
 def parse_scenario(mapping: LocatedDict, source: str | os.PathLike[str]) -> Scenario:
@@ -388,18 +273,22 @@ def parse_scenario(mapping: LocatedDict, source: str | os.PathLike[str]) -> Scen
     and used by :meth:`Scenario.where`; messages raised while parsing use the
     file and lines that ``mapping`` carries, normally the same file.
     """
-    _V.check_keys(
-        mapping,
-        required=[key for key, block in _BLOCKS.items() if block.absent is None],
-        optional=[key for key, block in _BLOCKS.items() if block.absent is not None],
-        context="scenario",
-    )
-    fields = {
-        key: block.parse(mapping, key) if key in mapping else block.absent()  # type: ignore[misc]
-        for key, block in _BLOCKS.items()
-    }
+    spec = validate(_ScenarioFile, mapping, ScenarioError, "scenario")
+    faults = mapping.get("faults", ())
+    throttle = (spec.throttle.resolve(where(mapping, "throttle")) if spec.throttle
+                else ScenarioProfile.constant(TRIM))
     return Scenario(
-        **fields,  # type: ignore[arg-type]
+        name=spec.name,
+        description=spec.description,
+        aircraft=spec.aircraft,
+        initial=spec.initial,
+        duration_s=spec.duration_s,
+        surfaces=_profiles(spec.surfaces, mapping.get("surfaces", {})),
+        commands=_profiles(spec.commands, mapping.get("commands", {})),
+        throttle=throttle,
+        faults=tuple(fault.at(faults.source, faults.line_of(i), f"faults[{i}]")
+                     for i, fault in enumerate(spec.faults)),
+        controller=spec.controller,
         source=str(source),
         line=mapping.line,
         key_lines=dict(mapping.key_lines),

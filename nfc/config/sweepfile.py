@@ -85,21 +85,25 @@ from __future__ import annotations
 
 import copy
 import itertools
+import math
 import os
 import random
 import re
 from collections.abc import Callable, Mapping
-from dataclasses import dataclass, field, fields, replace
+from dataclasses import dataclass, field, replace
 from pathlib import Path
+from typing import Annotated, Any, Literal
 
 import numpy as np
+from pydantic import BeforeValidator, Field, create_model, field_validator, model_validator
 
-from nfc.errors import ConfigError
-from nfc.control.settings import CONTROLLERS, SETTINGS_PARTS, ControllerSettings
-from nfc.plant.profile import SURFACE_NAMES
 from nfc.config.scenario import InitialCondition, Scenario, parse_scenario
-from nfc.io.yamlio import (FileLocations, LocatedDict, LocatedList, Validator, format_value,
-                        is_number, load_yaml)
+from nfc.control.settings import CONTROLLERS, SETTINGS_PARTS, ControllerSettings
+from nfc.errors import ConfigError
+from nfc.io.schema import Model, Number, integer, invalid, validate, vector
+from nfc.io.yamlio import (FileLocations, LocatedDict, LocatedList, format_value, is_number,
+                           load_yaml, located)
+from nfc.plant.profile import SURFACE_NAMES
 
 #: Controllers a sweep may fly (open loop, ``none``, has nothing to compare).
 SWEEP_CONTROLLERS: tuple[str, ...] = tuple(c for c in CONTROLLERS if c != "none")
@@ -110,8 +114,9 @@ THRESHOLD_METRICS: tuple[str, ...] = (
 ) + tuple(f"{s}_{m}" for s in SURFACE_NAMES
           for m in ("max_abs_deg", "position_limit_frac", "rate_limit_frac", "limit_frac"))
 DEFAULT_SUCCESS: Mapping[str, float] = {"beta_max_abs_deg": 1.0}
+#: Most runs (samples x controllers) a sweep may have; refused before any is generated.
+MAX_RUNS = 100_000
 
-_V = Validator(ConfigError)
 # A path: names with list indices ([0], [12]; no leading zeros) joined by dots.
 _INDEX = r"\[(?:0|[1-9][0-9]*)\]"
 _PATH = re.compile(rf"[A-Za-z_]\w*(?:{_INDEX})*(?:\.[A-Za-z_]\w*(?:{_INDEX})*)*")
@@ -121,13 +126,23 @@ _STEP = re.compile(r"([A-Za-z_]\w*)|\[([0-9]+)\]")
 @dataclass(frozen=True)
 class Parameter:
     """One swept parameter: its path and its ``values`` or its ``range`` (with
-    ``steps`` under grid sampling); ``where`` is its ``file:line``."""
+    ``steps`` under grid sampling); ``source`` and ``line`` locate it."""
 
     path: str
     values: tuple[float, ...] | None = None
     range: tuple[float, float] | None = None
     steps: int | None = None
-    where: str = field(default="", compare=False)
+    source: str = field(default="", compare=False)
+    line: int = field(default=0, compare=False)
+
+    @property
+    def where(self) -> str:
+        """``file:line`` of the parameter."""
+        return f"{self.source}:{self.line}"
+
+    def fail(self, message: str) -> ConfigError:
+        """A ConfigError at the parameter's line, naming it."""
+        return located(ConfigError, self.source, self.line, message, f"parameters.{self.path}")
 
     def grid_values(self) -> tuple[float, ...]:
         """The values of grid sampling: ``values``, or ``steps`` evenly spaced over ``range``."""
@@ -242,7 +257,7 @@ def _check_number_at(node, keys: tuple) -> None:
 
 
 def _initial_put(steps: tuple, draft: _Draft) -> Put:
-    names = [f.name for f in fields(InitialCondition)]
+    names = list(InitialCondition.model_fields)
     if len(steps) != 2 or steps[1] not in names:
         raise ConfigError(f"expected initial.<field>, field one of: {', '.join(names)}")
     _check_number_at(draft.scenario["initial"], steps[1:])
@@ -313,8 +328,6 @@ def _input_scale_put(steps: tuple, draft: _Draft) -> Put:
     index = steps[1]
 
     def put(d: _Draft, value: float) -> None:
-        if not value > 0:
-            raise ConfigError("must be > 0: the network's inputs are divided by it")
         controller = _child(d.scenario, "controller")
         if "input_scale" not in controller:
             scales = LocatedList(controller.source, controller.line)
@@ -353,95 +366,120 @@ def _target(path: str, draft: _Draft) -> Put:
 
 
 # --------------------------------------------------------------------------
-# Parsers of the sweep file's blocks
+# The sweep file as written: pydantic models (nfc.io.schema)
 
 
-def _controllers(doc: LocatedDict) -> tuple[str, ...]:
-    items = _V.list(doc, "controllers", min_items=1)
-    names: list[str] = []
-    for i in range(len(items)):
-        name = _V.choice(items, i, SWEEP_CONTROLLERS, name=f"controller {i + 1}")
-        if name in names:
-            raise ConfigError(f"{_V.where(items, i)}: controller {name!r} is listed twice")
-        names.append(name)
-    return tuple(names)
-
-
-def _sampling(doc: LocatedDict) -> tuple[int, int] | None:
-    """None for grid sampling, else (samples, seed) of random sampling."""
-    raw = doc.get("sampling", "grid")
-    if raw == "grid":
+def _grid_or_random(value: Any) -> Any:
+    if value == "grid":
         return None
-    if not isinstance(raw, LocatedDict):
-        raise ConfigError(f"{_V.where(doc, 'sampling')}: 'sampling' must be 'grid' or "
-                          f"{{random: {{samples: n, seed: s}}}}, got {format_value(raw)}")
-    _V.check_keys(raw, required=("random",), context="sampling")
-    block = _V.mapping(raw, "random")
-    _V.check_keys(block, required=("samples", "seed"), context="random sampling")
-    return _V.integer(block, "samples", minimum=1), _V.integer(block, "seed", minimum=0)
+    if isinstance(value, Mapping):
+        return value
+    raise invalid("must be 'grid' or {random: {samples: n, seed: s}}, got "
+                  f"{format_value(value)}")
 
 
-def _parameter(block: LocatedDict, path: str, grid: bool) -> Parameter:
-    where = _V.where(block, path)
-    spec = _V.mapping(block, path, name=f"parameter {path!r}")
-    context = f"parameter {path!r}"
-    _V.check_keys(spec, optional=("values", "range", "steps"), context=context)
-    if ("values" in spec) == ("range" in spec):
-        raise ConfigError(f"{where}: {context} needs either values or range")
-    if "values" in spec:
-        _V.check_keys(spec, required=("values",), context=context)
-        items = _V.list(spec, "values", min_items=1, name=f"values of {path!r}")
-        values = tuple(_V.number(items, i, name=f"value {i + 1} of {path!r}")
-                       for i in range(len(items)))
-        return Parameter(path, values=values, where=where)
-    pair = _V.list(spec, "range", min_items=2, max_items=2, name=f"range of {path!r} [low, high]")
-    low, high = (_V.number(pair, i, name=f"{end} end of the range of {path!r}")
-                 for i, end in enumerate(("low", "high")))
-    if low > high:
-        raise ConfigError(f"{_V.where(spec, 'range')}: range of {path!r} must have low <= high, "
-                          f"got {format_value(pair)}")
-    if grid != ("steps" in spec):
+class _Random(Model):
+    samples: integer(ge=1)
+    seed: integer(ge=0)
+
+
+class _RandomSampling(Model):
+    random: _Random
+
+
+class _Spec(Model):
+    """One parameter: ``{values: [...]}``, ``{range: [low, high], steps: n}`` (grid) or
+    ``{range: [low, high]}`` (random)."""
+
+    values: Annotated[tuple[Number, ...], Field(min_length=1)] | None = None
+    range: vector(2) | None = None
+    steps: integer(ge=1) | None = None
+
+    @model_validator(mode="after")
+    def _one_kind(self) -> _Spec:
+        if (self.values is None) == (self.range is None):
+            raise invalid("needs either values or range")
+        if self.values is not None and self.steps is not None:
+            raise invalid("takes steps only with a range", "steps")
+        if self.range is not None and self.range[0] > self.range[1]:
+            low, high = self.range
+            raise invalid(f"must have low <= high, got [{low:g}, {high:g}]", "range")
+        return self
+
+
+_Success = create_model("_Success", __base__=Model,
+                        **{metric: (Number | None, None) for metric in THRESHOLD_METRICS})
+
+
+class _SweepFile(Model):
+    """A sweep file as written (module docstring); ``faults`` are read with the scenario."""
+
+    name: str
+    description: str = ""
+    base: str
+    controllers: Annotated[tuple[Literal[SWEEP_CONTROLLERS], ...], Field(min_length=1)]
+    faults: list = []
+    sampling: Annotated[_RandomSampling | None, BeforeValidator(_grid_or_random)] = None
+    parameters: dict[str, _Spec]
+    success: _Success | None = None
+
+    @field_validator("controllers")
+    @classmethod
+    def _once_each(cls, names: tuple[str, ...]) -> tuple[str, ...]:
+        for i, name in enumerate(names):
+            if name in names[:i]:
+                raise invalid(f"is {name!r} again: list each controller once", i)
+        return names
+
+    @field_validator("parameters")
+    @classmethod
+    def _some(cls, parameters: dict) -> dict:
+        if not parameters:
+            raise invalid("must name at least one parameter")
+        return parameters
+
+
+def _parameter(block: LocatedDict, path: str, spec: _Spec, grid: bool) -> Parameter:
+    parameter = Parameter(path, values=spec.values, range=spec.range, steps=spec.steps,
+                          source=block.source, line=block.line_of(path))
+    if spec.range is not None and grid != (spec.steps is not None):
         problem = ("a range needs steps under grid sampling (a range alone is drawn "
                    "uniformly, by random sampling)" if grid else
                    "steps are for grid sampling; random sampling draws the range uniformly")
-        raise ConfigError(f"{where}: {context}: {problem}")
-    steps = _V.integer(spec, "steps", minimum=1, name=f"steps of {path!r}") if grid else None
-    return Parameter(path, range=(low, high), steps=steps, where=where)
+        raise parameter.fail(f"parameter {path!r}: {problem}")
+    return parameter
 
 
-def _parameters(doc: LocatedDict, grid: bool, draft: _Draft) -> tuple[tuple[Parameter, Put], ...]:
-    block = _V.mapping(doc, "parameters")
-    if not block:
-        raise ConfigError(f"{_V.where(doc, 'parameters')}: 'parameters' must name at least "
-                          "one parameter")
+def _parameters(doc: LocatedDict, spec: _SweepFile, draft: _Draft
+                ) -> tuple[tuple[Parameter, Put], ...]:
+    block = doc["parameters"]
     out = []
-    for path in block:
-        parameter = _parameter(block, path, grid)
+    for path, parameter_spec in spec.parameters.items():
+        parameter = _parameter(block, path, parameter_spec, spec.sampling is None)
         try:
             put = _target(path, draft)
         except ConfigError as exc:
-            raise ConfigError(f"{parameter.where}: parameter {path!r}: {exc}") from exc
+            raise parameter.fail(f"parameter {path!r}: {exc}") from exc
         out.append((parameter, put))
     return tuple(out)
 
 
-def _success(doc: LocatedDict) -> Mapping[str, float]:
-    if "success" not in doc:
+def _success(doc: LocatedDict, spec: _SweepFile) -> Mapping[str, float]:
+    if spec.success is None:
         return dict(DEFAULT_SUCCESS)
-    block = _V.mapping(doc, "success")
-    _V.check_keys(block, optional=THRESHOLD_METRICS, context="success")
-    return {metric: _V.number(block, metric) for metric in block}
+    return {metric: getattr(spec.success, metric) for metric in doc["success"]}
 
 
 def _draft(doc: LocatedDict, source: str) -> _Draft:
     """The base scenario (a problem in it is located at the sweep's ``base``) and the faults."""
-    base = Path(source).parent / _V.string(doc, "base")
+    base = Path(source).parent / doc["base"]
     try:
         mapping = load_yaml(base, error=ConfigError)
         parse_scenario(mapping, base)
     except ConfigError as exc:
-        raise ConfigError(f"{_V.where(doc, 'base')}: base scenario: {exc}") from exc
-    faults = _V.list(doc, "faults", default=LocatedList(source, doc.line))
+        raise located(ConfigError, source, doc.line_of("base"), f"base scenario: {exc}",
+                      "base") from exc
+    faults = doc.get("faults", LocatedList(source, doc.line))
     return _Draft(mapping, faults, str(base))
 
 
@@ -458,18 +496,24 @@ def _sample(index: int, values: tuple[float, ...], parameters, template: _Draft)
             put(draft, value)
             scenario = draft.parse()
         except ConfigError as exc:
-            raise ConfigError(f"{parameter.where}: sample {index}: {parameter.path} = "
-                              f"{value:g}: {exc}") from exc
+            raise parameter.fail(f"sample {index}: {parameter.path} = {value:g}: {exc}") from exc
     return Sample(index, {p.path: v for (p, _), v in zip(parameters, values)}, scenario)
 
 
-def _samples(parameters, sampling: tuple[int, int] | None, template: _Draft) -> tuple[Sample, ...]:
+def _count(parameters, sampling: _RandomSampling | None) -> int:
+    """How many samples ``sampling`` makes of ``parameters`` (without making them)."""
+    if sampling is not None:
+        return sampling.random.samples
+    return math.prod(len(p.values) if p.values is not None else p.steps for p, _ in parameters)
+
+
+def _samples(parameters, sampling: _RandomSampling | None, template: _Draft
+             ) -> tuple[Sample, ...]:
     if sampling is None:
         rows = list(itertools.product(*(p.grid_values() for p, _ in parameters)))
     else:
-        count, seed = sampling
-        rng = random.Random(seed)
-        rows = [tuple(p.draw(rng) for p, _ in parameters) for _ in range(count)]
+        rng = random.Random(sampling.random.seed)
+        rows = [tuple(p.draw(rng) for p, _ in parameters) for _ in range(sampling.random.samples)]
     return tuple(_sample(i, row, parameters, template) for i, row in enumerate(rows))
 
 
@@ -478,18 +522,19 @@ def load_sweep(path: str | os.PathLike[str]) -> Sweep:
     :class:`~nfc.errors.ConfigError`."""
     source = str(path)
     doc = load_yaml(path, error=ConfigError)
-    _V.check_keys(doc, required=("name", "base", "controllers", "parameters"),
-                  optional=("description", "faults", "sampling", "success"), context="sweep")
-    name = _V.string(doc, "name")
-    description = _V.string(doc, "description", default="")
-    controllers = _controllers(doc)
-    sampling = _sampling(doc)
+    spec = validate(_SweepFile, doc, ConfigError, "sweep")
     template = _draft(doc, source)
     template.parse()  # the sweep file's faults; their messages name the sweep file
-    parameters = _parameters(doc, sampling is None, template)
-    success = _success(doc)
-    samples = _samples(parameters, sampling, template)
-    return Sweep(name=name, description=description, controllers=controllers,
-                 parameters=tuple(p for p, _ in parameters), success=success, samples=samples,
-                 source=source, text=Path(source).read_text(encoding="utf-8"), line=doc.line,
+    parameters = _parameters(doc, spec, template)
+    samples = _count(parameters, spec.sampling)
+    runs = samples * len(spec.controllers)
+    if runs > MAX_RUNS:
+        key = "sampling" if spec.sampling is not None else "parameters"
+        raise located(ConfigError, source, doc.line_of(key),
+                      f"{samples} samples x {len(spec.controllers)} controllers = {runs} runs, "
+                      f"more than the limit of {MAX_RUNS}", key)
+    return Sweep(name=spec.name, description=spec.description, controllers=spec.controllers,
+                 parameters=tuple(p for p, _ in parameters), success=_success(doc, spec),
+                 samples=_samples(parameters, spec.sampling, template), source=source,
+                 text=Path(source).read_text(encoding="utf-8"), line=doc.line,
                  key_lines=dict(doc.key_lines))

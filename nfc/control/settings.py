@@ -16,32 +16,39 @@ Units: errors e in [deg] and [deg/s] (Eq. 32), network inputs scaled by
 from __future__ import annotations
 
 from collections.abc import Mapping
-from typing import Annotated, Any
+from typing import Any
 
-from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
+from pydantic import Field, ValidationError, model_validator
 
 from ..errors import HyperParameterError
+from ..io.schema import Model, Number, integer, number
 
 #: Controllers the package builds by name (``none`` flies open loop).
 CONTROLLERS = ("none", "p", "rbf", "grbf")
-
-Positive = Annotated[float, Field(gt=0, allow_inf_nan=False)]
-NonNegative = Annotated[float, Field(ge=0, allow_inf_nan=False)]
-Finite = Annotated[float, Field(allow_inf_nan=False)]
-Fraction = Annotated[float, Field(ge=0, le=1, allow_inf_nan=False)]
 
 #: Largest network and growth window a run may ask for (each unit and window
 #: slot is preallocated, so a typo such as 1e9 must not reach the allocator).
 MAX_NEURONS = 10_000
 MAX_WINDOW = 100_000
+#: Largest LQR / Lyapunov weight and design speed [m/s]: beyond them the Riccati and
+#: Lyapunov solvers only overflow.
+MAX_WEIGHT = 1e6
+MAX_DESIGN_SPEED_MPS = 1000.0
+MAX_DESIGN_ALT_M = 30_000.0
+
+Positive = number(gt=0)
+NonNegative = number(ge=0)
+Finite = Number
+Weight = number(ge=0, le=MAX_WEIGHT)
+PositiveWeight = number(gt=0, le=MAX_WEIGHT)
 
 
 def _vector(length: int, default: tuple[float, ...]):
     return Field(default, min_length=length, max_length=length)
 
 
-class _Settings(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True)
+class _Settings(Model):
+    """Frozen; unknown keys refused (:class:`nfc.io.schema.Model`)."""
 
 
 class DesignSettings(_Settings):
@@ -52,11 +59,11 @@ class DesignSettings(_Settings):
     J^T P + P J = -Q_P (Eq. 12-13), positive definite.
     """
 
-    vt_mps: Positive = 70.0
-    alt_m: NonNegative = 1000.0
-    Q: tuple[NonNegative, ...] = _vector(5, (10.0, 10.0, 1.0, 0.1, 0.1))
-    R: tuple[Positive, ...] = _vector(3, (1.0, 1.0, 1.0))
-    Q_lyapunov: tuple[Positive, ...] = _vector(5, (1.0, 30.0, 3.0, 1.0, 30.0))
+    vt_mps: number(gt=0, le=MAX_DESIGN_SPEED_MPS) = 70.0
+    alt_m: number(ge=0, le=MAX_DESIGN_ALT_M) = 1000.0
+    Q: tuple[Weight, ...] = _vector(5, (10.0, 10.0, 1.0, 0.1, 0.1))
+    R: tuple[PositiveWeight, ...] = _vector(3, (1.0, 1.0, 1.0))
+    Q_lyapunov: tuple[PositiveWeight, ...] = _vector(5, (1.0, 30.0, 3.0, 1.0, 30.0))
 
 
 class GrbfSettings(_Settings):
@@ -80,11 +87,11 @@ class GrbfSettings(_Settings):
     error_threshold: NonNegative = 2.0
     distance_threshold: NonNegative = 0.3
     rms_threshold: NonNegative = 1.0
-    window: Annotated[int, Field(ge=1, le=MAX_WINDOW)] = 50
+    window: integer(ge=1, le=MAX_WINDOW) = 50
     overlap: Positive = 0.8
     initial_width: Positive = 0.5
     min_width: Positive = 0.05
-    max_neurons: Annotated[int, Field(ge=1, le=MAX_NEURONS)] = 50
+    max_neurons: integer(ge=1, le=MAX_NEURONS) = 50
     growth_gain: Finite = 0.4
 
     @model_validator(mode="after")

@@ -30,19 +30,38 @@ convention; controllers designed on the profile's linearization do not care.
 from __future__ import annotations
 
 import math
+import re
+import string
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Annotated, Literal
+
+from pydantic import AfterValidator, Field, create_model, model_validator
 
 from ..errors import ProfileError
-from ..resources import AIRCRAFT_ROOT
 from ..io import yamlio
+from ..io.schema import Model, Number, invalid, number, validate, vector
+from ..resources import AIRCRAFT_ROOT
 
 SURFACE_NAMES = ("elevator", "aileron", "rudder")
-#: Property patterns a profile may give for faults (see :mod:`nfc.plant.faults`):
-#: ``{surface}``, ``{to}``/``{from}`` (surfaces) and ``{term}`` are filled in.
-FAULT_HOOKS = ("effectiveness", "stuck", "stuck_position_deg", "lag_radps", "rate_limit_dps",
-               "aero_scale", "xcg_mac", "payload_lbs")
+#: Property patterns a profile may give for faults (see :mod:`nfc.plant.faults`), each
+#: with the placeholders it may use: ``{surface}``, ``{to}``/``{from}`` (surfaces) and
+#: ``{term}`` (one of the profile's ``aero_scale_terms``) are filled in.
+FAULT_HOOKS: dict[str, tuple[str, ...]] = {
+    "effectiveness": ("to", "from"), "stuck": ("surface",), "stuck_position_deg": ("surface",),
+    "lag_radps": ("surface",), "rate_limit_dps": ("surface",), "aero_scale": ("term",),
+    "xcg_mac": (), "payload_lbs": ()}
 UNITS = ("deg", "rad", "norm")
+#: Largest surface deflection, norm_deg end or position limit [deg].
+MAX_DEFLECTION_DEG = 180.0
+#: Largest actuator rate limit [deg/s] and bandwidth [rad/s].
+MAX_RATE_DPS = 1e4
+MAX_LAG_RADPS = 1e4
+
+#: A JSBSim property path: names (a letter or '_', then letters, digits, '_', '-',
+#: '.'), each with an optional [index], joined by '/'; so no '..' segment, no spaces.
+_NAME = r"[A-Za-z_][A-Za-z0-9_\-.]*(?:\[[0-9]+\])?"
+PROPERTY_PATH = re.compile(rf"{_NAME}(?:/{_NAME})*")
 
 
 @dataclass(frozen=True)
@@ -116,7 +135,111 @@ class AircraftProfile:
     set_properties: dict[str, float] = field(default_factory=dict)
     engine_steady_state: bool = False
     fault_hooks: dict[str, str] = field(default_factory=dict)
+    aero_scale_terms: tuple[str, ...] = ()
     source: Path | None = None
+
+
+def _property_path(text: str) -> str:
+    if not PROPERTY_PATH.fullmatch(text) or "/../" in f"/{text}/":
+        raise invalid("must be a JSBSim property path (names of letters, digits, '_', '-' "
+                      f"and '.', each with an optional [index], joined by '/'), got {text!r}")
+    return text
+
+
+def _hook(placeholders: tuple[str, ...]):
+    """A fault hook pattern: a property path with only ``placeholders`` in braces."""
+    def check(text: str) -> str:
+        try:
+            parts = list(string.Formatter().parse(text))
+        except ValueError as exc:
+            raise invalid(f"is not a property pattern ({exc}), got {text!r}") from None
+        for _, field, spec, conversion in parts:
+            if field is not None and (field not in placeholders or spec or conversion):
+                allowed = ", ".join(f"{{{name}}}" for name in placeholders) or "none"
+                raise invalid(f"may use only the placeholders {allowed}, got {text!r}")
+        _property_path(text.format(**{name: "x" for name in placeholders}))
+        return text
+    return Annotated[str, AfterValidator(check)] | None
+
+
+def _increasing(pair: tuple[float, float]) -> tuple[float, float]:
+    if not pair[0] < pair[1]:
+        raise invalid(f"must have low < high, got [{pair[0]:g}, {pair[1]:g}]")
+    return pair
+
+
+def _interval(limit: float):
+    """[low, high] with -limit <= low < high <= limit."""
+    return Annotated[vector(2, number(ge=-limit, le=limit)), AfterValidator(_increasing)]
+
+
+PropertyPath = Annotated[str, AfterValidator(_property_path)]
+Angle = _interval(MAX_DEFLECTION_DEG)
+Flag = Annotated[bool, Field(strict=True)]
+
+
+class _SurfaceFile(Model):
+    command: PropertyPath
+    position: PropertyPath
+    command_unit: Literal[UNITS] = "deg"
+    position_unit: Literal[UNITS] = "deg"
+    norm_deg: Angle | None = None
+    limits_deg: Angle = (-math.inf, math.inf)
+    rate_limit_dps: number(gt=0, le=MAX_RATE_DPS) | None = None
+    lag_radps: number(gt=0, le=MAX_LAG_RADPS) | None = None
+
+    @model_validator(mode="after")
+    def _norm_range(self) -> _SurfaceFile:
+        norm = self.norm_deg
+        if "norm" in (self.command_unit, self.position_unit) and (
+                norm is None or not norm[0] < 0 < norm[1]):
+            raise invalid("uses unit 'norm' and needs norm_deg: [deflection at -1 (< 0), "
+                          "at +1 (> 0)]", "norm_deg")
+        return self
+
+
+class _Surfaces(Model):
+    elevator: _SurfaceFile
+    aileron: _SurfaceFile
+    rudder: _SurfaceFile
+
+
+class _Readout(Model):
+    property: PropertyPath
+    scale: Number = 1.0
+
+
+class _Envelope(Model):
+    alpha_deg: _interval(180.0) = (-90.0, 90.0)
+    beta_deg: _interval(90.0) = (-90.0, 90.0)
+
+
+_FaultHooks = create_model("_FaultHooks", __base__=Model, **{
+    name: (_hook(placeholders), None) for name, placeholders in FAULT_HOOKS.items()})
+
+
+class _ProfileFile(Model):
+    """An aircraft profile file as written (module docstring)."""
+
+    name: str
+    description: str = ""
+    model: Annotated[str, Field(pattern=r"^[A-Za-z0-9_][A-Za-z0-9_.\-]*$")]
+    aircraft_dir: str
+    surfaces: _Surfaces
+    throttle: PropertyPath
+    readouts: dict[str, _Readout] = {}
+    envelope: _Envelope = _Envelope()
+    set_properties: dict[PropertyPath, Number] = Field({}, alias="set")
+    engine_steady_state: Flag = False
+    fault_hooks: _FaultHooks = _FaultHooks()
+    aero_scale_terms: tuple[Annotated[str, Field(pattern=r"^[A-Za-z][A-Za-z0-9_]*$")], ...] = ()
+
+    @model_validator(mode="after")
+    def _terms_of_the_hook(self) -> _ProfileFile:
+        if self.fault_hooks.aero_scale is not None and not self.aero_scale_terms:
+            raise invalid("must list the terms the aero_scale fault hook may scale",
+                          "aero_scale_terms")
+        return self
 
 
 def available_profiles(root: Path = AIRCRAFT_ROOT) -> list[str]:
@@ -135,72 +258,26 @@ def load_profile(name_or_path: str | Path, root: Path = AIRCRAFT_ROOT) -> Aircra
     return parse_profile(yamlio.load_yaml(path, error=ProfileError), path)
 
 
-_V = yamlio.Validator(ProfileError)
-_SURFACE_OPTIONAL = ("command_unit", "position_unit", "norm_deg", "limits_deg",
-                     "rate_limit_dps", "lag_radps")
-_UNLIMITED = (-math.inf, math.inf)
-_ANY_ANGLE_DEG = (-90.0, 90.0)
-
-
 def parse_profile(doc: yamlio.LocatedDict, path: Path) -> AircraftProfile:
     """Build an :class:`AircraftProfile` from a loaded YAML mapping."""
-    _V.check_keys(doc, required=("name", "model", "aircraft_dir", "surfaces", "throttle"),
-                  optional=("description", "readouts", "envelope", "set",
-                            "engine_steady_state", "fault_hooks"), context="aircraft profile")
-    surfaces_doc = _V.mapping(doc, "surfaces")
-    _V.check_keys(surfaces_doc, required=SURFACE_NAMES, context="surfaces")
-    envelope = _optional_block(doc, "envelope", ("alpha_deg", "beta_deg"))
-    readouts_doc = _V.mapping(doc, "readouts", default={})
-    readouts = {}
-    for column in readouts_doc:
-        spec = _V.mapping(readouts_doc, column)
-        _V.check_keys(spec, required=("property",), optional=("scale",),
-                      context=f"readout {column}")
-        readouts[column] = Readout(_V.string(spec, "property"),
-                                   _V.number(spec, "scale", default=1.0))
-    set_doc = _V.mapping(doc, "set", default={})
-    hooks_doc = _optional_block(doc, "fault_hooks", FAULT_HOOKS)
+    spec = validate(_ProfileFile, doc, ProfileError, "aircraft profile")
     return AircraftProfile(
-        name=_V.string(doc, "name"),
-        description=_V.string(doc, "description", default=""),
-        model=_V.string(doc, "model"),
-        aircraft_dir=_aircraft_dir(_V.string(doc, "aircraft_dir"), path),
-        surfaces={name: _surface(surfaces_doc, name) for name in SURFACE_NAMES},
-        throttle=_V.string(doc, "throttle"),
-        readouts=readouts,
-        alpha_range_deg=_V.interval(envelope, "alpha_deg", default=_ANY_ANGLE_DEG),
-        beta_range_deg=_V.interval(envelope, "beta_deg", default=_ANY_ANGLE_DEG),
-        set_properties={k: _V.number(set_doc, k) for k in set_doc},
-        engine_steady_state=_V.boolean(doc, "engine_steady_state", default=False),
-        fault_hooks={k: _V.string(hooks_doc, k) for k in hooks_doc},
+        name=spec.name,
+        description=spec.description,
+        model=spec.model,
+        aircraft_dir=_aircraft_dir(spec.aircraft_dir, path),
+        surfaces={name: Surface(name=name, **dict(getattr(spec.surfaces, name)))
+                  for name in SURFACE_NAMES},
+        throttle=spec.throttle,
+        readouts={column: Readout(r.property, r.scale) for column, r in spec.readouts.items()},
+        alpha_range_deg=spec.envelope.alpha_deg,
+        beta_range_deg=spec.envelope.beta_deg,
+        set_properties=dict(spec.set_properties),
+        engine_steady_state=spec.engine_steady_state,
+        fault_hooks=spec.fault_hooks.model_dump(exclude_none=True),
+        aero_scale_terms=spec.aero_scale_terms,
         source=path,
     )
-
-
-def _optional_block(doc, key: str, allowed) -> dict:
-    """The optional mapping ``key`` (empty if absent), its keys among ``allowed``."""
-    block = _V.mapping(doc, key, default={})
-    if block:
-        _V.check_keys(block, optional=allowed, context=key)
-    return block
-
-
-def _surface(surfaces_doc, name: str) -> Surface:
-    doc = _V.mapping(surfaces_doc, name)
-    _V.check_keys(doc, required=("command", "position"), optional=_SURFACE_OPTIONAL,
-                  context=f"surface {name}")
-    units = {key: _V.choice(doc, key, UNITS, default="deg")
-             for key in ("command_unit", "position_unit")}
-    norm = _V.interval(doc, "norm_deg", default=None)
-    if "norm" in units.values() and (norm is None or not norm[0] < 0 < norm[1]):
-        raise ProfileError(f"{_V.where(doc, 'norm_deg')}: surface {name} uses unit 'norm' and "
-                           "needs norm_deg: [deflection at -1 (< 0), at +1 (> 0)]")
-    return Surface(name=name, command=_V.string(doc, "command"),
-                   position=_V.string(doc, "position"),
-                   command_unit=units["command_unit"], position_unit=units["position_unit"],
-                   norm_deg=norm, limits_deg=_V.interval(doc, "limits_deg", default=_UNLIMITED),
-                   rate_limit_dps=_V.positive_number(doc, "rate_limit_dps", default=None),
-                   lag_radps=_V.positive_number(doc, "lag_radps", default=None))
 
 
 def _aircraft_dir(text: str, profile_path: Path) -> Path:

@@ -240,7 +240,7 @@ class Simulation:
         finally:
             self.fdm.set_trim_status(False)
 
-    def _held_frame(self) -> None:
+    def held_frame(self) -> None:
         """Run the models once without advancing time or the state."""
         self.fdm.suspend_integration()
         try:
@@ -285,7 +285,7 @@ class Simulation:
         self._evaluate(state, controls)
         # One held frame marks every actuator initialised at its input, so the
         # first real frame starts from steady state instead of passing through.
-        self._held_frame()
+        self.held_frame()
         self.fdm.set_sim_time(0.0)
         lat, lon, _, radius = (g() for g in self._pos)
         self._origin = (lat, lon, radius)

@@ -190,8 +190,9 @@ def test_prepare_refuses_a_design_point_that_cannot_be_trimmed(tmp_path):
 def test_prepare_refuses_a_network_hyper_parameter_out_of_range(tmp_path):
     path = copy_sweep(tmp_path, ("  faults[1].time_s: {values: [10, 0.5]}",
                                  "  grbf.learning_rate: {values: [0.01, 0]}"))
-    with pytest.raises(ConfigError, match=rf"^{path}:9: sample 1, controller p: "
-                                          r"controller setting grbf.learning_rate: Input should be greater than 0, got 0.0$"):
+    with pytest.raises(ConfigError, match=rf"^{path}:11: sample 1: grbf.learning_rate = 0: "
+                                          r".*'controller.grbf.learning_rate' must be > 0, "
+                                          r"got 0.0$"):
         prepare(load_sweep(path))
 
 

@@ -143,9 +143,9 @@ INVALID_CASES = {
     "unknown_initial_key.yaml": "unknown key 'gamma_deg' in initial (expected one of: alt_m, psi_deg, vt_mps)",
     "missing_alt.yaml": "missing key 'alt_m' in initial",
     "initial_not_mapping.yaml": "'initial' must be a mapping of keys, got 152.4",
-    "zero_speed.yaml": "'vt_mps' must be > 0, got 0",
-    "negative_altitude.yaml": "'alt_m' must be >= 0, got -5",
-    "bool_altitude.yaml": "'alt_m' must be a finite number, got true",
+    "zero_speed.yaml": "'initial.vt_mps' must be > 0, got 0",
+    "negative_altitude.yaml": "'initial.alt_m' must be >= 0, got -5",
+    "bool_altitude.yaml": "'initial.alt_m' must be a finite number, got true",
     "negative_duration.yaml": "'duration_s' must be > 0, got -1",
     "duration_string.yaml": "'duration_s' must be a finite number, got '6 s'",
     "name_not_string.yaml": "'name' must be a string, got 42",
@@ -153,21 +153,26 @@ INVALID_CASES = {
     "rudder_deg)",
     "unknown_command.yaml": "unknown key 'theta_deg' in commands (expected one of: alpha_deg, beta_deg, mu_dot_dps)",
     "surfaces_not_mapping.yaml": "'surfaces' must be a mapping of keys, got ['elevator_deg']",
-    "channel_bad_value.yaml": "'alpha_deg' must be a number, 'trim' or a profile {interp: ..., points: ...}, got 'up'",
-    "trim_in_surfaces.yaml": "value of point 2 of 'elevator_deg' cannot be 'trim': surfaces are offsets "
-    "added to the trim settings",
-    "unknown_profile_key.yaml": "unknown key 'point' in profile 'elevator_deg' (expected one of: interp, points)",
-    "missing_points.yaml": "missing key 'points' in profile 'alpha_deg'",
-    "bad_interp.yaml": "'interp' must be one of: step, linear, smooth; got 'cubic'",
-    "empty_points.yaml": "'points' must have at least 1 item, got []",
-    "decreasing_times.yaml": "times of 'elevator_deg' must strictly increase, but point 3 at 1.5 s "
-    "is not after point 2 at 2 s",
-    "equal_times.yaml": "times of 'mu_dot_dps' must strictly increase, but point 3 at 2 s is not after point 2 at 2 s",
-    "point_not_pair.yaml": "point 2 of 'elevator_deg' [time_s, value] must be a list of exactly 2 items, got [1, 2, 3]",
-    "point_not_list.yaml": "point 1 of 'elevator_deg' [time_s, value] must be a list, got 0",
-    "point_time_not_number.yaml": "time of point 2 of 'aileron_deg' must be a finite number, got 'one'",
-    "point_negative_time.yaml": "time of point 1 of 'aileron_deg' must be >= 0, got -1",
-    "point_value_not_number.yaml": "value of point 2 of 'alpha_deg' must be a finite number, got 'thirty'",
+    "channel_bad_value.yaml": "'commands.alpha_deg' must be a number, 'trim' or a profile {interp: ..., points: ...}, got 'up'",
+    "trim_in_surfaces.yaml": "'surfaces.elevator_deg.points[1][1]' cannot be 'trim': surfaces are "
+    "offsets added to the trim settings",
+    "unknown_profile_key.yaml": "unknown key 'point' in surfaces.elevator_deg (expected one of: interp, "
+    "points)",
+    "missing_points.yaml": "missing key 'points' in commands.alpha_deg",
+    "bad_interp.yaml": "'commands.alpha_deg.interp' must be one of: step, linear, smooth; got 'cubic'",
+    "empty_points.yaml": "'commands.alpha_deg.points' must have at least 1 item, got []",
+    "decreasing_times.yaml": "'surfaces.elevator_deg.points[2]' at 1.5 s is not after points[1] at "
+    "2 s: times must strictly increase",
+    "equal_times.yaml": "'commands.mu_dot_dps.points[2]' at 2 s is not after points[1] at 2 s: times "
+    "must strictly increase",
+    "point_not_pair.yaml": "'surfaces.elevator_deg.points[1]' must be a point [time_s, value], got "
+    "[1, 2, 3]",
+    "point_not_list.yaml": "'surfaces.elevator_deg.points[0]' must be a point [time_s, value], got 0",
+    "point_time_not_number.yaml": "'surfaces.aileron_deg.points[1][0]' must be a finite number, got "
+    "'one'",
+    "point_negative_time.yaml": "'surfaces.aileron_deg.points[0][0]' must be >= 0, got -1",
+    "point_value_not_number.yaml": "'commands.alpha_deg.points[1][1]' must be a finite number or "
+    "'trim', got 'thirty'",
     "duplicate_key.yaml": "duplicate key 'aircraft' (first defined at line 3)",
     "syntax_error.yaml": "invalid YAML: mapping values are not allowed here",
     "top_level_list.yaml": "the top level must be a mapping of keys, got [{'name': 'doublet', 'aircraft': 'f16_tp1538'}]",

@@ -9,7 +9,7 @@ from error_cases import marked_line
 
 from nfc.errors import ConfigError
 from nfc.control.settings import settings_with
-from nfc.plant.faults import Fault, check
+from nfc.plant.faults import StuckFault, WindFault, check
 from nfc.plant.profile import load_profile
 from nfc.config.scenario import TRIM, InitialCondition
 from nfc.campaign.sweep import prepare
@@ -50,8 +50,8 @@ def test_grid_values_reach_the_scenario():
     sample = load_sweep(DATA / "grid.yaml").samples[5]
     scenario = sample.scenario
     elevator, mixing = scenario.faults
-    assert (elevator.kind, elevator.scale, elevator.time_s) == ("effectiveness", 0.5, 1.0)
-    assert mixing.kind == "mixing"
+    assert (elevator.type, elevator.scale, elevator.time_s) == ("effectiveness", 0.5, 1.0)
+    assert mixing.type == "mixing"
     assert mixing.delta_b == ((0.0, 0.0, 0.0), (0.0, 0.3, 0.0), (0.0, 0.0, 0.0))
     assert scenario.initial == InitialCondition(vt_mps=150.0, alt_m=1000.0, psi_deg=90.0)
 
@@ -64,7 +64,7 @@ def test_command_scale_multiplies_the_numbers_and_keeps_trim():
 
 def test_settings_parameters_go_into_the_controller_block():
     scenario = load_sweep(DATA / "grid.yaml").samples[0].scenario
-    settings = settings_with(scenario.controller)
+    settings = scenario.controller
     assert settings.grbf.learning_rate == 0.01
     assert settings.grbf.max_neurons == 20 and isinstance(settings.grbf.max_neurons, int)
     assert settings.input_scale == (30.0, 10.0, 45.0, 15.0, 10.0, 30.0)
@@ -141,13 +141,13 @@ INVALID_CASES = {
     "missing_base.yaml": "missing key 'base' in sweep",
     "base_missing_file.yaml": f"base scenario: {INVALID}/../no_such_scenario.yaml: cannot "
     "read file",
-    "unknown_controller.yaml": "controller 2 must be one of: p, rbf, grbf; got 'lqr'",
-    "controller_none.yaml": "controller 1 must be one of: p, rbf, grbf; got 'none'",
-    "duplicate_controller.yaml": "controller 'p' is listed twice",
+    "unknown_controller.yaml": "'controllers[1]' must be one of: p, rbf, grbf; got 'lqr'",
+    "controller_none.yaml": "'controllers[0]' must be one of: p, rbf, grbf; got 'none'",
+    "duplicate_controller.yaml": "'controllers[1]' is 'p' again: list each controller once",
     "bad_sampling.yaml": "'sampling' must be 'grid' or {random: {samples: n, seed: s}}, "
     "got 'latin-hypercube'",
-    "random_without_seed.yaml": "missing key 'seed' in random sampling",
-    "zero_samples.yaml": "'samples' must be >= 1, got 0",
+    "random_without_seed.yaml": "missing key 'seed' in sampling.random",
+    "zero_samples.yaml": "'sampling.random.samples' must be >= 1, got 0",
     "empty_parameters.yaml": "'parameters' must name at least one parameter",
     "unknown_path_root.yaml": "parameter 'wind.speed_mps': unknown parameter (paths start with: "
     "initial, duration_s, commands, faults, design, grbf, rbf, input_scale)",
@@ -161,17 +161,18 @@ INVALID_CASES = {
     "base scenario has 1 and the sweep file 1 (indices from 0)",
     "fault_list_index_out_of_range.yaml": "parameter 'faults[1].delta_b[3][0]': there is no item "
     "[3] in [[0, 0, 0], [0, 0, 0], [0, 0, 0]]",
-    "empty_values.yaml": "values of 'faults[0].scale' must have at least 1 item, got []",
-    "value_not_number.yaml": "value 2 of 'faults[0].scale' must be a finite number, got 'half'",
-    "zero_steps.yaml": "steps of 'initial.vt_mps' must be >= 1, got 0",
-    "fractional_steps.yaml": "steps of 'initial.vt_mps' must be an integer, got 2.5",
-    "range_reversed.yaml": "range of 'initial.vt_mps' must have low <= high, got [170, 130]",
+    "empty_values.yaml": "'parameters.faults[0].scale.values' must have at least 1 item, got []",
+    "value_not_number.yaml": "'parameters.faults[0].scale.values[1]' must be a finite number, got "
+    "'half'",
+    "zero_steps.yaml": "'parameters.initial.vt_mps.steps' must be >= 1, got 0",
+    "fractional_steps.yaml": "'parameters.initial.vt_mps.steps' must be an integer, got 2.5",
+    "range_reversed.yaml": "'parameters.initial.vt_mps.range' must have low <= high, got [170, 130]",
     "range_without_steps_under_grid.yaml": "parameter 'initial.vt_mps': a range needs steps "
     "under grid sampling (a range alone is drawn uniformly, by random sampling)",
     "steps_under_random.yaml": "parameter 'initial.vt_mps': steps are for grid sampling; "
     "random sampling draws the range uniformly",
-    "values_and_range.yaml": "parameter 'initial.vt_mps' needs either values or range",
-    "unknown_spec_key.yaml": "unknown key 'value' in parameter 'initial.vt_mps' (expected one "
+    "values_and_range.yaml": "'parameters.initial.vt_mps' needs either values or range",
+    "unknown_spec_key.yaml": "unknown key 'value' in parameters.initial.vt_mps (expected one "
     "of: range, steps, values)",
     "trim_command_scale.yaml": "parameter 'commands.beta_deg.scale': command 'beta_deg' has no "
     "numeric value to scale, only 'trim'",
@@ -183,16 +184,17 @@ INVALID_CASES = {
     "unknown_grbf_field.yaml": "parameter 'grbf.learning_rates': expected grbf.<field>, field "
     "one of the numbers of GrbfSettings: learning_rate, center_gain",
     "input_scale_index.yaml": "parameter 'input_scale[6]': expected input_scale[<i>] with i < 6",
-    "input_scale_zero.yaml": "sample 1: input_scale[0] = 0: must be > 0: the network's inputs "
-    "are divided by it",
-    "negative_speed.yaml": f"sample 1: initial.vt_mps = -10: {BASE_SEEN}:5: 'vt_mps' must be > 0, "
-    "got -10.0",
-    "negative_fault_scale.yaml": f"sample 0: faults[0].scale = -0.5: {BASE_SEEN}:12: 'scale' "
-    "must be >= 0, got -0.5",
+    "input_scale_zero.yaml": f"sample 1: input_scale[0] = 0: {BASE_SEEN}:3: "
+    "'controller.input_scale[0]' must be > 0, got 0.0",
+    "negative_speed.yaml": f"sample 1: initial.vt_mps = -10: {BASE_SEEN}:5: 'initial.vt_mps' must "
+    "be > 0, got -10.0",
+    "negative_fault_scale.yaml": f"sample 0: faults[0].scale = -0.5: {BASE_SEEN}:12: "
+    "'faults[0].scale' must be >= 0, got -0.5",
     "integer_setting.yaml": "sample 0: grbf.max_neurons = 10.5: ",
     "unknown_fault_key.yaml": f"sample 0: faults[0].lag_radps = 5: {BASE_SEEN}:12: unknown key "
-    "'lag_radps' in effectiveness fault (expected one of: scale, surface, time_s, type)",
-    "bad_sweep_fault.yaml": "'surface' must be one of: elevator, aileron, rudder; got 'flap'",
+    "'lag_radps' in faults[0] (expected one of: scale, surface, time_s, type)",
+    "bad_sweep_fault.yaml": "'faults[0].surface' must be one of: elevator, aileron, rudder; got "
+    "'flap'",
     "unknown_success_metric.yaml": "unknown key 'beta_rms_deg' in success (expected one of: "
     "aileron_limit_frac,",
 }
@@ -213,7 +215,7 @@ def test_invalid_sweep_gives_a_located_one_line_message(file_name):
 
 
 def test_integer_setting_message_comes_from_the_scenario_reader():
-    with pytest.raises(ConfigError, match="max_neurons must be an integer, got 10.5$"):
+    with pytest.raises(ConfigError, match="max_neurons' must be an integer, got 10.5$"):
         load_sweep(INVALID / "integer_setting.yaml")
 
 
@@ -264,5 +266,5 @@ def test_a_fault_property_the_model_lacks_is_refused(tmp_path):
 def test_check_refuses_the_fault_on_the_profile_without_hooks(tmp_path):
     profile = load_profile(profile_without_hooks(tmp_path))
     with pytest.raises(ConfigError, match="does not support fault 'stuck'"):
-        check([Fault("stuck", surface="rudder")], profile)
-    check([Fault("wind", wind_mps=(1.0, 0.0, 0.0))], profile)  # JSBSim's own: always there
+        check([StuckFault(surface="rudder")], profile)
+    check([WindFault(north_mps=1.0)], profile)  # JSBSim's own: always there

@@ -18,7 +18,8 @@ from numpy.testing import assert_allclose
 
 import nfc.campaign.runner
 from nfc.errors import ConfigError, ScenarioError
-from nfc.plant.faults import Fault, FaultSchedule, check, writes
+from nfc.plant.faults import (AeroScaleFault, CgFault, EffectivenessFault, FaultSchedule, GustFault,
+                              MassFault, MixingFault, WindFault, check)
 from nfc.plant.linearize import linearize
 from nfc.plant.profile import load_profile
 from nfc.campaign.runner import run_scenario
@@ -145,7 +146,7 @@ def index_at(result, t):
 
 
 def test_effectiveness_scales_the_deflection_the_aerodynamics_see(f16):
-    fault = Fault("effectiveness", surface="elevator", scale=0.5)
+    fault = EffectivenessFault(surface="elevator", scale=0.5)
     with applied(f16, fault):
         for st in random_states(11, 12):
             s = raw_eval(f16.fdm, **st)
@@ -167,7 +168,7 @@ DELTA_B = ((-0.3, 0.1, 0.0), (0.05, -0.2, 0.1), (0.0, 0.25, -0.5))
 
 def test_mixing_gives_effective_deflections_M_delta(f16):
     M = np.eye(3) + np.array(DELTA_B)
-    with applied(f16, Fault("mixing", delta_b=DELTA_B)):
+    with applied(f16, MixingFault(delta_b=DELTA_B)):
         for st in random_states(12, 12):
             s = raw_eval(f16.fdm, **st)
             effective = M @ s["pos"]
@@ -179,7 +180,7 @@ def test_mixing_gives_effective_deflections_M_delta(f16):
 
 def test_mixing_writes_the_whole_matrix():
     profile = load_profile("f16_tp1538")
-    w = dict(writes(Fault("mixing", delta_b=DELTA_B), profile))
+    w = dict(MixingFault(delta_b=DELTA_B).writes(profile))
     assert len(w) == 9
     assert w["fcs/effectiveness/elevator-from-elevator"] == pytest.approx(0.7)
     assert w["fcs/effectiveness/elevator-from-aileron"] == pytest.approx(0.1)
@@ -215,9 +216,9 @@ def test_mixing_at_t0_trim_is_M_inverse_of_nominal(tmp_path, nominal_trim):
 def test_effectiveness_and_mixing_change_the_linear_B(f16, nominal_trim):
     """Case 1: B = k B0 for the faulted column; Case 2: B = B0 (I + dB); A unchanged."""
     m0 = linearize(f16, nominal_trim)
-    with applied(f16, Fault("effectiveness", surface="rudder", scale=0.4)):
+    with applied(f16, EffectivenessFault(surface="rudder", scale=0.4)):
         m1 = linearize(f16, trim(f16, VT, ALT))
-    with applied(f16, Fault("mixing", delta_b=DELTA_B)):
+    with applied(f16, MixingFault(delta_b=DELTA_B)):
         m2 = linearize(f16, trim(f16, VT, ALT))
     scale = np.max(np.abs(m0.B), axis=0)
     assert_allclose(m1.B / scale, (m0.B * [1.0, 1.0, 0.4]) / scale, atol=1e-6)
@@ -365,7 +366,7 @@ def test_aero_scale_halves_the_damping_term(f16, term, coef, rate):
         still = dict(st, **{rate: 0.0})
         s_nom = raw_eval(f16.fdm, **st)
         s_nom0 = raw_eval(f16.fdm, **still)
-        with applied(f16, Fault("aero_scale", term=term, scale=0.5)):
+        with applied(f16, AeroScaleFault(term=term, scale=0.5)):
             s = raw_eval(f16.fdm, **st)
             s0 = raw_eval(f16.fdm, **still)
         # build-up damping term: the coefficient at the rate minus at zero rate
@@ -389,7 +390,7 @@ def test_cg_fault_adds_the_readme_transfer_term(f16):
     coefficients do not change."""
     for st in random_states(31, 8):
         s_nom = raw_eval(f16.fdm, **st)
-        with applied(f16, Fault("cg", xcg_mac=0.30)):
+        with applied(f16, CgFault(xcg_mac=0.30)):
             assert f16.fdm["metrics/xcg-mac"] == 0.30
             s = raw_eval(f16.fdm, **st)
         assert f16.fdm["metrics/xcg-mac"] == 0.35
@@ -409,7 +410,7 @@ def test_cg_forward_retrims_with_more_nose_up_elevator(f16, nominal_trim):
     down, so the trim needs more nose-up (negative) elevator and, for the lift the
     tail then loses, a little more alpha.  First-order prediction from the build-up:
     [dCz/da dCz/de; dCm/da dCm/de] [da; de] = [0; -C_Z,t * 0.05]."""
-    with applied(f16, Fault("cg", xcg_mac=0.30)):
+    with applied(f16, CgFault(xcg_mac=0.30)):
         fwd = trim(f16, VT, ALT)
     s, c = nominal_trim.state, nominal_trim.controls
     f16.initialize(s, c)
@@ -441,7 +442,7 @@ def test_mass_fault_adds_mass_and_retrims(f16, nominal_trim):
     cg0 = f16.fdm["inertia/cg-x-in"]
     cz0 = f16.fdm["aero/coefficient/Cz-total"]
     assert m0 == pytest.approx(ref.WEIGHT_LBF / 32.174, rel=1e-3)  # README 637.2 slug
-    with applied(f16, Fault("mass", delta_kg=1000.0)):
+    with applied(f16, MassFault(delta_kg=1000.0)):
         heavy = trim(f16, VT, ALT)
         m1 = f16.fdm["inertia/mass-slugs"]
         inertia1 = [f16.fdm[f"inertia/i{a}-slugs_ft2"] for a in ("xx", "yy", "zz")]
@@ -516,40 +517,79 @@ def test_wind_step_changes_the_air_relative_velocity(tmp_path, wind):
 
 
 def cosine_gust(tau, magnitude, ramp, hold):
-    """JSBSim's 1 - cos gust: up over ramp, hold, down over ramp."""
+    """The documented 1 - cos shape: up over ramp, hold, down over ramp (0 outside)."""
     tau = np.asarray(tau, float)
     up = 0.5 * (1 - np.cos(np.pi * np.clip(tau / ramp, 0, 1)))
     down = 0.5 * (1 + np.cos(np.pi * np.clip((tau - ramp - hold) / ramp, 0, 1)))
-    return magnitude * np.where(tau < 0, 0.0, np.where(tau <= ramp + hold, up, down))
+    shape = np.where(tau <= ramp + hold, up, down)
+    return magnitude * np.where((tau < 0) | (tau > 2 * ramp + hold), 0.0, shape)
 
 
-def test_gust_follows_the_one_minus_cosine_profile(f16, nominal_trim):
-    gust = Fault("gust", time_s=0.5, magnitude_mps=5.0, direction=(0.0, 3.0, 4.0), ramp_s=0.3,
-                 hold_s=0.2)
+def gust_winds(f16, nominal_trim, *gusts, frames=130):
+    """Fly ``frames`` frames with ``gusts``: (start time of each frame, the total wind
+    JSBSim applied over it in NED [m/s])."""
     f16.initialize(nominal_trim.state, nominal_trim.controls)
-    schedule = FaultSchedule([gust], f16)
+    schedule = FaultSchedule(list(gusts), f16)
     try:
         schedule.apply_initial()
         times, winds = [], []
-        for k in range(130):
+        for k in range(frames):
             t = k * 0.01
             if t >= schedule.next_time_s - 1e-9:
                 schedule.apply_due(t)
             f16.step()
-            times.append(f16.time_s)
+            times.append(t)
             winds.append([f16.fdm[f"atmosphere/total-wind-{c}-fps"] * FT
                           for c in ("north", "east", "down")])
     finally:
         schedule.restore()
-    times, winds = np.array(times), np.array(winds)
+    return np.array(times), np.array(winds)
+
+
+def test_gust_follows_the_one_minus_cosine_profile(f16, nominal_trim):
+    """JSBSim's cosine gust (FGWinds): over the frame that starts at t the wind is
+    M shape(t - t0) along the unit direction, NED, exactly; except that JSBSim may end
+    the gust one frame early, in the last frame of the decay, where the shape is at
+    most (1 - cos(pi dt / ramp)) / 2."""
+    gust = GustFault(time_s=0.5, magnitude_mps=5.0, direction=(0.0, 3.0, 4.0), ramp_s=0.3,
+                     hold_s=0.2)
+    times, winds = gust_winds(f16, nominal_trim, gust)
     unit = np.array([0.0, 0.6, 0.8])
     expected = cosine_gust(times - 0.5, 5.0, 0.3, 0.2)[:, None] * unit
-    # within one frame of timing (the gust's clock starts in the frame it is started):
-    # slope of the ramp M pi / (2 ramp) times 0.01 s
-    assert_allclose(winds, expected, atol=5.0 * math.pi / 0.6 * 0.01 + 1e-9)
+    error = np.max(np.abs(winds - expected), axis=1)
+    last = int(np.argmax(times >= 0.5 + 0.8 - 0.01 - 1e-9))  # the last frame of the decay
+    assert_allclose(np.delete(error, last), 0.0, atol=1e-9)
+    assert error[last] <= 5.0 * (1 - math.cos(math.pi * 0.01 / 0.3)) / 2 + 1e-9
     assert_allclose(winds[times < 0.5], 0.0, atol=1e-9)
-    assert_allclose(np.max(np.linalg.norm(winds, axis=1)), 5.0, atol=1e-6)
-    assert_allclose(winds[-1], 0.0, atol=1e-9)  # over after 0.5 + 0.3 + 0.2 + 0.3 s
+    assert_allclose(np.max(np.linalg.norm(winds, axis=1)), 5.0, atol=1e-9)  # the hold
+    assert_allclose(winds[times > 1.3], 0.0, atol=1e-9)  # over after 0.5 + 0.3 + 0.2 + 0.3 s
+
+
+def test_gust_between_frames_starts_at_the_next_frame(f16, nominal_trim):
+    """Like every fault, a gust starts at the first frame at or after its time."""
+    times, winds = gust_winds(f16, nominal_trim, GustFault(
+        time_s=0.505, magnitude_mps=2.0, direction=(1.0, 0.0, 0.0), ramp_s=0.2), frames=80)
+    assert_allclose(winds[:, 0], cosine_gust(times - 0.51, 2.0, 0.2, 0.0), atol=1e-9)
+
+
+def test_two_gusts_blow_one_after_the_other(f16, nominal_trim):
+    first = GustFault(time_s=0.1, magnitude_mps=3.0, direction=(0.0, 0.0, 1.0), ramp_s=0.1)
+    second = GustFault(time_s=0.4, magnitude_mps=1.0, direction=(-1.0, 0.0, 0.0), ramp_s=0.1,
+                       hold_s=0.1)
+    times, winds = gust_winds(f16, nominal_trim, second, first, frames=80)
+    assert np.max(np.abs(winds[:, 2] - cosine_gust(times - 0.1, 3.0, 0.1, 0.0))) < 0.3
+    assert_allclose(winds[times < 0.4, 0], 0.0, atol=1e-9)
+    assert_allclose(winds[:, 0], -cosine_gust(times - 0.4, 1.0, 0.1, 0.1), atol=0.3)
+    assert np.min(winds[:, 0]) == pytest.approx(-1.0, abs=1e-9)
+
+
+def test_issue8_overlapping_gusts_are_refused(f16):
+    """JSBSim blows one cosine gust at a time; a second one would rewrite the first."""
+    first = GustFault(time_s=0.1, magnitude_mps=3.0, direction=(0.0, 0.0, 1.0), ramp_s=0.5)
+    with pytest.raises(ConfigError, match=r"starts before the gust at 0\.1 s has ended.*"
+                                          r"1\.12 s or later"):
+        FaultSchedule([first, GustFault(time_s=1.0, magnitude_mps=1.0,
+                                        direction=(1.0, 0.0, 0.0))], f16)
 
 
 def test_gust_run(tmp_path):
@@ -629,7 +669,7 @@ def test_faults_are_restored_on_a_shared_simulation(tmp_path, fault):
     nominal = scenario(tmp_path, duration=1.5, surfaces=MANOEUVRE, name="n.yaml")
     faulted = scenario(tmp_path, duration=1.5, surfaces=MANOEUVRE, faults=[FAULTS[fault]])
     before = run_scenario(nominal, sim=sim)
-    props = [p for f in faulted.faults for p, _ in writes(f, sim.profile, lambda s: 0.0)]
+    props = [p for f in faulted.faults for p, _ in f.writes(sim.profile, lambda s: 0.0)]
     props += ["atmosphere/total-wind-north-fps", "atmosphere/total-wind-east-fps",
               "atmosphere/total-wind-down-fps"]
     saved = {p: sim.fdm[p] for p in props}
@@ -778,7 +818,8 @@ def test_scenario_faults_parse_into_fault_objects(tmp_path):
     path = tmp_path / "ok.yaml"
     path.write_text(text)
     faults = load_scenario(path).faults
-    assert faults[0] == Fault("wind", time_s=0.5, wind_mps=(0.0, 4.0, 0.0))
+    assert faults[0] == WindFault(time_s=0.5, east_mps=4.0)
+    assert faults[0].wind_mps == (0.0, 4.0, 0.0)
     assert faults[1].ramp_s == 1.0 and faults[1].hold_s == 0.0  # documented defaults
     assert faults[2].seed == 0 and faults[2].severity == 3
     assert faults[0].where.startswith(f"{path}:6")

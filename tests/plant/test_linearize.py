@@ -14,7 +14,7 @@ import numpy as np
 import pytest
 from numpy.testing import assert_allclose
 
-from nfc.plant.faults import Fault, FaultSchedule
+from nfc.plant.faults import CgFault, FaultSchedule
 from nfc.plant.linearize import OUTPUT_NAMES, LinearModel, linearize
 from nfc.plant.linsim import LinearPlant
 from nfc.plant.sim import STATE_NAMES, Simulation
@@ -187,7 +187,7 @@ def test_relaxed_static_stability_short_period(f16, points):
     assert not np.any((wn > 1) & (wn < 10)), lon
     assert np.any(wn < 0.2), lon  # the phugoid pair is there
 
-    faults = FaultSchedule([Fault("cg", xcg_mac=0.30)], f16)
+    faults = FaultSchedule([CgFault(xcg_mac=0.30)], f16)
     faults.apply_initial()
     try:
         fwd = linearize(f16, trim(f16, 152.4, ALT))

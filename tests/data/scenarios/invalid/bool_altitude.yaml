@@ -3,5 +3,5 @@ name: doublet
 aircraft: f16_tp1538
 initial:
   vt_mps: 152.4
-  alt_m: yes  # <- error
+  alt_m: true  # <- error (YAML 1.2: yes and on are text, true is a boolean)
 duration_s: 6
