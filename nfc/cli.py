@@ -26,6 +26,7 @@ from __future__ import annotations
 import argparse
 import math
 import sys
+import warnings
 from collections.abc import Callable, Sequence
 from pathlib import Path
 
@@ -474,7 +475,18 @@ def build_parser() -> ArgumentParser:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    """Run the ``nfc`` command line on ``argv`` (default ``sys.argv[1:]``); the exit code."""
+    """Run the ``nfc`` command line on ``argv`` (default ``sys.argv[1:]``); the exit code.
+
+    numpy's and scipy's RuntimeWarnings (overflow, invalid value) are not printed: a
+    message of several lines on stderr is not a result; what they warn of shows in
+    the result or in the one-line error.
+    """
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)
+        return _main(argv)
+
+
+def _main(argv: Sequence[str] | None) -> int:
     try:
         try:
             args = build_parser().parse_args(argv)

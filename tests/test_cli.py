@@ -289,3 +289,48 @@ def test_run_output_directory_that_is_a_file(nfc, tmp_path):
     blocker.write_text("not a directory")
     assert_one_line_error(*nfc("run", DOUBLET, "--out", blocker), str(blocker))
     assert blocker.read_text() == "not a directory"
+
+
+# ------------------------------------------------------------- issue 8
+def test_issue8_run_of_a_device_is_refused_without_reading_it(nfc, tmp_path):
+    """``nfc run /dev/zero`` read until memory ran out."""
+    assert_one_line_error(*nfc("run", "/dev/zero", "--out", tmp_path / "x"),
+                          "/dev/zero: not a regular file")
+    assert not (tmp_path / "x").exists()
+
+
+def test_issue8_a_bad_aero_term_is_a_located_error_not_an_abort(tmp_path):
+    """term: "C mq" aborted the process inside JSBSim (exit 134, a C++ exception)."""
+    scenario = tmp_path / "term.yaml"
+    scenario.write_text("name: t\naircraft: f16_tp1538\ninitial: {vt_mps: 152.4, alt_m: 1000}\n"
+                        "duration_s: 1\nfaults:\n  - {type: aero_scale, term: C mq, scale: 1}\n")
+    proc = subprocess.run([sys.executable, "-m", "nfc.cli", "run", str(scenario), "--out",
+                           str(tmp_path / "x")], capture_output=True, text=True, timeout=120)
+    assert proc.returncode == 2, proc.stderr
+    assert proc.stderr.count("\n") == 1
+    assert proc.stderr.startswith(f"nfc: error: {scenario}:6: 'faults[0].term' must be a term")
+
+
+def test_issue8_design_point_errors_name_file_and_line(nfc, tmp_path):
+    scenario = tmp_path / "design.yaml"
+    scenario.write_text(DOUBLET.read_text() + "controller: {design: {vt_mps: 0}}\n")
+    line = len(scenario.read_text().splitlines())
+    assert_one_line_error(*nfc("run", scenario, "--out", tmp_path / "x", "--controller", "p"),
+                          f"{scenario}:{line}: 'controller.design.vt_mps' must be > 0, got 0")
+
+
+def test_issue8_numerical_warnings_do_not_reach_stderr():
+    """A numpy RuntimeWarning (here an overflow in the trim) used to print several lines
+    of stderr; a separate process, as pytest would catch the warning itself."""
+    code = ("import sys, numpy as np\n"
+            "from nfc import cli\n"
+            "from nfc.errors import TrimError\n"
+            "def trim(*args, **kwargs):\n"
+            "    np.float64(1e308) * np.float64(10.0)\n"
+            "    raise TrimError('no level-flight trim (the test)')\n"
+            "cli.trim = trim\n"
+            "sys.exit(cli.main(sys.argv[1:]))\n")
+    proc = subprocess.run([sys.executable, "-W", "default", "-c", code, "trim", *F16, "--vt-mps",
+                           "70", "--alt-m", "1000"], capture_output=True, text=True, timeout=60)
+    assert proc.returncode == 2
+    assert proc.stderr == "nfc: error: no level-flight trim (the test)\n"

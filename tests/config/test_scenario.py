@@ -6,8 +6,11 @@ import pytest
 from error_cases import marked_line
 
 from nfc.control.commands import CommandProfile
+from nfc.control.settings import (MAX_NEURONS, MAX_WEIGHT, MAX_WINDOW, ControllerSettings,
+                                  settings_with)
 from nfc.errors import ScenarioError
 from nfc.config.scenario import (
+    MAX_DURATION_S,
     TRIM,
     InitialCondition,
     ScenarioProfile,
@@ -215,3 +218,82 @@ def test_issue7_reading_a_scenario_imports_no_jsbsim_or_numba():
     out = subprocess.run([sys.executable, "-c", code, str(SCENARIO_ROOT / "stability_axis_roll.yaml")],
                          capture_output=True, text=True, check=True).stdout
     assert out.strip() == "[]"
+
+
+# --------------------------------------------------------------------------
+# Issue 8: values that were accepted but wrong, refused with one located line
+
+SCENARIO_HEAD = """\
+name: limits
+aircraft: f16_tp1538
+initial: {vt_mps: 152.4, alt_m: 1000}
+duration_s: 6
+"""
+
+
+def located_error_of(tmp_path, body: str, head: str = SCENARIO_HEAD) -> ScenarioError:
+    """The error of the scenario ``head + body``, checked to be one line at the last
+    line of the file (where each case writes its offending value)."""
+    path = tmp_path / "s.yaml"
+    path.write_text(head + body, encoding="utf-8")
+    with pytest.raises(ScenarioError) as info:
+        load_scenario(path)
+    error = info.value
+    line = len((head + body).splitlines())
+    assert str(error).startswith(f"{path}:{line}: "), str(error)
+    assert "\n" not in str(error)
+    assert (error.source, error.line) == (str(path), line)
+    return error
+
+
+@pytest.mark.parametrize("body, key, message", [
+    ("throttle: 5\n", "throttle", "'throttle' must be within [0, 1], got 5"),
+    ("throttle: {interp: linear, points: [[0, trim], [1, 1.5]]}\n", "throttle.points[1][1]",
+     "'throttle.points[1][1]' must be within [0, 1], got 1.5"),
+    ("throttle: -0.1\n", "throttle", "must be within [0, 1], got -0.1"),
+])
+def test_issue8_throttle_outside_0_to_1_is_refused_not_clipped(tmp_path, body, key, message):
+    error = located_error_of(tmp_path, body)
+    assert message in str(error) and error.key.startswith(key.split(".")[0])
+
+
+def test_issue8_duration_beyond_the_limit_is_refused(tmp_path):
+    head = SCENARIO_HEAD.replace("duration_s: 6\n", "")
+    error = located_error_of(tmp_path, "duration_s: 1e9\n", head)
+    assert str(error).endswith(f"'duration_s' must be <= {MAX_DURATION_S:g}, got 1000000000.0")
+    assert error.key == "duration_s"
+
+
+@pytest.mark.parametrize("body, key, problem", [
+    ("controller:\n  design: {vt_mps: 0}\n", "controller.design.vt_mps", "must be > 0, got 0"),
+    ("controller:\n  input_scale: [30, -10, 30, 15, 10, 30]\n", "controller.input_scale[1]",
+     "must be > 0, got -10"),
+    ("controller:\n  grbf: {min_width: 0.6, initial_width: 0.5}\n", "controller.grbf",
+     "min_width (0.6) must not exceed initial_width (0.5)"),
+    ("controller:\n  design: {Q_lyapunov: [1, -30, 3, 1, 30]}\n",
+     "controller.design.Q_lyapunov[1]", "must be > 0, got -30"),
+    ("controller:\n  grbf: {max_neurons: 1e9}\n", "controller.grbf.max_neurons",
+     f"must be <= {MAX_NEURONS}, got 1000000000.0"),
+    ("controller:\n  grbf: {window: 1e12}\n", "controller.grbf.window",
+     f"must be <= {MAX_WINDOW}, got 1000000000000.0"),
+    ("controller:\n  design: {Q: [1e308, 10, 1, 0.1, 0.1]}\n", "controller.design.Q[0]",
+     f"must be <= {MAX_WEIGHT:g}, got 1e+308"),
+    ("controller:\n  grbf: {learning_rate: '0.01'}\n", "controller.grbf.learning_rate",
+     "must be a finite number, got '0.01'"),
+])
+def test_issue8_controller_settings_are_refused_at_their_line(tmp_path, body, key, problem):
+    """The settings model refused these; they now reach the user as file:line one-liners
+    naming the setting (including the design point, controller: {design: {vt_mps: 0}})."""
+    error = located_error_of(tmp_path, body)
+    assert error.key == key
+    assert str(error).endswith(problem), str(error)
+
+
+def test_issue7_the_controller_block_is_applied_over_the_defaults(tmp_path):
+    path = tmp_path / "s.yaml"
+    path.write_text(SCENARIO_HEAD + "controller:\n  design: {vt_mps: 50}\n  grbf: {window: 20.0}\n",
+                    encoding="utf-8")
+    settings = load_scenario(path).controller
+    assert settings == settings_with({"design": {"vt_mps": 50.0}, "grbf": {"window": 20}})
+    assert isinstance(settings.grbf.window, int)
+    assert load_scenario(VALID / "minimal.yaml").controller == ControllerSettings()

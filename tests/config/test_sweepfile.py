@@ -268,3 +268,25 @@ def test_check_refuses_the_fault_on_the_profile_without_hooks(tmp_path):
     with pytest.raises(ConfigError, match="does not support fault 'stuck'"):
         check([StuckFault(surface="rudder")], profile)
     check([WindFault(north_mps=1.0)], profile)  # JSBSim's own: always there
+
+
+# --------------------------------------------------------------------------
+# Issue 8: a sweep beyond the run limit is refused before a sample is made
+
+
+@pytest.mark.parametrize("body, line, runs", [
+    ("controllers: [p, grbf]\nsampling: {random: {samples: 1000000, seed: 1}}\nparameters:\n"
+     "  initial.vt_mps: {range: [130, 170]}\n", 4, "1000000 samples x 2 controllers = 2000000"),
+    ("controllers: [p]\nparameters:\n  initial.vt_mps: {range: [130, 170], steps: 1000}\n"
+     "  initial.alt_m: {range: [500, 2000], steps: 101}\n", 4, "101000 samples x 1 controllers"),
+])
+def test_issue8_a_sweep_of_too_many_runs_is_refused_at_once(tmp_path, monkeypatch, body, line,
+                                                            runs):
+    from nfc.config import sweepfile
+
+    monkeypatch.setattr(sweepfile, "_sample", lambda *a: pytest.fail("a sample was made"))
+    path = write_sweep(tmp_path, body)
+    with pytest.raises(ConfigError) as info:
+        load_sweep(path)
+    assert str(info.value).startswith(f"{path}:{line}: {runs}")
+    assert str(info.value).endswith(f"more than the limit of {sweepfile.MAX_RUNS}")

@@ -823,3 +823,55 @@ def test_scenario_faults_parse_into_fault_objects(tmp_path):
     assert faults[1].ramp_s == 1.0 and faults[1].hold_s == 0.0  # documented defaults
     assert faults[2].seed == 0 and faults[2].severity == 3
     assert faults[0].where.startswith(f"{path}:6")
+
+
+# --------------------------------------------------------------------------
+# Issue 8: names that become property paths, and values beyond the aircraft
+
+
+@pytest.mark.parametrize("term", ["C mq", "../../metrics/xcg-mac", "Cmq/../../x", ""])
+def test_issue8_an_aero_term_that_is_not_a_name_is_refused_when_read(tmp_path, term):
+    """'C mq' aborted the process inside JSBSim (exit 134) and a path wrote an
+    arbitrary property; the scenario reader refuses both, at the fault's line."""
+    with pytest.raises(ScenarioError) as info:
+        scenario(tmp_path, faults=[f"{{type: aero_scale, term: '{term}', scale: 1}}"])
+    assert str(info.value).startswith(f"{tmp_path / 's.yaml'}:6: 'faults[0].term' must be a term")
+    assert info.value.key == "faults[0].term"
+
+
+def test_issue8_an_aero_term_the_profile_does_not_list_is_refused_before_anything_runs(
+        tmp_path, monkeypatch):
+    monkeypatch.setattr(nfc.campaign.runner, "trim", lambda *a, **k: pytest.fail("trim ran"))
+    sc = scenario(tmp_path, faults=["{type: aero_scale, term: Cmx, scale: 0.5}"])
+    with pytest.raises(ConfigError) as info:
+        run_scenario(sc)
+    assert str(info.value) == (
+        f"{sc.source}:6: aircraft f16_tp1538 has no aero_scale term 'Cmx' (its profile lists: "
+        "Cxq, Czq, Cmq, Cyp, Cyr, Clp, Clr, Cnp, Cnr, Clbeta, Cnbeta)")
+    assert (info.value.line, info.value.key) == (6, "faults[0]")
+
+
+def test_issue8_a_stuck_position_beyond_the_stops_is_refused(tmp_path, monkeypatch):
+    """The F-16's aileron stops are +-20 deg (README, actuators)."""
+    monkeypatch.setattr(nfc.campaign.runner, "trim", lambda *a, **k: pytest.fail("trim ran"))
+    sc = scenario(tmp_path, faults=["{type: cg, xcg_mac: 0.3}",
+                                    "{type: stuck, surface: aileron, position_deg: 90}"])
+    with pytest.raises(ConfigError) as info:
+        run_scenario(sc)
+    assert str(info.value) == (f"{sc.source}:7: 'position_deg' 90 deg is beyond the aileron's "
+                               "stops [-20, 20] deg")
+    check(sc.faults[:1], load_profile("f16_tp1538"))
+    check([sc.faults[1].model_copy(update={"position_deg": 20.0})], load_profile("f16_tp1538"))
+
+
+def test_issue8_a_run_longer_than_the_frame_limit_is_refused(tmp_path):
+    from nfc.campaign.runner import MAX_FRAMES, frame_times
+
+    assert len(frame_times(3600.0, 0.01)) == MAX_FRAMES + 1
+    with pytest.raises(ScenarioError, match=f"more than the limit of {MAX_FRAMES}"):
+        frame_times(3600.0, 0.001)
+    sim = Simulation("f16_tp1538", dt_s=0.001)
+    sc = scenario(tmp_path, duration=3600.0)
+    with pytest.raises(ScenarioError) as info:
+        run_scenario(sc, sim=sim)
+    assert str(info.value).startswith(f"{sc.source}:4: 'duration_s' 3600 s is 3600000 frames")

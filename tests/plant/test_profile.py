@@ -22,6 +22,7 @@ from nfc.plant.profile import (
     load_profile,
 )
 from nfc.plant.sim import Simulation
+from nfc.units import LBF_N
 
 
 # --------------------------------------------------------------------------
@@ -56,7 +57,7 @@ def test_f16_profile_matches_the_model_spec():
     assert p.alpha_range_deg == (-20.0, 90.0)
     assert p.beta_range_deg == (-30.0, 30.0)
     assert p.engine_steady_state is False
-    assert p.readouts["thrust_n"].scale == pytest.approx(4.4482216152605)  # lbf -> N
+    assert p.readouts["thrust_n"].scale == LBF_N  # lbf -> N
 
 
 def test_c172x_profile_loads_with_norm_units():
@@ -355,3 +356,75 @@ def test_c172x_surfaces_map_degrees_to_normalised_commands():
     assert_allclose(r.to_command(8.0), 8.0 / 16.0)
     # positions are read in radians
     assert_allclose(e.from_position(math.radians(-12.0)), -12.0)
+
+
+# --------------------------------------------------------------------------
+# Issue 8: every name that becomes a JSBSim property path is checked first
+
+ISSUE8_INVALID = [
+    # a fault hook may use only its documented placeholders ({surface} for stuck)
+    ("hook_attribute_access", lambda t: replace_line(t, "stuck: fcs/", "  stuck: fcs/{surface.__class__}"),
+     "stuck: fcs/{surface.__class__}", "fault_hooks.stuck"),
+    ("hook_format_spec", lambda t: replace_line(t, "stuck: fcs/", "  stuck: fcs/{surface:>99}"),
+     "stuck: fcs/{surface:>99}", "fault_hooks.stuck"),
+    ("hook_other_placeholder", lambda t: replace_line(t, "stuck: fcs/", "  stuck: fcs/{term}-stuck"),
+     "stuck: fcs/{term}-stuck", "fault_hooks.stuck"),
+    ("hook_positional", lambda t: replace_line(t, "stuck: fcs/", "  stuck: fcs/{0}"),
+     "stuck: fcs/{0}", "fault_hooks.stuck"),
+    ("hook_parent_segment", lambda t: t + "  xcg_mac: aero/../../metrics/xcg-mac\n",
+     "xcg_mac:", "fault_hooks.xcg_mac"),
+    ("hook_space", lambda t: t + "  aero_scale: aero/scale/{term} x\naero_scale_terms: [Cmq]\n",
+     "aero_scale:", "fault_hooks.aero_scale"),
+    # a missing key is reported at the mapping that lacks it (the profile's first line)
+    ("aero_scale_hook_without_terms", lambda t: t + "  aero_scale: aero/scale/{term}\n",
+     "name: custom", "aero_scale_terms"),
+    ("aero_scale_term_not_a_name",
+     lambda t: t + "  aero_scale: aero/scale/{term}\naero_scale_terms: [Cmq, C mq]\n",
+     "aero_scale_terms:", "aero_scale_terms[1]"),
+    ("command_with_space", lambda t: replace_line(t, "fcs/elevator-cmd-deg", "    command: fcs/elevator cmd"),
+     "fcs/elevator cmd", "surfaces.elevator.command"),
+    ("position_parent_segment",
+     lambda t: replace_line(t, "fcs/aileron-pos-deg", "    position: fcs/../fcs/aileron-pos-deg"),
+     "fcs/../fcs/aileron-pos-deg", "surfaces.aileron.position"),
+    ("absolute_throttle", lambda t: replace_line(t, "throttle:", "throttle: /fdm/jsbsim/fcs/throttle"),
+     "throttle:", "throttle"),
+    ("readout_property", lambda t: t.replace("fault_hooks:", "readouts:\n  x: {property: 'a b'}\nfault_hooks:"),
+     "x: {property:", "readouts.x.property"),
+    ("set_property", lambda t: t.replace("fault_hooks:", "set:\n  'fcs/x[': 1\nfault_hooks:"),
+     "'fcs/x[': 1", "set.fcs/x["),
+    ("model_path", lambda t: replace_line(t, "model: f16_tp1538", "model: ../f16_tp1538"),
+     "model: ../f16_tp1538", "model"),
+    # absurd magnitudes made numpy warn over several lines of stderr
+    ("limits_absurd", lambda t: replace_line(t, "limits_deg: [-25, 25]", "    limits_deg: [-1e300, 1e300]"),
+     "limits_deg: [-1e300", "surfaces.elevator.limits_deg[0]"),
+    ("rate_limit_absurd", lambda t: insert_after(t, "fcs/rudder-pos-deg", "    rate_limit_dps: 1e300"),
+     "rate_limit_dps: 1e300", "surfaces.rudder.rate_limit_dps"),
+    ("envelope_absurd", lambda t: t + "envelope:\n  alpha_deg: [-20, 1e9]\n", "alpha_deg: [-20, 1e9]",
+     "envelope.alpha_deg[1]"),
+]
+
+
+@pytest.mark.parametrize("edit, fragment, key", [c[1:] for c in ISSUE8_INVALID],
+                         ids=[c[0] for c in ISSUE8_INVALID])
+def test_issue8_property_names_and_magnitudes_are_checked_before_jsbsim(tmp_path, edit, fragment, key):
+    """A profile's property names, hook patterns and limits are refused with one
+    located line naming the key; JSBSim never sees them (it aborted the process on
+    some, e.g. a hook '{surface.__class__}')."""
+    text = edit(base_profile())
+    path = tmp_path / "bad.yaml"
+    path.write_text(text)
+    with pytest.raises(ProfileError) as info:
+        load_profile(path)
+    message = str(info.value)
+    assert message.startswith(f"{path}:{line_of(text, fragment)}:"), message
+    assert info.value.key == key, message
+    assert "\n" not in message
+
+
+def test_the_f16_profile_lists_the_aero_scale_terms_of_its_model():
+    """README (aircraft/f16_tp1538): the model's aero/scale/<term> factors."""
+    terms = load_profile("f16_tp1538").aero_scale_terms
+    assert set(terms) == {"Cxq", "Czq", "Cmq", "Cyp", "Cyr", "Clp", "Clr", "Cnp", "Cnr",
+                          "Clbeta", "Cnbeta"}
+    xml = (AIRCRAFT_ROOT / "f16_tp1538" / "f16_tp1538.xml").read_text(encoding="utf-8")
+    assert all(f">aero/scale/{term}</property>" in xml for term in terms)
