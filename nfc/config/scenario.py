@@ -1,15 +1,16 @@
 """Scenario files: what to fly, from which trimmed start, and for how long.
 
-Format (YAML; every key is checked, unknown keys are errors)::
+Format (YAML 1.2; every key is checked, unknown keys are errors; the limits are
+the module constants ``MAX_*``)::
 
     name: elevator-doublet                 # required, text
     description: optional free text        # optional, text
     aircraft: f16_tp1538                   # required, name of an aircraft profile
     initial:                               # required: start trimmed, wings level
-      vt_mps: 152.4                        #   true airspeed, m/s, > 0
-      alt_m: 1000                          #   altitude, m, >= 0
-      psi_deg: 0                           #   optional heading, deg (default 0)
-    duration_s: 6                          # required, s, > 0
+      vt_mps: 152.4                        #   true airspeed, m/s, > 0, <= 1000
+      alt_m: 1000                          #   altitude, m, 0..30,000
+      psi_deg: 0                           #   optional heading, deg (default 0), within +-360
+    duration_s: 6                          # required, s, > 0, <= 3600
     surfaces:                              # optional, open loop: offsets added
       elevator_deg: {interp: step, points: [[0, 0], [1, -2], [1.5, 2], [2, 0]]}
       aileron_deg: {interp: step, points: [[0, 0], [3, 5], [3.5, 0]]}
@@ -20,7 +21,7 @@ Format (YAML; every key is checked, unknown keys are errors)::
     throttle: {interp: linear, points: [[0, trim], [1, 1]]}   # optional, 0..1
     faults:                                # optional, see nfc.plant.faults
       - {type: effectiveness, surface: elevator, scale: 0.3, time_s: 5}
-    controller:                            # optional overrides of nfc.control.factory's settings
+    controller:                            # optional: nfc.control.settings over its defaults
       design: {vt_mps: 50, alt_m: 1000}    #   e.g. another aircraft's design point
       grbf: {learning_rate: 0.01}
 
@@ -28,9 +29,13 @@ Format (YAML; every key is checked, unknown keys are errors)::
 each is added to the trim deflection of that surface.  ``commands`` may hold
 ``alpha_deg`` and ``beta_deg`` (deg) and ``mu_dot_dps`` (velocity-vector roll
 rate, deg/s).  A scenario may have surfaces, commands, both or neither.
-``throttle`` (optional, default ``trim``) is the throttle setting, 0..1,
-absolute and held by no controller, e.g. ``{interp: linear, points: [[0,
-trim], [1, 1]]}`` to push it to full power in the first second.
+``throttle`` (optional, default ``trim``) is the throttle setting, 0..1 (a
+value outside is refused), absolute and held by no controller, e.g.
+``{interp: linear, points: [[0, trim], [1, 1]]}`` to push it to full power in
+the first second.  ``faults`` is a list of the faults of
+:mod:`nfc.plant.faults` (one class per ``type``).  ``controller`` is applied
+over the defaults and validated once: :attr:`Scenario.controller` is the
+resulting :class:`~nfc.control.settings.ControllerSettings`.
 
 Each channel is one of
 
@@ -48,11 +53,11 @@ it symbolic (:data:`TRIM`) in a :class:`ScenarioProfile`;
 
 Implemented here: :func:`load_scenario` (file) and :func:`parse_scenario`
 (a mapping from :func:`nfc.io.yamlio.load_yaml` and its file) return a
-:class:`Scenario`.
-Every problem raises :class:`ScenarioError` with a one-line message that
-starts with ``file:line:`` and names the key and value.  The top-level keys
-and their parsers are the table ``_BLOCKS``; a new block is a new entry there
-plus a field of :class:`Scenario` with the same name.
+:class:`Scenario`.  The file as written is the pydantic model
+``_ScenarioFile`` (:mod:`nfc.io.schema`); a new block is a field there and of
+:class:`Scenario`.  Every problem raises :class:`ScenarioError` with a
+one-line message that starts with ``file:line:`` and names the key by its
+dotted path (``'initial.vt_mps'``, ``'faults[0].scale'``) and the value.
 """
 
 from __future__ import annotations

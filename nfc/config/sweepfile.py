@@ -63,6 +63,9 @@ parameters' values, the first parameter varying slowest.  ``{random:
 from Python's :class:`random.Random` seeded with ``s`` (``values``: a seeded
 choice, ``range``: a seeded uniform), so a file always gives the same samples.
 
+A sweep has at most :data:`MAX_RUNS` runs (samples x controllers); more are
+refused before any sample is made.
+
 ``success`` maps summary metrics (:data:`THRESHOLD_METRICS`, see
 :mod:`nfc.campaign.metrics`) to upper bounds: a run is a success if it is complete and
 each of these metrics is at most its bound.  The block replaces the default

@@ -21,11 +21,20 @@ another aircraft means writing one of these files::
     set: {fcs/mixture-cmd-norm: 1}
     engine_steady_state: true
     fault_hooks: {stuck: fcs/{surface}-actuator/malfunction/fail_stuck}
+    aero_scale_terms: []          # the terms an aero_scale fault may scale (with its hook)
 
 Surface units: ``deg``, ``rad``, or ``norm`` — a normalised value mapped
 zero-centred onto the deflections ``norm_deg: [at -1, at +1]`` (JSBSim's
 ``aerosurface_scale``).  Positive deflections follow the aircraft's own sign
 convention; controllers designed on the profile's linearization do not care.
+
+Every property name (commands, positions, throttle, read-outs, ``set``) must
+match :data:`PROPERTY_PATH`, and each fault hook of :data:`FAULT_HOOKS` may use
+only its own placeholders, so that JSBSim never sees a name it cannot take (it
+aborts the process on some) and a fault cannot reach an arbitrary property.
+The file is read by :func:`nfc.io.yamlio.load_yaml` and checked by the pydantic
+model ``_ProfileFile``; every problem is a :class:`~nfc.errors.ProfileError`
+of one line ``file:line: ...`` naming the key.
 """
 from __future__ import annotations
 

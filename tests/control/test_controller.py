@@ -13,7 +13,6 @@ with backward-difference alpha', beta' (zero at frame 0, the trimmed start).
 """
 from __future__ import annotations
 
-import dataclasses
 import math
 
 import numpy as np
