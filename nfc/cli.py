@@ -29,6 +29,7 @@ from __future__ import annotations
 import argparse
 import math
 import sys
+import warnings
 from collections.abc import Callable, Sequence
 from pathlib import Path
 
@@ -38,7 +39,6 @@ import pandas as pd
 from .errors import ConfigError, NfcError, TrimError
 from .control.factory import design_for, make_controller
 from .control.plugins import check_controller_spec
-from .control.settings import settings_with
 from .plant.linearize import linearize
 from .io.output import json_text, run_files, write_run
 from .campaign.runner import run_scenario, scenario_simulation
@@ -331,7 +331,7 @@ def _run(args: argparse.Namespace) -> int:
     sim = scenario_simulation(scenario)  # an unknown aircraft fails here, before any design
     controller, settings = None, None
     if args.controller != "none":
-        settings = settings_with(scenario.controller)
+        settings = scenario.controller
         controller = make_controller(args.controller, design_for(sim, settings.design), settings,
                                      sim=sim)
     try:
@@ -502,7 +502,18 @@ def build_parser() -> ArgumentParser:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    """Run the ``nfc`` command line on ``argv`` (default ``sys.argv[1:]``); the exit code."""
+    """Run the ``nfc`` command line on ``argv`` (default ``sys.argv[1:]``); the exit code.
+
+    numpy's and scipy's RuntimeWarnings (overflow, invalid value) are not printed: a
+    message of several lines on stderr is not a result; what they warn of shows in
+    the result or in the one-line error.
+    """
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)
+        return _main(argv)
+
+
+def _main(argv: Sequence[str] | None) -> int:
     try:
         try:
             args = build_parser().parse_args(argv)

@@ -23,7 +23,7 @@ from dataclasses import dataclass
 from ..control.design import ProportionalDesign
 from ..io.output import RunPlot, write_bytes, write_json, write_run, write_text
 from ..control.factory import design_for, make_controller
-from ..control.settings import ControllerSettings, settings_with
+from ..control.settings import ControllerSettings
 from .metrics import FINAL_WINDOW_S, SURFACES
 from .runner import RunResult, run_scenario, scenario_simulation
 from ..config.scenario import Scenario
@@ -55,7 +55,7 @@ def run_all(scenario: Scenario, settings: ControllerSettings | None = None,
             runs=RUNS, progress=None) -> Reproduction:
     """Fly ``runs`` of :data:`RUNS` on ``scenario`` with one design of K_p and P;
     ``settings`` default to the scenario's (``controller:`` block over the defaults)."""
-    settings = settings or settings_with(scenario.controller)
+    settings = settings or scenario.controller
     sim = scenario_simulation(scenario)
     design = design_for(sim, settings.design)
     results = {}

@@ -301,7 +301,7 @@ def test_issue10_grbf_limit_cycle_flagged_unstable(design):
     +-20 deg stops (the position, lagging, never within 1e-6 of them); it must be
     flagged unstable, and P on the same maneuver must not."""
     scenario = load_scenario(ISSUE10)
-    settings = settings_with(scenario.controller)  # learning rate 0.06 (the file says why)
+    settings = scenario.controller  # learning rate 0.06 (the file says why)
     grbf = run_scenario(scenario, make_controller("grbf", design, settings)).summary()
     p = run_scenario(scenario, make_controller("p", design)).summary()
     assert grbf["complete"] and not grbf["diverged"]

@@ -6,8 +6,11 @@ import pytest
 from error_cases import marked_line
 
 from nfc.control.commands import CommandProfile
+from nfc.control.settings import (MAX_NEURONS, MAX_WEIGHT, MAX_WINDOW, ControllerSettings,
+                                  settings_with)
 from nfc.errors import ScenarioError
 from nfc.config.scenario import (
+    MAX_DURATION_S,
     TRIM,
     InitialCondition,
     ScenarioProfile,
@@ -143,9 +146,9 @@ INVALID_CASES = {
     "unknown_initial_key.yaml": "unknown key 'gamma_deg' in initial (expected one of: alt_m, psi_deg, vt_mps)",
     "missing_alt.yaml": "missing key 'alt_m' in initial",
     "initial_not_mapping.yaml": "'initial' must be a mapping of keys, got 152.4",
-    "zero_speed.yaml": "'vt_mps' must be > 0, got 0",
-    "negative_altitude.yaml": "'alt_m' must be >= 0, got -5",
-    "bool_altitude.yaml": "'alt_m' must be a finite number, got true",
+    "zero_speed.yaml": "'initial.vt_mps' must be > 0, got 0",
+    "negative_altitude.yaml": "'initial.alt_m' must be >= 0, got -5",
+    "bool_altitude.yaml": "'initial.alt_m' must be a finite number, got true",
     "negative_duration.yaml": "'duration_s' must be > 0, got -1",
     "duration_string.yaml": "'duration_s' must be a finite number, got '6 s'",
     "name_not_string.yaml": "'name' must be a string, got 42",
@@ -153,21 +156,26 @@ INVALID_CASES = {
     "rudder_deg)",
     "unknown_command.yaml": "unknown key 'theta_deg' in commands (expected one of: alpha_deg, beta_deg, mu_dot_dps)",
     "surfaces_not_mapping.yaml": "'surfaces' must be a mapping of keys, got ['elevator_deg']",
-    "channel_bad_value.yaml": "'alpha_deg' must be a number, 'trim' or a profile {interp: ..., points: ...}, got 'up'",
-    "trim_in_surfaces.yaml": "value of point 2 of 'elevator_deg' cannot be 'trim': surfaces are offsets "
-    "added to the trim settings",
-    "unknown_profile_key.yaml": "unknown key 'point' in profile 'elevator_deg' (expected one of: interp, points)",
-    "missing_points.yaml": "missing key 'points' in profile 'alpha_deg'",
-    "bad_interp.yaml": "'interp' must be one of: step, linear, smooth; got 'cubic'",
-    "empty_points.yaml": "'points' must have at least 1 item, got []",
-    "decreasing_times.yaml": "times of 'elevator_deg' must strictly increase, but point 3 at 1.5 s "
-    "is not after point 2 at 2 s",
-    "equal_times.yaml": "times of 'mu_dot_dps' must strictly increase, but point 3 at 2 s is not after point 2 at 2 s",
-    "point_not_pair.yaml": "point 2 of 'elevator_deg' [time_s, value] must be a list of exactly 2 items, got [1, 2, 3]",
-    "point_not_list.yaml": "point 1 of 'elevator_deg' [time_s, value] must be a list, got 0",
-    "point_time_not_number.yaml": "time of point 2 of 'aileron_deg' must be a finite number, got 'one'",
-    "point_negative_time.yaml": "time of point 1 of 'aileron_deg' must be >= 0, got -1",
-    "point_value_not_number.yaml": "value of point 2 of 'alpha_deg' must be a finite number, got 'thirty'",
+    "channel_bad_value.yaml": "'commands.alpha_deg' must be a number, 'trim' or a profile {interp: ..., points: ...}, got 'up'",
+    "trim_in_surfaces.yaml": "'surfaces.elevator_deg.points[1][1]' cannot be 'trim': surfaces are "
+    "offsets added to the trim settings",
+    "unknown_profile_key.yaml": "unknown key 'point' in surfaces.elevator_deg (expected one of: interp, "
+    "points)",
+    "missing_points.yaml": "missing key 'points' in commands.alpha_deg",
+    "bad_interp.yaml": "'commands.alpha_deg.interp' must be one of: step, linear, smooth; got 'cubic'",
+    "empty_points.yaml": "'commands.alpha_deg.points' must have at least 1 item, got []",
+    "decreasing_times.yaml": "'surfaces.elevator_deg.points[2]' at 1.5 s is not after points[1] at "
+    "2 s: times must strictly increase",
+    "equal_times.yaml": "'commands.mu_dot_dps.points[2]' at 2 s is not after points[1] at 2 s: times "
+    "must strictly increase",
+    "point_not_pair.yaml": "'surfaces.elevator_deg.points[1]' must be a point [time_s, value], got "
+    "[1, 2, 3]",
+    "point_not_list.yaml": "'surfaces.elevator_deg.points[0]' must be a point [time_s, value], got 0",
+    "point_time_not_number.yaml": "'surfaces.aileron_deg.points[1][0]' must be a finite number, got "
+    "'one'",
+    "point_negative_time.yaml": "'surfaces.aileron_deg.points[0][0]' must be >= 0, got -1",
+    "point_value_not_number.yaml": "'commands.alpha_deg.points[1][1]' must be a finite number or "
+    "'trim', got 'thirty'",
     "duplicate_key.yaml": "duplicate key 'aircraft' (first defined at line 3)",
     "syntax_error.yaml": "invalid YAML: mapping values are not allowed here",
     "top_level_list.yaml": "the top level must be a mapping of keys, got [{'name': 'doublet', 'aircraft': 'f16_tp1538'}]",
@@ -210,3 +218,82 @@ def test_issue7_reading_a_scenario_imports_no_jsbsim_or_numba():
     out = subprocess.run([sys.executable, "-c", code, str(SCENARIO_ROOT / "stability_axis_roll.yaml")],
                          capture_output=True, text=True, check=True).stdout
     assert out.strip() == "[]"
+
+
+# --------------------------------------------------------------------------
+# Issue 8: values that were accepted but wrong, refused with one located line
+
+SCENARIO_HEAD = """\
+name: limits
+aircraft: f16_tp1538
+initial: {vt_mps: 152.4, alt_m: 1000}
+duration_s: 6
+"""
+
+
+def located_error_of(tmp_path, body: str, head: str = SCENARIO_HEAD) -> ScenarioError:
+    """The error of the scenario ``head + body``, checked to be one line at the last
+    line of the file (where each case writes its offending value)."""
+    path = tmp_path / "s.yaml"
+    path.write_text(head + body, encoding="utf-8")
+    with pytest.raises(ScenarioError) as info:
+        load_scenario(path)
+    error = info.value
+    line = len((head + body).splitlines())
+    assert str(error).startswith(f"{path}:{line}: "), str(error)
+    assert "\n" not in str(error)
+    assert (error.source, error.line) == (str(path), line)
+    return error
+
+
+@pytest.mark.parametrize("body, key, message", [
+    ("throttle: 5\n", "throttle", "'throttle' must be within [0, 1], got 5"),
+    ("throttle: {interp: linear, points: [[0, trim], [1, 1.5]]}\n", "throttle.points[1][1]",
+     "'throttle.points[1][1]' must be within [0, 1], got 1.5"),
+    ("throttle: -0.1\n", "throttle", "must be within [0, 1], got -0.1"),
+])
+def test_issue8_throttle_outside_0_to_1_is_refused_not_clipped(tmp_path, body, key, message):
+    error = located_error_of(tmp_path, body)
+    assert message in str(error) and error.key.startswith(key.split(".")[0])
+
+
+def test_issue8_duration_beyond_the_limit_is_refused(tmp_path):
+    head = SCENARIO_HEAD.replace("duration_s: 6\n", "")
+    error = located_error_of(tmp_path, "duration_s: 1e9\n", head)
+    assert str(error).endswith(f"'duration_s' must be <= {MAX_DURATION_S:g}, got 1000000000.0")
+    assert error.key == "duration_s"
+
+
+@pytest.mark.parametrize("body, key, problem", [
+    ("controller:\n  design: {vt_mps: 0}\n", "controller.design.vt_mps", "must be > 0, got 0"),
+    ("controller:\n  input_scale: [30, -10, 30, 15, 10, 30]\n", "controller.input_scale[1]",
+     "must be > 0, got -10"),
+    ("controller:\n  grbf: {min_width: 0.6, initial_width: 0.5}\n", "controller.grbf",
+     "min_width (0.6) must not exceed initial_width (0.5)"),
+    ("controller:\n  design: {Q_lyapunov: [1, -30, 3, 1, 30]}\n",
+     "controller.design.Q_lyapunov[1]", "must be > 0, got -30"),
+    ("controller:\n  grbf: {max_neurons: 1e9}\n", "controller.grbf.max_neurons",
+     f"must be <= {MAX_NEURONS}, got 1000000000.0"),
+    ("controller:\n  grbf: {window: 1e12}\n", "controller.grbf.window",
+     f"must be <= {MAX_WINDOW}, got 1000000000000.0"),
+    ("controller:\n  design: {Q: [1e308, 10, 1, 0.1, 0.1]}\n", "controller.design.Q[0]",
+     f"must be <= {MAX_WEIGHT:g}, got 1e+308"),
+    ("controller:\n  grbf: {learning_rate: '0.01'}\n", "controller.grbf.learning_rate",
+     "must be a finite number, got '0.01'"),
+])
+def test_issue8_controller_settings_are_refused_at_their_line(tmp_path, body, key, problem):
+    """The settings model refused these; they now reach the user as file:line one-liners
+    naming the setting (including the design point, controller: {design: {vt_mps: 0}})."""
+    error = located_error_of(tmp_path, body)
+    assert error.key == key
+    assert str(error).endswith(problem), str(error)
+
+
+def test_issue7_the_controller_block_is_applied_over_the_defaults(tmp_path):
+    path = tmp_path / "s.yaml"
+    path.write_text(SCENARIO_HEAD + "controller:\n  design: {vt_mps: 50}\n  grbf: {window: 20.0}\n",
+                    encoding="utf-8")
+    settings = load_scenario(path).controller
+    assert settings == settings_with({"design": {"vt_mps": 50.0}, "grbf": {"window": 20}})
+    assert isinstance(settings.grbf.window, int)
+    assert load_scenario(VALID / "minimal.yaml").controller == ControllerSettings()
