@@ -11,10 +11,17 @@ Implemented subcommands (``nfc <command> --help`` for each)::
     nfc sweep SWEEP --out DIR [--workers N | --scheduler ADDRESS] [--no-plots] [--quiet]
 
 Exit codes: 0 success; 2 an error of the user's input (an invalid argument,
-file, aircraft or flight condition), printed as one line
+file, aircraft or flight condition) or of the system (a full disk, a
+read-only or busy output directory, a lost worker), printed as one line
 ``nfc: error: <message>`` on stderr without a traceback; 3 a run that stopped
 early (left the aerodynamic data's range), whose outputs are still written;
-130 interrupted.  JSON on stdout is one valid JSON document (NaN as null).
+130 interrupted (Ctrl-C, SIGTERM or SIGHUP: one line ``nfc: interrupted``, the
+workers stopped, the output directory as it was); 141, silently, when stdout
+is closed early (``nfc ... | head``).  JSON on stdout is one
+valid JSON document (NaN as null).
+
+Output directories (``--out``) are held by one nfc process at a time and their
+outputs replaced whole (:class:`nfc.io.output.OutputDirectory`).
 
 Each subcommand is a function in :data:`COMMANDS` that adds its parser and
 sets its handler, ``handler(args) -> exit code``; a new subcommand is one more
@@ -24,33 +31,31 @@ such function.  SCENARIO and SWEEP are files or the names of shipped ones
 from __future__ import annotations
 
 import argparse
+import contextlib
 import math
+import os
+import signal
 import sys
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterator, Sequence
 from pathlib import Path
 
-import numpy as np
-import pandas as pd
+from .errors import NfcError, TrimError, one_line
 
-from .errors import ConfigError, NfcError, TrimError
-from .control.factory import design_for, make_controller
-from .control.settings import CONTROLLERS, settings_with
-from .plant.linearize import linearize
-from .io.output import json_text, run_files, write_run
-from .campaign.runner import run_scenario, scenario_simulation
-from .config.scenario import load_scenario
-from .plant.sim import Simulation
-from .plant.trim import LATERAL_MODES, trim
-from .resources import scenario_path, shipped_aircraft, shipped_scenarios
+# The library (JSBSim, numba, SciPy, pandas) is imported by the handlers, inside
+# main(): an interrupt while it loads is "nfc: interrupted", not a traceback.
 
 EXIT_OK = 0
 EXIT_ERROR = 2
 EXIT_INCOMPLETE = 3
 EXIT_INTERRUPTED = 130
+EXIT_BROKEN_PIPE = 141  # 128 + SIGPIPE, as a shell reports a process killed by it
 
-# Errors about paths the user gave (a scenario file, an output directory).
-PATH_ERRORS = (FileNotFoundError, PermissionError, FileExistsError, NotADirectoryError,
-               IsADirectoryError)
+# Limits of the arguments (README, "Limits").
+VT_MAX_MPS = 1000.0
+ALT_MAX_M = 20000.0
+PSI_MAX_DEG = 360.0
+WORKERS_MAX = 1024
+REPEAT_MAX = 100
 
 # Unit of a quantity from the suffix of its name (longest suffixes first).
 UNIT_SUFFIXES = (("_radps2", "rad/s^2"), ("_mps2", "m/s^2"), ("_dps", "deg/s"),
@@ -72,11 +77,6 @@ class ArgumentParser(argparse.ArgumentParser):
         self.exit(EXIT_ERROR)
 
 
-def one_line(text: str) -> str:
-    """``text`` with every run of white space, newlines included, as one space."""
-    return " ".join(str(text).split())
-
-
 def unit(name: str) -> str:
     """The unit of the quantity ``name`` from its suffix (``throttle``: 0..1)."""
     if name == "throttle":
@@ -85,32 +85,49 @@ def unit(name: str) -> str:
 
 
 # ----------------------------------------------------------- argument types
-def _number(text: str, unit_text: str, minimum: float, strict: bool) -> float:
-    try:
-        value = float(text)
-    except ValueError:
-        value = math.nan
-    ok = math.isfinite(value) and (value > minimum if strict else value >= minimum)
-    if not ok:
-        bound = f" {'>' if strict else '>='} {minimum:g}" if math.isfinite(minimum) else ""
-        raise argparse.ArgumentTypeError(
-            f"expected a finite number{bound} [{unit_text}], got '{text}'")
-    return value
+def number(unit_text: str, minimum: float = -math.inf, maximum: float = math.inf, *,
+           strict: bool = False) -> Callable[[str], float]:
+    """Argument type: a finite number >= ``minimum`` (> with ``strict``) and <=
+    ``maximum`` in ``unit_text``."""
+    bounds = " and ".join(b for b in (
+        f"{'>' if strict else '>='} {minimum:g}" if math.isfinite(minimum) else "",
+        f"<= {maximum:g}" if math.isfinite(maximum) else "") if b)
+
+    def parse(text: str) -> float:
+        try:
+            value = float(text)
+        except ValueError:
+            value = math.nan
+        if not (math.isfinite(value) and (value > minimum if strict else value >= minimum)
+                and value <= maximum):
+            raise argparse.ArgumentTypeError(
+                f"expected a finite number{' ' + bounds if bounds else ''} [{unit_text}], "
+                f"got '{text}'")
+        return value
+
+    return parse
 
 
-def positive(unit_text: str) -> Callable[[str], float]:
-    """Argument type: a finite number > 0 in ``unit_text``."""
-    return lambda text: _number(text, unit_text, 0.0, strict=True)
+def count(maximum: int) -> Callable[[str], int]:
+    """Argument type: an integer from 1 to ``maximum``."""
+    def parse(text: str) -> int:
+        try:
+            value = int(text)
+        except ValueError:
+            value = 0
+        if not 1 <= value <= maximum:
+            raise argparse.ArgumentTypeError(f"expected an integer from 1 to {maximum}, "
+                                             f"got '{text}'")
+        return value
+
+    return parse
 
 
-def non_negative(unit_text: str) -> Callable[[str], float]:
-    """Argument type: a finite number >= 0 in ``unit_text``."""
-    return lambda text: _number(text, unit_text, 0.0, strict=False)
-
-
-def finite(unit_text: str) -> Callable[[str], float]:
-    """Argument type: any finite number in ``unit_text``."""
-    return lambda text: _number(text, unit_text, -math.inf, strict=False)
+def out_dir(text: str) -> str:
+    """Argument type of ``--out``: not empty (it would be the current directory)."""
+    if not text.strip():
+        raise argparse.ArgumentTypeError("expected a directory, got ''")
+    return text
 
 
 # ------------------------------------------------------------ text output
@@ -136,13 +153,17 @@ def format_trim(trim_dict: dict) -> str:
     ])
 
 
-def _matrix(title: str, M: np.ndarray, rows: Sequence[str], cols: Sequence[str]) -> str:
+def _matrix(title: str, M, rows: Sequence[str], cols: Sequence[str]) -> str:
+    import pandas as pd
+
     text = pd.DataFrame(M, index=list(rows), columns=list(cols)).to_string(
         float_format=lambda v: f"{v:.4g}")
     return f"{title}\n{text}"
 
 
-def _eigenvalues(A: np.ndarray) -> str:
+def _eigenvalues(A) -> str:
+    import numpy as np
+
     lines = ["eigenvalues of A [1/s]  (natural frequency [rad/s], damping ratio)"]
     for z in sorted(np.linalg.eigvals(A), key=lambda z: (z.real, z.imag)):
         wn = abs(z)
@@ -178,6 +199,11 @@ def format_run(summary: dict) -> str:
     return f"{head}\n{_table(rows, '.4g')}"
 
 
+def note(message: str) -> None:
+    """A one-line note on stderr (the command goes on)."""
+    print(f"nfc: note: {one_line(message)}", file=sys.stderr)
+
+
 # ------------------------------------------------------------------ plots
 # Imported only when asked for: matplotlib is needed only to plot.
 def _run_plot(wanted: bool):
@@ -205,10 +231,12 @@ def _add_flight_condition(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--aircraft", required=True, metavar="NAME",
                         help="aircraft profile: a name in aircraft/ (e.g. f16_tp1538) or a "
                              "profile .yaml path")
-    parser.add_argument("--vt-mps", required=True, type=positive("m/s"), metavar="V",
-                        help="true airspeed [m/s], > 0")
-    parser.add_argument("--alt-m", required=True, type=non_negative("m"), metavar="H",
-                        help="altitude above sea level [m], >= 0")
+    parser.add_argument("--vt-mps", required=True, metavar="V",
+                        type=number("m/s", 0.0, VT_MAX_MPS, strict=True),
+                        help=f"true airspeed [m/s], > 0 and <= {VT_MAX_MPS:g}")
+    parser.add_argument("--alt-m", required=True, metavar="H",
+                        type=number("m", 0.0, ALT_MAX_M),
+                        help=f"altitude above sea level [m], 0 to {ALT_MAX_M:g}")
 
 
 def _add_json(parser: argparse.ArgumentParser, what: str) -> None:
@@ -216,18 +244,30 @@ def _add_json(parser: argparse.ArgumentParser, what: str) -> None:
                         help=f"print {what} as one JSON object on stdout (NaN as null)")
 
 
+def _add_out(parser: argparse.ArgumentParser, what: str) -> None:
+    parser.add_argument("--out", required=True, metavar="DIR", type=out_dir,
+                        help=f"output directory: {what}")
+
+
 def _print(as_json: bool, result: dict, text: Callable[[], str]) -> None:
     """Print ``result`` as JSON, or else the readable ``text()``."""
+    from .io.output import json_text
+
     sys.stdout.write(json_text(result) if as_json else text() + "\n")
 
 
 def _trimmed(args: argparse.Namespace, **options):
+    from .plant.sim import Simulation
+    from .plant.trim import trim
+
     sim = Simulation(args.aircraft)
     return sim, trim(sim, args.vt_mps, args.alt_m, **options)
 
 
 def add_trim(commands) -> None:
     """``nfc trim``: trim wings-level, unaccelerated level flight."""
+    from .plant.trim import LATERAL_MODES
+
     p = commands.add_parser(
         "trim", help="trim the aircraft in level flight",
         description="Trim wings-level, unaccelerated level flight at a true airspeed and "
@@ -237,8 +277,9 @@ def add_trim(commands) -> None:
                     "saying why.",
         epilog="example: nfc trim --aircraft f16_tp1538 --vt-mps 152.4 --alt-m 1000 --json")
     _add_flight_condition(p)
-    p.add_argument("--psi-deg", type=finite("deg"), default=0.0, metavar="X",
-                   help="heading [deg] (default 0)")
+    p.add_argument("--psi-deg", type=number("deg", -PSI_MAX_DEG, PSI_MAX_DEG), default=0.0,
+                   metavar="X", help=f"heading [deg], -{PSI_MAX_DEG:g} to {PSI_MAX_DEG:g} "
+                                     "(default 0)")
     p.add_argument("--lateral", choices=LATERAL_MODES, default="beta",
                    help="lateral unknown: beta (wings level, default) or phi (zero sideslip)")
     _add_json(p, "the trim (state, controls, residuals)")
@@ -269,6 +310,8 @@ def add_linearize(commands) -> None:
 
 
 def _linearize(args: argparse.Namespace) -> int:
+    from .plant.linearize import linearize
+
     sim, point = _trimmed(args)
     model = linearize(sim, point, throttle=args.throttle)
     trim_dict = point.to_dict()
@@ -279,19 +322,21 @@ def _linearize(args: argparse.Namespace) -> int:
 
 def add_run(commands) -> None:
     """``nfc run``: fly one scenario and write its outputs."""
+    from .control.settings import CONTROLLERS
+
     p = commands.add_parser(
         "run", help="fly a scenario and write its time series and summary",
         description="Trim at the scenario's initial condition and fly it, open loop (surface "
                     "offsets; --controller none) or closed loop with a controller designed at "
                     "the default design point.  Writes DIR/timeseries.csv (one row per frame) "
-                    "and DIR/summary.json, with --plots also DIR/timeseries.png.  A run that "
+                    "and DIR/summary.json, with --plots also DIR/timeseries.png, as one set: "
+                    "DIR is replaced whole, and refused if it holds other files.  A run that "
                     "leaves the range of the aerodynamic data is still written; it exits with "
                     "code 3 and prints the stop reason on stderr.",
-        epilog="example: nfc run scenarios/doublet.yaml --out results/doublet --plots")
+        epilog="example: nfc run scenarios/doublet.yaml --out out/doublet --plots")
     p.add_argument("scenario", metavar="SCENARIO",
                    help="scenario file, or the name of a shipped scenario (see 'nfc list')")
-    p.add_argument("--out", required=True, metavar="DIR",
-                   help="output directory (created if missing; its files are replaced)")
+    _add_out(p, "created if missing, its outputs replaced whole")
     p.add_argument("--controller", choices=CONTROLLERS, default="none",
                    help="none: open loop (default); p: the proportional controller; rbf: with "
                         "the fixed RBF network; grbf: with the growing RBF network")
@@ -299,19 +344,39 @@ def add_run(commands) -> None:
     p.set_defaults(handler=_run)
 
 
+def _flight_notes(scenario, controller: str) -> None:
+    """Say what of the scenario the chosen controller does not fly."""
+    if controller == "none" and scenario.commands:
+        note(f"{scenario.where('commands')}: {scenario.name} has commands but flies open "
+             "loop; pass --controller p|rbf|grbf")
+    if controller != "none" and scenario.surfaces:
+        note(f"{scenario.where('surfaces')}: the surface offsets of {scenario.name} are "
+             f"ignored: the {controller} controller flies the surfaces")
+
+
 def _run(args: argparse.Namespace) -> int:
+    from .campaign.runner import run_scenario, scenario_simulation
+    from .config.scenario import load_scenario
+    from .control.factory import design_for, make_controller
+    from .control.settings import settings_with
+    from .io.output import RUN_LAYOUT, OutputDirectory, run_files, write_run
+    from .resources import scenario_path
+
     scenario = load_scenario(scenario_path(args.scenario))
     sim = scenario_simulation(scenario)  # an unknown aircraft fails here, before any design
     controller, settings = None, None
     if args.controller != "none":
         settings = settings_with(scenario.controller)
         controller = make_controller(args.controller, design_for(sim, settings.design), settings)
-    try:
-        result = run_scenario(scenario, controller)
-    except TrimError as exc:  # the only trim of run_scenario: the initial condition
-        raise TrimError(f"{scenario.where('initial')}: {exc}") from exc
-    summary = write_run(result, args.out, plot=_run_plot(args.plots),
-                        settings=settings.to_dict() if settings else None)
+    _flight_notes(scenario, args.controller)
+    with OutputDirectory(args.out, RUN_LAYOUT) as out:
+        try:
+            result = run_scenario(scenario, controller)
+        except TrimError as exc:  # the only trim of run_scenario: the initial condition
+            raise TrimError(f"{scenario.where('initial')}: {exc}") from exc
+        with out.replace() as stage:
+            summary = write_run(result, stage, plot=_run_plot(args.plots),
+                                settings=settings.to_dict() if settings else None)
     for path in run_files(args.out, plots=args.plots):
         print(f"wrote {path}")
     print(format_run(summary))
@@ -333,9 +398,10 @@ def add_reproduce(commands) -> None:
                     "with the fixed 15-unit RBFN (rbf) and with the growing, fully tuned RBFN "
                     "(grbf) -- and write DIR/<run>/timeseries.csv and summary.json, "
                     "DIR/summary.json (keyed by run), DIR/design.json, DIR/report.md and the "
-                    "paper's figures.",
+                    "paper's figures, as one set: DIR is replaced whole, and refused if it "
+                    "holds other files.",
         epilog="example: nfc reproduce --out results")
-    p.add_argument("--out", required=True, metavar="DIR", help="output directory")
+    _add_out(p, "created if missing, its outputs replaced whole")
     p.add_argument("--scenario", default=DEFAULT_MANEUVER, metavar="SCENARIO",
                    help="the maneuver: a file or a shipped scenario name (default: "
                         f"{DEFAULT_MANEUVER})")
@@ -344,14 +410,20 @@ def add_reproduce(commands) -> None:
 
 
 def _reproduce(args: argparse.Namespace) -> int:
-    from .campaign.reproduce import RUN_TITLES, run_all, targets, write_reproduction
+    from .campaign.reproduce import (REPRODUCTION_LAYOUT, RUN_TITLES, run_all, targets,
+                                     write_reproduction)
+    from .config.scenario import load_scenario
+    from .io.output import OutputDirectory
+    from .resources import scenario_path
 
     scenario = load_scenario(scenario_path(args.scenario))
-    rep = run_all(scenario, progress=lambda key: print(f"flying {RUN_TITLES[key]} ...",
-                                                       flush=True))
     plots = not args.no_plots
-    summaries = write_reproduction(rep, args.out, plot_run=_run_plot(plots),
-                                   plot_figures=_paper_figures() if plots else None)
+    with OutputDirectory(args.out, REPRODUCTION_LAYOUT) as out:
+        rep = run_all(scenario, progress=lambda key: print(f"flying {RUN_TITLES[key]} ...",
+                                                           flush=True))
+        with out.replace() as stage:
+            summaries = write_reproduction(rep, stage, plot_run=_run_plot(plots),
+                                           plot_figures=_paper_figures() if plots else None)
     print(f"wrote {Path(args.out) / 'report.md'} and the runs under {args.out}/")
     for target, measured, met in targets(summaries):
         print(f"  [{'met ' if met else 'MISS'}] {target}: {measured}")
@@ -368,16 +440,17 @@ def add_bench(commands) -> None:
     p.add_argument("--scenario", default=DEFAULT_MANEUVER, metavar="SCENARIO",
                    help="the maneuver: a file or a shipped scenario name (default: "
                         f"{DEFAULT_MANEUVER})")
-    p.add_argument("--repeat", type=int, default=3, help="repetitions, the best is kept")
+    p.add_argument("--repeat", type=count(REPEAT_MAX), default=3, metavar="N",
+                   help=f"repetitions, the best is kept (1 to {REPEAT_MAX}, default 3)")
     _add_json(p, "the timings")
     p.set_defaults(handler=_bench)
 
 
 def _bench(args: argparse.Namespace) -> int:
     from .campaign.bench import run_bench
+    from .config.scenario import load_scenario
+    from .resources import scenario_path
 
-    if args.repeat < 1:
-        raise ConfigError(f"--repeat must be >= 1, got {args.repeat}")
     result = run_bench(load_scenario(scenario_path(args.scenario)), repeat=args.repeat)
     _print(args.json, result, lambda: "\n".join(
         f"  {k:<26} {v:.6g}" if isinstance(v, float) else f"  {k:<26} {v}"
@@ -394,21 +467,22 @@ def add_sweep(commands) -> None:
                     "on local worker processes or on a Dask cluster, after checking every run's "
                     "scenario, faults and controller.  Each finished run is written at once as "
                     "DIR/runs/<run_id>.json: a re-run with the same DIR flies only the runs "
-                    "missing there.  Writes DIR/results.parquet and DIR/results.csv (one row per "
-                    "run: parameters, status, success, summary metrics) and, unless --no-plots, "
-                    "DIR/metrics.png and DIR/success_map.png, then prints per controller the "
-                    "runs, successes and median metrics.  Runs that fail or stop early are rows "
-                    "of the table (status error or incomplete), not errors of the command.",
+                    "missing there (or unreadable).  Writes DIR/results.parquet and "
+                    "DIR/results.csv (one row per run: parameters, status, success, summary "
+                    "metrics) and, unless --no-plots, DIR/metrics.png and DIR/success_map.png, "
+                    "as one set, then prints per controller the runs, successes and median "
+                    "metrics.  Runs that fail or stop early are rows of the table (status error "
+                    "or incomplete), not errors of the command.",
         epilog="example: nfc sweep scenarios/sweeps/elevator_effectiveness.yaml "
-               "--out results/sweeps/elevator_effectiveness")
+               "--out out/sweeps/elevator_effectiveness")
     p.add_argument("sweep", metavar="SWEEP",
                    help="sweep file (see nfc/config/sweepfile.py), or a shipped one by name, "
                         "e.g. sweeps/delta_b")
-    p.add_argument("--out", required=True, metavar="DIR",
-                   help="output directory (created if missing; one sweep per directory)")
+    _add_out(p, "created if missing; one sweep per directory")
     where = p.add_mutually_exclusive_group()
-    where.add_argument("--workers", type=int, metavar="N",
-                       help="local worker processes (default: the number of CPUs)")
+    where.add_argument("--workers", type=count(WORKERS_MAX), metavar="N",
+                       help=f"local worker processes, 1 to {WORKERS_MAX} (default: the number "
+                            "of CPUs; never more than the runs to fly)")
     where.add_argument("--scheduler", metavar="ADDRESS",
                        help="fly on the Dask distributed cluster whose scheduler is at ADDRESS "
                             "(e.g. tcp://10.0.0.5:8786) instead of local processes")
@@ -420,12 +494,13 @@ def add_sweep(commands) -> None:
 def _sweep(args: argparse.Namespace) -> int:
     from .campaign.sweep import format_summary, prepare, run_sweep
     from .config.sweepfile import load_sweep
+    from .resources import scenario_path
 
-    if args.workers is not None and args.workers < 1:
-        raise ConfigError(f"--workers must be >= 1, got {args.workers}")
     plan = prepare(load_sweep(scenario_path(args.sweep)))
     outcome = run_sweep(plan, args.out, workers=args.workers, scheduler=args.scheduler,
                         plot=None if args.no_plots else _sweep_plot(), quiet=args.quiet)
+    for path in outcome.unreadable:
+        note(f"{path} was not a readable run record; its run was flown again")
     for path in outcome.files:
         print(f"wrote {path}")
     print(f"{plan.sweep.name}: {len(plan.runs)} runs ({outcome.flown} flown now, "
@@ -446,7 +521,7 @@ def add_list(commands) -> None:
 
 
 def _list(args: argparse.Namespace) -> int:
-    from .resources import AIRCRAFT_ROOT, SCENARIO_ROOT
+    from .resources import AIRCRAFT_ROOT, SCENARIO_ROOT, shipped_aircraft, shipped_scenarios
 
     result = {"aircraft": shipped_aircraft(), "scenarios": shipped_scenarios()}
     _print(args.json, result, lambda: "\n".join(
@@ -473,21 +548,58 @@ def build_parser() -> ArgumentParser:
     return parser
 
 
-def main(argv: Sequence[str] | None = None) -> int:
-    """Run the ``nfc`` command line on ``argv`` (default ``sys.argv[1:]``); the exit code."""
+#: Signals that stop a command as Ctrl-C does (its workers too).
+STOP_SIGNALS = (signal.SIGTERM, signal.SIGHUP)
+
+
+def _interrupt(signum, frame):
+    raise KeyboardInterrupt
+
+
+@contextlib.contextmanager
+def _stop_signals_interrupt() -> Iterator[None]:
+    """While the block runs, :data:`STOP_SIGNALS` raise KeyboardInterrupt as Ctrl-C does
+    (handlers can be set only in the main thread; elsewhere nothing changes)."""
     try:
-        try:
-            args = build_parser().parse_args(argv)
-        except SystemExit as exc:  # --help (0) and usage errors (2, already printed)
-            return exc.code if isinstance(exc.code, int) else EXIT_ERROR
-        return args.handler(args)
+        previous = {signum: signal.signal(signum, _interrupt) for signum in STOP_SIGNALS}
+    except ValueError:  # not the main thread
+        previous = {}
+    try:
+        yield
+    finally:
+        for signum, handler in previous.items():
+            signal.signal(signum, handler)
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Run the ``nfc`` command line on ``argv`` (default ``sys.argv[1:]``); the exit code.
+
+    SIGTERM and SIGHUP interrupt it as Ctrl-C does."""
+    try:
+        with _stop_signals_interrupt():
+            try:
+                args = build_parser().parse_args(argv)
+            except SystemExit as exc:  # --help (0) and usage errors (2, already printed)
+                return exc.code if isinstance(exc.code, int) else EXIT_ERROR
+            return args.handler(args)
     except NfcError as exc:
         return _fail(str(exc))
-    except PATH_ERRORS as exc:
-        return _fail(f"{exc.strerror}: {exc.filename}" if exc.filename else str(exc))
+    except BrokenPipeError:  # stdout closed early (nfc ... | head): stop quietly
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return EXIT_BROKEN_PIPE
+    except OSError as exc:  # a path the user gave, a full disk, a read-only file system, ...
+        return _fail(_os_error(exc))
     except KeyboardInterrupt:
         print("nfc: interrupted", file=sys.stderr)
         return EXIT_INTERRUPTED
+
+
+def _os_error(exc: OSError) -> str:
+    """``strerror: filename`` (and the second file of a rename) of ``exc``."""
+    if not exc.strerror:
+        return str(exc)
+    files = [os.fsdecode(f) for f in (exc.filename, exc.filename2) if f is not None]
+    return f"{exc.strerror}: {' -> '.join(files)}" if files else exc.strerror
 
 
 def _fail(message: str) -> int:

@@ -6,6 +6,12 @@ of an :class:`NfcError` as one line and exits non-zero.
 """
 
 
+def one_line(text) -> str:
+    """``str(text)`` with every run of white space, newlines included, as one space:
+    how the command line prints a message."""
+    return " ".join(str(text).split())
+
+
 class NfcError(Exception):
     """Base class of all errors raised on purpose by nfc."""
 
@@ -43,3 +49,13 @@ class DesignError(NfcError, RuntimeError):
 
 class HyperParameterError(ConfigError):
     """A network or controller hyper-parameter is invalid."""
+
+
+class OutputError(NfcError, OSError):
+    """An output directory cannot be used: it is in use by another nfc process, holds
+    files nfc did not write, or is no place for outputs (the current directory, ``''``)."""
+
+
+class WorkerError(NfcError, RuntimeError):
+    """Workers of a sweep were lost (a process killed, a cluster gone); the runs
+    finished before are kept."""

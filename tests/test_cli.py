@@ -132,7 +132,7 @@ def test_keyboard_interrupt_exits_130(nfc, monkeypatch):
     def interrupted(*args, **kwargs):
         raise KeyboardInterrupt
 
-    monkeypatch.setattr("nfc.cli.trim", interrupted)
+    monkeypatch.setattr("nfc.plant.trim.trim", interrupted)
     code, out, err = nfc("trim", *F16, "--vt-mps", 70, "--alt-m", 1000)
     assert code == 130
     assert out == "" and err.count("\n") == 1 and "interrupted" in err

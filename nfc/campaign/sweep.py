@@ -27,10 +27,21 @@ every run.  :func:`run_sweep` flies the runs that ``DIR`` does not hold yet:
   (:func:`run_digest`), so a re-run with the same ``DIR`` flies only the runs
   without a file, and a changed sweep or base scenario does not reuse stale
   results (the table holds only the current runs; files of others stay in
-  ``runs/``);
+  ``runs/``).  A file that is not a readable row of its run (not UTF-8 JSON,
+  another run's row: damaged by something other than nfc, which writes each
+  whole) counts as not flown: the run is flown again and the file replaced
+  (:attr:`Outcome.unreadable` lists them);
 * ``DIR/sweep.json`` records the sweep's name, file, contents and their
   SHA-256; a ``DIR`` that holds another sweep (by name) is refused;
-* a progress bar on stderr (tqdm), unless ``quiet`` or stderr is not a terminal.
+* ``DIR`` is held by this process for the whole sweep
+  (:class:`~nfc.io.output.OutputDirectory`): a second nfc process is refused;
+* a progress bar on stderr (tqdm), unless ``quiet`` or stderr is not a terminal;
+* local workers are never more than the runs to fly; they ignore Ctrl-C from
+  birth (this process stops the sweep), die with this process (Linux
+  ``PR_SET_PDEATHSIG``) and are terminated when the sweep is interrupted.  A
+  worker that dies (killed, out of memory) stops the sweep with
+  :class:`~nfc.errors.WorkerError` naming the runs lost; the finished ones
+  stay in ``runs/``, so the same command resumes.
 
 The results, ``DIR/results.parquet`` and ``DIR/results.csv``, have one row per
 run in the order above: ``sample``, ``controller``, one column per parameter
@@ -41,12 +52,17 @@ failed run leaves the summary columns empty.  The table is built from the run fi
 the same however the runs were spread over workers, and whether they were
 flown now or before, except for ``wall_time_s``, the one measured column.
 With ``plots``, :mod:`nfc.plots.sweepplots` draws ``DIR/metrics.png`` and, when
-two or more parameters are swept, ``DIR/success_map.png``.
+two or more parameters are swept, ``DIR/success_map.png``.  The table and the
+plots are one set: written into a staging copy of ``DIR`` (``sweep.json`` and
+``runs/`` hard-linked in) that replaces ``DIR`` atomically, so an interrupted
+sweep leaves the previous set or the new one, never a mix.
 """
 from __future__ import annotations
 
 import concurrent.futures
 import contextlib
+import ctypes
+import ctypes.util
 import dataclasses
 import enum
 import hashlib
@@ -64,10 +80,10 @@ from tqdm import tqdm
 
 from ..control.controller import NeuroFlightController
 from ..control.design import ProportionalDesign
-from ..errors import ConfigError, NfcError
+from ..errors import ConfigError, NfcError, WorkerError, one_line
 from ..control.factory import design_for, make_controller
 from ..control.settings import DesignSettings, settings_with
-from ..io.output import write_bytes, write_csv, write_json
+from ..io.output import Layout, OutputDirectory, json_text, write_bytes, write_csv, write_json
 from ..plant.faults import FaultSchedule
 from .runner import run_scenario, scenario_simulation
 from ..config.sweepfile import Sample, Sweep
@@ -81,6 +97,11 @@ SUCCESS_MAP_PNG = "success_map.png"
 #: Metrics of the printed summary and of ``metrics.png``.
 KEY_METRICS = ("beta_max_abs_deg", "alpha_rms_err_deg", "mu_dot_rms_err_dps")
 _SURFACE_COUNT = 3  # network outputs: elevator, aileron, rudder
+#: What a sweep writes into its directory (anything else there is refused).
+SWEEP_LAYOUT = Layout(frozenset({SWEEP_JSON, RESULTS_PARQUET, RESULTS_CSV, METRICS_PNG,
+                                 SUCCESS_MAP_PNG}),
+                      {RUNS_DIR: Layout(patterns=("*.json",))})
+_PR_SET_PDEATHSIG = 1
 
 
 @dataclasses.dataclass(frozen=True)
@@ -113,6 +134,7 @@ class Outcome:
     flown: int
     reused: int
     files: tuple[Path, ...]
+    unreadable: tuple[Path, ...] = ()
 
 
 def _canonical(obj):
@@ -200,7 +222,7 @@ def fly(run: Run, design: ProportionalDesign) -> dict:
         result = run_scenario(scenario, make_controller(run.controller, design, settings))
     except Exception as exc:  # a failed run is a result of the sweep, not its end
         return {**row, "status": "error",
-                "error": " ".join(f"{type(exc).__name__}: {exc}".split())}
+                "error": one_line(f"{type(exc).__name__}: {exc}")}
     summary = {key: value for key, value in result.summary().items()
                if key not in row and not isinstance(value, (Mapping, list, tuple))}
     return {**row, "status": "ok" if result.complete else "incomplete",
@@ -235,59 +257,137 @@ def _row_path(out: Path, run: Run) -> Path:
     return out / RUNS_DIR / f"{run.run_id}.json"
 
 
-def _claim(out: Path, sweep: Sweep) -> None:
-    """Make ``out`` the directory of ``sweep`` (refusing one of another sweep) and record it."""
+def _stored_row(path: Path, run: Run) -> dict | None:
+    """The row of ``run`` in ``path``; None if ``path`` is not a readable row of it."""
+    try:
+        row = json.loads(path.read_bytes().decode("utf-8"))
+    except ValueError:  # not UTF-8, not JSON
+        return None
+    ok = (isinstance(row, dict) and row.get("sample") == run.sample.index
+          and row.get("controller") == run.controller and "status" in row)
+    return row if ok else None
+
+
+def _check_claim(out: Path, sweep: Sweep) -> None:
+    """Refuse ``out`` if it holds another sweep."""
     record = out / SWEEP_JSON
     if record.is_file():
         try:
             name = json.loads(record.read_text(encoding="utf-8"))["name"]
         except (ValueError, KeyError, TypeError) as exc:
-            raise ConfigError(f"{record}: not a sweep record ({exc}); use another "
-                              "output directory") from exc
+            raise ConfigError(f"{record}: not a sweep record ({exc}); use another output "
+                              "directory") from exc
         if name != sweep.name:
             raise ConfigError(f"{record}: {out} holds the results of sweep {name!r}, not of "
                               f"{sweep.name!r} ({sweep.where('name')}); use another output "
                               "directory")
+
+
+def _claim(out: Path, sweep: Sweep) -> None:
+    """Make ``out`` the directory of ``sweep`` (checked by :func:`_check_claim`): record it."""
     (out / RUNS_DIR).mkdir(parents=True, exist_ok=True)
-    write_json(record, {"name": sweep.name, "source": sweep.source,
+    write_json(out / SWEEP_JSON, {"name": sweep.name, "source": sweep.source,
                         "sha256": hashlib.sha256(sweep.text.encode("utf-8")).hexdigest(),
                         "text": sweep.text})
 
 
+def _worker_start(parent_pid: int) -> None:
+    """Initializer of a local worker: ignore Ctrl-C (it reaches the whole process
+    group; the parent stops the sweep) and die with the parent (Linux)."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    with contextlib.suppress(AttributeError, OSError):  # prctl is Linux's
+        libc = ctypes.CDLL(ctypes.util.find_library("c"), use_errno=True)
+        libc.prctl(_PR_SET_PDEATHSIG, signal.SIGTERM)
+    if os.getppid() != parent_pid:  # the parent died before prctl
+        os._exit(1)
+
+
 @contextlib.contextmanager
-def _executor(workers: int | None, scheduler: str | None) -> Iterator[concurrent.futures.Executor]:
-    """Local worker processes, or the Dask cluster at ``scheduler``."""
+def _born_ignoring_sigint() -> Iterator[None]:
+    """Processes started in the block ignore SIGINT from their start (an ignored
+    signal stays ignored across exec, and Python then installs no handler), so a
+    Ctrl-C while they load prints no traceback of theirs.  A Ctrl-C within the
+    block itself is lost; the block only starts processes."""
+    try:
+        previous = signal.signal(signal.SIGINT, signal.SIG_IGN)
+    except ValueError:  # not the main thread: no Ctrl-C handling to keep
+        yield
+        return
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGINT, previous)
+
+
+def _terminate(pool: concurrent.futures.ProcessPoolExecutor) -> None:
+    """Terminate the pool's worker processes (the pool has no public way to)."""
+    for process in list((pool._processes or {}).values()):
+        with contextlib.suppress(OSError):
+            process.terminate()
+
+
+@contextlib.contextmanager
+def _executor(workers: int, scheduler: str | None) -> Iterator[concurrent.futures.Executor]:
+    """``workers`` local worker processes, or the Dask cluster at ``scheduler``."""
     if scheduler is None:
         # spawn: workers start clean, with no copy of this process's JSBSim or threads.
-        # They ignore Ctrl-C, which reaches them too: this process stops the sweep.
-        with concurrent.futures.ProcessPoolExecutor(
-                workers or os.cpu_count(), mp_context=multiprocessing.get_context("spawn"),
-                initializer=signal.signal, initargs=(signal.SIGINT, signal.SIG_IGN)) as pool:
+        pool = concurrent.futures.ProcessPoolExecutor(
+            workers, mp_context=multiprocessing.get_context("spawn"),
+            initializer=_worker_start, initargs=(os.getpid(),))
+        try:
             yield pool
+        except BaseException:  # interrupted or broken: stop the workers now
+            _terminate(pool)
+            raise
+        finally:
+            pool.shutdown(wait=True, cancel_futures=True)
         return
     from distributed import Client  # only a cluster needs it
 
     try:
         client = Client(scheduler)
-    except OSError as exc:
-        raise ConfigError(f"cannot connect to the Dask scheduler at {scheduler}: {exc}") from exc
+    except (OSError, ValueError, TypeError) as exc:
+        raise ConfigError(f"cannot connect to the Dask scheduler at {scheduler!r}: "
+                          f"{type(exc).__name__}: {exc}") from exc
     with client:
         yield client.get_executor(pure=False)
 
 
-def _fly_all(plan: Plan, todo: Sequence[Run], out: Path, workers: int | None,
-             scheduler: str | None, quiet: bool) -> None:
+def _fly_all(plan: Plan, todo: Sequence[Run], out: Path, pool: concurrent.futures.Executor,
+             quiet: bool) -> dict[str, dict]:
+    """Fly ``todo`` on ``pool``, writing each row as it comes: the rows by run id (as
+    read back)."""
+    rows: dict[str, dict] = {}
     bar = tqdm(total=len(plan.runs), initial=len(plan.runs) - len(todo), unit="run",
                desc=plan.sweep.name, file=sys.stderr, disable=quiet or not sys.stderr.isatty())
-    with bar, _executor(workers, scheduler) as pool:
-        futures = {pool.submit(fly, run, plan.design(run)): run for run in todo}
+    with bar:
+        with _born_ignoring_sigint():
+            futures = {pool.submit(fly, run, plan.design(run)): run for run in todo}
         try:
             for future in concurrent.futures.as_completed(futures):
-                write_json(_row_path(out, futures[future]), future.result())
+                run = futures[future]
+                try:
+                    row = future.result()
+                except Exception as exc:  # fly() returns a run's failure: this is the workers'
+                    raise _lost(exc, plan, todo, rows, out) from exc
+                write_json(_row_path(out, run), row)
+                rows[run.run_id] = json.loads(json_text(row))
                 bar.update()
         finally:  # interrupted: the runs not flown are left to a re-run
             for future in futures:
                 future.cancel()
+    return rows
+
+
+def _lost(exc: Exception, plan: Plan, todo: Sequence[Run], rows: Mapping[str, dict],
+          out: Path) -> WorkerError:
+    """The error of workers lost while flying ``todo``, ``rows`` finished."""
+    lost = [run.run_id for run in todo if run.run_id not in rows]
+    return WorkerError(
+        f"{type(exc).__name__}: {one_line(exc)}: {len(lost)} of {len(todo)} runs lost "
+        f"({', '.join(lost[:3])}{', ...' if len(lost) > 3 else ''}); the "
+        f"{len(plan.runs) - len(lost)} finished runs are in {out / RUNS_DIR}: run the same "
+        "command again to resume")
 
 
 #: Renders a sweep's plots: (results table, key metrics, swept parameter paths,
@@ -296,9 +396,9 @@ SweepPlot = Callable[..., dict[str, bytes]]
 
 
 def _write_results(table: pd.DataFrame, sweep: Sweep, out: Path, plot: SweepPlot | None
-                   ) -> tuple[Path, ...]:
+                   ) -> tuple[str, ...]:
     """Write the table, and ``plot``'s plots (rendered first: a failing plot
-    writes nothing); the paths written."""
+    writes nothing), into ``out``; the names written."""
     pngs = plot(table, KEY_METRICS, [p.path for p in sweep.parameters],
                 sweep.success) if plot else {}
     parquet = io.BytesIO()
@@ -307,7 +407,7 @@ def _write_results(table: pd.DataFrame, sweep: Sweep, out: Path, plot: SweepPlot
     write_csv(out / RESULTS_CSV, table)
     for name, png in pngs.items():
         write_bytes(out / name, png)
-    return (out / RESULTS_PARQUET, out / RESULTS_CSV) + tuple(out / name for name in pngs)
+    return (RESULTS_PARQUET, RESULTS_CSV, *pngs)
 
 
 def run_sweep(plan: Plan, out_dir: str | os.PathLike[str], *, workers: int | None = None,
@@ -315,12 +415,27 @@ def run_sweep(plan: Plan, out_dir: str | os.PathLike[str], *, workers: int | Non
               quiet: bool = False) -> Outcome:
     """Fly the runs of ``plan`` not yet in ``out_dir`` and write the results (module
     docstring); ``workers`` local processes, or the Dask cluster at ``scheduler``."""
-    out = Path(out_dir)
-    _claim(out, plan.sweep)
-    todo = [run for run in plan.runs if not _row_path(out, run).is_file()]
-    if todo:
-        _fly_all(plan, todo, out, workers, scheduler, quiet)
-    rows = [json.loads(_row_path(out, run).read_text(encoding="utf-8")) for run in plan.runs]
-    table = results_table(rows, plan.sweep.success)
-    files = _write_results(table, plan.sweep, out, plot)
-    return Outcome(table, len(todo), len(plan.runs) - len(todo), files)
+    with OutputDirectory(out_dir, SWEEP_LAYOUT) as held:
+        out = held.path
+        _check_claim(out, plan.sweep)
+        rows, unreadable = {}, []
+        for run in plan.runs:
+            path = _row_path(out, run)
+            if path.is_file():
+                row = _stored_row(path, run)
+                if row is None:
+                    unreadable.append(Path(out_dir) / RUNS_DIR / path.name)
+                else:
+                    rows[run.run_id] = row
+        todo = [run for run in plan.runs if run.run_id not in rows]
+        # The workers or the cluster first: a scheduler that cannot be reached claims nothing.
+        with (_executor(min(workers or os.cpu_count() or 1, len(todo)), scheduler) if todo
+              else contextlib.nullcontext()) as pool:
+            _claim(out, plan.sweep)
+            if todo:
+                rows.update(_fly_all(plan, todo, out, pool, quiet))
+        table = results_table([rows[run.run_id] for run in plan.runs], plan.sweep.success)
+        with held.replace(keep=(SWEEP_JSON, RUNS_DIR)) as stage:
+            names = _write_results(table, plan.sweep, stage, plot)
+    return Outcome(table, len(todo), len(plan.runs) - len(todo),
+                   tuple(Path(out_dir) / name for name in names), tuple(unreadable))

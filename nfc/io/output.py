@@ -16,18 +16,61 @@ Implemented here:
 * :func:`json_text`, the JSON text :func:`write_json` writes (also used for
   JSON on stdout);
 * :func:`write_run`, the files of one run (:func:`run_files`): ``timeseries.csv``,
-  ``summary.json`` and, on request, the plot ``timeseries.png``.
+  ``summary.json`` and, on request, the plot ``timeseries.png``;
+* :class:`OutputDirectory`, an output directory held by one process at a time
+  whose outputs are replaced whole, as a set (below).
+
+Output directories
+------------------
+Each file is atomic, a directory of them is not: an interrupted rerun could
+leave a new CSV beside an old summary.  :class:`OutputDirectory` makes a
+directory's outputs one set:
+
+* **exclusive**: entering takes an exclusive, non-blocking :func:`fcntl.flock`
+  on ``DIR/.nfc.lock`` (created with ``DIR`` and its parents when missing; it
+  holds the holder's pid) for as long as the ``with`` block runs, and removes
+  the file when it ends.  A second process is refused with
+  :class:`~nfc.errors.OutputError` ``DIR is in use by another nfc process (pid
+  N)``.  The lock dies with its process: the file a killed nfc leaves locks
+  nothing;
+* **whole**: :meth:`OutputDirectory.replace` yields an empty staging directory,
+  the sibling ``.DIR.nfc-new-XXXXXXXX``, to write the new set into (optionally
+  with entries of ``DIR`` to keep, hard-linked in); when the block ends
+  without an exception the staging directory and ``DIR`` are exchanged
+  atomically (Linux ``renameat2(RENAME_EXCHANGE)``; elsewhere three renames,
+  with a moment in which ``DIR`` is missing) and the old set is removed.  A
+  failure or an interrupt before the exchange leaves ``DIR`` as it was.
+  Leftovers of a killed process (``.DIR.nfc-new-*``) are removed by the next
+  holder of ``DIR``;
+* **ours only**: ``DIR`` is replaced only while everything in it is something
+  nfc writes there (its :class:`Layout`: the set's files, the lock, temporary
+  files of the writers); a directory that holds anything else -- a user's
+  file, another kind of nfc output -- is refused, never deleted.  So is an
+  output directory that is empty text, the current directory or one of its
+  parents (the working directory would be swapped away), or whose name is
+  longer than :data:`MAX_NAME_BYTES` (the staging sibling needs the rest of
+  the file system's 255).
 """
 from __future__ import annotations
 
+import contextlib
+import ctypes
+import ctypes.util
+import dataclasses
+import errno
+import fcntl
+import fnmatch
 import json
 import math
 import os
+import shutil
 import uuid
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Iterator, Mapping, Sequence
 from pathlib import Path
 
 import numpy as np
+
+from ..errors import OutputError
 
 #: Renders a run's plot: (time histories frame, summary, position limits) -> PNG bytes.
 RunPlot = Callable[..., bytes]
@@ -50,6 +93,11 @@ def write_bytes(path: str | os.PathLike[str], data: bytes) -> None:
             handle.flush()
             os.fsync(handle.fileno())  # the rename must not overtake the data
         os.replace(temp, path)
+    except OSError as exc:
+        temp.unlink(missing_ok=True)
+        if exc.filename is None:  # a failed write (a full disk) names no file: name it
+            raise OSError(exc.errno, exc.strerror, os.fspath(path)) from exc
+        raise
     except BaseException:
         temp.unlink(missing_ok=True)
         raise
@@ -124,3 +172,207 @@ def write_run(result, out_dir: str | os.PathLike[str], *, plot: RunPlot | None =
     if png is not None:
         write_bytes(paths[2], png)
     return summary
+
+
+# ------------------------------------------------------------ directories
+LOCK_FILE = ".nfc.lock"
+#: Longest name (last path component, UTF-8 bytes) of an output directory: the
+#: staging sibling ``.NAME.nfc-new-XXXXXXXX`` must fit the usual 255.
+MAX_NAME_BYTES = 200
+_STAGE_TAG = ".nfc-new-"
+# Temporary files of write_bytes, left only by a killed process.
+_TEMP_PATTERN = ".*.tmp"
+_AT_FDCWD = -100
+_RENAME_EXCHANGE = 2
+
+
+@dataclasses.dataclass(frozen=True)
+class Layout:
+    """What nfc writes into a kind of output directory: ``files`` by name,
+    subdirectories by name with their own layout, and files matching
+    ``patterns`` (:mod:`fnmatch`).  The lock and the writers' temporary
+    files belong to every layout."""
+
+    files: frozenset[str] = frozenset()
+    dirs: Mapping[str, Layout] = dataclasses.field(default_factory=dict)
+    patterns: tuple[str, ...] = ()
+
+    def foreign(self, path: Path) -> list[str]:
+        """The entries under ``path`` (relative paths, sorted) that are not of this layout."""
+        out = []
+        with os.scandir(path) as entries:
+            for entry in entries:
+                if entry.is_dir(follow_symlinks=False) and entry.name in self.dirs:
+                    out += [f"{entry.name}/{name}"
+                            for name in self.dirs[entry.name].foreign(Path(entry.path))]
+                elif not (entry.is_file(follow_symlinks=False) and self._owns(entry.name)):
+                    out.append(entry.name)
+        return sorted(out)
+
+    def _owns(self, name: str) -> bool:
+        return (name in self.files or name == LOCK_FILE
+                or any(fnmatch.fnmatchcase(name, p) for p in (*self.patterns, _TEMP_PATTERN)))
+
+
+#: The files of one run (:func:`write_run`).
+RUN_LAYOUT = Layout(frozenset({TIMESERIES_CSV, SUMMARY_JSON, PLOT_PNG}))
+
+
+class OutputDirectory:
+    """An output directory held exclusively, whose outputs are replaced whole
+    (module docstring): ``with OutputDirectory(path, layout) as out:`` ...
+    ``with out.replace() as stage:`` write the new set into ``stage``.
+
+    :attr:`path` is the directory, symbolic links resolved.
+    """
+
+    def __init__(self, path: str | os.PathLike[str], layout: Layout):
+        self.given = os.fspath(path)
+        self.layout = layout
+        self.path = _resolve(self.given)
+        self._fd: int | None = None
+        self._created = False
+
+    def __enter__(self) -> OutputDirectory:
+        self._created = not self.path.exists()
+        self.path.mkdir(parents=True, exist_ok=True)
+        try:
+            self._fd = _lock(self.path / LOCK_FILE, self.given)
+            foreign = self.layout.foreign(self.path)
+            if foreign:
+                shown = ", ".join(foreign[:5]) + (", ..." if len(foreign) > 5 else "")
+                raise OutputError(f"{self.given} holds files nfc does not write there "
+                                  f"({shown}); nfc replaces its output directory whole: give "
+                                  "another --out, or move them")
+            for leftover in self.path.parent.glob(f".{_glob_escape(self.path.name)}{_STAGE_TAG}*"):
+                shutil.rmtree(leftover, ignore_errors=True)
+        except BaseException:
+            self.__exit__(None, None, None)
+            raise
+        return self
+
+    def __exit__(self, *exc_info) -> None:
+        if self._fd is None:
+            return
+        with contextlib.suppress(OSError):  # a contender that opened it retries (_lock)
+            lock = self.path / LOCK_FILE
+            if os.stat(lock).st_ino == os.fstat(self._fd).st_ino:
+                lock.unlink()
+            if self._created:
+                self.path.rmdir()  # only if nothing was written: rmdir refuses otherwise
+        os.close(self._fd)
+        self._fd = None
+
+    @contextlib.contextmanager
+    def replace(self, keep: Sequence[str] = ()) -> Iterator[Path]:
+        """Yield an empty staging directory (with the entries ``keep`` of the
+        directory hard-linked in) and, when the block succeeds, put it in the
+        directory's place atomically; the old outputs are removed."""
+        stage = self.path.parent / f".{self.path.name}{_STAGE_TAG}{uuid.uuid4().hex[:8]}"
+        stage.mkdir()
+        try:
+            for name in keep:
+                if (self.path / name).exists():
+                    _link_tree(self.path / name, stage / name)
+            yield stage
+            fd = _lock(stage / LOCK_FILE, self.given)  # nobody else can see it yet
+            _exchange(stage, self.path)
+            os.close(self._fd)
+            self._fd = fd
+        except OSError as exc:  # name the file as the user knows it, not the staging one
+            name = os.fsdecode(exc.filename) if exc.filename is not None else ""
+            if exc.errno is None or not name.startswith(os.fspath(stage)):
+                raise
+            raise OSError(exc.errno, exc.strerror,
+                          os.path.join(self.given, os.path.relpath(name, stage))) from exc
+        finally:
+            shutil.rmtree(stage, ignore_errors=True)
+
+
+def _glob_escape(name: str) -> str:
+    return "".join(f"[{c}]" if c in "*?[" else c for c in name)
+
+
+def _resolve(given: str) -> Path:
+    """The output directory ``given``, resolved, refused where nfc may not replace it."""
+    if not given.strip():
+        raise OutputError("the output directory is empty text; give a directory")
+    path = Path(os.path.realpath(given, strict=os.path.lexists(given)))
+    cwd = Path.cwd().resolve()
+    if path == cwd or path in cwd.parents:
+        raise OutputError(f"{given} is the current directory or contains it; nfc replaces its "
+                          "output directory whole: give a directory below it")
+    if len(path.name.encode("utf-8", "surrogateescape")) > MAX_NAME_BYTES:
+        raise OutputError(f"{given}: the directory's name is longer than {MAX_NAME_BYTES} "
+                          "bytes")
+    return path
+
+
+def _lock(path: Path, given: str) -> int:
+    """An exclusive lock on the file ``path`` (created if missing) with this
+    process's pid in it: the open file descriptor."""
+    while True:
+        fd = os.open(path, os.O_RDWR | os.O_CREAT, 0o666)
+        try:
+            fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            pid = os.pread(fd, 32, 0).decode("ascii", "replace").strip() or "unknown"
+            os.close(fd)
+            raise OutputError(f"{given} is in use by another nfc process (pid {pid})") from None
+        except BaseException:
+            os.close(fd)
+            raise
+        # The file may have been replaced since it was opened (its directory
+        # exchanged, or removed by an exiting holder): then lock the new one.
+        try:
+            same = os.stat(path).st_ino == os.fstat(fd).st_ino
+        except FileNotFoundError:
+            same = False
+        if same:
+            os.ftruncate(fd, 0)
+            os.pwrite(fd, f"{os.getpid()}\n".encode("ascii"), 0)
+            return fd
+        os.close(fd)
+        path.parent.mkdir(parents=True, exist_ok=True)
+
+
+def _link_tree(source: Path, target: Path) -> None:
+    """``target`` with the files under ``source`` hard-linked (copied where links fail)."""
+    if source.is_dir():
+        target.mkdir()
+        for child in source.iterdir():
+            _link_tree(child, target / child.name)
+    else:
+        try:
+            os.link(source, target)
+        except OSError:
+            shutil.copy2(source, target)
+
+
+def _renameat2():
+    libc = ctypes.CDLL(ctypes.util.find_library("c"), use_errno=True)
+    function = getattr(libc, "renameat2", None)
+    if function is not None:
+        function.argtypes = [ctypes.c_int, ctypes.c_char_p, ctypes.c_int, ctypes.c_char_p,
+                             ctypes.c_uint]
+    return function
+
+
+def _exchange(a: Path, b: Path) -> None:
+    """Exchange the directories ``a`` and ``b`` atomically where the system can
+    (Linux ``renameat2(RENAME_EXCHANGE)``), else by three renames."""
+    function = _renameat2()
+    if function is not None:
+        if function(_AT_FDCWD, os.fsencode(a), _AT_FDCWD, os.fsencode(b), _RENAME_EXCHANGE) == 0:
+            return
+        code = ctypes.get_errno()
+        if code not in (errno.EINVAL, errno.ENOSYS, errno.ENOTSUP):
+            raise OSError(code, os.strerror(code), os.fspath(b))
+    middle = a.with_name(a.name + ".swap")
+    os.rename(b, middle)
+    try:
+        os.rename(a, b)
+    except BaseException:
+        os.rename(middle, b)
+        raise
+    os.rename(middle, a)

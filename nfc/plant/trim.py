@@ -90,9 +90,14 @@ def trim(sim: Simulation, vt_mps: float, alt_m: float, *, psi_deg: float = 0.0,
     problem = _Problem(sim, vt_mps, alt_m, psi_deg, lateral)
     best = None
     for alpha0 in (4.0, 12.0, 25.0):
-        sol = least_squares(problem.residual, problem.start(alpha0), bounds=problem.bounds,
-                            x_scale=problem.scale, xtol=1e-15, ftol=1e-15, gtol=1e-15,
-                            max_nfev=400)
+        try:  # overflow far outside the data is judged by the residual, not warned about
+            with np.errstate(over="ignore", invalid="ignore"):
+                sol = least_squares(problem.residual, problem.start(alpha0), bounds=problem.bounds,
+                                    x_scale=problem.scale, xtol=1e-15, ftol=1e-15,
+                                    gtol=1e-15, max_nfev=400)
+        except ValueError as exc:  # SciPy refuses non-finite residuals
+            raise TrimError(f"{problem.where()}: the equations of motion are not finite "
+                            f"there ({exc})") from exc
         if best is None or sol.cost < best.cost:
             best = sol
         if np.max(np.abs(sol.fun)) < tol:
@@ -143,6 +148,10 @@ class _Problem:
         return TrimResult(self.sim.profile.name, state, controls,
                           tuple(float(r) for r in res), self.lateral)
 
+    def where(self) -> str:
+        return (f"no level-flight trim of {self.sim.profile.name} at V_t = {self.vt_mps:g} m/s, "
+                f"h = {self.alt_m:g} m")
+
     def why(self, x, result: TrimResult) -> str:
         names = ["angle of attack", "sideslip" if self.lateral == "beta" else "bank angle",
                  "elevator", "aileron", "rudder", "throttle"]
@@ -153,8 +162,7 @@ class _Problem:
                     for i in range(len(x))
                     if min(abs(x[i] - lo[i]), abs(x[i] - hi[i])) < 1e-6 * max(1.0, abs(hi[i] - lo[i]))]
         worst = int(np.argmax(np.abs(result.residuals)))
-        where = (f"no level-flight trim of {self.sim.profile.name} at V_t = {self.vt_mps:g} m/s, "
-                 f"h = {self.alt_m:g} m")
+        where = self.where()
         if at_limit:
             hint = " (not enough thrust)" if any(n.startswith("throttle at its upper")
                                                  for n in at_limit) else ""

@@ -10,6 +10,11 @@ Implemented here: :func:`render_run` (PNG bytes) and :func:`plot_run` (a PNG
 file) of a multi-panel figure, two columns sharing the time axis:
 
 * alpha, beta, mu_dot, each with its command dashed when the run has one;
+  beta with the paper's target band |beta| <= 1 deg;
+* the roll angle about the velocity vector mu = integral of mu_dot dt (the
+  trapezoidal rule from 0 at t = 0), beside the integral of the mu_dot command,
+  so that the stated roll (180 deg in the paper's maneuver) can be checked by
+  eye, and the bank angle phi, unwrapped (no jump at +-180 deg);
 * the body rates p, q, r;
 * one panel per surface: position, network part ``*_nn_deg`` dashed when
   present, and the position limits;
@@ -27,8 +32,10 @@ import os
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 
+import numpy as np
 from matplotlib.figure import Figure
 
+from ..campaign.reproduce import FIG2_PNG, FIG3_PNG, FIG4_PNG, FIG5_PNG, NEURONS_PNG
 from ..io.output import write_bytes
 
 DPI = 150
@@ -37,6 +44,11 @@ COLORS = ("#1f5fa8", "#c0392b", "#2e8b57")
 DASHED_COLOR = "#222222"
 LIMIT_COLOR = "#7f7f7f"
 INCOMPLETE_COLOR = "#a93226"
+BAND_COLOR = "#2e8b57"
+#: The paper's sideslip target: |beta| within 1 deg [deg].
+BETA_TARGET_DEG = 1.0
+#: Derived columns: the roll angle about the velocity vector [deg] from each rate [deg/s].
+ROLL_ANGLES = (("mu_dot_dps", "mu_deg"), ("mu_dot_cmd_dps", "mu_cmd_deg"))
 
 
 @dataclass(frozen=True)
@@ -49,6 +61,7 @@ class Panel:
     columns: Mapping[str, str | None]
     dashed: Mapping[str, str] = field(default_factory=dict)
     surface: str | None = None
+    band: float | None = None  # shade |value| <= band (a target)
 
 
 def _surface_panel(surface: str) -> Panel:
@@ -59,9 +72,13 @@ def _surface_panel(surface: str) -> Panel:
 PANELS = (
     Panel("angle of attack", r"$\alpha$ [deg]", {"alpha_deg": r"$\alpha$"},
           {"alpha_cmd_deg": "command"}),
-    Panel("sideslip", r"$\beta$ [deg]", {"beta_deg": r"$\beta$"}, {"beta_cmd_deg": "command"}),
+    Panel("sideslip", r"$\beta$ [deg]", {"beta_deg": r"$\beta$"}, {"beta_cmd_deg": "command"},
+          band=BETA_TARGET_DEG),
     Panel("stability-axis roll rate", r"$\dot\mu$ [deg/s]", {"mu_dot_dps": r"$\dot\mu$"},
           {"mu_dot_cmd_dps": "command"}),
+    Panel("roll angle about the velocity vector", r"$\mu = \int\dot\mu\,dt$ [deg]",
+          {"mu_deg": r"$\mu$"}, {"mu_cmd_deg": "command"}),
+    Panel("bank angle (unwrapped)", r"$\phi$ [deg]", {"phi_deg": r"$\phi$"}),
     Panel("body rates", "[deg/s]", {"p_dps": "p", "q_dps": "q", "r_dps": "r"}),
     *(_surface_panel(s) for s in ("elevator", "aileron", "rudder")),
     Panel("true airspeed", r"$V_t$ [m/s]", {"vt_mps": None}),
@@ -80,6 +97,7 @@ def render_run(frame, summary: Mapping, limits: Mapping | None = None) -> bytes:
     ``controller``, ``complete``, ``stop_reason`` are used); ``limits`` maps a
     surface (``elevator``, ...) to its position limits ``(lo_deg, hi_deg)``.
     """
+    frame = with_roll_angles(frame)
     panels = [p for p in PANELS if next(iter(p.columns)) in frame.columns]
     rows = (len(panels) + 1) // 2
     fig = Figure(figsize=(2 * PANEL_SIZE_IN[0], rows * PANEL_SIZE_IN[1] + 0.8), dpi=DPI,
@@ -98,6 +116,22 @@ def render_run(frame, summary: Mapping, limits: Mapping | None = None) -> bytes:
     buffer = io.BytesIO()
     fig.savefig(buffer, format="png", dpi=DPI)
     return buffer.getvalue()
+
+
+def with_roll_angles(frame):
+    """``frame`` with the columns of :data:`ROLL_ANGLES` added where it has the rate
+    (mu = the trapezoidal integral of mu_dot over ``time_s``, 0 at the first frame)
+    and ``phi_deg`` unwrapped."""
+    out = frame.copy()
+    time_s = frame["time_s"].to_numpy()
+    if "phi_deg" in frame.columns:
+        out["phi_deg"] = np.degrees(np.unwrap(np.radians(frame["phi_deg"].to_numpy())))
+    for rate, angle in ROLL_ANGLES:
+        if rate in frame.columns:
+            values = frame[rate].to_numpy()
+            steps = 0.5 * (values[1:] + values[:-1]) * np.diff(time_s)
+            out[angle] = np.concatenate([[0.0], np.cumsum(steps)])
+    return out
 
 
 def plot_run(frame, summary: Mapping, path: str | os.PathLike[str],
@@ -122,12 +156,15 @@ def _draw_panel(ax, panel: Panel, frame, time_s, limits) -> None:
                     label=label)
     if limits is not None:
         _draw_limits(ax, limits)
+    if panel.band is not None:
+        ax.axhspan(-panel.band, panel.band, color=BAND_COLOR, alpha=0.12, lw=0,
+                   label=f"|{next(iter(panel.columns.values()))}| <= {panel.band:g} deg")
     ax.set_title(panel.title, fontsize=9, loc="left")
     ax.set_ylabel(panel.ylabel, fontsize=8)
     ax.tick_params(labelsize=8)
     ax.grid(True, lw=0.4, alpha=0.5)
     ax.margins(x=0)
-    if len(ax.get_lines()) > 1:
+    if len(ax.get_lines()) + len(ax.patches) > 1:
         ax.legend(fontsize=7, loc="best", framealpha=0.85, edgecolor="none")
 
 
@@ -250,15 +287,15 @@ def render_paper_figures(frames: Mapping, limits: Mapping) -> dict[str, bytes]:
     the surfaces' position limits ``{surface: (lo_deg, hi_deg)}``."""
     out = {}
     if {"p_linear", "p"} <= set(frames):
-        out["fig2_p_linear_vs_nonlinear.png"] = render_tracking(
+        out[FIG2_PNG] = render_tracking(
             frames, ["p_linear", "p"], "Fig. 2: proportional controller, linear vs nonlinear")
     if {"rbf", "grbf"} <= set(frames):
-        out["fig3_rbfn_vs_grbfn.png"] = render_tracking(
+        out[FIG3_PNG] = render_tracking(
             frames, ["rbf", "grbf"], "Fig. 3: neuro-flight-controller, RBFN vs GRBFN")
-        out["neurons.png"] = render_neurons(frames, ["rbf", "grbf"], "hidden units")
+        out[NEURONS_PNG] = render_neurons(frames, ["rbf", "grbf"], "hidden units")
     if "grbf" in frames:
-        out["fig4_controls_grbfn.png"] = render_controls(
+        out[FIG4_PNG] = render_controls(
             frames["grbf"], "Fig. 4: surface deflections (GRBFN)", limits)
-        out["fig5_flight_path_grbfn.png"] = render_flight_path(
+        out[FIG5_PNG] = render_flight_path(
             frames["grbf"], "Fig. 5: flight path (GRBFN), time marks [s]")
     return out

@@ -215,7 +215,7 @@ def test_cli_sweep_writes_the_outputs_and_prints_a_summary(tmp_path, capsys):
 @pytest.mark.parametrize("args, fragment", [
     (["sweep", str(DATA / "invalid" / "negative_speed.yaml"), "--out", "{out}"],
      "negative_speed.yaml:6: sample 1: initial.vt_mps = -10: "),
-    (["sweep", str(TINY), "--out", "{out}", "--workers", "0"], "--workers must be >= 1, got 0"),
+    (["sweep", str(TINY), "--out", "{out}", "--workers", "0"], "argument --workers: expected an integer from 1 to 1024, got '0'"),
     (["sweep", str(TINY), "--out", "{out}", "--workers", "2", "--scheduler", "tcp://x:1"],
      "not allowed with argument"),
 ])

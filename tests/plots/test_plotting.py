@@ -46,19 +46,52 @@ def png_size(data: bytes):
 
 
 def test_closed_loop_plot_has_every_panel():
-    # 12 panels in two columns: 6 rows; an incomplete run's last row lacks the controller's
+    # 14 panels in two columns: 7 rows; an incomplete run's last row lacks the controller's
     frame = frame_of(CLOSED_LOOP)
     frame.loc[frame.index[-1], ["elevator_cmd_deg", "elevator_nn_deg", "neurons"]] = np.nan
     width, height = png_size(render_run(frame, summary_of(complete=False), LIMITS))
     assert width == round(2 * PANEL_SIZE_IN[0] * DPI)
-    assert height == round((6 * PANEL_SIZE_IN[1] + 0.8) * DPI)
+    assert height == round((7 * PANEL_SIZE_IN[1] + 0.8) * DPI)
 
 
 def test_panels_of_absent_columns_are_left_out():
-    # open loop without the flap: 10 panels, 5 rows; a run stopped after its first frame
+    # open loop without the flap: 12 panels, 6 rows; a run stopped after its first frame
     columns = tuple(c for c in OPEN_LOOP if c != "lef_deg")
     _, height = png_size(render_run(frame_of(columns, n=2), summary_of()))
-    assert height == round((5 * PANEL_SIZE_IN[1] + 0.8) * DPI)
+    assert height == round((6 * PANEL_SIZE_IN[1] + 0.8) * DPI)
+
+
+def test_issue8_roll_angle_is_the_integral_of_the_roll_rate():
+    # 30 deg/s for 6 s after 1 s at rest: mu = 180 deg (the paper's roll), trapezoidal
+    time_s = np.linspace(0.0, 8.0, 801)
+    rate = np.where((time_s > 1.0) & (time_s <= 7.0), 30.0, 0.0)
+    frame = pd.DataFrame({"time_s": time_s, "mu_dot_dps": rate, "mu_dot_cmd_dps": rate / 2,
+                          "phi_deg": np.full_like(time_s, 170.0)})
+    derived = plotting.with_roll_angles(frame)
+    assert derived["mu_deg"].iloc[0] == 0.0
+    assert derived["mu_deg"].iloc[-1] == pytest.approx(180.0, abs=0.2)
+    assert derived["mu_cmd_deg"].iloc[-1] == pytest.approx(90.0, abs=0.1)
+    assert "mu_deg" not in frame  # the caller's frame is left alone
+
+
+def test_issue8_bank_angle_is_unwrapped():
+    time_s = np.arange(4.0)
+    frame = pd.DataFrame({"time_s": time_s, "phi_deg": [170.0, 179.0, -179.0, -170.0]})
+    assert list(plotting.with_roll_angles(frame)["phi_deg"]) == pytest.approx(
+        [170.0, 179.0, 181.0, 190.0])
+
+
+def test_issue8_sideslip_panel_shades_the_one_degree_target():
+    ax = Figure().add_subplot()
+    frame = frame_of(CLOSED_LOOP)
+    sideslip = next(p for p in plotting.PANELS if "beta_deg" in p.columns)
+    plotting._draw_panel(ax, sideslip, frame, frame["time_s"].to_numpy(), None)
+    (band,) = ax.patches  # a Polygon or a Rectangle, by matplotlib's version
+    y = band.get_patch_transform().transform(band.get_path().vertices)[:, 1]
+    assert (y.min(), y.max()) == (-1.0, 1.0)
+    assert "<= 1 deg" in band.get_label()
+    assert {"bank angle (unwrapped)", "roll angle about the velocity vector"} <= {
+        p.title for p in plotting.PANELS}
 
 
 def test_title_marks_an_incomplete_run():
