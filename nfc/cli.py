@@ -592,6 +592,21 @@ def main(argv: Sequence[str] | None = None) -> int:
     except KeyboardInterrupt:
         print("nfc: interrupted", file=sys.stderr)
         return EXIT_INTERRUPTED
+    finally:
+        _forget_nested_interrupt()
+
+
+def _forget_nested_interrupt() -> None:
+    """Make the exit code the one main() returns.
+
+    CPython remembers a KeyboardInterrupt that ended an ``exec()`` of source text
+    (as libraries do to generate functions, e.g. dataclasses), even one that was
+    caught since, and then ends the process by SIGINT after main() returned
+    (``Py_RunMain`` in Modules/main.c): a Ctrl-C at that moment would exit -2
+    after printing ``nfc: interrupted``.  Each such exec() first clears that
+    memory; this one ends without an interrupt.
+    """
+    exec("pass")  # noqa: S102 - a constant: see the docstring
 
 
 def _os_error(exc: OSError) -> str:
@@ -607,5 +622,15 @@ def _fail(message: str) -> int:
     return EXIT_ERROR
 
 
+def console() -> None:
+    """The ``nfc`` console script: :func:`main`, then exit with its code.  Once main
+    has returned the work is done: an interrupt while the interpreter shuts down
+    (atexit handlers, threads) is ignored rather than ending the process by SIGINT."""
+    code = main()
+    for signum in (signal.SIGINT, *STOP_SIGNALS):
+        signal.signal(signum, signal.SIG_IGN)
+    sys.exit(code)
+
+
 if __name__ == "__main__":
-    sys.exit(main())
+    console()

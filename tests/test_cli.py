@@ -4,8 +4,10 @@ The trim numbers are the paper's (independent expectations): at 1000 m the
 F-16 trims at alpha = 15.6474 deg, elevator = 0.5851 deg at 70 m/s and
 elevator = -0.5803 deg at 152.4 m/s.
 """
+import errno
 import json
 import os
+import signal
 import subprocess
 import sys
 from pathlib import Path
@@ -15,6 +17,7 @@ import pandas as pd
 import pytest
 
 from nfc.cli import main
+from nfc.io import output
 
 ROOT = Path(__file__).resolve().parents[1]
 DOUBLET = ROOT / "scenarios" / "doublet.yaml"
@@ -229,6 +232,7 @@ def test_run_is_reproducible_byte_for_byte(nfc, tmp_path):
     run_ok(nfc, tmp_path / "a")  # into the same directory: replaced whole
     assert (tmp_path / "a" / "timeseries.csv").read_bytes() == first
     assert sorted(os.listdir(tmp_path / "a")) == ["summary.json", "timeseries.csv"]
+    assert sorted(os.listdir(tmp_path)) == ["a", "b"]
 
 
 def test_run_closed_loop_with_plots(nfc, tmp_path):
@@ -289,3 +293,133 @@ def test_run_output_directory_that_is_a_file(nfc, tmp_path):
     blocker.write_text("not a directory")
     assert_one_line_error(*nfc("run", DOUBLET, "--out", blocker), str(blocker))
     assert blocker.read_text() == "not a directory"
+
+
+# ---------------------------------------------------------------- issue 8
+SHORT_ROLL = Path(__file__).parent / "data" / "maneuvers" / "short_roll.yaml"
+
+
+@pytest.mark.parametrize("option, value", [("--vt-mps", "1e100"), ("--vt-mps", "1000.5"),
+                                           ("--alt-m", "20001"), ("--alt-m", "1e300"),
+                                           ("--psi-deg", "1e300"), ("--psi-deg", "-361")])
+def test_issue8_flight_condition_out_of_its_physical_bounds_is_one_line(nfc, option, value):
+    args = {"--vt-mps": "70", "--alt-m": "1000", option: value}
+    flat = [item for pair in args.items() for item in pair]
+    assert_one_line_error(*nfc("trim", *F16, *flat), f"argument {option}", f"'{value}'",
+                          "<= ")
+
+
+def test_issue8_trim_where_the_equations_are_not_finite_is_a_trim_error():
+    from nfc.errors import TrimError
+    from nfc.plant.sim import Simulation
+    from nfc.plant.trim import trim
+
+    with pytest.raises(TrimError, match="equations of motion are not finite"):
+        trim(Simulation("f16_tp1538"), 1e100, 1000.0)
+
+
+@pytest.mark.parametrize("out", ["", "   "])
+def test_issue8_empty_out_is_refused(nfc, tmp_path, monkeypatch, out):
+    monkeypatch.chdir(tmp_path)
+    assert_one_line_error(*nfc("run", DOUBLET, "--out", out), "argument --out")
+    assert os.listdir(tmp_path) == []
+
+
+def test_issue8_out_as_the_current_directory_is_refused(nfc, tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    assert_one_line_error(*nfc("run", DOUBLET, "--out", "."), "current directory")
+    assert os.listdir(tmp_path) == []
+
+
+@pytest.mark.parametrize("code", [errno.ENOSPC, errno.EROFS, errno.EACCES])
+def test_issue8_os_errors_writing_the_outputs_are_one_line(nfc, tmp_path, monkeypatch, code):
+    def fail(fd):
+        raise OSError(code, os.strerror(code))
+
+    monkeypatch.setattr(output.os, "fsync", fail)
+    assert_one_line_error(*nfc("run", DOUBLET, "--out", tmp_path / "x"), os.strerror(code),
+                          str(tmp_path / "x" / "timeseries.csv"))
+    assert os.listdir(tmp_path) == []
+
+
+def test_issue8_a_name_too_long_is_one_line(nfc, tmp_path):
+    assert_one_line_error(*nfc("run", DOUBLET, "--out", tmp_path / ("n" * 300)), "longer than")
+    assert_one_line_error(*nfc("run", DOUBLET, "--out", tmp_path / ("n" * 300) / "x"),
+                          "File name too long")
+
+
+def test_issue8_out_in_a_symlink_loop_is_one_line(nfc, tmp_path):
+    (tmp_path / "a").symlink_to(tmp_path / "b")
+    (tmp_path / "b").symlink_to(tmp_path / "a")
+    assert_one_line_error(*nfc("run", DOUBLET, "--out", tmp_path / "a"), "symbolic links")
+
+
+def test_issue8_unwritable_parent_is_one_line(nfc, tmp_path):
+    if os.geteuid() == 0:
+        pytest.skip("root writes anywhere")
+    (tmp_path / "locked").mkdir(mode=0o500)
+    assert_one_line_error(*nfc("run", DOUBLET, "--out", tmp_path / "locked" / "x"),
+                          "Permission denied")
+
+
+def test_issue8_run_into_a_directory_in_use_is_refused(nfc, tmp_path):
+    with output.OutputDirectory(tmp_path / "busy", output.RUN_LAYOUT):
+        assert_one_line_error(*nfc("run", DOUBLET, "--out", tmp_path / "busy"),
+                              f"{tmp_path / 'busy'} is in use by another nfc process "
+                              f"(pid {os.getpid()})")
+
+
+def test_issue8_run_into_a_directory_with_other_files_is_refused(nfc, tmp_path):
+    (tmp_path / "mine").mkdir()
+    (tmp_path / "mine" / "thesis.tex").write_text("years of work")
+    assert_one_line_error(*nfc("run", DOUBLET, "--out", tmp_path / "mine"), "thesis.tex")
+    assert (tmp_path / "mine" / "thesis.tex").read_text() == "years of work"
+
+
+def test_issue8_a_stale_plot_does_not_survive_a_rerun_without_plots(nfc, tmp_path):
+    run_ok(nfc, tmp_path / "run", "--plots")
+    assert (tmp_path / "run" / "timeseries.png").exists()
+    run_ok(nfc, tmp_path / "run")
+    assert sorted(os.listdir(tmp_path / "run")) == ["summary.json", "timeseries.csv"]
+
+
+def test_issue8_commands_flown_open_loop_get_a_note(nfc, tmp_path):
+    code, out, err = nfc("run", SHORT_ROLL, "--out", tmp_path / "x")
+    assert code == 0
+    assert err == (f"nfc: note: {SHORT_ROLL}:8: short-stability-axis-roll has commands but "
+                   "flies open loop; pass --controller p|rbf|grbf\n")
+
+
+def test_issue8_surfaces_ignored_by_a_controller_get_a_note(nfc, tmp_path):
+    code, out, err = nfc("run", DOUBLET, "--out", tmp_path / "x", "--controller", "p")
+    assert code == 0
+    assert err.startswith(f"nfc: note: {DOUBLET}:") and err.count("\n") == 1
+    assert "surface offsets of elevator-doublet are ignored: the p controller" in err
+
+
+def test_issue8_sigterm_interrupts_like_ctrl_c(nfc, monkeypatch, tmp_path):
+    import nfc.campaign.runner as runner
+
+    def terminated(*args, **kwargs):
+        os.kill(os.getpid(), signal.SIGTERM)
+        raise AssertionError("SIGTERM did not interrupt")
+
+    monkeypatch.setattr(runner, "run_scenario", terminated)
+    previous = signal.getsignal(signal.SIGTERM)
+    code, out, err = nfc("run", DOUBLET, "--out", tmp_path / "x")
+    assert (code, err) == (130, "nfc: interrupted\n")
+    assert signal.getsignal(signal.SIGTERM) is previous  # restored after main
+    assert os.listdir(tmp_path) == []
+
+
+def test_issue8_interrupt_while_the_library_loads_is_one_line():
+    # Ctrl-C (SIGINT) soon: the process is still importing nfc's library (pandas, SciPy).
+    proc = subprocess.Popen([sys.executable, "-m", "nfc.cli", "trim", *F16, "--vt-mps", "70",
+                             "--alt-m", "1000"], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                            text=True, cwd=ROOT)
+    import time
+
+    time.sleep(0.5)
+    proc.send_signal(signal.SIGINT)
+    out, err = proc.communicate(timeout=60)
+    assert (proc.returncode, err) in ((130, "nfc: interrupted\n"), (0, "")), err

@@ -4,15 +4,20 @@ cluster; failed runs as rows; resuming flies only the missing runs; the outputs 
 The sweep is tests/data/sweeps/tiny.yaml: 4 samples of a 3 s maneuver, 2 controllers.
 """
 import json
+import os
 import re
 import shutil
+import signal
+import subprocess
+import sys
+import time
 from pathlib import Path
 
 import pandas as pd
 import pytest
 
 from nfc.cli import main
-from nfc.errors import ConfigError
+from nfc.errors import ConfigError, OutputError
 from nfc.plots.sweepplots import render_sweep
 from nfc.campaign.sweep import (RESULTS_CSV, RESULTS_PARQUET, RUNS_DIR, SWEEP_JSON, prepare,
                        results_table, run_sweep)
@@ -226,3 +231,132 @@ def test_cli_sweep_errors_are_one_line_and_exit_2(tmp_path, capsys, args, fragme
     assert code == 2 and stdout == ""
     assert stderr.startswith("nfc: error: ") and stderr.count("\n") == 1 and fragment in stderr
     assert not out.exists()
+
+
+# --------------------------------------------------------------------------
+# Issue 8: damaged run files, lost workers, directories in use, whole sets
+
+
+def die_at_sample_1(run, design):
+    """A worker's fly() that kills its process at sample 1 (as the OOM killer would)."""
+    import os
+
+    from nfc.campaign.sweep import fly
+
+    if run.sample.index == 1:
+        os._exit(9)
+    return fly(run, design)
+
+
+@pytest.mark.parametrize("damage", [b"", b'{"sample": 0, "contr', b"\xff\xfe not utf-8",
+                                    b"[1, 2]", b'{"sample": 3, "controller": "p", "status": "ok"}'])
+def test_issue8_an_unreadable_run_file_is_flown_again(plan, serial, tmp_path, damage):
+    out = copy_of(serial, tmp_path)
+    damaged = out / RUNS_DIR / f"{plan.runs[0].run_id}.json"
+    damaged.write_bytes(damage)
+    outcome = run_sweep(plan, out, workers=1, quiet=True)
+    assert (outcome.flown, outcome.reused) == (1, 7)
+    assert outcome.unreadable == (damaged,)
+    pd.testing.assert_frame_equal(computed(outcome.table), computed(serial[1].table),
+                                  check_exact=True)
+    assert json.loads(damaged.read_text(encoding="utf-8"))["sample"] == 0
+
+
+def test_issue8_a_killed_worker_is_one_error_and_a_rerun_resumes(plan, serial, tmp_path,
+                                                                monkeypatch):
+    import nfc.campaign.sweep as sweep_module
+    from nfc.errors import WorkerError
+
+    monkeypatch.setattr(sweep_module, "fly", die_at_sample_1)
+    out = tmp_path / "out"
+    with pytest.raises(WorkerError, match=r"^BrokenProcessPool: .*: 6 of 8 runs lost "
+                                          r"\(0001-p-.*, \.\.\.\); the 2 finished runs are in "
+                                          rf"{out / RUNS_DIR}: run the same command again"):
+        run_sweep(plan, out, workers=1, quiet=True)
+    assert len(list((out / RUNS_DIR).glob("*.json"))) == 2
+    assert not (out / RESULTS_CSV).exists()
+    monkeypatch.undo()
+    outcome = run_sweep(plan, out, workers=1, quiet=True)
+    assert (outcome.flown, outcome.reused) == (6, 2)
+    pd.testing.assert_frame_equal(computed(outcome.table), computed(serial[1].table),
+                                  check_exact=True)
+
+
+def test_issue8_a_rerun_without_plots_drops_the_old_plots(plan, serial, tmp_path):
+    out = copy_of(serial, tmp_path)
+    run_sweep(plan, out, workers=1, quiet=True)
+    assert sorted(p.name for p in out.iterdir()) == [RESULTS_CSV, RESULTS_PARQUET, RUNS_DIR,
+                                                      SWEEP_JSON]
+    assert len(list((out / RUNS_DIR).iterdir())) == 8
+
+
+def test_issue8_a_failing_plot_keeps_the_previous_table_and_plots(plan, serial, tmp_path):
+    out = copy_of(serial, tmp_path)
+    before = {p.name: p.read_bytes() for p in out.iterdir() if p.is_file()}
+
+    def broken(*args):
+        raise RuntimeError("plot failed")
+
+    with pytest.raises(RuntimeError, match="plot failed"):
+        run_sweep(plan, out, workers=1, plot=broken, quiet=True)
+    assert {p.name: p.read_bytes() for p in out.iterdir() if p.is_file()} == before
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["copy"]
+
+
+def test_issue8_a_sweep_into_a_directory_with_other_files_is_refused(plan, tmp_path):
+    (tmp_path / "out").mkdir()
+    (tmp_path / "out" / "notes.txt").write_text("mine")
+    with pytest.raises(OutputError, match=r"holds files nfc does not write there \(notes.txt\)"):
+        run_sweep(plan, tmp_path / "out", quiet=True)
+    assert os.listdir(tmp_path / "out") == ["notes.txt"]
+
+
+def test_issue8_an_unknown_scheduler_is_one_line_and_claims_nothing(tmp_path, capsys):
+    out = tmp_path / "out"
+    for address in ("bogus", "foo://x:1"):
+        code = main(["sweep", str(TINY), "--out", str(out), "--scheduler", address, "--quiet"])
+        stderr = capsys.readouterr().err
+        assert code == 2 and stderr.count("\n") == 1
+        assert stderr.startswith(f"nfc: error: cannot connect to the Dask scheduler at "
+                                 f"'{address}': ValueError: ")
+    assert not out.exists()
+
+
+@pytest.mark.parametrize("workers", ["-1", "1025", "1e3", "two"])
+def test_issue8_odd_worker_counts_are_usage_errors(tmp_path, capsys, workers):
+    code = main(["sweep", str(TINY), "--out", str(tmp_path / "out"), "--workers", workers])
+    stderr = capsys.readouterr().err
+    assert code == 2 and stderr.count("\n") == 1
+    assert f"argument --workers: expected an integer from 1 to 1024, got '{workers}'" in stderr
+
+
+def test_issue8_two_sweeps_into_one_directory_are_refused_and_sigterm_stops_the_workers(
+        tmp_path):
+    """The second of two sweeps started into one DIR is refused at once; SIGTERM to the
+    first stops it (exit 130) and leaves no worker process."""
+    import psutil
+
+    out = tmp_path / "out"
+    other = copy_sweep(tmp_path, ("name: tiny", "name: other"))
+    first = subprocess.Popen([sys.executable, "-m", "nfc.cli", "sweep", str(TINY), "--out",
+                              str(out), "--workers", "2", "--quiet"], stdout=subprocess.PIPE,
+                             stderr=subprocess.PIPE, text=True)
+    try:
+        deadline = time.monotonic() + 60
+        while not (out / RUNS_DIR).is_dir() and time.monotonic() < deadline:
+            time.sleep(0.05)  # the runs directory: claimed, workers starting
+        second = subprocess.run([sys.executable, "-m", "nfc.cli", "sweep", str(other), "--out",
+                                 str(out), "--quiet"], capture_output=True, text=True, timeout=60)
+        assert second.returncode == 2
+        assert second.stderr == (f"nfc: error: {out} is in use by another nfc process "
+                                 f"(pid {first.pid})\n")
+        workers = psutil.Process(first.pid).children(recursive=True)
+        first.send_signal(signal.SIGTERM)
+        _, stderr = first.communicate(timeout=30)
+    finally:
+        first.kill()
+    assert (first.returncode, stderr) == (130, "nfc: interrupted\n")
+    assert workers
+    _, alive = psutil.wait_procs(workers, timeout=5)
+    assert alive == []
+    assert not (out / RESULTS_CSV).exists()

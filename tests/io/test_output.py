@@ -166,3 +166,151 @@ def test_failing_plot_leaves_nothing_written(tmp_path, doublet_result, monkeypat
     with pytest.raises(RuntimeError, match="plot failed"):
         write_run(doublet_result, tmp_path / "run", plot=broken)
     assert not (tmp_path / "run").exists()
+
+
+# ------------------------------------------------------- output directories (issue 8)
+SET_A = {"timeseries.csv": "a,b\n1,2\n", "summary.json": "{}\n", "timeseries.png": "png A"}
+
+
+def write_set(directory, files):
+    for name, text in files.items():
+        write_text(Path(directory) / name, text)
+
+
+def contents(directory):
+    return {p.name: p.read_text() for p in Path(directory).iterdir()}
+
+
+def test_issue8_second_holder_of_an_output_directory_is_refused(tmp_path):
+    with output.OutputDirectory(tmp_path / "out", output.RUN_LAYOUT):
+        with pytest.raises(output.OutputError, match=rf"^{tmp_path / 'out'} is in use by "
+                                                     rf"another nfc process \(pid {os.getpid()}\)$"):
+            output.OutputDirectory(tmp_path / "out", output.RUN_LAYOUT).__enter__()
+    with output.OutputDirectory(tmp_path / "out", output.RUN_LAYOUT):  # released
+        pass
+
+
+def test_issue8_a_directory_nothing_was_written_to_is_not_left_behind(tmp_path):
+    with output.OutputDirectory(tmp_path / "deep" / "out", output.RUN_LAYOUT) as out:
+        assert (out.path / output.LOCK_FILE).read_text() == f"{os.getpid()}\n"
+    assert not (tmp_path / "deep" / "out").exists()
+
+
+def test_issue8_rerun_replaces_the_set_whole_and_drops_a_stale_plot(tmp_path):
+    with output.OutputDirectory(tmp_path / "out", output.RUN_LAYOUT) as out:
+        with out.replace() as stage:
+            write_set(stage, SET_A)
+    with output.OutputDirectory(tmp_path / "out", output.RUN_LAYOUT) as out:
+        with out.replace() as stage:
+            write_set(stage, {"timeseries.csv": "B\n", "summary.json": "{\"b\": 1}\n"})
+    assert contents(tmp_path / "out") == {"timeseries.csv": "B\n", "summary.json": "{\"b\": 1}\n"}
+    assert os.listdir(tmp_path) == ["out"]  # no staging or old directory left
+
+
+@pytest.mark.parametrize("failure", [OSError(28, "No space left on device"), KeyboardInterrupt])
+def test_issue8_a_failure_while_writing_the_set_keeps_the_old_one(tmp_path, failure):
+    with output.OutputDirectory(tmp_path / "out", output.RUN_LAYOUT) as out:
+        with out.replace() as stage:
+            write_set(stage, SET_A)
+    with pytest.raises(type(failure) if isinstance(failure, OSError) else failure):
+        with output.OutputDirectory(tmp_path / "out", output.RUN_LAYOUT) as out:
+            with out.replace() as stage:
+                write_text(stage / "timeseries.csv", "half of the new set\n")
+                raise failure
+    assert contents(tmp_path / "out") == SET_A
+    assert os.listdir(tmp_path) == ["out"]
+
+
+def test_issue8_a_full_disk_names_the_file_in_the_output_directory(tmp_path, monkeypatch):
+    monkeypatch.setattr(output.os, "fsync", fail_fsync)
+    with pytest.raises(OSError) as caught:
+        with output.OutputDirectory(tmp_path / "out", output.RUN_LAYOUT) as out:
+            with out.replace() as stage:
+                write_text(stage / "timeseries.csv", "x")
+    assert (caught.value.errno, caught.value.filename) == (28, str(tmp_path / "out" /
+                                                                   "timeseries.csv"))
+    assert os.listdir(tmp_path) == []
+
+
+def test_issue8_sets_are_exchanged_without_renameat2_too(tmp_path, monkeypatch):
+    monkeypatch.setattr(output, "_renameat2", lambda: None)
+    for files in (SET_A, {"summary.json": "new\n"}):
+        with output.OutputDirectory(tmp_path / "out", output.RUN_LAYOUT) as out:
+            with out.replace() as stage:
+                write_set(stage, files)
+    assert contents(tmp_path / "out") == {"summary.json": "new\n"}
+    assert os.listdir(tmp_path) == ["out"]
+
+
+def test_issue8_kept_entries_are_linked_into_the_new_set(tmp_path):
+    layout = output.Layout(frozenset({"table.csv", "record.json"}),
+                           {"runs": output.Layout(patterns=("*.json",))})
+    with output.OutputDirectory(tmp_path / "out", layout) as out:
+        (out.path / "runs").mkdir()
+        write_text(out.path / "runs" / "1.json", "one\n")
+        write_text(out.path / "record.json", "record\n")
+        write_text(out.path / "table.csv", "old table\n")
+        inode = (out.path / "runs" / "1.json").stat().st_ino
+        with out.replace(keep=("record.json", "runs", "missing")) as stage:
+            write_text(stage / "table.csv", "new table\n")
+    assert sorted(os.listdir(tmp_path / "out")) == ["record.json", "runs", "table.csv"]
+    assert (tmp_path / "out" / "table.csv").read_text() == "new table\n"
+    assert (tmp_path / "out" / "record.json").read_text() == "record\n"
+    assert (tmp_path / "out" / "runs" / "1.json").stat().st_ino == inode
+
+
+@pytest.mark.parametrize("entry", ["notes.txt", "timeseries.csv/", "sub/file"])
+def test_issue8_a_directory_with_files_nfc_does_not_write_is_refused_not_emptied(tmp_path,
+                                                                                entry):
+    target = tmp_path / "out" / entry.rstrip("/")
+    target.parent.mkdir(parents=True)
+    target.mkdir() if entry.endswith("/") else target.write_text("mine")
+    before = sorted(p.relative_to(tmp_path) for p in tmp_path.rglob("*"))
+    with pytest.raises(output.OutputError, match="holds files nfc does not write there "
+                                                 rf"\({entry.split('/')[0]}"):
+        with output.OutputDirectory(tmp_path / "out", output.RUN_LAYOUT):
+            pass
+    assert sorted(p.relative_to(tmp_path) for p in tmp_path.rglob("*")) == before
+
+
+def test_issue8_the_current_directory_and_empty_text_are_refused(tmp_path, monkeypatch):
+    (tmp_path / "here").mkdir()
+    monkeypatch.chdir(tmp_path / "here")
+    for given in (".", "..", str(tmp_path / "here"), ""):
+        with pytest.raises(output.OutputError, match="current directory|empty text"):
+            output.OutputDirectory(given, output.RUN_LAYOUT)
+
+
+def test_issue8_a_name_too_long_for_the_staging_sibling_is_refused(tmp_path):
+    with pytest.raises(output.OutputError, match="longer than 200 bytes"):
+        output.OutputDirectory(tmp_path / ("d" * 201), output.RUN_LAYOUT)
+
+
+def test_issue8_a_symbolic_link_is_followed_and_a_loop_is_an_os_error(tmp_path):
+    (tmp_path / "real").mkdir()
+    (tmp_path / "link").symlink_to(tmp_path / "real")
+    with output.OutputDirectory(tmp_path / "link", output.RUN_LAYOUT) as out:
+        with out.replace() as stage:
+            write_set(stage, {"summary.json": "{}\n"})
+    assert (tmp_path / "link").is_symlink() and contents(tmp_path / "real") == {
+        "summary.json": "{}\n"}
+    (tmp_path / "a").symlink_to(tmp_path / "b")
+    (tmp_path / "b").symlink_to(tmp_path / "a")
+    with pytest.raises(OSError, match="symbolic links"):
+        output.OutputDirectory(tmp_path / "a", output.RUN_LAYOUT)
+
+
+def test_issue8_leftovers_of_a_killed_writer_are_removed_by_the_next_holder(tmp_path):
+    out_dir = tmp_path / "out"
+    out_dir.mkdir()
+    (out_dir / output.LOCK_FILE).write_text("12345\n")  # its lock: dead with it
+    (out_dir / ".summary.json.0123456789ab.tmp").write_text("half")
+    leftover = tmp_path / ".out.nfc-new-deadbeef"
+    leftover.mkdir()
+    (tmp_path / ".other.nfc-new-deadbeef").mkdir()  # another directory's: kept
+    with output.OutputDirectory(out_dir, output.RUN_LAYOUT) as out:
+        assert not leftover.exists()
+        with out.replace() as stage:
+            write_set(stage, {"summary.json": "{}\n"})
+    assert sorted(os.listdir(tmp_path)) == [".other.nfc-new-deadbeef", "out"]
+    assert os.listdir(out_dir) == ["summary.json"]
