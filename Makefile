@@ -32,4 +32,4 @@ xml: $(STAMP)
 	$(BIN)/python scripts/generate_f16_tp1538.py
 
 clean:
-	rm -rf $(VENV) results
+	rm -rf $(VENV) results out

@@ -3,7 +3,7 @@
 # trailing edge down, i.e. nose down): an elevator doublet -2/+2 deg over
 # 1..2 s excites the short period, then an aileron pulse of 5 deg over
 # 3..3.5 s excites roll and the Dutch roll.  Fly it with
-#   nfc run scenarios/doublet.yaml --out results/doublet --plots
+#   nfc run scenarios/doublet.yaml --out out/doublet --plots
 name: elevator-doublet
 description: >-
   Open-loop elevator doublet (1-2 s) and aileron pulse (3-3.5 s) from the

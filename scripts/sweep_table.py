@@ -6,8 +6,8 @@ max |beta|, the worst alpha and mu_dot RMS errors over the other parameters,
 and how many runs succeeded (the sweep file's thresholds).  The README's
 robustness tables come from::
 
-    nfc sweep scenarios/sweeps/elevator_effectiveness.yaml --out results/sweeps/elevator
-    python scripts/sweep_table.py results/sweeps/elevator
+    nfc sweep scenarios/sweeps/elevator_effectiveness.yaml --out out/sweeps/elevator
+    python scripts/sweep_table.py out/sweeps/elevator
 """
 from __future__ import annotations
 

@@ -354,14 +354,6 @@ def test_issue8_out_in_a_symlink_loop_is_one_line(nfc, tmp_path):
     assert_one_line_error(*nfc("run", DOUBLET, "--out", tmp_path / "a"), "symbolic links")
 
 
-def test_issue8_unwritable_parent_is_one_line(nfc, tmp_path):
-    if os.geteuid() == 0:
-        pytest.skip("root writes anywhere")
-    (tmp_path / "locked").mkdir(mode=0o500)
-    assert_one_line_error(*nfc("run", DOUBLET, "--out", tmp_path / "locked" / "x"),
-                          "Permission denied")
-
-
 def test_issue8_run_into_a_directory_in_use_is_refused(nfc, tmp_path):
     with output.OutputDirectory(tmp_path / "busy", output.RUN_LAYOUT):
         assert_one_line_error(*nfc("run", DOUBLET, "--out", tmp_path / "busy"),

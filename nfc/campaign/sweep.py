@@ -128,7 +128,8 @@ class Plan:
 @dataclasses.dataclass(frozen=True)
 class Outcome:
     """What :func:`run_sweep` did: the table, the runs flown now and those already
-    in the directory, and the files written."""
+    in the directory, the files written, and the run files that were not readable
+    (flown again)."""
 
     table: pd.DataFrame
     flown: int

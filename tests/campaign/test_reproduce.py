@@ -111,3 +111,37 @@ def test_bench_reports_the_documented_keys(capsys):
     for key in ("bare_s_per_sim_s", "p_s_per_sim_s", "grbf_s_per_sim_s", "p_ratio", "grbf_ratio"):
         assert out[key] > 0
     assert out["p_ratio"] == pytest.approx(out["p_s_per_sim_s"] / out["bare_s_per_sim_s"])
+
+
+def test_issue8_report_shows_no_neuron_count_for_controllers_without_a_network(summaries):
+    from nfc.campaign.reproduce import metrics_table
+
+    row = next(line for line in metrics_table(summaries).splitlines()
+               if line.startswith("| neurons at the end"))
+    cells = [cell.strip() for cell in row.strip("|").split("|")[1:]]
+    assert cells == ["–", "–", "15", str(summaries["grbf"]["neurons_final"])]
+
+
+def test_issue8_reproduce_refuses_a_directory_holding_other_outputs(tmp_path, capsys):
+    (tmp_path / "results" / "doublet").mkdir(parents=True)
+    (tmp_path / "results" / "doublet" / "timeseries.csv").write_text("a run's\n")
+    code = main(["reproduce", "--scenario", str(SHORT), "--out", str(tmp_path / "results")])
+    out, err = capsys.readouterr()
+    assert (code, out) == (2, "")
+    assert err == (f"nfc: error: {tmp_path / 'results'} holds files nfc does not write there "
+                   "(doublet); nfc replaces its output directory whole: give another --out, "
+                   "or move them\n")
+    assert (tmp_path / "results" / "doublet" / "timeseries.csv").read_text() == "a run's\n"
+
+
+def test_issue8_reproduce_writes_its_tree_as_one_set(tmp_path, capsys):
+    out = tmp_path / "results"
+    (out / "p").mkdir(parents=True)
+    (out / "p" / "timeseries.png").write_text("a stale plot of an older reproduction")
+    assert main(["reproduce", "--scenario", str(SHORT), "--out", str(out), "--no-plots"]) == 0
+    assert "flying P + GRBFN" in capsys.readouterr().out
+    assert sorted(p.name for p in out.iterdir()) == sorted(
+        ["design.json", "report.md", "summary.json", *RUNS])
+    assert sorted(p.name for p in (out / "p").iterdir()) == ["summary.json", "timeseries.csv"]
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["results"]
+    assert "after a warm-up" in (out / "report.md").read_text()
