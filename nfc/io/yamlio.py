@@ -14,9 +14,12 @@ Implemented here:
   syntax errors, an empty file, a top level that is not a mapping, duplicate
   keys (the message gives both lines), keys that are not strings, merge keys
   (``<<``), any value of another type (tags such as ``!!python/object``,
-  ``!!set``, ``!!binary``, timestamps, local tags), and anchors and aliases
-  that expand to more than :data:`MAX_NODES` values or nest deeper than
-  :data:`MAX_DEPTH` (the "billion laughs").
+  ``!!set``, ``!!binary``, timestamps, local tags), a value that its explicit
+  tag does not fit (``!!int abc``, ``!!bool maybe``), an integer beyond the
+  range of a float (about 1.8e308: no number of nfc can be one), and anchors
+  and aliases that expand to more than :data:`MAX_NODES` values or nest
+  deeper than :data:`MAX_DEPTH` (the "billion laughs").  An anchor may be
+  defined again (YAML 1.2: an alias names the latest one).
 * :func:`where` formats ``"file:line"`` of a node, key or item and
   :func:`format_value` a short rendering of a value for messages.
 
@@ -30,6 +33,7 @@ from __future__ import annotations
 
 import os
 import stat
+import sys
 from typing import Any
 
 from ruamel.yaml import YAML
@@ -50,6 +54,9 @@ MAX_NODES = 100_000
 MAX_DEPTH = 50
 
 _MAX_SHOWN_CHARS = 60  # keeps messages with a long offending value on one line
+# An integer of more digits is beyond a float's range; Python refuses to read one of
+# more than 4300 (sys.get_int_max_str_digits) with a message about its own limit.
+_MAX_INT_CHARS = 4000
 _CORE = "tag:yaml.org,2002:"
 _SCALAR_TAGS = frozenset(_CORE + name for name in ("null", "bool", "int", "float", "str"))
 
@@ -145,10 +152,10 @@ class _Builder:
         self.constructor = yaml.constructor
         self.count = 0
 
-    def fail(self, node: Node, message: str) -> ConfigError:
-        return located(self.error, self.source, node.start_mark.line + 1, message)
+    def fail(self, node: Node, message: str, key: str | None = None) -> ConfigError:
+        return located(self.error, self.source, node.start_mark.line + 1, message, key)
 
-    def build(self, node: Node, depth: int = 0) -> Any:
+    def build(self, node: Node, depth: int = 0, path: str = "") -> Any:
         self.count += 1
         if self.count > MAX_NODES:
             raise self.fail(node, f"the file expands to more than {MAX_NODES} values "
@@ -156,20 +163,38 @@ class _Builder:
         if depth > MAX_DEPTH:
             raise self.fail(node, f"values nest deeper than {MAX_DEPTH} levels")
         if isinstance(node, MappingNode) and node.tag == _CORE + "map":
-            return self._mapping(node, depth)
+            return self._mapping(node, depth, path)
         if isinstance(node, SequenceNode) and node.tag == _CORE + "seq":
             items = LocatedList(self.source, node.start_mark.line + 1)
-            for item in node.value:
+            for index, item in enumerate(node.value):
                 items.item_lines.append(item.start_mark.line + 1)
-                items.append(self.build(item, depth + 1))
+                items.append(self.build(item, depth + 1, f"{path}[{index}]"))
             return items
         if isinstance(node, ScalarNode) and node.tag in _SCALAR_TAGS:
-            return self.constructor.construct_object(node)
+            return self._scalar(node, path)
         shown = f" {format_value(node.value)}" if isinstance(node, ScalarNode) else ""
         raise self.fail(node, f"unsupported YAML value{shown} of type "
                               f"{node.tag.removeprefix(_CORE)} (quote it if it is text)")
 
-    def _mapping(self, node: MappingNode, depth: int) -> LocatedDict:
+    def _scalar(self, node: ScalarNode, path: str) -> Any:
+        """The value of a core scalar; one its tag does not fit, or an integer beyond a
+        float's range, raises."""
+        kind = node.tag.removeprefix(_CORE)
+        named = f"{path!r}: " if path else ""
+        if kind == "int" and len(node.value) > _MAX_INT_CHARS:
+            raise self.fail(node, f"{named}an integer of {len(node.value)} characters is beyond "
+                                  "the range of a number (about 1.8e308)", path or None)
+        try:
+            value = self.constructor.construct_object(node)
+        except (ValueError, LookupError):  # an explicit tag on other text: !!int abc
+            raise self.fail(node, f"{named}{format_value(node.value)} is not a valid "
+                                  f"{kind} (without the tag, if it is text)", path or None) from None
+        if isinstance(value, int) and abs(value) > sys.float_info.max:
+            raise self.fail(node, f"{named}integer {format_value(value)} is beyond the "
+                                  "range of a number (about 1.8e308)", path or None)
+        return value
+
+    def _mapping(self, node: MappingNode, depth: int, path: str) -> LocatedDict:
         mapping = LocatedDict(self.source, node.start_mark.line + 1)
         for key_node, value_node in node.value:
             if key_node.tag == _CORE + "merge":
@@ -181,7 +206,7 @@ class _Builder:
                 raise self.fail(key_node, f"duplicate key {key!r} (first defined at line "
                                           f"{mapping.line_of(key)})")
             mapping.key_lines[key] = key_node.start_mark.line + 1
-            mapping[key] = self.build(value_node, depth + 1)
+            mapping[key] = self.build(value_node, depth + 1, f"{path}.{key}" if path else key)
         return mapping
 
 
@@ -195,6 +220,7 @@ def load_yaml(path: str | os.PathLike[str], error: ErrorClass = ConfigError) -> 
     source = str(path)
     text = _read_text(source, error)
     yaml = YAML(typ="safe", pure=True)
+    yaml.composer.warn_double_anchors = False  # allowed (module docstring); it would print
     try:
         node = yaml.compose(text)
     except YAMLError as exc:

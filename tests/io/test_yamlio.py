@@ -218,6 +218,44 @@ def test_issue8_deep_nesting_is_refused(tmp_path, depth):
     assert message == f"FILE:1: values nest deeper than {MAX_DEPTH} levels"
 
 
+@pytest.mark.parametrize("text, shown, kind", [
+    ("model: !!int c172x\n", "'c172x'", "int"),  # found by tests/test_fuzz.py
+    ("model: !!int\n", "''", "int"),
+    ("a: [1, !!float x]\n", "'x'", "float"),
+    ("a: {b: !!bool maybe}\n", "'maybe'", "bool"),
+])
+def test_issue8_a_value_its_tag_does_not_fit_is_a_located_error(tmp_path, text, shown, kind):
+    """``!!int c172x`` raised ruamel's ValueError (KeyError for ``!!bool``): a traceback."""
+    path = write(tmp_path, text)
+    with pytest.raises(ConfigError) as info:
+        load_yaml(path)
+    key = {"int": "model", "float": "a[1]", "bool": "a.b"}[kind]
+    assert str(info.value) == (f"{path}:1: {key!r}: {shown} is not a valid {kind} (without "
+                               "the tag, if it is text)")
+    assert info.value.key == key
+
+
+@pytest.mark.parametrize("digits, shown", [(400, "integer 10000000000000000000000000000"),
+                                           (5000, "an integer of 5001 characters")])
+def test_issue8_an_integer_beyond_a_float_is_a_located_error(tmp_path, digits, shown):
+    """``vt_mps: 1e400`` written out as an integer overflowed the float conversion of
+    every number field (OverflowError), and 5000 digits exceeded Python's int reading
+    (ValueError): tracebacks."""
+    message = error_of(tmp_path, "initial:\n  vt_mps: 1" + "0" * digits + "\n")
+    assert message.startswith(f"FILE:2: 'initial.vt_mps': {shown}")
+    assert message.endswith("is beyond the range of a number (about 1.8e308)")
+
+
+def test_issue8_an_anchor_defined_again_is_read_without_a_warning(tmp_path):
+    """ruamel printed a ReusedAnchorWarning of several lines on stderr; YAML 1.2 allows
+    it (the alias names the latest anchor)."""
+    import warnings
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        assert load_text(tmp_path, "a: &x 1\nb: &x 2\nc: *x\n") == {"a": 1, "b": 2, "c": 2}
+
+
 # --------------------------------------------------------------------------
 # where, format_value
 
