@@ -28,8 +28,8 @@ that left the data's range (``nfc: run incomplete: ...``) -- with its outputs
 in OUT, or exits 2 with exactly one stderr line ``nfc: error: ...`` (after any
 ``nfc: note: ...``) and no OUT; never a traceback, another exit code, a signal
 (an abort), a file written outside OUT (the example's directory, the working
-directory among it, compared before and after; the shipped files after all
-examples), or a run longer than :data:`TIMEOUT_S`.
+directory among it, the shipped files and JSBSim's, compared before and after),
+or a run longer than :data:`TIMEOUT_S`, or beyond :data:`RUN_MEMORY_BYTES`.
 
 A run is made one of three ways (:data:`MODES`): in this process
 (:func:`nfc.cli.main`, stdout and stderr captured: repeated calls in one
@@ -44,6 +44,9 @@ same examples every time; about a minute in all on 2 cores).
 failure prints the shrunk example and the blob that reproduces it::
 
     NFC_FUZZ_EXAMPLES=2000 .venv/bin/python -m pytest tests/test_fuzz.py
+
+Memory: this process is capped at :data:`TEST_MEMORY_BYTES` of address space
+while the examples run, each forked or fresh run at :data:`RUN_MEMORY_BYTES`.
 """
 from __future__ import annotations
 
@@ -55,6 +58,7 @@ import logging
 import math
 import os
 import re
+import resource
 import shutil
 import signal
 import subprocess
@@ -66,6 +70,7 @@ import warnings
 from collections.abc import Iterator
 from pathlib import Path
 
+import jsbsim
 import pytest
 from hypothesis import HealthCheck, event, given, settings
 from hypothesis import strategies as st
@@ -90,6 +95,14 @@ MODES = ("inprocess", "inprocess", "fork", "fork", "fork", "subprocess")
 MAX_DURATION_S = 2.0
 MAX_CONTROLLERS = 2
 MAX_FIRST_VALUES = 2
+#: Address space of the test process, and what each run may add to the address space
+#: it starts with (a fork: this process's; a fresh process: none) [bytes]: a generated
+#: document that makes something allocate without bound fails its run, not the machine.
+TEST_MEMORY_BYTES = 8 << 30
+RUN_MEMORY_BYTES = 3 << 30
+#: Directories no run may write into, besides its example's: the shipped files and
+#: JSBSim's (its executive writes state files there).
+WATCHED = (ROOT / "aircraft", SCENARIOS, Path(jsbsim.get_default_root_dir()))
 #: Trim speed per shipped profile [m/s] (the c172x cannot fly 152.4 m/s).
 TRIM_SPEED_MPS = {"f16_tp1538": 152.4, "c172x": 50.0}
 
@@ -151,8 +164,7 @@ PATHS = ("initial.vt_mps", "initial.alt_m", "initial.psi_deg", "initial.x", "dur
 STRINGS = ("", " ", ".", "..", "../..", "/", "//", "./x", "a/b", "../../../../etc/passwd",
            "/dev/zero", "/dev/null", "/proc/self/mem", "/tmp", "~", "$HOME", "%s%n", "%(x)s",
            "{x.__class__}", "{0}", "{}", "{", "}", "{{", "{surface}", "{surface!r}",
-           "{surface:>999999999}", "{to}-from-{from}", "{term}", "{from}", "\\", "x" * 300,
-           "x" * 100_000, "é", "日本語", "\u202e", "\U0001F680", "\t", "\r", "\x1b[2J", "\x07",
+           "{surface:>999999999}", "{to}-from-{from}", "{term}", "{from}", "\\", "é", "日本語", "\u202e", "\U0001F680", "\t", "\r", "\x1b[2J", "\x07",
            "\x7f", "a\nb", "a\rb", "\x85", "\u2028", "\ufeff", "  lead", "trail ", "nan",
            "inf", ".inf", "1e999", "0x10", "yes", "on", "null", "true", "- x", "a: b", "#",
            "&a", "*a", "!!str", "f16_tp1538.yaml", "aircraft/c172x.yaml", "x.yaml",
@@ -182,8 +194,9 @@ KEYS = tuple(sorted({key for doc in SEEDS.values() for key in _keys_of(doc)}
 
 _text = st.text(st.characters(blacklist_categories=("Cs",), blacklist_characters="\x00"),
                 max_size=40)
+_long = st.sampled_from((300, 100_000, 1_100_000)).map(lambda n: "x" * n)  # made when drawn
 strings = st.one_of(st.sampled_from(NAMES), st.sampled_from(PATHS), st.sampled_from(STRINGS),
-                    st.sampled_from(PROPERTIES), _text)
+                    st.sampled_from(PROPERTIES), _text, _long)
 numbers = st.one_of(st.sampled_from(NUMBERS), st.integers(), st.floats())
 scalars = st.one_of(numbers, numbers, strings, st.booleans(), st.none())
 keys = st.one_of(st.sampled_from(KEYS), strings,
@@ -479,6 +492,7 @@ def _child(argv: list[str], cwd: Path, out_fd: int, err_fd: int) -> None:
     """The forked child: main(argv) writing to ``out_fd`` and ``err_fd``; never returns."""
     code = 1
     try:
+        _cap_memory(_address_space())
         os.chdir(cwd)
         os.dup2(out_fd, 1)
         os.dup2(err_fd, 2)
@@ -514,12 +528,30 @@ def _forked(argv: list[str], cwd: Path, capture: Path) -> tuple[int, str, str]:
                 out.read().decode("utf-8", "replace"), err.read().decode("utf-8", "replace"))
 
 
+def _lower(limit: int, cap: int) -> int:
+    """The lower of a resource limit and ``cap``."""
+    return cap if limit == resource.RLIM_INFINITY else min(limit, cap)
+
+
+def _address_space() -> int:
+    """This process's address space [bytes] (VmSize)."""
+    with open("/proc/self/status", encoding="ascii") as status:
+        kib = next(line.split()[1] for line in status if line.startswith("VmSize:"))
+    return int(kib) << 10
+
+
+def _cap_memory(base: int = 0) -> None:
+    """Cap this process's address space at ``base`` + :data:`RUN_MEMORY_BYTES`."""
+    soft, hard = resource.getrlimit(resource.RLIMIT_AS)
+    resource.setrlimit(resource.RLIMIT_AS, (_lower(hard, base + RUN_MEMORY_BYTES), hard))
+
+
 def _subprocess(argv: list[str], cwd: Path) -> tuple[int, str, str]:
     env = {**os.environ, "PYTHONPATH": os.pathsep.join(
         p for p in (str(ROOT), os.environ.get("PYTHONPATH")) if p)}
     try:
         proc = subprocess.run([sys.executable, "-m", "nfc.cli", *argv], cwd=cwd, env=env,
-                              capture_output=True, timeout=TIMEOUT_S)
+                              capture_output=True, timeout=TIMEOUT_S, preexec_fn=_cap_memory)
     except subprocess.TimeoutExpired as exc:
         return -signal.SIGKILL, "", (exc.stderr or b"").decode("utf-8", "replace")
     return proc.returncode, proc.stdout.decode("utf-8", "replace"), \
@@ -538,17 +570,17 @@ def run_cli(argv: list[str], cwd: Path, mode: str, capture: Path) -> Outcome:
 
 
 # ------------------------------------------------------------ the property
-def snapshot(root: Path, skip: Path) -> dict[str, tuple]:
-    """Every entry under ``root`` but ``skip``: files by size and mtime, the rest by type."""
+def snapshot(roots, skip: Path) -> dict[str, tuple]:
+    """Every entry under ``roots`` but ``skip``: files by size and mtime, the rest by type."""
     entries = {}
-    for dirpath, dirnames, filenames in os.walk(root):
-        here = Path(dirpath)
-        dirnames[:] = [name for name in dirnames if here / name != skip]
-        for name in dirnames + filenames:
-            stat = os.lstat(here / name)
-            entries[str((here / name).relative_to(root))] = (
-                (stat.st_mode, stat.st_size, stat.st_mtime_ns) if name in filenames
-                else (stat.st_mode,))
+    for root in roots:
+        for dirpath, dirnames, filenames in os.walk(root):
+            here = Path(dirpath)
+            dirnames[:] = [name for name in dirnames if here / name != skip]
+            for name in dirnames + filenames:
+                stat = os.lstat(here / name)
+                entries[str(here / name)] = ((stat.st_mode, stat.st_size, stat.st_mtime_ns)
+                                             if name in filenames else (stat.st_mode,))
     return entries
 
 
@@ -600,9 +632,9 @@ class Example:
 
     def run(self, argv: list[str], mode: str, files: dict[str, bytes]) -> None:
         """Run ``nfc ARGV`` and assert the property, reporting the files on failure."""
-        before = snapshot(self.root, self.out)
+        before = snapshot((self.root, *WATCHED), self.out)
         outcome = run_cli(argv, self.cwd, mode, self.capture)
-        after = snapshot(self.root, self.out)
+        after = snapshot((self.root, *WATCHED), self.out)
         event(f"{argv[0]} exit {outcome.code}")
         try:
             check(outcome, argv[0], self.out, before, after)
@@ -618,12 +650,15 @@ class Example:
 
 
 @pytest.fixture(scope="module", autouse=True)
-def shipped_files_untouched():
-    """No example writes into the shipped aircraft and scenarios."""
-    roots = (ROOT / "aircraft", SCENARIOS)
-    before = [snapshot(root, root / "-") for root in roots]
+def memory_cap():
+    """This process's address space capped at :data:`TEST_MEMORY_BYTES` while the
+    examples run (what a run in this process allocates)."""
+    soft, hard = resource.getrlimit(resource.RLIMIT_AS)
+    resource.setrlimit(resource.RLIMIT_AS, (_lower(soft, TEST_MEMORY_BYTES), hard))
     yield
-    assert [snapshot(root, root / "-") for root in roots] == before
+    hard = resource.getrlimit(resource.RLIMIT_AS)[1]  # someone may have lowered it since
+    resource.setrlimit(resource.RLIMIT_AS, (soft if hard == resource.RLIM_INFINITY
+                                            else _lower(soft, hard), hard))
 
 
 @contextlib.contextmanager
