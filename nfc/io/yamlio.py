@@ -18,8 +18,9 @@ Implemented here:
   tag does not fit (``!!int abc``, ``!!bool maybe``), an integer beyond the
   range of a float (about 1.8e308: no number of nfc can be one), and anchors
   and aliases that expand to more than :data:`MAX_NODES` values or nest
-  deeper than :data:`MAX_DEPTH` (the "billion laughs").  An anchor may be
-  defined again (YAML 1.2: an alias names the latest one).
+  deeper than :data:`MAX_DEPTH` (the "billion laughs"), and a ``%YAML``
+  directive of another version than 1.2.  An anchor may be defined again
+  (YAML 1.2: an alias names the latest one).
 * :func:`where` formats ``"file:line"`` of a node, key or item and
   :func:`format_value` a short rendering of a value for messages.
 
@@ -126,6 +127,19 @@ def _read_text(source: str, error: ErrorClass) -> str:
         raise located(error, source, line, "file is not UTF-8 text") from exc
 
 
+def _check_version(source: str, text: str, error: ErrorClass) -> None:
+    """Refuse a ``%YAML`` directive but 1.2: ruamel reads 1.1 by other rules (and warns
+    on stderr) and fails an assertion on 1.3."""
+    for number, line in enumerate(text.splitlines(), start=1):
+        if line.startswith("%YAML"):
+            version = " ".join(line.split()[1:2]) or "without a number"
+            if version != "1.2":
+                raise located(error, source, number, f"invalid YAML: %YAML {version}: nfc "
+                                                     "reads YAML 1.2 (remove the directive)")
+        elif line.strip() and not line.startswith(("%", "#")):
+            return  # directives come before the document
+
+
 def _yaml_error(source: str, text: str, exc: YAMLError, error: ErrorClass) -> ConfigError:
     if isinstance(exc, ReaderError):
         line = text.count("\n", 0, exc.position) + 1
@@ -219,6 +233,7 @@ def load_yaml(path: str | os.PathLike[str], error: ErrorClass = ConfigError) -> 
     """
     source = str(path)
     text = _read_text(source, error)
+    _check_version(source, text, error)
     yaml = YAML(typ="safe", pure=True)
     yaml.composer.warn_double_anchors = False  # allowed (module docstring); it would print
     try:

@@ -256,6 +256,16 @@ def test_issue8_an_anchor_defined_again_is_read_without_a_warning(tmp_path):
         assert load_text(tmp_path, "a: &x 1\nb: &x 2\nc: *x\n") == {"a": 1, "b": 2, "c": 2}
 
 
+@pytest.mark.parametrize("directive", ["%YAML 1.3", "%YAML 1.1", "%YAML"])
+def test_issue8_a_yaml_version_other_than_1_2_is_refused(tmp_path, directive):
+    """``%YAML 1.3`` failed an assertion inside ruamel (a traceback; found by
+    tests/test_fuzz.py); ``%YAML 1.1`` read ``on`` as true and warned on stderr."""
+    message = error_of(tmp_path, f"# a comment\n{directive}\n---\nname: x\n")
+    assert message.startswith(f"FILE:2: invalid YAML: {directive}")
+    assert message.endswith("nfc reads YAML 1.2 (remove the directive)")
+    assert load_text(tmp_path, "%YAML 1.2\n---\nflag: on\n") == {"flag": "on"}
+
+
 # --------------------------------------------------------------------------
 # where, format_value
 
