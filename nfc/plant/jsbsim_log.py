@@ -3,9 +3,13 @@
 JSBSim prints through a logger object that Python may replace; nfc installs
 :class:`ForwardingLogger` once, so its messages go where the application's
 logging configuration sends them (warnings and errors to stderr by default)
-instead of straight to the terminal.  One message is downgraded to debug: a
-model's own ``<output>`` file that JSBSim tries to reopen at every
-``run_ic()`` (the stock c172x has one), which trimming does hundreds of times.
+instead of straight to the terminal.  Downgraded to debug: that JSBSim cannot
+open a model's own ``<output>`` file -- nfc renames each to the null device,
+which JSBSim then refuses at every ``run_ic()`` (the stock c172x has one), and
+trimming runs hundreds of them --; and every FATAL message,
+which by JSBSim's contract (``LogLevel::FATAL`` in FGLog.h: "an exception will be
+thrown") is the text of an exception -- a LogException logs its text again when
+it is destroyed -- that nfc reports itself, as the one line of its error.
 """
 from __future__ import annotations
 
@@ -46,7 +50,7 @@ class ForwardingLogger(jsbsim.FGLogger):
         if not text:
             return
         level = _LEVELS.get(self.log_level, logging.INFO)
-        if any(h in text for h in _HARMLESS):
+        if level == logging.CRITICAL or any(h in text for h in _HARMLESS):
             level = logging.DEBUG
         LOGGER.log(level, "%s%s", self._where, text)
 

@@ -32,15 +32,19 @@ Every property name (commands, positions, throttle, read-outs, ``set``) must
 match :data:`PROPERTY_PATH`, and each fault hook of :data:`FAULT_HOOKS` may use
 only its own placeholders, so that JSBSim never sees a name it cannot take (it
 aborts the process on some) and a fault cannot reach an arbitrary property.
+No property nfc writes (commands, throttle, ``set``, fault hooks with every
+value of their placeholders) may be one of :data:`EXECUTIVE_PROPERTIES`.
 The file is read by :func:`nfc.io.yamlio.load_yaml` and checked by the pydantic
 model ``_ProfileFile``; every problem is a :class:`~nfc.errors.ProfileError`
 of one line ``file:line: ...`` naming the key.
 """
 from __future__ import annotations
 
+import itertools
 import math
 import re
 import string
+from collections.abc import Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Annotated, Literal
@@ -71,6 +75,16 @@ MAX_LAG_RADPS = 1e4
 #: '.'), each with an optional [index], joined by '/'; so no '..' segment, no spaces.
 _NAME = r"[A-Za-z_][A-Za-z0-9_\-.]*(?:\[[0-9]+\])?"
 PROPERTY_PATH = re.compile(rf"{_NAME}(?:/{_NAME})*")
+#: Properties of JSBSim's executive that act when written instead of holding a value:
+#: they trim, linearize, reset, pause or stop the run, hold the aircraft down or write
+#: files (simulation/do_linearization writes one into the working directory, or
+#: crashes the process; simulation/write-state-file one into JSBSim's own directory).
+#: nfc trims, linearizes, steps and writes its files itself: a profile may not write them.
+EXECUTIVE_PROPERTIES = frozenset({
+    "simulation/do_simple_trim", "simulation/do_linearization", "simulation/reset",
+    "simulation/terminate", "simulation/pause", "simulation/write-state-file",
+    "simulation/force-output", "forces/hold-down"})
+_INDEX_ZERO = re.compile(r"\[0+\](?=/|$)")  # name[0] is the property name
 
 
 @dataclass(frozen=True)
@@ -227,6 +241,13 @@ _FaultHooks = create_model("_FaultHooks", __base__=Model, **{
     name: (_hook(placeholders), None) for name, placeholders in FAULT_HOOKS.items()})
 
 
+def _fillings(placeholders: tuple[str, ...], terms: tuple[str, ...]) -> Iterator[dict]:
+    """Every value of a hook's placeholders: the surfaces, or the aero_scale terms."""
+    choices = [terms if name == "term" else SURFACE_NAMES for name in placeholders]
+    for values in itertools.product(*choices):
+        yield dict(zip(placeholders, values))
+
+
 class _ProfileFile(Model):
     """An aircraft profile file as written (module docstring)."""
 
@@ -249,6 +270,27 @@ class _ProfileFile(Model):
             raise invalid("must list the terms the aero_scale fault hook may scale",
                           "aero_scale_terms")
         return self
+
+    @model_validator(mode="after")
+    def _no_executive_command(self) -> _ProfileFile:
+        for at, prop in self._written():
+            if _INDEX_ZERO.sub("", prop) in EXECUTIVE_PROPERTIES:
+                raise invalid(f"must not write {prop!r}, a command of JSBSim's executive (it "
+                              "trims, linearizes, resets, pauses, stops or writes files); nfc "
+                              "runs JSBSim itself", *at)
+        return self
+
+    def _written(self) -> Iterator[tuple[tuple[str, ...], str]]:
+        """(location, property) of every property nfc writes through the profile."""
+        for name in SURFACE_NAMES:
+            yield ("surfaces", name, "command"), getattr(self.surfaces, name).command
+        yield ("throttle",), self.throttle
+        for prop in self.set_properties:
+            yield ("set", prop), prop
+        for hook, placeholders in FAULT_HOOKS.items():
+            pattern = getattr(self.fault_hooks, hook)
+            for fill in _fillings(placeholders, self.aero_scale_terms) if pattern else ():
+                yield ("fault_hooks", hook), pattern.format(**fill)
 
 
 def available_profiles(root: Path = AIRCRAFT_ROOT) -> list[str]:

@@ -33,6 +33,7 @@ where values cross into Python, and nowhere else: angles [deg], rates
 from __future__ import annotations
 
 import math
+import os
 from dataclasses import astuple, dataclass, fields, replace
 from pathlib import Path
 
@@ -148,7 +149,11 @@ class Simulation:
         self.fdm = self._load()
         self._pm = self.fdm.get_property_manager()
         for name, value in self.profile.set_properties.items():
-            self.fdm[name] = value
+            try:
+                self.fdm[name] = value
+            except jsbsim.BaseError as exc:  # e.g. propulsion/set-running of a missing engine
+                raise ProfileError(f"{self.profile.source or self.profile.name}: set {name} = "
+                                   f"{value:g}: JSBSim refused it: {exc}") from None
         self._bind()
         self._frame = 0
         self._origin = (0.0, 0.0, 1.0)
@@ -175,7 +180,7 @@ class Simulation:
         systems = str(Path(jsbsim.get_default_root_dir()) / "systems")
         if not fdm.load_model_with_paths(p.model, root, engines, systems):
             raise ProfileError(f"{p.source or p.name}: JSBSim could not load model '{p.model}'")
-        fdm.disable_output()  # a model's own <output> directives: nfc writes its own files
+        _silence_outputs(fdm)
         return fdm
 
     def node(self, name: str):
@@ -262,6 +267,9 @@ class Simulation:
             if self.profile.engine_steady_state:
                 self.fdm.get_propulsion().get_steady_state()
                 self.fdm.run_ic()
+        except jsbsim.BaseError as exc:  # e.g. a waypoint the profile's set: put beyond 90 deg
+            raise ProfileError(f"{self.profile.source or self.profile.name}: JSBSim failed to "
+                               f"initialise: {' '.join(str(exc).split())}") from None
         finally:
             self.fdm.set_trim_status(False)
 
@@ -391,6 +399,17 @@ class Simulation:
         if not blo <= beta_deg <= bhi:
             raise EnvelopeError(f"t = {time_s:.2f} s: sideslip {beta_deg:.1f} deg left the range "
                                 f"of the aerodynamic data [{blo:g}, {bhi:g}] deg", time_s)
+
+
+def _silence_outputs(fdm: jsbsim.FGFDMExec) -> None:
+    """No file for a model's own ``<output>`` directives (nfc writes its own files):
+    each is disabled and renamed to the null device.  Disabled alone, JSBSim still
+    opened each file, relative to its own directory, and wrote its header at every
+    run_ic() (the stock c172x wrote JSBout172B.csv into the jsbsim package)."""
+    fdm.disable_output()
+    index = 0
+    while fdm.set_output_filename(index, os.devnull):
+        index += 1
 
 
 def _ned_to_body(n, e, d, phi, theta, psi):

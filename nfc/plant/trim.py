@@ -23,7 +23,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.optimize import least_squares
 
-from ..errors import TrimError
+from ..errors import ConfigError, TrimError
 from .sim import Controls, FlightState, Simulation
 
 RESIDUAL_NAMES = ("udot_mps2", "vdot_mps2", "wdot_mps2", "pdot_radps2", "qdot_radps2",
@@ -95,6 +95,8 @@ def trim(sim: Simulation, vt_mps: float, alt_m: float, *, psi_deg: float = 0.0,
                 sol = least_squares(problem.residual, problem.start(alpha0), bounds=problem.bounds,
                                     x_scale=problem.scale, xtol=1e-15, ftol=1e-15,
                                     gtol=1e-15, max_nfev=400)
+        except ConfigError:  # the model refused its profile (a ValueError too): as it is
+            raise
         except ValueError as exc:  # SciPy refuses non-finite residuals
             raise TrimError(f"{problem.where()}: the equations of motion are not finite "
                             f"there ({exc})") from exc

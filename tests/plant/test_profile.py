@@ -7,6 +7,7 @@ actuators, breakpoints) and from the profile format documented in nfc/plant/prof
 """
 from __future__ import annotations
 
+import logging
 import math
 
 import numpy as np
@@ -419,6 +420,72 @@ def test_issue8_property_names_and_magnitudes_are_checked_before_jsbsim(tmp_path
     assert message.startswith(f"{path}:{line_of(text, fragment)}:"), message
     assert info.value.key == key, message
     assert "\n" not in message
+
+
+ISSUE8_EXECUTIVE = [
+    ("set", lambda t: t + "set: {simulation/do_linearization: 1}\n", "set:",
+     "set.simulation/do_linearization"),
+    ("set_indexed", lambda t: t + "set: {'simulation[0]/do_simple_trim[0]': 1}\n", "set:",
+     "set.simulation[0]/do_simple_trim[0]"),
+    ("command", lambda t: replace_line(t, "fcs/elevator-cmd-deg", "    command: simulation/terminate"),
+     "simulation/terminate", "surfaces.elevator.command"),
+    ("throttle", lambda t: replace_line(t, "throttle:", "throttle: forces/hold-down"),
+     "throttle:", "throttle"),
+    ("hook", lambda t: t + "  xcg_mac: simulation/write-state-file\n", "xcg_mac:",
+     "fault_hooks.xcg_mac"),
+    ("hook_term", lambda t: t + "  aero_scale: simulation/{term}\naero_scale_terms: [Cmq, reset]\n",
+     "aero_scale:", "fault_hooks.aero_scale"),
+]
+
+
+@pytest.mark.parametrize("edit, fragment, key", [c[1:] for c in ISSUE8_EXECUTIVE],
+                         ids=[c[0] for c in ISSUE8_EXECUTIVE])
+def test_issue8_a_profile_cannot_write_jsbsim_executive_commands(tmp_path, edit, fragment, key):
+    """``set: {simulation/do_linearization: 1}`` crashed the F-16's process (SIGSEGV) and
+    wrote a file into the working directory for the c172x; do_simple_trim raised
+    JSBSim's TrimFailureError (a traceback); write-state-file wrote into JSBSim's own
+    directory; terminate, pause and hold-down silently spoilt the trim.  Refused with
+    one located line, also through a hook pattern filled with a term."""
+    text = edit(base_profile())
+    path = tmp_path / "executive.yaml"
+    path.write_text(text)
+    with pytest.raises(ProfileError) as info:
+        load_profile(path)
+    message = str(info.value)
+    assert message.startswith(f"{path}:{line_of(text, fragment)}: {key!r} must not write "), message
+    assert "a command of JSBSim's executive" in message
+    assert info.value.key == key
+
+
+def test_issue8_a_set_value_jsbsim_refuses_is_a_profile_error(tmp_path, caplog):
+    """The c172x with ``propulsion/set-running: 1`` (its only engine is 0) raised JSBSim's
+    LogExceptionError through the CLI (a traceback) and logged the message again on
+    stderr (found by tests/test_fuzz.py)."""
+    text = (AIRCRAFT_ROOT / "c172x.yaml").read_text().replace("propulsion/set-running: -1",
+                                                              "propulsion/set-running: 1")
+    path = tmp_path / "engine1.yaml"
+    path.write_text(text)
+    with pytest.raises(ProfileError) as info:
+        Simulation(path)
+    assert str(info.value) == (f"{path}: set propulsion/set-running = 1: JSBSim refused it: "
+                               "Tried to initialize a non-existent engine!")
+    assert not [r for r in caplog.records if r.levelno >= logging.WARNING]
+
+
+def test_issue8_a_state_jsbsim_refuses_to_initialise_is_a_profile_error(tmp_path):
+    """A waypoint latitude beyond 90 deg in the c172x's ``set:`` made JSBSim's run_ic
+    raise LogExceptionError at the first trim evaluation (a traceback); found by writing
+    1e308 to each of the model's properties."""
+    from nfc.plant.trim import trim
+
+    text = (AIRCRAFT_ROOT / "c172x.yaml").read_text().replace(
+        "\nset:\n", "\nset:\n  guidance/target_wp_latitude_rad: 1e308\n")
+    path = tmp_path / "waypoint.yaml"
+    path.write_text(text)
+    with pytest.raises(ProfileError) as info:
+        trim(Simulation(path), 50.0, 1000.0)
+    assert str(info.value).startswith(f"{path}: JSBSim failed to initialise: Target latitude")
+    assert "\n" not in str(info.value)
 
 
 def test_the_f16_profile_lists_the_aero_scale_terms_of_its_model():

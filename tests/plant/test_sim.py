@@ -508,3 +508,24 @@ def test_derivatives_predict_the_first_frame_of_the_propagation():
                 delta = (delta + 180.0) % 360.0 - 180.0
             slope = delta / dt
             assert abs(slope - d[j]) <= 5e-3 * abs(d[j]) + 0.02, (name, slope, d[j])
+
+
+def _entries(root):
+    return {p: p.stat().st_mtime_ns for p in root.rglob("*") if p.is_file()}
+
+
+def test_issue8_a_models_own_output_directive_writes_no_file(tmp_path, monkeypatch):
+    """The stock c172x's ``<output name="JSBout172B.csv">``: disabled, JSBSim still
+    opened the file and wrote its header into the jsbsim package at every run_ic()
+    (found by tests/test_fuzz.py, which watches that directory)."""
+    import jsbsim
+    from pathlib import Path
+
+    monkeypatch.chdir(tmp_path)
+    root = Path(jsbsim.get_default_root_dir())
+    before = _entries(root)
+    sim = Simulation("c172x")
+    trim(sim, 50.0, 1000.0)
+    sim.step()
+    assert _entries(root) == before
+    assert not list(tmp_path.iterdir())
