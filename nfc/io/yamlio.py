@@ -128,16 +128,14 @@ def _read_text(source: str, error: ErrorClass) -> str:
 
 
 def _check_version(source: str, text: str, error: ErrorClass) -> None:
-    """Refuse a ``%YAML`` directive but 1.2: ruamel reads 1.1 by other rules (and warns
-    on stderr) and fails an assertion on 1.3."""
+    """Refuse a ``%YAML`` directive but 1.2 (a line starting with it is one to ruamel,
+    before any document of the stream): ruamel reads 1.1 by other rules (and warns on
+    stderr) and fails on 1.3."""
     for number, line in enumerate(text.splitlines(), start=1):
-        if line.startswith("%YAML"):
-            version = " ".join(line.split()[1:2]) or "without a number"
-            if version != "1.2":
-                raise located(error, source, number, f"invalid YAML: %YAML {version}: nfc "
-                                                     "reads YAML 1.2 (remove the directive)")
-        elif line.strip() and not line.startswith(("%", "#")):
-            return  # directives come before the document
+        version = " ".join(line.split()[1:2]) or "without a number"
+        if line.startswith("%YAML") and version != "1.2":
+            raise located(error, source, number, f"invalid YAML: %YAML {version}: nfc reads "
+                                                 "YAML 1.2 (remove the directive)")
 
 
 def _yaml_error(source: str, text: str, exc: YAMLError, error: ErrorClass) -> ConfigError:

@@ -264,6 +264,9 @@ def test_issue8_a_yaml_version_other_than_1_2_is_refused(tmp_path, directive):
     assert message.startswith(f"FILE:2: invalid YAML: {directive}")
     assert message.endswith("nfc reads YAML 1.2 (remove the directive)")
     assert load_text(tmp_path, "%YAML 1.2\n---\nflag: on\n") == {"flag": "on"}
+    # after a document start: ruamel's resolver had no rules for 1.3 (KeyError)
+    message = error_of(tmp_path, f"%TAG ! !x\n---\n{directive}\n---\nname: x\n")
+    assert message.startswith(f"FILE:3: invalid YAML: {directive}")
 
 
 # --------------------------------------------------------------------------
