@@ -301,6 +301,8 @@ class Simulation:
         vt2 = u * u + v * v + w * w
         vt = math.sqrt(vt2)
         uw2 = u * u + w * w
+        if not uw2 > 0:  # no speed in the plane of symmetry (V_t = 1e-300 m/s underflows)
+            return np.full(len(STATE_NAMES), math.nan)
         dvt = (u * du + v * dv + w * dw) / vt
         dalpha = (u * dw - w * du) / uw2
         dbeta = (dv * vt - v * dvt) / (vt * math.sqrt(uw2))

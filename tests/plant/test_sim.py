@@ -529,3 +529,13 @@ def test_issue8_a_models_own_output_directive_writes_no_file(tmp_path, monkeypat
     sim.step()
     assert _entries(root) == before
     assert not list(tmp_path.iterdir())
+
+
+@pytest.mark.parametrize("vt_mps", [1e-300, 5e-324])
+def test_issue8_an_airspeed_that_underflows_is_a_trim_error(vt_mps):
+    """V_t = 1e-300 m/s (> 0, so accepted) underflowed to zero speed in the state
+    derivative: ZeroDivisionError, a traceback of ``nfc trim`` and ``nfc run``."""
+    from nfc.errors import TrimError
+
+    with pytest.raises(TrimError, match="no level-flight trim"):
+        trim(Simulation("f16_tp1538"), vt_mps, 1000.0)
