@@ -39,8 +39,13 @@ MAX_WEIGHT = 1e6
 MAX_DESIGN_SPEED_MPS = 1000.0
 MAX_DESIGN_ALT_M = 30_000.0
 
+#: Smallest RBF width: a width of 1e-300 made exp(-d^2 / width^2) divide by zero (its
+#: square underflows); six orders of magnitude below any useful width of the scaled inputs.
+MIN_WIDTH = 1e-6
+
 Positive = number(gt=0)
 NonNegative = number(ge=0)
+Width = number(ge=MIN_WIDTH)
 Finite = Number
 Weight = number(ge=0, le=MAX_WEIGHT)
 PositiveWeight = number(gt=0, le=MAX_WEIGHT)
@@ -112,8 +117,8 @@ class GrbfSettings(_Settings):
     rms_threshold: NonNegative = 1.0
     window: integer(ge=1, le=MAX_WINDOW) = 50
     overlap: Positive = 0.8
-    initial_width: Positive = 0.5
-    min_width: Positive = 0.05
+    initial_width: Width = 0.5
+    min_width: Width = 0.05
     max_neurons: integer(ge=1, le=MAX_NEURONS) = 50
     growth_gain: Finite = 0.4
     weight_bound_mode: Literal["project", "freeze"] = "project"
@@ -171,7 +176,7 @@ class RbfSettings(_Settings):
 
     alpha_levels: tuple[Finite, ...] = Field((0.0, 0.25, 0.5, 0.75, 1.0), min_length=1)
     mu_dot_levels: tuple[Finite, ...] = Field((0.0, 0.5, 1.0), min_length=1)
-    width: Positive = 0.25
+    width: Width = 0.25
     learning_rate: Positive = 0.015
     dead_zone: NonNegative = 0.2
     weight_bound: Positive = 10.0

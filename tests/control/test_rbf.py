@@ -785,3 +785,22 @@ def test_issue10_pruning_of_inactive_units():
     assert net.n_neurons_ == 1
     assert_allclose(net.centers_, [[3.0]])
     assert_allclose(net.weights_, [[2.0]], rtol=1e-9)
+
+
+@pytest.mark.parametrize("width", [1e-300, 5e-324])
+def test_issue8_a_width_whose_square_underflows_is_refused(width, tmp_path):
+    """``controller: {rbf: {width: 1e-300}}`` passed (> 0) and divided by zero in the
+    network's first frame (width**2 is 0): a traceback mid-run of ``nfc run``."""
+    from nfc.config.scenario import load_scenario
+    from nfc.control.settings import MIN_WIDTH
+    from nfc.errors import ScenarioError
+
+    with pytest.raises(HyperParameterError, match="^width: .* greater than or equal to 0.000001"):
+        FixedRBFN(centers=np.zeros((1, 6)), width=width).start(6, 3)
+    with pytest.raises(HyperParameterError, match="initial_width"):
+        GrowingRBFN(initial_width=width, min_width=width).start(6, 3)
+    path = tmp_path / "width.yaml"
+    path.write_text("name: w\naircraft: f16_tp1538\ninitial: {vt_mps: 152.4, alt_m: 1000}\n"
+                    f"duration_s: 1\ncontroller:\n  rbf: {{width: {width!r}}}\n")
+    with pytest.raises(ScenarioError, match=rf":6: 'controller.rbf.width' must be >= {MIN_WIDTH:g}"):
+        load_scenario(path)
