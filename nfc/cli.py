@@ -43,7 +43,7 @@ import warnings
 from collections.abc import Callable, Iterator, Sequence
 from pathlib import Path
 
-from .errors import ConfigError, NfcError, TrimError, one_line
+from .errors import ConfigError, DesignError, NfcError, TrimError, one_line
 
 # The library (JSBSim, numba, SciPy, pandas) is imported by the handlers, inside
 # main(): an interrupt while it loads is "nfc: interrupted", not a traceback.
@@ -393,8 +393,11 @@ def _run(args: argparse.Namespace) -> int:
     controller, settings = None, None
     if args.controller != "none":
         settings = scenario.controller
-        controller = make_controller(args.controller, design_for(sim, settings.design), settings,
-                                     sim=sim)
+        try:
+            controller = make_controller(args.controller, design_for(sim, settings.design),
+                                         settings, sim=sim)
+        except DesignError as exc:  # of the scenario's controller settings
+            raise DesignError(f"{scenario.where('controller')}: {exc}") from exc
     _flight_notes(scenario, args.controller)
     with OutputDirectory(args.out, RUN_LAYOUT) as out:
         try:

@@ -323,6 +323,16 @@ def test_issue8_design_point_errors_name_file_and_line(nfc, tmp_path):
                           f"{scenario}:{line}: 'controller.design.vt_mps' must be > 0, got 0")
 
 
+def test_issue8_a_design_that_fails_names_the_scenarios_controller_line(nfc, tmp_path):
+    """An LQR weight of 1e-300 (> 0, so accepted) failed the Riccati solver: the error
+    named neither the file nor the line."""
+    scenario = tmp_path / "lqr.yaml"
+    scenario.write_text(DOUBLET.read_text() + "controller:\n  design: {R: [1e-300, 1, 1]}\n")
+    line = len(scenario.read_text().splitlines()) - 1
+    assert_one_line_error(*nfc("run", scenario, "--out", tmp_path / "x", "--controller", "p"),
+                          f"{scenario}:{line}: LQR design failed at the design point: ")
+
+
 def test_issue8_numerical_warnings_do_not_reach_stderr():
     """A numpy RuntimeWarning (here an overflow in the trim) used to print several lines
     of stderr; a separate process, as pytest would catch the warning itself."""
