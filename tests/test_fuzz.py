@@ -354,6 +354,10 @@ TAGS = ("!!python/object/apply:os.system", "!!python/name:os.getcwd", "!!set", "
         "!!timestamp", "!!omap", "!!pairs", "!!int", "!!float", "!!bool", "!!null", "!!str",
         "!!seq", "!!map", "!local", "!<tag:example.com,2000:x>", "!!merge", "!!value")
 _VALUE_START = re.compile(r": |- |\[|, ")
+#: Pieces of YAML syntax written anywhere into the text.
+SYNTAX = ("? ", ": ", "- ", "{", "}", "[", "]", "|", ">", "|-\n", "!", "&", "*", "%", "@", "`",
+          "'", '"', "\\", "#", "\t", "\n", "...\n", "---\n", "<<: ", "? [a]: b\n", ",", "&x *x",
+          "!!", "!<>", "\"\\u", "\"\\x", "\ufeff", "\x85", "\u2028")
 
 
 def _dump(doc, flow: bool) -> str:
@@ -371,7 +375,7 @@ def _edit_text(draw, text: str) -> str:
     lines = text.splitlines(keepends=True) or [""]
     starts = [m.end() for m in _VALUE_START.finditer(text)] or [len(text)]
     op = draw(st.sampled_from(("duplicate", "delete", "tag", "anchor", "merge", "undefined",
-                               "directive", "bom", "crlf", "tab", "grow")))
+                               "directive", "syntax", "syntax", "bom", "crlf", "tab", "grow")))
     line = draw(st.integers(0, len(lines) - 1))
     at = draw(st.sampled_from(starts))
     if op == "duplicate":
@@ -392,6 +396,9 @@ def _edit_text(draw, text: str) -> str:
     if op == "directive":
         return draw(st.sampled_from(("%YAML 1.1", "%YAML 1.3", "%YAML 2.0", "%TAG ! !x",
                                      "%FOO"))) + "\n---\n" + text
+    if op == "syntax":
+        anywhere = draw(st.integers(0, len(text)))
+        return text[:anywhere] + draw(st.sampled_from(SYNTAX)) + text[anywhere:]
     if op == "bom":
         return "\ufeff" + text
     if op == "crlf":
@@ -570,17 +577,18 @@ def run_cli(argv: list[str], cwd: Path, mode: str, capture: Path) -> Outcome:
 
 
 # ------------------------------------------------------------ the property
-def snapshot(roots, skip: Path) -> dict[str, tuple]:
-    """Every entry under ``roots`` but ``skip``: files by size and mtime, the rest by type."""
+def snapshot(root: Path, skip: Path | None = None, mtimes: bool = True) -> dict[str, tuple]:
+    """Every entry under ``root`` but ``skip``: files by size (and mtime), the rest by
+    type."""
     entries = {}
-    for root in roots:
-        for dirpath, dirnames, filenames in os.walk(root):
-            here = Path(dirpath)
-            dirnames[:] = [name for name in dirnames if here / name != skip]
-            for name in dirnames + filenames:
-                stat = os.lstat(here / name)
-                entries[str(here / name)] = ((stat.st_mode, stat.st_size, stat.st_mtime_ns)
-                                             if name in filenames else (stat.st_mode,))
+    for dirpath, dirnames, filenames in os.walk(root):
+        here = Path(dirpath)
+        dirnames[:] = [name for name in dirnames if here / name != skip]
+        for name in dirnames + filenames:
+            stat = os.lstat(here / name)
+            entries[str(here / name)] = (
+                (stat.st_mode, stat.st_size) + ((stat.st_mtime_ns,) if mtimes else ())
+                if name in filenames else (stat.st_mode,))
     return entries
 
 
@@ -630,11 +638,19 @@ class Example:
         path.write_bytes(data)
         return path
 
+    def outside(self) -> dict[str, tuple]:
+        """What a run must not change: this directory but OUT, and :data:`WATCHED` (by
+        names and sizes: other processes on the machine may rewrite a file there)."""
+        entries = snapshot(self.root, self.out)
+        for root in WATCHED:
+            entries.update(snapshot(root, mtimes=False))
+        return entries
+
     def run(self, argv: list[str], mode: str, files: dict[str, bytes]) -> None:
         """Run ``nfc ARGV`` and assert the property, reporting the files on failure."""
-        before = snapshot((self.root, *WATCHED), self.out)
+        before = self.outside()
         outcome = run_cli(argv, self.cwd, mode, self.capture)
-        after = snapshot((self.root, *WATCHED), self.out)
+        after = self.outside()
         event(f"{argv[0]} exit {outcome.code}")
         try:
             check(outcome, argv[0], self.out, before, after)
