@@ -513,6 +513,9 @@ def add_sweep(commands) -> None:
     where.add_argument("--scheduler", metavar="ADDRESS",
                        help="fly on the Dask distributed cluster whose scheduler is at ADDRESS "
                             "(e.g. tcp://10.0.0.5:8786) instead of local processes")
+    p.add_argument("--half", metavar="HALF",
+                   help="for a split sweep (split: in the file, e.g. the envelope suite's): "
+                        "fly its tuning half, its held_out half, or all of it")
     p.add_argument("--no-plots", action="store_true", help="skip the plots")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.set_defaults(handler=_sweep)
@@ -523,7 +526,7 @@ def _sweep(args: argparse.Namespace) -> int:
     from .config.sweepfile import load_sweep
     from .resources import scenario_path
 
-    plan = prepare(load_sweep(scenario_path(args.sweep)))
+    plan = prepare(load_sweep(scenario_path(args.sweep), half=args.half))
     outcome = run_sweep(plan, args.out, workers=args.workers, scheduler=args.scheduler,
                         plot=None if args.no_plots else _sweep_plot(), quiet=args.quiet)
     for path in outcome.unreadable:

@@ -25,25 +25,25 @@ shapes); alpha is held ``hold_s`` past the roll and returns to trim over
 """
 from __future__ import annotations
 
-from typing import Annotated, Literal
+from typing import Literal
 
-from pydantic import BaseModel, ConfigDict, Field, model_validator
+from pydantic import model_validator
 
-Positive = Annotated[float, Field(gt=0, allow_inf_nan=False)]
-NonNegative = Annotated[float, Field(ge=0, allow_inf_nan=False)]
+from ..io.schema import Model, invalid, number
+
+Positive = number(gt=0, le=600)
+NonNegative = number(ge=0, le=600)
 #: Interpolation of each shape (:mod:`nfc.control.commands`).
 SHAPES = {"smooth": "smooth", "sharp": "linear"}
 
 
-class StabilityAxisRoll(BaseModel):
+class StabilityAxisRoll(Model):
     """The parameters of the module docstring; times [s], angles [deg], rates [deg/s]."""
 
-    model_config = ConfigDict(extra="forbid", frozen=True)
-
     type: Literal["stability_axis_roll"] = "stability_axis_roll"
-    alpha_deg: Annotated[float, Field(ge=-20, le=60, allow_inf_nan=False)] = 30.0
-    mu_dot_dps: Annotated[float, Field(gt=0, le=360, allow_inf_nan=False)] = 30.0
-    roll_deg: Annotated[float, Field(gt=0, le=3600, allow_inf_nan=False)] = 180.0
+    alpha_deg: number(ge=-20, le=60) = 30.0
+    mu_dot_dps: number(gt=0, le=360) = 30.0
+    roll_deg: number(gt=0, le=3600) = 180.0
     shape: Literal["smooth", "sharp"] = "smooth"
     throttle: Literal["full", "trim"] = "full"
     pull_s: Positive = 3.0
@@ -55,9 +55,10 @@ class StabilityAxisRoll(BaseModel):
     @model_validator(mode="after")
     def _roll_fits_its_ramps(self) -> StabilityAxisRoll:
         if self.roll_deg <= self.mu_dot_dps * self.ramp_s:
-            raise ValueError(f"roll_deg {self.roll_deg:g} must exceed mu_dot_dps x ramp_s "
-                             f"= {self.mu_dot_dps * self.ramp_s:g} deg, the roll of the two "
-                             "ramps alone: lower ramp_s or mu_dot_dps")
+            raise invalid(f"must exceed mu_dot_dps x ramp_s = "
+                          f"{self.mu_dot_dps * self.ramp_s:g} deg, the roll of the two ramps "
+                          f"alone, got {self.roll_deg:g}: lower ramp_s or mu_dot_dps",
+                          "roll_deg")
         return self
 
     @property
@@ -93,7 +94,5 @@ class StabilityAxisRoll(BaseModel):
         return {"commands": commands, "throttle": throttle, "duration_s": t["end"]}
 
 
-#: The maneuver types by their ``type:``.
-MANEUVERS = {"stability_axis_roll": StabilityAxisRoll}
 #: Scenario keys a maneuver writes (a scenario with ``maneuver:`` may not give them).
 EXPANDED_KEYS = ("commands", "throttle", "duration_s")

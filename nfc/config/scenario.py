@@ -25,6 +25,12 @@ the module constants ``MAX_*``)::
       design: {vt_mps: 50, alt_m: 1000}    #   e.g. another aircraft's design point
       grbf: {learning_rate: 0.01}
 
+Instead of ``commands``, ``throttle`` and ``duration_s`` a scenario may give a
+parametric ``maneuver:`` (:mod:`nfc.config.maneuver`), which writes them::
+
+    maneuver: {type: stability_axis_roll, alpha_deg: 25, mu_dot_dps: 40, roll_deg: 270,
+               shape: sharp, throttle: trim}
+
 ``surfaces`` may hold ``elevator_deg``, ``aileron_deg``, ``rudder_deg`` (deg);
 each is added to the trim deflection of that surface.  ``commands`` may hold
 ``alpha_deg`` and ``beta_deg`` (deg) and ``mu_dot_dps`` (velocity-vector roll
@@ -75,7 +81,9 @@ from nfc.control.commands import INTERPOLATIONS, CommandProfile
 from nfc.control.settings import ControllerSettings
 from nfc.errors import ScenarioError
 from nfc.io.schema import Model, invalid, number, validate
-from nfc.io.yamlio import FileLocations, LocatedDict, format_value, is_number, load_yaml, where
+from nfc.config.maneuver import EXPANDED_KEYS, StabilityAxisRoll
+from nfc.io.yamlio import (FileLocations, LocatedDict, as_located, format_value, is_number,
+                           load_yaml, located, where)
 from nfc.plant.faults import AnyFault, Fault
 
 SURFACE_CHANNELS: tuple[str, ...] = ("elevator_deg", "aileron_deg", "rudder_deg")
@@ -165,6 +173,7 @@ class Scenario(FileLocations):
     throttle: ScenarioProfile
     faults: tuple[Fault, ...]
     controller: ControllerSettings
+    maneuver: StabilityAxisRoll | None
     source: str
     line: int = field(compare=False, repr=False)
     key_lines: Mapping[str, int] = field(compare=False, repr=False)
@@ -271,13 +280,41 @@ def _profiles(block: Model, written: Mapping) -> dict[str, ScenarioProfile]:
     return {name: getattr(block, name).resolve(where(written, name)) for name in written}
 
 
+class _ManeuverBlock(Model):
+    maneuver: StabilityAxisRoll
+
+
+def _expand_maneuver(mapping: LocatedDict) -> tuple[LocatedDict, StabilityAxisRoll | None]:
+    """``mapping`` with its ``maneuver`` (:mod:`nfc.config.maneuver`) replaced by the
+    commands, throttle and duration it writes, located at its line; and the maneuver."""
+    if "maneuver" not in mapping:
+        return mapping, None
+    for key in EXPANDED_KEYS:
+        if key in mapping:
+            raise located(ScenarioError, mapping.source, mapping.line_of(key),
+                          f"{key!r} cannot be given with 'maneuver', which writes "
+                          f"{', '.join(EXPANDED_KEYS)}", key)
+    line = mapping.line_of("maneuver")
+    block = as_located({}, mapping.source, mapping.line)
+    block["maneuver"], block.key_lines["maneuver"] = mapping["maneuver"], line
+    maneuver = validate(_ManeuverBlock, block, ScenarioError, "scenario").maneuver
+    out = as_located({}, mapping.source, mapping.line)
+    for key, value in [*mapping.items(), *maneuver.expand().items()]:
+        if key != "maneuver":
+            out[key] = value if key in mapping else as_located(value, mapping.source, line)
+            out.key_lines[key] = mapping.line_of(key) if key in mapping else line
+    return out, maneuver
+
+
 def parse_scenario(mapping: LocatedDict, source: str | os.PathLike[str]) -> Scenario:
     """The :class:`Scenario` of ``mapping``, as returned by :func:`nfc.io.yamlio.load_yaml`.
 
     ``source`` is the scenario's file, recorded as :attr:`Scenario.source`
     and used by :meth:`Scenario.where`; messages raised while parsing use the
-    file and lines that ``mapping`` carries, normally the same file.
+    file and lines that ``mapping`` carries, normally the same file.  A
+    ``maneuver:`` is expanded first (:func:`_expand_maneuver`).
     """
+    mapping, maneuver = _expand_maneuver(mapping)
     spec = validate(_ScenarioFile, mapping, ScenarioError, "scenario")
     faults = mapping.get("faults", ())
     throttle = (spec.throttle.resolve(where(mapping, "throttle")) if spec.throttle
@@ -294,6 +331,7 @@ def parse_scenario(mapping: LocatedDict, source: str | os.PathLike[str]) -> Scen
         faults=tuple(fault.at(faults.source, faults.line_of(i), f"faults[{i}]")
                      for i, fault in enumerate(spec.faults)),
         controller=spec.controller,
+        maneuver=maneuver,
         source=str(source),
         line=mapping.line,
         key_lines=dict(mapping.key_lines),

@@ -102,6 +102,7 @@ import numpy as np
 from pydantic import (AfterValidator, BeforeValidator, Field, StrictBool, create_model,
                       field_validator, model_validator)
 
+from nfc.config.maneuver import StabilityAxisRoll
 from nfc.config.scenario import InitialCondition, Scenario, parse_scenario
 from nfc.control.commands import CHANNELS
 from nfc.control.plugins import check_controller_spec
@@ -126,6 +127,8 @@ THRESHOLD_METRICS: tuple[str, ...] = (
 #: Summary flags that ``success`` may require to be false (``unstable: false``).
 SUCCESS_FLAGS: tuple[str, ...] = ("unstable",)
 DEFAULT_SUCCESS: Mapping[str, float] = {"beta_max_abs_deg": 1.0}
+#: The halves of a split sweep (``split:``), and ``all`` for both.
+HALVES = ("tuning", "held_out", "all")
 #: Most runs (samples x controllers) a sweep may have; refused before any is generated.
 MAX_RUNS = 100_000
 
@@ -141,7 +144,7 @@ class Parameter:
     ``steps`` under grid sampling); ``source`` and ``line`` locate it."""
 
     path: str
-    values: tuple[float, ...] | None = None
+    values: tuple[float | str, ...] | None = None
     range: tuple[float, float] | None = None
     steps: int | None = None
     source: str = field(default="", compare=False)
@@ -250,9 +253,10 @@ def _child(parent: LocatedDict, key: str) -> LocatedDict:
     return parent[key]
 
 
-def _check_number_at(node, keys: tuple) -> None:
-    """Refuse ``keys`` unless they lead to a number under ``node``, or name a key
-    that ``node`` (a mapping) does not have (an optional one, for the reader to judge)."""
+def _check_scalar_at(node, keys: tuple) -> None:
+    """Refuse ``keys`` unless they lead to a number or a text under ``node``, or name
+    a key that ``node`` (a mapping) does not have (an optional one, for the reader to
+    judge); the scenario reader judges the value put there."""
     for depth, key in enumerate(keys):
         if isinstance(key, str):
             if not isinstance(node, LocatedDict):
@@ -264,15 +268,15 @@ def _check_number_at(node, keys: tuple) -> None:
         elif not isinstance(node, LocatedList) or key >= len(node):
             raise ConfigError(f"there is no item [{key}] in {format_value(node)}")
         node = node[key]
-    if not is_number(node):
-        raise ConfigError(f"the target is {format_value(node)}, not a number")
+    if not (is_number(node) or isinstance(node, str)):
+        raise ConfigError(f"the target is {format_value(node)}, not a number or a text")
 
 
 def _initial_put(steps: tuple, draft: _Draft) -> Put:
     names = list(InitialCondition.model_fields)
     if len(steps) != 2 or steps[1] not in names:
         raise ConfigError(f"expected initial.<field>, field one of: {', '.join(names)}")
-    _check_number_at(draft.scenario["initial"], steps[1:])
+    _check_scalar_at(draft.scenario["initial"], steps[1:])
     return _put_at(lambda d: d.scenario["initial"], steps[1:])
 
 
@@ -318,7 +322,7 @@ def _fault_put(steps: tuple, draft: _Draft) -> Put:
         base = len(faults) - len(draft.faults)
         raise ConfigError(f"there is no fault {index}: the base scenario has {base} and the "
                           f"sweep file {len(draft.faults)} (indices from 0)")
-    _check_number_at(faults[index], keys)
+    _check_scalar_at(faults[index], keys)
     return _put_at(lambda d: d.all_faults()[index], keys)
 
 
@@ -351,10 +355,20 @@ def _input_scale_put(steps: tuple, draft: _Draft) -> Put:
     return put
 
 
+def _maneuver_put(steps: tuple, draft: _Draft) -> Put:
+    names = [name for name in StabilityAxisRoll.model_fields if name != "type"]
+    if "maneuver" not in draft.scenario:
+        raise ConfigError("the base scenario has no maneuver")
+    if len(steps) != 2 or steps[1] not in names:
+        raise ConfigError(f"expected maneuver.<field>, field one of: {', '.join(names)}")
+    return _put_at(lambda d: d.scenario["maneuver"], steps[1:])
+
+
 # The first name of a path and how its target is found (a new target is a new entry).
 _ROOTS: dict[str, Callable[[tuple, _Draft], Put]] = {
     "initial": _initial_put,
     "duration_s": _duration_put,
+    "maneuver": _maneuver_put,
     "commands": _command_put,
     "faults": _fault_put,
     **{part: _setting_put for part in SETTINGS_PARTS},
@@ -399,11 +413,18 @@ class _RandomSampling(Model):
     random: _Random
 
 
+class _Split(Model):
+    """``split: {seed: s}``: the samples shuffled by ``random.Random(s)``, the first
+    half (rounded down) the tuning half, the rest the held-out half."""
+
+    seed: integer(ge=0)
+
+
 class _Spec(Model):
     """One parameter: ``{values: [...]}``, ``{range: [low, high], steps: n}`` (grid) or
     ``{range: [low, high]}`` (random)."""
 
-    values: Annotated[tuple[Number, ...], Field(min_length=1)] | None = None
+    values: Annotated[tuple[Number | str, ...], Field(min_length=1)] | None = None
     range: vector(2) | None = None
     steps: integer(ge=1) | None = None
 
@@ -446,6 +467,7 @@ class _SweepFile(Model):
     sampling: Annotated[_RandomSampling | None, BeforeValidator(_grid_or_random)] = None
     parameters: dict[str, _Spec]
     success: _Success | None = None
+    split: _Split | None = None
 
     @field_validator("controllers")
     @classmethod
@@ -511,7 +533,7 @@ def _draft(doc: LocatedDict, source: str) -> _Draft:
 # Samples
 
 
-def _sample(index: int, values: tuple[float, ...], parameters, template: _Draft) -> Sample:
+def _sample(index: int, values: tuple, parameters, template: _Draft) -> Sample:
     draft = template.copy()
     scenario = None
     # Read after each value, so that a refusal names the parameter that caused it.
@@ -520,7 +542,8 @@ def _sample(index: int, values: tuple[float, ...], parameters, template: _Draft)
             put(draft, value)
             scenario = draft.parse()
         except ConfigError as exc:
-            raise parameter.fail(f"sample {index}: {parameter.path} = {value:g}: {exc}") from exc
+            shown = f"{value:g}" if is_number(value) else format_value(value)
+            raise parameter.fail(f"sample {index}: {parameter.path} = {shown}: {exc}") from exc
     return Sample(index, {p.path: v for (p, _), v in zip(parameters, values)}, scenario)
 
 
@@ -531,34 +554,61 @@ def _count(parameters, sampling: _RandomSampling | None) -> int:
     return math.prod(len(p.values) if p.values is not None else p.steps for p, _ in parameters)
 
 
-def _samples(parameters, sampling: _RandomSampling | None, template: _Draft
-             ) -> tuple[Sample, ...]:
+def _rows(parameters, sampling: _RandomSampling | None) -> list[tuple]:
+    """Every sample's parameter values, in sample order."""
     if sampling is None:
-        rows = list(itertools.product(*(p.grid_values() for p, _ in parameters)))
-    else:
-        rng = random.Random(sampling.random.seed)
-        rows = [tuple(p.draw(rng) for p, _ in parameters) for _ in range(sampling.random.samples)]
-    return tuple(_sample(i, row, parameters, template) for i, row in enumerate(rows))
+        return list(itertools.product(*(p.grid_values() for p, _ in parameters)))
+    rng = random.Random(sampling.random.seed)
+    return [tuple(p.draw(rng) for p, _ in parameters) for _ in range(sampling.random.samples)]
 
 
-def load_sweep(path: str | os.PathLike[str]) -> Sweep:
+def split_indices(count: int, seed: int) -> dict[str, list[int]]:
+    """The sample indices of each half of a split of ``count`` samples (:class:`_Split`):
+    ``tuning``, ``held_out`` (each in sample order) and ``all``."""
+    order = list(range(count))
+    random.Random(seed).shuffle(order)
+    return {"tuning": sorted(order[:count // 2]), "held_out": sorted(order[count // 2:]),
+            "all": list(range(count))}
+
+
+def _half(doc: LocatedDict, spec: _SweepFile, count: int, half: str | None) -> list[int]:
+    """The indices of the samples to fly: all of them, or ``half`` of a split sweep."""
+    if half is not None and half not in HALVES:
+        raise ConfigError(f"half must be one of: {', '.join(HALVES)}, got {half!r}")
+    if spec.split is None:
+        if half not in (None, "all"):
+            raise located(ConfigError, doc.source, doc.line, f"{spec.name} has no split "
+                          "(split: {seed: s}): it has no tuning or held-out half", "split")
+        return list(range(count))
+    if half is None:
+        raise located(ConfigError, doc.source, doc.line_of("split"),
+                      f"{spec.name} is split into a tuning and a held-out half: choose one "
+                      "(--half tuning or --half held_out; --half all flies both)", "split")
+    return split_indices(count, spec.split.seed)[half]
+
+
+def load_sweep(path: str | os.PathLike[str], half: str | None = None) -> Sweep:
     """Load and check the sweep file ``path`` (see the module docstring); raises
-    :class:`~nfc.errors.ConfigError`."""
+    :class:`~nfc.errors.ConfigError`.  ``half`` (:data:`HALVES`) chooses the samples
+    of a split sweep (required for one); the sweep's name then ends in ``-<half>``."""
     source = str(path)
     doc = load_yaml(path, error=ConfigError)
     spec = validate(_SweepFile, doc, ConfigError, "sweep")
     template = _draft(doc, source)
     template.parse()  # the sweep file's faults; their messages name the sweep file
     parameters = _parameters(doc, spec, template)
-    samples = _count(parameters, spec.sampling)
-    runs = samples * len(spec.controllers)
+    count = _count(parameters, spec.sampling)
+    runs = count * len(spec.controllers)
     if runs > MAX_RUNS:
         key = "sampling" if spec.sampling is not None else "parameters"
         raise located(ConfigError, source, doc.line_of(key),
-                      f"{samples} samples x {len(spec.controllers)} controllers = {runs} runs, "
+                      f"{count} samples x {len(spec.controllers)} controllers = {runs} runs, "
                       f"more than the limit of {MAX_RUNS}", key)
-    return Sweep(name=spec.name, description=spec.description, controllers=spec.controllers,
+    rows = _rows(parameters, spec.sampling)
+    chosen = _half(doc, spec, count, half)
+    name = spec.name if spec.split is None or half == "all" else f"{spec.name}-{half}"
+    return Sweep(name=name, description=spec.description, controllers=spec.controllers,
                  parameters=tuple(p for p, _ in parameters), success=_success(doc, spec),
-                 samples=_samples(parameters, spec.sampling, template), source=source,
-                 text=Path(source).read_text(encoding="utf-8"), line=doc.line,
+                 samples=tuple(_sample(i, rows[i], parameters, template) for i in chosen),
+                 source=source, text=Path(source).read_text(encoding="utf-8"), line=doc.line,
                  key_lines=dict(doc.key_lines))

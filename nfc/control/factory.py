@@ -39,9 +39,12 @@ def design_for(sim: Simulation, settings: DesignSettings) -> ProportionalDesign:
 
 def schedule_for(sim: Simulation, settings: ControllerSettings) -> GainSchedule:
     """K_p, P and B designed (:func:`design_for`, the design weights) at every point
-    of ``settings.schedule``."""
+    of ``settings.schedule``, each on a fresh copy of ``sim``'s aircraft: a model
+    with history (the c172x's elevator hysteresis) would otherwise trim each point
+    from where the previous one left it."""
     sch = settings.schedule
-    designs = [design_for(sim, settings.design.model_copy(update={"vt_mps": v, "alt_m": sch.alt_m}))
+    designs = [design_for(Simulation(sim.profile, sim.dt_s, sim.substeps),
+                          settings.design.model_copy(update={"vt_mps": v, "alt_m": sch.alt_m}))
                for v in sch.vt_mps]
     return GainSchedule.from_designs(designs, sch.variable)
 

@@ -30,6 +30,7 @@ from __future__ import annotations
 
 import os
 import stat
+from collections.abc import Mapping
 from typing import Any
 
 from ruamel.yaml import YAML
@@ -85,6 +86,24 @@ class LocatedList(list):
 
 
 Located = LocatedDict | LocatedList
+
+
+def as_located(value: Any, source: str, line: int) -> Any:
+    """Plain data (dicts, lists, scalars) as the located containers :func:`load_yaml`
+    makes, every key and item at ``line`` of ``source``: for data a program writes
+    into a file's mapping (e.g. what a maneuver expands into)."""
+    if isinstance(value, Mapping):
+        out = LocatedDict(source, line)
+        for key, item in value.items():
+            out[key] = as_located(item, source, line)
+            out.key_lines[key] = line
+        return out
+    if isinstance(value, (list, tuple)):
+        items = LocatedList(source, line)
+        items.extend(as_located(item, source, line) for item in value)
+        items.item_lines.extend([line] * len(value))
+        return items
+    return value
 
 
 def located(error: ErrorClass, source: str, line: int | None, message: str,

@@ -10,6 +10,8 @@ controllers: [p, p_sched, grbf, grbf_paper]
 sampling: {random: {samples: 16, seed: 172}}
 split: {seed: 13}
 parameters:
-  initial.vt_mps: {range: [45, 60]}
+  # start speeds the stock c172x trims at: its elevator's hysteresis makes the trim
+  # equations non-smooth, and the solver finds no trim at 46-48, 52.5-54 m/s
+  initial.vt_mps: {values: [45, 47, 49, 50, 51, 55, 57.5, 60]}
   commands.mu_dot_dps.scale: {range: [0.5, 2.0]}
 success: {unstable: false}

@@ -297,3 +297,32 @@ def test_issue7_the_controller_block_is_applied_over_the_defaults(tmp_path):
     assert settings == settings_with({"design": {"vt_mps": 50.0}, "grbf": {"window": 20}})
     assert isinstance(settings.grbf.window, int)
     assert load_scenario(VALID / "minimal.yaml").controller == ControllerSettings()
+
+
+def test_issue10_a_maneuver_writes_commands_throttle_and_duration(tmp_path):
+    from nfc.config.maneuver import StabilityAxisRoll
+
+    path = tmp_path / "roll.yaml"
+    path.write_text("name: r\naircraft: f16_tp1538\ninitial: {vt_mps: 150, alt_m: 2000}\n"
+                    "maneuver: {alpha_deg: 20, mu_dot_dps: 45, roll_deg: 270, shape: sharp,\n"
+                    "           throttle: trim}\n")
+    scenario = load_scenario(path)
+    m = StabilityAxisRoll(alpha_deg=20, mu_dot_dps=45, roll_deg=270, shape="sharp",
+                          throttle="trim")
+    assert scenario.maneuver == m and scenario.duration_s == m.times_s()["end"]
+    assert scenario.commands["mu_dot_dps"].interp == "linear"
+    assert scenario.commands["mu_dot_dps"].values == (0.0, 0.0, 45.0, 45.0, 0.0)
+    assert scenario.throttle.values == (TRIM,)
+    assert scenario.where("commands") == f"{path}:4"
+
+
+@pytest.mark.parametrize("extra, message", [
+    ("duration_s: 5\n", "'duration_s' cannot be given with 'maneuver'"),
+    ("commands: {beta_deg: 0}\n", "'commands' cannot be given with 'maneuver'"),
+])
+def test_issue10_a_maneuver_refuses_what_it_writes(tmp_path, extra, message):
+    path = tmp_path / "roll.yaml"
+    path.write_text("name: r\naircraft: f16_tp1538\ninitial: {vt_mps: 150, alt_m: 2000}\n"
+                    "maneuver: {roll_deg: 90}\n" + extra)
+    with pytest.raises(ScenarioError, match=rf"^{path}:5: {message}"):
+        load_scenario(path)

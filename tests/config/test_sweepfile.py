@@ -152,7 +152,7 @@ def test_the_sweep_remembers_its_text_and_lines():
 BASE_SEEN = f"{INVALID}/../base.yaml"
 INVALID_CASES = {
     "unknown_top_key.yaml": "unknown key 'parameter' in sweep (expected one of: base, "
-    "controllers, description, faults, name, parameters, sampling, success)",
+    "controllers, description, faults, name, parameters, sampling, split, success)",
     "missing_base.yaml": "missing key 'base' in sweep",
     "base_missing_file.yaml": f"base scenario: {INVALID}/../no_such_scenario.yaml: cannot "
     "read file",
@@ -165,20 +165,21 @@ INVALID_CASES = {
     "zero_samples.yaml": "'sampling.random.samples' must be >= 1, got 0",
     "empty_parameters.yaml": "'parameters' must name at least one parameter",
     "unknown_path_root.yaml": "parameter 'wind.speed_mps': unknown parameter (paths start with: "
-    "initial, duration_s, commands, faults, design, schedule, grbf, rbf, input_scale)",
+    "initial, duration_s, maneuver, commands, faults, design, schedule, grbf, rbf, "
+    "input_scale)",
     "unknown_initial_field.yaml": "parameter 'initial.gamma_deg': expected initial.<field>, "
     "field one of: vt_mps, alt_m, psi_deg",
     "bad_path_syntax.yaml": "parameter 'faults[01].scale': is not a path like initial.vt_mps "
     "or faults[0].scale",
-    "non_numeric_fault_target.yaml": "parameter 'faults[0].surface': the target is 'elevator', "
-    "not a number",
+    # a text target takes text: the scenario reader refuses a number there
+    "non_numeric_fault_target.yaml": "sample 0: faults[0].surface = 1: ",
     "fault_index_out_of_range.yaml": "parameter 'faults[2].north_mps': there is no fault 2: the "
     "base scenario has 1 and the sweep file 1 (indices from 0)",
     "fault_list_index_out_of_range.yaml": "parameter 'faults[1].delta_b[3][0]': there is no item "
     "[3] in [[0, 0, 0], [0, 0, 0], [0, 0, 0]]",
     "empty_values.yaml": "'parameters.faults[0].scale.values' must have at least 1 item, got []",
-    "value_not_number.yaml": "'parameters.faults[0].scale.values[1]' must be a finite number, got "
-    "'half'",
+    # values may be text (e.g. a fault's surface): the scenario reader judges them
+    "value_not_number.yaml": "sample 1: faults[0].scale = 'half': ",
     "zero_steps.yaml": "'parameters.initial.vt_mps.steps' must be >= 1, got 0",
     "fractional_steps.yaml": "'parameters.initial.vt_mps.steps' must be an integer, got 2.5",
     "range_reversed.yaml": "'parameters.initial.vt_mps.range' must have low <= high, got [170, 130]",
@@ -305,3 +306,49 @@ def test_issue8_a_sweep_of_too_many_runs_is_refused_at_once(tmp_path, monkeypatc
         load_sweep(path)
     assert str(info.value).startswith(f"{path}:{line}: {runs}")
     assert str(info.value).endswith(f"more than the limit of {sweepfile.MAX_RUNS}")
+
+
+# ------------------------------------------------------------- issue 10: the suite
+SUITES = ROOT / "scenarios" / "suites"
+
+
+def test_issue10_a_split_sweep_has_disjoint_halves_of_every_sample():
+    """The tuning and held-out halves are fixed by the split's seed, disjoint, and
+    together every sample; the sweep's name says which half it is."""
+    tuning = load_sweep(SUITES / "envelope.yaml", half="tuning")
+    held_out = load_sweep(SUITES / "envelope.yaml", half="held_out")
+    every = load_sweep(SUITES / "envelope.yaml", half="all")
+    a = {s.index for s in tuning.samples}
+    b = {s.index for s in held_out.samples}
+    assert not a & b and a | b == {s.index for s in every.samples} == set(range(160))
+    assert len(a) == len(b) == 80
+    assert (tuning.name, held_out.name, every.name) == ("envelope-tuning", "envelope-held_out",
+                                                        "envelope")
+    assert [s.scenario for s in tuning.samples] == [every.samples[i].scenario for i in sorted(a)]
+
+
+def test_issue10_a_split_sweep_needs_a_half_and_an_unsplit_one_has_none(tmp_path):
+    with pytest.raises(ConfigError, match=r"envelope.yaml:\d+: envelope is split into a tuning "
+                                          r"and a held-out half: choose one"):
+        load_sweep(SUITES / "envelope.yaml")
+    with pytest.raises(ConfigError, match="has no split"):
+        load_sweep(ROOT / "scenarios" / "sweeps" / "delta_b.yaml", half="tuning")
+    with pytest.raises(ConfigError, match="half must be one of: tuning, held_out, all"):
+        load_sweep(SUITES / "envelope.yaml", half="test")
+
+
+def test_issue10_maneuver_and_text_parameters_reach_the_scenario():
+    sweep = load_sweep(SUITES / "envelope.yaml", half="all")
+    for sample in sweep.samples[:20]:
+        m, v = sample.scenario.maneuver, sample.values
+        assert (m.alpha_deg, m.mu_dot_dps, m.roll_deg, m.throttle, m.shape) == (
+            v["maneuver.alpha_deg"], v["maneuver.mu_dot_dps"], v["maneuver.roll_deg"],
+            v["maneuver.throttle"], v["maneuver.shape"])
+        assert 100 <= sample.scenario.initial.vt_mps <= 200
+        assert sample.scenario.duration_s == m.times_s()["end"]
+    assert {s.values["maneuver.shape"] for s in sweep.samples} == {"smooth", "sharp"}
+    faults = load_sweep(SUITES / "faults.yaml", half="all")
+    assert {(s.scenario.faults[0].surface, s.scenario.faults[0].scale)
+            for s in faults.samples} == {(surface, scale)
+                                         for surface in ("elevator", "aileron", "rudder")
+                                         for scale in (1.0, 0.85, 0.7, 0.55, 0.4, 0.3)}
