@@ -560,8 +560,61 @@ def _list(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
+def add_tune(commands) -> None:
+    """``nfc tune``: choose controller settings on the tuning half of a suite."""
+    p = commands.add_parser(
+        "tune", help="choose controller settings on a suite's tuning half (Optuna)",
+        description="Search the GRBFN's settings (nfc.campaign.tune.DEFAULT_SPACE) with "
+                    "Optuna's seeded TPE sampler on the tuning half of one or more split "
+                    "sweep files (the envelope suite: scenarios/suites/), each trial's runs on "
+                    "local workers, against the baseline flown once.  The objective puts "
+                    "stability first (failures: unstable, incomplete, or commands beyond a "
+                    "stop in more than 1 %% of frames, where the baseline completes), then the "
+                    "mean log ratio of alpha RMS, mu_dot RMS and max |beta| to the baseline's.  "
+                    "Writes DIR/trials.csv and DIR/best.json; the held-out half is never flown.",
+        epilog="example: nfc tune suites/envelope suites/faults --trials 30 --out out/tune")
+    p.add_argument("suites", nargs="+", metavar="SUITE",
+                   help="split sweep files (files or shipped names, e.g. suites/envelope)")
+    p.add_argument("--trials", type=count(1000), default=30, metavar="N",
+                   help="trials (1 to 1000, default 30)")
+    p.add_argument("--seed", type=count(2**31), default=1, metavar="S",
+                   help="the sampler's seed (default 1)")
+    _add_out(p, "created if missing, its outputs replaced whole")
+    p.add_argument("--workers", type=count(WORKERS_MAX), metavar="N",
+                   help="local worker processes (default: the number of CPUs)")
+    p.set_defaults(handler=_tune)
+
+
+def _tune(args: argparse.Namespace) -> int:
+    from .campaign.sweep import local_pool, prepare
+    from .campaign.tune import DEFAULT_SPACE, TUNING_LAYOUT, tune, write_tuning
+    from .config.sweepfile import load_sweep
+    from .io.output import OutputDirectory
+    from .resources import scenario_path
+
+    plans = [prepare(load_sweep(scenario_path(s), half="tuning")) for s in args.suites]
+    with OutputDirectory(args.out, TUNING_LAYOUT) as out, local_pool(args.workers) as pool:
+        def progress(trial: int, record: dict) -> None:
+            print(f"trial {trial}: objective {record['objective']:.4f} (failures "
+                  f"{record['failures']}, tracking {record['tracking']:+.4f})", flush=True)
+
+        records = tune(plans, DEFAULT_SPACE, trials=args.trials, seed=args.seed, pool=pool,
+                       progress=progress)
+        with out.replace() as stage:
+            top = write_tuning(records, DEFAULT_SPACE, [p.sweep.source for p in plans],
+                               args.seed, stage)
+    print(f"best: trial {top['trial']}, objective {top['objective']:.4f}, failure fraction "
+          f"{top['failure_frac']:.3f}, beats the baseline on every metric in "
+          f"{top['beats_baseline_frac']:.0%} of the samples")
+    from .io.output import json_text
+
+    print(f"wrote {Path(args.out) / 'best.json'}: {json_text(top['settings']).strip()}")
+    return EXIT_OK
+
+
 #: Functions adding one subcommand each to the subparsers of :func:`build_parser`.
-COMMANDS: list[Callable] = [add_list, add_trim, add_linearize, add_run, add_reproduce, add_bench, add_sweep]
+COMMANDS: list[Callable] = [add_list, add_trim, add_linearize, add_run, add_reproduce, add_bench,
+                            add_sweep, add_tune]
 
 
 def build_parser() -> ArgumentParser:

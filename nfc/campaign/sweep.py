@@ -374,6 +374,12 @@ def _executor(workers: int, scheduler: str | None) -> Iterator[concurrent.future
         yield client.get_executor(pure=False)
 
 
+def local_pool(workers: int | None) -> contextlib.AbstractContextManager:
+    """The sweep's local worker processes (``workers``, default :func:`os.cpu_count`),
+    for other campaigns that fly runs with :func:`fly` (e.g. :mod:`nfc.campaign.tune`)."""
+    return _executor(workers or os.cpu_count() or 1, None)
+
+
 def _fly_all(plan: Plan, todo: Sequence[Run], out: Path, pool: concurrent.futures.Executor,
              quiet: bool) -> dict[str, dict]:
     """Fly ``todo`` on ``pool``, writing each row as it comes: the rows by run id (as

@@ -1,0 +1,209 @@
+"""Choosing controller settings on a suite's tuning half, honestly and rerunnably.
+
+:func:`tune` searches settings of one controller (default ``grbf``) with
+Optuna's TPE sampler (seeded; trials run one after another, each trial's runs
+in parallel on local worker processes), on the samples of a sweep file -- the
+tuning half of an envelope suite (``scenarios/suites/``); the held-out half is
+never flown here.  Every sample is also flown once by a baseline controller
+(default ``p``), against which the candidate is judged.
+
+The objective (lower is better) puts stability before accuracy:
+
+    J = 10 * failure fraction + mean over samples of (1/3) * sum over m of
+        ln(max(m_candidate, floor) / max(m_baseline, floor))
+
+with m over alpha RMS error [deg], mu_dot RMS error [deg/s] and max |beta|
+[deg] (floors :data:`FLOORS` keep a near-zero metric from dominating).  A
+sample is a *failure* of the candidate if the baseline completed it but the
+candidate did not (status not ``ok``), was flagged ``unstable``
+(:mod:`nfc.campaign.metrics`), or commanded a surface beyond a stop in more
+than :data:`MAX_CMD_LIMIT_FRAC` of its frames; a failed sample's tracking term
+is its worst possible value, ln(:data:`CAP`).
+
+The same suite, space, trials and seed give the same trials and the same best
+settings (the runs are deterministic, the sampler seeded).
+"""
+from __future__ import annotations
+
+import dataclasses
+import math
+from collections.abc import Callable, Mapping, Sequence
+from pathlib import Path
+
+from ..config.sweepfile import Sample
+from ..control.settings import settings_with
+from ..errors import ConfigError
+from ..io.output import Layout, write_csv, write_json
+from .sweep import Plan, Run, fly
+
+#: Commanded-beyond-a-stop fraction of frames above which a run fails (issue 10).
+MAX_CMD_LIMIT_FRAC = 0.01
+#: Compared metrics and the floor of each [deg, deg/s, deg].
+FLOORS = {"alpha_rms_err_deg": 0.05, "mu_dot_rms_err_dps": 0.2, "beta_max_abs_deg": 0.05}
+#: Weight of the failure fraction in the objective.
+FAILURE_WEIGHT = 10.0
+#: Ratio to the baseline counted for a failed sample.
+CAP = 10.0
+SURFACES = ("elevator", "aileron", "rudder")
+#: Files of :func:`write_tuning` in its directory.
+TRIALS_CSV = "trials.csv"
+BEST_JSON = "best.json"
+
+
+@dataclasses.dataclass(frozen=True)
+class Range:
+    """A searched setting: uniform (or log-uniform) on [low, high], or one of ``choices``."""
+
+    low: float = 0.0
+    high: float = 0.0
+    log: bool = False
+    choices: tuple = ()
+
+    def suggest(self, trial, name: str):
+        if self.choices:
+            return trial.suggest_categorical(name, list(self.choices))
+        return trial.suggest_float(name, self.low, self.high, log=self.log)
+
+
+#: What :func:`tune` searches by default: the GRBFN's step size, the robust options of
+#: issue 10 that measurably helped (normalisation, saturation awareness, leakage, the
+#: dead zone on ||e||_P) and the tuning and growth gains.
+DEFAULT_SPACE: dict[str, Range] = {
+    "grbf.learning_rate": Range(0.005, 0.05, log=True),
+    "grbf.normalization": Range(0.0, 4.0),
+    "grbf.saturation": Range(choices=("freeze", "clip")),
+    "grbf.leakage": Range(0.0, 0.05),
+    "grbf.dead_zone_p": Range(0.0, 1.5),
+    "grbf.center_gain": Range(0.001, 0.03, log=True),
+    "grbf.width_gain": Range(0.001, 0.03, log=True),
+    "grbf.growth_gain": Range(0.1, 1.0),
+}
+
+
+def failed(row: Mapping, baseline: Mapping) -> bool:
+    """True if ``row`` fails where ``baseline`` completed (module docstring)."""
+    if baseline.get("status") != "ok":
+        return False
+    if row.get("status") != "ok" or row.get("unstable"):
+        return True
+    return any((row.get(f"{s}_cmd_position_limit_frac") or 0.0) > MAX_CMD_LIMIT_FRAC
+               for s in SURFACES)
+
+
+def tracking_term(row: Mapping, baseline: Mapping) -> float:
+    """Mean log ratio of the candidate's metrics to the baseline's (floored)."""
+    logs = [math.log(max(float(row[m]), floor) / max(float(baseline[m]), floor))
+            for m, floor in FLOORS.items()]
+    return sum(logs) / len(logs)
+
+
+def score(rows: Sequence[Mapping], baselines: Sequence[Mapping]) -> dict:
+    """The objective of the module docstring, with its parts."""
+    fails, terms, wins, compared = 0, [], 0, 0
+    for row, base in zip(rows, baselines):
+        if failed(row, base):
+            fails += 1
+            terms.append(math.log(CAP))
+        elif row.get("status") == "ok" and base.get("status") == "ok":
+            terms.append(tracking_term(row, base))
+            compared += 1
+            wins += all(float(row[m]) < float(base[m]) for m in FLOORS)
+    n = max(len(rows), 1)
+    tracking = sum(terms) / max(len(terms), 1)
+    return {"objective": FAILURE_WEIGHT * fails / n + tracking, "failures": fails,
+            "failure_frac": fails / n, "tracking": tracking,
+            "beats_baseline_frac": wins / max(compared, 1), "samples": len(rows)}
+
+
+def _with_overrides(sample: Sample, overrides: Mapping) -> Sample:
+    """``sample`` with the controller settings ``overrides`` applied over its own."""
+    settings = settings_with(overrides, base=sample.scenario.controller)
+    return dataclasses.replace(sample, scenario=dataclasses.replace(sample.scenario,
+                                                                    controller=settings))
+
+
+def nest(flat: Mapping[str, float]) -> dict:
+    """``{"grbf.learning_rate": 0.01}`` -> ``{"grbf": {"learning_rate": 0.01}}``."""
+    out: dict = {}
+    for path, value in flat.items():
+        part, _, name = path.partition(".")
+        if not name:
+            raise ConfigError(f"a searched setting is <part>.<field>, got {path!r}")
+        out.setdefault(part, {})[name] = value
+    return out
+
+
+def fly_samples(cases: Sequence[tuple[Plan, Sample]], controller: str, pool) -> list[dict]:
+    """Every (plan, sample) flown by ``controller`` on ``pool``: their rows, in order."""
+    futures = []
+    for plan, sample in cases:
+        run = Run(sample, controller, f"{sample.index:04d}-{controller}")
+        futures.append(pool.submit(fly, run, plan.design(run)))
+    return [future.result() for future in futures]
+
+
+def tune(plans: Sequence[Plan], space: Mapping[str, Range], *, trials: int, seed: int, pool,
+         controller: str = "grbf", baseline: str = "p",
+         progress: Callable[[int, dict], None] | None = None) -> list[dict]:
+    """Run the search (module docstring) over the samples of every plan; one record
+    per trial: number, the settings tried (by path), and :func:`score`'s parts."""
+    import optuna
+
+    optuna.logging.set_verbosity(optuna.logging.WARNING)
+    cases = [(plan, sample) for plan in plans for sample in plan.sweep.samples]
+    baselines = fly_samples(cases, baseline, pool)
+    for overrides_path in space:  # refuse a bad path before the first trial
+        nest({overrides_path: 0})
+    records: list[dict] = []
+
+    def objective(trial) -> float:
+        flat = {path: rng.suggest(trial, path) for path, rng in space.items()}
+        overrides = nest(flat)
+        try:
+            tried = [(plan, _with_overrides(s, overrides)) for plan, s in cases]
+        except ConfigError as exc:  # an invalid combination (e.g. min_width > initial_width)
+            trial.set_user_attr("error", str(exc))
+            records.append({"trial": trial.number, **flat, "objective": math.inf,
+                            "error": str(exc)})
+            return math.inf
+        parts = score(fly_samples(tried, controller, pool), baselines)
+        records.append({"trial": trial.number, **flat, **parts, "error": None})
+        if progress:
+            progress(trial.number, records[-1])
+        return parts["objective"]
+
+    study = optuna.create_study(direction="minimize",
+                                sampler=optuna.samplers.TPESampler(seed=seed))
+    study.optimize(objective, n_trials=trials)
+    return records
+
+
+def best(records: Sequence[Mapping], space: Mapping[str, Range]) -> dict:
+    """The best trial's record (lowest objective, then lowest trial number)."""
+    finite = [r for r in records if math.isfinite(r["objective"])]
+    if not finite:
+        raise ConfigError("no trial gave valid settings")
+    top = min(finite, key=lambda r: (r["objective"], r["trial"]))
+    return {"trial": top["trial"], "settings": nest({p: top[p] for p in space}),
+            "samples": top["samples"],
+            **{k: top[k] for k in ("objective", "failure_frac", "tracking",
+                                   "beats_baseline_frac")}}
+
+
+#: What :func:`write_tuning` writes.
+TUNING_LAYOUT = Layout(frozenset({TRIALS_CSV, BEST_JSON}))
+
+
+def write_tuning(records: Sequence[Mapping], space: Mapping[str, Range], sources: Sequence[str],
+                 seed: int, out_dir) -> dict:
+    """``trials.csv`` (one row per trial) and ``best.json`` (the best settings as a
+    scenario's ``controller:`` block, with its score, the suite files, seed and the
+    space searched) in ``out_dir``; returns the best record."""
+    import pandas as pd
+
+    top = best(records, space)
+    write_csv(Path(out_dir) / TRIALS_CSV, pd.DataFrame(list(records)))
+    write_json(Path(out_dir) / BEST_JSON, {
+        **top, "suites": list(sources), "seed": seed, "trials": len(records),
+        "space": {path: dataclasses.asdict(rng) for path, rng in space.items()}})
+    return top
