@@ -1,0 +1,99 @@
+#!/usr/bin/env python3
+"""Markdown tables of an envelope-suite half, and the issue-10 targets measured on it.
+
+Reads the output directories of ``nfc sweep SUITE --half H`` (one or more suite
+files) and prints, per controller over all their samples: cases, runs flagged
+unstable, runs that stopped early, runs commanding a surface beyond a stop in
+more than 1 % of their frames, the medians of alpha RMS, mu_dot RMS and max
+|beta|, and how often the GRBFN beats P and p_sched on all three metrics;
+then each target of the issue with the measured figure.  The README's suite
+tables come from::
+
+    for s in envelope faults delta_b c172x; do
+      .venv/bin/nfc sweep suites/$s --half held_out --out out/suite/held_out/$s
+    done
+    .venv/bin/python scripts/suite_table.py out/suite/held_out/*
+"""
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+import pandas as pd
+
+METRICS = ("alpha_rms_err_deg", "mu_dot_rms_err_dps", "beta_max_abs_deg")
+SURFACES = ("elevator", "aileron", "rudder")
+MAX_CMD_LIMIT_FRAC = 0.01
+
+
+def load(dirs) -> pd.DataFrame:
+    tables = []
+    for d in dirs:
+        table = pd.read_csv(Path(d) / "results.csv")
+        table.insert(0, "suite", Path(d).name)
+        tables.append(table)
+    t = pd.concat(tables, ignore_index=True)
+    t["cmd_beyond_stop"] = t[[f"{s}_cmd_position_limit_frac" for s in SURFACES]].max(axis=1)
+    return t
+
+
+def wide(t: pd.DataFrame, name: str) -> pd.DataFrame:
+    return t[t["controller"] == name].set_index(["suite", "sample"])
+
+
+def beats(t: pd.DataFrame, a: str, b: str) -> float:
+    x, y = wide(t, a), wide(t, b)
+    both = (x["status"] == "ok") & (y["status"] == "ok")
+    return float(((x.loc[both, list(METRICS)] < y.loc[both, list(METRICS)]).all(axis=1)).mean())
+
+
+def table(t: pd.DataFrame) -> str:
+    lines = ["| controller | cases | unstable | stopped early | commands beyond a stop > 1 % | "
+             "median alpha RMS [deg] | median mu_dot RMS [deg/s] | median max abs beta [deg] |",
+             "|---|---|---|---|---|---|---|---|"]
+    for name, g in t.groupby("controller", sort=False):
+        lines.append(f"| {name} | {len(g)} | {int((g['unstable'] == True).sum())} | "  # noqa: E712
+                     f"{int((g['status'] != 'ok').sum())} | "
+                     f"{int((g['cmd_beyond_stop'] > MAX_CMD_LIMIT_FRAC).sum())} | "
+                     + " | ".join(f"{g[m].median():.2f}" for m in METRICS) + " |")
+    return "\n".join(lines)
+
+
+def targets(t: pd.DataFrame, candidate: str = "grbf") -> str:
+    g, p = wide(t, candidate), wide(t, "p")
+    p_ok = p["status"] == "ok"
+    bad = p_ok & ((g["status"] != "ok") | (g["unstable"] == True))  # noqa: E712
+    faults = g.index.get_level_values("suite").str.contains("faults|delta")
+    p_small = p_ok & (p["beta_max_abs_deg"] < 3.0) & faults
+    lower = (g.loc[p_small, "beta_max_abs_deg"] < p.loc[p_small, "beta_max_abs_deg"]).mean()
+    rows = [
+        ("never unstable or stopped early where P completes", f"{int(bad.sum())} of "
+         f"{int(p_ok.sum())} cases fail"),
+        ("no run commands beyond a stop in more than 1 % of its frames",
+         f"{int((g['cmd_beyond_stop'] > MAX_CMD_LIMIT_FRAC).sum())} runs do"),
+        ("beats P on alpha RMS, mu_dot RMS and max |beta| in >= 90 % of the cases",
+         f"{beats(t, candidate, 'p'):.0%}"),
+        ("beats p_sched in most cases", f"{beats(t, candidate, 'p_sched'):.0%}"),
+        ("median max |beta| below 1 deg", f"{g['beta_max_abs_deg'].median():.2f} deg"),
+        ("faults: never unstable", f"{int(((g['unstable'] == True) & faults).sum())} "  # noqa: E712
+         f"of {int(faults.sum())} fault cases unstable"),
+        ("faults: where P keeps max |beta| < 3 deg, lower max |beta|",
+         f"{lower:.0%} of {int(p_small.sum())} cases"),
+    ]
+    return "\n".join(["| target | measured |", "|---|---|"]
+                     + [f"| {a} | {b} |" for a, b in rows])
+
+
+def main(argv=None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("dirs", nargs="+", type=Path, help="output directories of nfc sweep")
+    parser.add_argument("--candidate", default="grbf", help="the controller the targets judge")
+    args = parser.parse_args(argv)
+    t = load(args.dirs)
+    print(table(t) + "\n\n" + targets(t, args.candidate))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

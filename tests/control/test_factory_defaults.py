@@ -1,0 +1,46 @@
+"""Issue 7: one source of truth -- the library's defaults are the CLI's controller."""
+from __future__ import annotations
+
+import json
+
+from numpy.testing import assert_allclose
+
+from nfc.cli import main
+from nfc.control.controller import DEFAULT_INPUT_SCALE, NeuroFlightController
+from nfc.control.design import design_proportional
+from nfc.control.factory import design_for, make_controller
+from nfc.control.rbf import FixedRBFN, GrowingRBFN
+from nfc.control.settings import DEFAULTS, ControllerSettings
+from nfc.plant.linearize import linearize
+from nfc.plant.sim import Simulation
+from nfc.plant.trim import trim
+from nfc.resources import SCENARIO_ROOT
+
+
+def test_issue7_the_cli_flies_the_library_defaults(tmp_path):
+    """``nfc run --controller grbf`` on a scenario without a controller block records
+    exactly the defaults of ControllerSettings."""
+    assert main(["run", str(SCENARIO_ROOT / "stability_axis_roll.yaml"), "--out",
+                 str(tmp_path / "run"), "--controller", "grbf"]) == 0
+    recorded = json.loads((tmp_path / "run" / "summary.json").read_text())["settings"]
+    assert recorded == ControllerSettings().to_dict() == DEFAULTS.to_dict()
+
+
+def test_issue7_constructors_default_to_the_settings():
+    """A network, a controller and a design built with library defaults equal the
+    ones the factory builds from the default settings."""
+    sim = Simulation("f16_tp1538")
+    design = design_for(sim, DEFAULTS.design)
+    built = make_controller("grbf", design)
+    assert isinstance(built, NeuroFlightController)
+    assert vars(GrowingRBFN()) == vars(built.network)
+    assert built.input_scale == DEFAULT_INPUT_SCALE == DEFAULTS.input_scale
+    fixed = make_controller("rbf", design).network
+    assert {k: v for k, v in vars(FixedRBFN(centers=fixed.centers)).items()
+            if k != "centers"} == {k: v for k, v in vars(fixed).items() if k != "centers"}
+    fresh = Simulation("f16_tp1538")  # as design_for's: a trim of an unflown aircraft
+    point = trim(fresh, DEFAULTS.design.vt_mps, DEFAULTS.design.alt_m)
+    library = design_proportional(linearize(fresh, point), design_point=point.to_dict())
+    assert (library.Q, library.R, library.Q_lyapunov) == (design.Q, design.R, design.Q_lyapunov)
+    assert_allclose(library.K, design.K, rtol=1e-12)
+    assert_allclose(library.P, design.P, rtol=1e-12)
