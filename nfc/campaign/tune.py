@@ -66,12 +66,13 @@ class Range:
 
 
 #: What :func:`tune` searches by default: the GRBFN's step size, the robust options of
-#: issue 10 that measurably helped (normalisation, saturation awareness, leakage, the
+#: issue 10 that measurably helped (normalisation, saturation awareness and command
+#: limiting, leakage, the
 #: dead zone on ||e||_P) and the tuning and growth gains.
 DEFAULT_SPACE: dict[str, Range] = {
     "grbf.learning_rate": Range(0.005, 0.05, log=True),
     "grbf.normalization": Range(0.0, 4.0),
-    "grbf.saturation": Range(choices=("freeze", "clip")),
+    "grbf.saturation": Range(choices=("freeze", "clip", "limit")),
     "grbf.leakage": Range(0.0, 0.05),
     "grbf.dead_zone_p": Range(0.0, 1.5),
     "grbf.center_gain": Range(0.001, 0.03, log=True),

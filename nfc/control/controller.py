@@ -40,7 +40,10 @@ Options of the NFC (issue 10, :class:`~nfc.control.settings.GrbfSettings`; off b
 * ``saturation``: ``freeze`` zeroes s_i while surface i is commanded beyond a
   stop and the step would push it further (anti-windup of the adaptation:
   the network output moves by -eta phi^2 s); ``clip`` also cuts the network's
-  share of such a command back to the stop (never reversing its sign).
+  share of such a command back to the stop (never reversing its sign);
+  ``limit`` also holds the command u within the stops (command limiting: the
+  surface then sits at its stop instead of being asked for more than it has,
+  and the frozen learning keeps the network from winding up against it).
 """
 from __future__ import annotations
 
@@ -59,10 +62,10 @@ from .settings import DEFAULTS
 MEASURED = TRACKED + ("vt_mps", "alt_m")
 _qbar_pa = njit(cache=True)(dynamic_pressure_pa)
 #: Layout of the NFC's option vector: q_bar exponent, q_bar at the design point,
-#: output-filter coefficient, saturation mode (0 ignore, 1 freeze, 2 clip), growth
+#: output-filter coefficient, saturation mode (0 ignore, 1 freeze, 2 clip, 3 limit), growth
 #: gain, schedule variable (0 q_bar, 1 V_t), lower and upper stops [deg].
 _QEXP, _QDES, _FILT, _SAT, _GROWTH, _VAR, _LO, _HI = 0, 1, 2, 3, 4, 5, 6, 9
-SATURATION_MODES = ("ignore", "freeze", "clip")
+SATURATION_MODES = ("ignore", "freeze", "clip", "limit")
 #: Network input scale [deg, deg, deg/s, deg/s, deg/s, deg/s^2] for
 #: [alpha_d, beta_d, mu_dot_d, alpha_d', beta_d', mu_dot_d'] (nfc.control.settings).
 DEFAULT_INPUT_SCALE = DEFAULTS.input_scale
@@ -278,7 +281,9 @@ def _nfc_frame(y, idx, xd, xd_dot, prev, dt, zeta, K, S, P, u0, opt, e, u, extra
 def _command(u0, fb, g, unn, s, opt, u):  # pragma: no cover - compiled
     """u = u_0 + u_nn + K_p e with u_nn = g or its filtered value; with a saturation
     mode, s_i is zeroed when the step would push surface i further beyond a stop,
-    and (``clip``) the network's share of a command beyond a stop is cut back."""
+    (``clip``) the network's share of a command beyond a stop is cut back, and
+    (``limit``) the command itself is held within the stops (command limiting, as a
+    flight control system does ahead of its actuators)."""
     a, mode = opt[_FILT], opt[_SAT]
     for i in range(3):
         v = g[i]
@@ -294,5 +299,7 @@ def _command(u0, fb, g, unn, s, opt, u):  # pragma: no cover - compiled
             elif ui < lo and v < 0.0:
                 v = min(lo - u0[i] - fb[i], 0.0)
             ui = u0[i] + v + fb[i]
+        if mode > 2.0:
+            ui = min(max(ui, lo), hi)
         unn[i] = v
         u[i] = ui

@@ -98,7 +98,8 @@ class GrbfSettings(_Settings):
     ``output_filter_radps`` a first-order lag on the network's output (0:
     none); ``saturation`` ``freeze`` stops learning in the direction of a
     surface command beyond its stop, ``clip`` also removes the network's
-    share of a command beyond a stop.  The equations and references are in
+    share of a command beyond a stop, ``limit`` also holds the whole command
+    within the stops (command limiting).  The equations and references are in
     :mod:`nfc.control.rbf` and :mod:`nfc.control.controller`.
     """
 
@@ -129,7 +130,7 @@ class GrbfSettings(_Settings):
     prune_window: integer(ge=1, le=MAX_WINDOW) = 50
     qbar_exponent: number(ge=-2, le=2) = 0.0
     output_filter_radps: NonNegative = 0.0
-    saturation: Literal["ignore", "freeze", "clip"] = "ignore"
+    saturation: Literal["ignore", "freeze", "clip", "limit"] = "ignore"
 
     @model_validator(mode="after")
     def _width_floor(self) -> GrbfSettings:

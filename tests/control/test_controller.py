@@ -411,7 +411,7 @@ def test_issue10_output_filter_is_a_first_order_lag():
                         rtol=1e-12)
 
 
-@pytest.mark.parametrize("mode", ["freeze", "clip"])
+@pytest.mark.parametrize("mode", ["freeze", "clip", "limit"])
 def test_issue10_no_learning_towards_a_stop_and_clipped_network_share(mode):
     """A command beyond a stop: s_i = 0 if the step would push it further; with
     ``clip`` the network's share is cut back to the stop (never reversed)."""
@@ -431,8 +431,25 @@ def test_issue10_no_learning_towards_a_stop_and_clipped_network_share(mode):
     u = ctrl.command(0, rows[0]).copy()
     step = np.where(s < 0, 0.0, -0.05 * phi * s)
     assert_allclose(net.weights_[0], 5.0 + step, rtol=1e-12)
-    assert_allclose(u, 1.0 if mode == "clip" else 5.0 * phi, rtol=1e-12)
+    assert_allclose(u, 5.0 * phi if mode == "freeze" else 1.0, rtol=1e-12)
     assert (s < 0).any() and (s > 0).any()
+
+
+def test_issue10_limit_holds_the_whole_command_within_the_stops():
+    """``limit``: u = clip(u_0 + u_nn + K_p e, stops) even where K_p e alone is beyond
+    a stop (``clip`` then leaves the feedback's share as it is)."""
+    design = dataclasses.replace(synthetic_design(24), K=np.full((3, 5), 50.0))
+    rows, tracked, rates, tracked0 = synthetic_run(1, 25)
+    fb = design.K @ expected_errors(rows, tracked, rates)[0]
+    assert np.all(np.abs(fb) > 2.0)
+    limits = [(-2.0, 2.0)] * 3
+    u = {}
+    for mode in ("clip", "limit"):
+        ctrl = NeuroFlightController(design, frozen_fixed_net(), "rbf", SCALE, saturation=mode)
+        ctrl.start(build_reference(tracked, rates, tracked0, DT, limits), np.zeros(4), COLUMNS)
+        u[mode] = ctrl.command(0, rows[0]).copy()
+    assert_allclose(u["limit"], np.clip(u["clip"], -2.0, 2.0), rtol=1e-12)
+    assert np.all(np.abs(u["clip"]) > 2.0)
 
 
 def test_issue10_p_sched_gain_is_the_lqr_gain_at_a_design_point_and_linear_between():
