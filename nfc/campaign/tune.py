@@ -67,8 +67,8 @@ class Range:
 
 #: What :func:`tune` searches by default: the GRBFN's step size, the robust options of
 #: issue 10 that measurably helped (normalisation, saturation awareness and command
-#: limiting, leakage, the
-#: dead zone on ||e||_P) and the tuning and growth gains.
+#: limiting, leakage, the dead zone on ||e||_P), the tuning and growth gains and the
+#: growth thresholds E_1 and E_2.
 DEFAULT_SPACE: dict[str, Range] = {
     "grbf.learning_rate": Range(0.005, 0.05, log=True),
     "grbf.normalization": Range(0.0, 4.0),
@@ -78,6 +78,8 @@ DEFAULT_SPACE: dict[str, Range] = {
     "grbf.center_gain": Range(0.001, 0.03, log=True),
     "grbf.width_gain": Range(0.001, 0.03, log=True),
     "grbf.growth_gain": Range(0.1, 1.0),
+    "grbf.error_threshold": Range(1.0, 4.0),
+    "grbf.distance_threshold": Range(0.2, 0.6),
 }
 
 

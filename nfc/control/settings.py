@@ -81,8 +81,10 @@ class GrbfSettings(_Settings):
     distance (the first ``initial_width``), at least ``min_width``, and weight
     ``growth_gain`` K_p e.
 
-    Robust adaptation (issue 10), every option off by default (the shipped
-    rule): ``weight_bound_mode`` ``project`` (W scaled back onto the bound after
+    Robust adaptation (issue 10): the defaults (learning rate, the gains, and
+    normalisation, leakage, the dead zone on ||e||_P and command limiting on)
+    were chosen by ``nfc tune`` on the tuning half of the envelope suite
+    (README, "The envelope suite"), rounded to two digits; ``weight_bound_mode`` ``project`` (W scaled back onto the bound after
     every step) or ``freeze`` (Eq. 34 as written: no tuning step while
     ||W|| > sqrt(h) N); ``normalization`` gamma of the normalised step
     eta / (1 + gamma ||alpha||^2); ``leakage`` sigma and ``e_modification`` nu
@@ -103,9 +105,9 @@ class GrbfSettings(_Settings):
     :mod:`nfc.control.rbf` and :mod:`nfc.control.controller`.
     """
 
-    learning_rate: Positive = 0.015
-    center_gain: NonNegative = 0.01
-    width_gain: NonNegative = 0.01
+    learning_rate: Positive = 0.03
+    center_gain: NonNegative = 0.0032
+    width_gain: NonNegative = 0.0021
     dead_zone: NonNegative = 0.2
     weight_bound: Positive = 10.0
     error_threshold: NonNegative = 2.0
@@ -116,21 +118,21 @@ class GrbfSettings(_Settings):
     initial_width: Positive = 0.5
     min_width: Positive = 0.05
     max_neurons: integer(ge=1, le=MAX_NEURONS) = 50
-    growth_gain: Finite = 0.4
+    growth_gain: Finite = 0.72
     weight_bound_mode: Literal["project", "freeze"] = "project"
-    normalization: NonNegative = 0.0
-    leakage: NonNegative = 0.0
+    normalization: NonNegative = 3.0
+    leakage: NonNegative = 0.045
     e_modification: NonNegative = 0.0
     center_bound: NonNegative = 0.0
     max_width: NonNegative = 0.0
-    dead_zone_p: NonNegative = 0.0
+    dead_zone_p: NonNegative = 0.72
     distance_decay: number(gt=0, le=1) = 1.0
     distance_min: NonNegative = 0.0
     prune_threshold: number(ge=0, lt=1) = 0.0
     prune_window: integer(ge=1, le=MAX_WINDOW) = 50
     qbar_exponent: number(ge=-2, le=2) = 0.0
     output_filter_radps: NonNegative = 0.0
-    saturation: Literal["ignore", "freeze", "clip", "limit"] = "ignore"
+    saturation: Literal["ignore", "freeze", "clip", "limit"] = "limit"
 
     @model_validator(mode="after")
     def _width_floor(self) -> GrbfSettings:
@@ -146,24 +148,21 @@ class GrbfSettings(_Settings):
         return self
 
     def paper(self) -> GrbfSettings:
-        """These settings with the paper's rule as written: the update frozen while
-        ||W|| > sqrt(h) N (Eq. 34), a constant E_2, no modification (``grbf_paper``)."""
+        """These settings with the paper's rule as written (``grbf_paper``)."""
         return self.model_copy(update=PAPER_RULE)
 
-    def robust(self) -> GrbfSettings:
-        """These settings with the proposed robust options (:data:`ROBUST_OPTIONS`)."""
-        return GrbfSettings.model_validate({**self.model_dump(), **ROBUST_OPTIONS})
 
-
-#: What :meth:`GrbfSettings.paper` sets: every robust option off, Eq. (34) as written.
-PAPER_RULE = {name: GrbfSettings.model_fields[name].default for name in (
-    "normalization", "leakage", "e_modification", "center_bound", "max_width", "dead_zone_p",
-    "distance_decay", "distance_min", "prune_threshold", "qbar_exponent",
-    "output_filter_radps", "saturation")} | {"weight_bound_mode": "freeze"}
-
-#: The proposed robust combination (issue 10), measured in README "Robust adaptation";
-#: not yet the default.
-ROBUST_OPTIONS: dict[str, Any] = {"normalization": 1.0, "saturation": "clip"}
+#: What :meth:`GrbfSettings.paper` sets: the paper's rule as written -- the update
+#: frozen while ||W|| > sqrt(h) N (Eq. 34), a constant E_2, no modification, the
+#: command not limited -- with the step and gains searched for it on the paper's
+#: roll before the envelope suite existed (eta 0.015, centre and width gains 0.01,
+#: growth gain 0.4).
+PAPER_RULE: dict[str, Any] = {
+    "normalization": 0.0, "leakage": 0.0, "e_modification": 0.0, "center_bound": 0.0,
+    "max_width": 0.0, "dead_zone_p": 0.0, "distance_decay": 1.0, "distance_min": 0.0,
+    "prune_threshold": 0.0, "qbar_exponent": 0.0, "output_filter_radps": 0.0,
+    "saturation": "ignore", "weight_bound_mode": "freeze", "learning_rate": 0.015,
+    "center_gain": 0.01, "width_gain": 0.01, "growth_gain": 0.4}
 
 
 class RbfSettings(_Settings):

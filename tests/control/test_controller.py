@@ -498,11 +498,11 @@ def test_issue10_invalid_options_are_one_line_errors(overrides, message):
     assert "\n" not in str(info.value)
 
 
-def test_issue10_robust_preset_is_valid_and_options_default_off():
-    from nfc.control.settings import PAPER_RULE, ROBUST_OPTIONS, GrbfSettings
-    g = GrbfSettings()
-    assert g.paper().weight_bound_mode == "freeze"
-    assert {k: getattr(g, k) for k in PAPER_RULE if k != "weight_bound_mode"} == \
-        {k: v for k, v in PAPER_RULE.items() if k != "weight_bound_mode"}
-    robust = g.robust()
-    assert ROBUST_OPTIONS and all(getattr(robust, k) == v for k, v in ROBUST_OPTIONS.items())
+def test_issue10_paper_preset_is_the_rule_as_written_with_its_own_settings():
+    from nfc.control.settings import PAPER_RULE, GrbfSettings
+    paper = GrbfSettings().paper()
+    assert paper.weight_bound_mode == "freeze" and paper.saturation == "ignore"
+    assert (paper.learning_rate, paper.center_gain, paper.width_gain, paper.growth_gain) == (
+        0.015, 0.01, 0.01, 0.4)
+    assert all(getattr(paper, k) == v for k, v in PAPER_RULE.items())
+    assert GrbfSettings.model_validate(paper.model_dump()) == paper

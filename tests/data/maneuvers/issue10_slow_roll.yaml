@@ -3,10 +3,11 @@
 # 130 m/s, 1500 m: alpha to 25 deg by 3 s and held; from 5 s roll at 40 deg/s
 # (1 s rise, 3.5 s hold, 1 s arrest).  After the roll the GRBFN's aileron
 # command swings far past its +-20 deg stops to the end; P alone settles.
-# With the physical actuators and converged integration (issue 9) the shipped
-# learning rate 0.015 stays stable here (and up to 0.03); at 0.06 the
-# adaptation limit-cycles with the aileron command on its stops: that is the
-# run the metrics must flag.
+# With the physical actuators and converged integration (issue 9) the rule and
+# settings shipped before issue 10 (no normalisation, no leakage, no command
+# limiting; eta 0.015, centre and width gains 0.01, growth gain 0.4) stay
+# stable here up to eta 0.03; at 0.06 the adaptation limit-cycles with the
+# aileron command on its stops: that is the run the metrics must flag.
 name: issue10-slow-high-alpha-roll
 aircraft: f16_tp1538
 initial: {vt_mps: 130, alt_m: 1500}
@@ -17,4 +18,5 @@ commands:
   beta_deg: 0
   mu_dot_dps: {interp: smooth, points: [[5, 0], [6, 40], [9.5, 40], [10.5, 0]]}
 controller:
-  grbf: {learning_rate: 0.06}
+  grbf: {learning_rate: 0.06, normalization: 0, leakage: 0, dead_zone_p: 0, saturation: ignore,
+         center_gain: 0.01, width_gain: 0.01, growth_gain: 0.4}
