@@ -105,27 +105,27 @@ class GrbfSettings(_Settings):
     :mod:`nfc.control.rbf` and :mod:`nfc.control.controller`.
     """
 
-    learning_rate: Positive = 0.03
-    center_gain: NonNegative = 0.0032
-    width_gain: NonNegative = 0.0021
+    learning_rate: Positive = 0.027
+    center_gain: NonNegative = 0.0027
+    width_gain: NonNegative = 0.0024
     dead_zone: NonNegative = 0.2
     weight_bound: Positive = 10.0
     error_threshold: NonNegative = 2.0
-    distance_threshold: NonNegative = 0.3
+    distance_threshold: NonNegative = 0.36
     rms_threshold: NonNegative = 1.0
     window: integer(ge=1, le=MAX_WINDOW) = 50
     overlap: Positive = 0.8
     initial_width: Positive = 0.5
     min_width: Positive = 0.05
     max_neurons: integer(ge=1, le=MAX_NEURONS) = 50
-    growth_gain: Finite = 0.72
+    growth_gain: Finite = 0.94
     weight_bound_mode: Literal["project", "freeze"] = "project"
-    normalization: NonNegative = 3.0
-    leakage: NonNegative = 0.045
+    normalization: NonNegative = 2.7
+    leakage: NonNegative = 0.046
     e_modification: NonNegative = 0.0
     center_bound: NonNegative = 0.0
     max_width: NonNegative = 0.0
-    dead_zone_p: NonNegative = 0.72
+    dead_zone_p: NonNegative = 1.1
     distance_decay: number(gt=0, le=1) = 1.0
     distance_min: NonNegative = 0.0
     prune_threshold: number(ge=0, lt=1) = 0.0
@@ -156,13 +156,13 @@ class GrbfSettings(_Settings):
 #: frozen while ||W|| > sqrt(h) N (Eq. 34), a constant E_2, no modification, the
 #: command not limited -- with the step and gains searched for it on the paper's
 #: roll before the envelope suite existed (eta 0.015, centre and width gains 0.01,
-#: growth gain 0.4).
+#: growth gain 0.4, E_2 0.3).
 PAPER_RULE: dict[str, Any] = {
     "normalization": 0.0, "leakage": 0.0, "e_modification": 0.0, "center_bound": 0.0,
     "max_width": 0.0, "dead_zone_p": 0.0, "distance_decay": 1.0, "distance_min": 0.0,
     "prune_threshold": 0.0, "qbar_exponent": 0.0, "output_filter_radps": 0.0,
     "saturation": "ignore", "weight_bound_mode": "freeze", "learning_rate": 0.015,
-    "center_gain": 0.01, "width_gain": 0.01, "growth_gain": 0.4}
+    "center_gain": 0.01, "width_gain": 0.01, "growth_gain": 0.4, "distance_threshold": 0.3}
 
 
 class RbfSettings(_Settings):

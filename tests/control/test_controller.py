@@ -504,5 +504,6 @@ def test_issue10_paper_preset_is_the_rule_as_written_with_its_own_settings():
     assert paper.weight_bound_mode == "freeze" and paper.saturation == "ignore"
     assert (paper.learning_rate, paper.center_gain, paper.width_gain, paper.growth_gain) == (
         0.015, 0.01, 0.01, 0.4)
+    assert paper.distance_threshold == 0.3
     assert all(getattr(paper, k) == v for k, v in PAPER_RULE.items())
     assert GrbfSettings.model_validate(paper.model_dump()) == paper

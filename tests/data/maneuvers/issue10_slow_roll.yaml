@@ -19,4 +19,4 @@ commands:
   mu_dot_dps: {interp: smooth, points: [[5, 0], [6, 40], [9.5, 40], [10.5, 0]]}
 controller:
   grbf: {learning_rate: 0.06, normalization: 0, leakage: 0, dead_zone_p: 0, saturation: ignore,
-         center_gain: 0.01, width_gain: 0.01, growth_gain: 0.4}
+         center_gain: 0.01, width_gain: 0.01, growth_gain: 0.4, distance_threshold: 0.3}
