@@ -69,6 +69,7 @@ SATURATION_MODES = ("ignore", "freeze", "clip", "limit")
 #: Network input scale [deg, deg, deg/s, deg/s, deg/s, deg/s^2] for
 #: [alpha_d, beta_d, mu_dot_d, alpha_d', beta_d', mu_dot_d'] (nfc.control.settings).
 DEFAULT_INPUT_SCALE = DEFAULTS.input_scale
+_G = DEFAULTS.grbf
 EXTRA_COLUMNS = ("elevator_cmd_deg", "aileron_cmd_deg", "rudder_cmd_deg", "elevator_nn_deg",
                  "aileron_nn_deg", "rudder_nn_deg", "neurons")
 
@@ -154,9 +155,11 @@ class NeuroFlightController(Controller):
     """u = u_0 + g(zeta) + K_p e with the network learning on-line (Fig. 1)."""
 
     def __init__(self, design: ProportionalDesign, network: RBFNetwork, name: str,
-                 input_scale=DEFAULT_INPUT_SCALE, growth_gain: float = 1.0, *,
-                 schedule: GainSchedule | None = None, qbar_exponent: float = 0.0,
-                 output_filter_radps: float = 0.0, saturation: str = "ignore"):
+                 input_scale=DEFAULT_INPUT_SCALE, growth_gain: float = _G.growth_gain, *,
+                 schedule: GainSchedule | None = None,
+                 qbar_exponent: float = _G.qbar_exponent,
+                 output_filter_radps: float = _G.output_filter_radps,
+                 saturation: str = _G.saturation):
         super().__init__(design, input_scale, schedule)
         self.network = network
         self.name = name

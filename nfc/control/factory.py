@@ -82,4 +82,5 @@ def make_controller(name: str, design: ProportionalDesign,
         centers = grid_centers({0: r.alpha_levels, 2: r.mu_dot_levels}, len(settings.input_scale))
         net = FixedRBFN(centers=centers, width=r.width, learning_rate=r.learning_rate,
                         dead_zone=r.dead_zone, weight_bound=r.weight_bound)
-    return NeuroFlightController(design, net, name, settings.input_scale)
+    # The paper's weights-only baseline: no growth, no saturation awareness.
+    return NeuroFlightController(design, net, name, settings.input_scale, saturation="ignore")

@@ -208,7 +208,8 @@ def test_nfc_learning_direction_is_BT_P_e(gains):
     net = GrowingRBFN(learning_rate=eta, center_gain=gains[0], width_gain=gains[1],
                       dead_zone=0.0, weight_bound=1e9, error_threshold=0.0,
                       distance_threshold=0.0, rms_threshold=0.0, initial_width=0.5,
-                      overlap=100.0, min_width=1e-6, max_neurons=2)  # frames 0, 1 are close
+                      overlap=100.0, min_width=1e-6, max_neurons=2,  # frames 0, 1 are close
+                      normalization=0.0, leakage=0.0, dead_zone_p=0.0)  # Eq. 32 alone
     ctrl = NeuroFlightController(design, net, "grbf", SCALE, growth_gain=0.1)
     u0 = np.zeros(4)
     ctrl.start(build_reference(tracked, rates, tracked0, DT), u0, COLUMNS)
