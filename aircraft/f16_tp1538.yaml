@@ -25,6 +25,10 @@ set:
   # 1/100 s frame is within the convergence tolerances (scripts/convergence.py).
   simulation/integrator/rate/rotational: 3
   simulation/integrator/position/rotational: 3
+# JSBSim integration steps per 1/100 s controller frame: with the integrators
+# above, 1 is within the convergence tolerances of 32 (scripts/convergence.py,
+# README "Integration"); a scenario's substeps: or --substeps overrides it.
+substeps: 1
 envelope:            # range of the wind-tunnel data
   alpha_deg: [-20, 90]
   beta_deg: [-30, 30]

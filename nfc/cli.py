@@ -3,11 +3,13 @@
 Implemented subcommands (``nfc <command> --help`` for each)::
 
     nfc list [--json]
-    nfc trim --aircraft NAME --vt-mps V --alt-m H [--psi-deg X] [--lateral beta|phi] [--json]
-    nfc linearize --aircraft NAME --vt-mps V --alt-m H [--throttle] [--json]
-    nfc run SCENARIO --out DIR [--controller none|p|rbf|grbf|module:Class|file.py:Class] [--plots]
-    nfc reproduce --out DIR [--scenario SCENARIO] [--no-plots]
-    nfc bench [--scenario SCENARIO] [--repeat N] [--json]
+    nfc trim --aircraft NAME --vt-mps V --alt-m H [--psi-deg X] [--lateral beta|phi]
+             [--substeps N] [--json]
+    nfc linearize --aircraft NAME --vt-mps V --alt-m H [--throttle] [--substeps N] [--json]
+    nfc run SCENARIO --out DIR [--controller none|p|rbf|grbf|module:Class|file.py:Class]
+            [--substeps N] [--plots]
+    nfc reproduce --out DIR [--scenario SCENARIO] [--substeps N] [--no-plots]
+    nfc bench [--scenario SCENARIO] [--repeat N] [--substeps N] [--json]
     nfc sweep SWEEP --out DIR [--workers N | --scheduler ADDRESS] [--no-plots] [--quiet]
 
 Exit codes: 0 success; 2 an error of the user's input (an invalid argument,
@@ -19,6 +21,12 @@ early (left the aerodynamic data's range), whose outputs are still written;
 workers stopped, the output directory as it was); 141, silently, when stdout
 is closed early (``nfc ... | head``).  JSON on stdout is one
 valid JSON document (NaN as null).
+
+``--substeps N`` is the number of JSBSim integration steps per controller frame
+(1 to :data:`~nfc.plant.profile.MAX_SUBSTEPS`); it overrides a scenario's
+``substeps:``, which overrides the aircraft profile's ``substeps`` (README,
+"Integration").  Trim and linearization evaluate derivatives, so their answers
+do not depend on it.
 
 Output directories (``--out``) are held by one nfc process at a time and their
 outputs replaced whole (:class:`nfc.io.output.OutputDirectory`).
@@ -262,6 +270,24 @@ def _add_json(parser: argparse.ArgumentParser, what: str) -> None:
                         help=f"print {what} as one JSON object on stdout (NaN as null)")
 
 
+def _add_substeps(parser: argparse.ArgumentParser, effect: str) -> None:
+    from .plant.profile import MAX_SUBSTEPS
+
+    parser.add_argument("--substeps", type=count(MAX_SUBSTEPS), metavar="N",
+                        help=f"JSBSim integration steps per controller frame, 1 to "
+                             f"{MAX_SUBSTEPS} (default: the scenario's substeps:, else the "
+                             f"aircraft profile's); {effect}")
+
+
+def _with_substeps(scenario, args: argparse.Namespace):
+    """``scenario`` with the command line's ``--substeps`` in place of its own, if given."""
+    if args.substeps is None:
+        return scenario
+    import dataclasses
+
+    return dataclasses.replace(scenario, substeps=args.substeps)
+
+
 def _add_out(parser: argparse.ArgumentParser, what: str) -> None:
     parser.add_argument("--out", required=True, metavar="DIR", type=out_dir,
                         help=f"output directory: {what}")
@@ -278,7 +304,7 @@ def _trimmed(args: argparse.Namespace, **options):
     from .plant.sim import Simulation
     from .plant.trim import trim
 
-    sim = Simulation(args.aircraft)
+    sim = Simulation(args.aircraft, substeps=args.substeps)
     return sim, trim(sim, args.vt_mps, args.alt_m, **options)
 
 
@@ -300,6 +326,7 @@ def add_trim(commands) -> None:
                                      "(default 0)")
     p.add_argument("--lateral", choices=LATERAL_MODES, default="beta",
                    help="lateral unknown: beta (wings level, default) or phi (zero sideslip)")
+    _add_substeps(p, "the trim does not depend on it (it evaluates derivatives)")
     _add_json(p, "the trim (state, controls, residuals)")
     p.set_defaults(handler=_trim)
 
@@ -323,6 +350,7 @@ def add_linearize(commands) -> None:
         epilog="example: nfc linearize --aircraft f16_tp1538 --vt-mps 70 --alt-m 1000")
     _add_flight_condition(p)
     p.add_argument("--throttle", action="store_true", help="add the throttle as a fourth input")
+    _add_substeps(p, "the linearization does not depend on it (it evaluates derivatives)")
     _add_json(p, '{"trim": ..., "model": ...} with named rows and columns')
     p.set_defaults(handler=_linearize)
 
@@ -367,6 +395,7 @@ def add_run(commands) -> None:
                         "class (see nfc.control.protocol), constructed as Class(design, "
                         "settings), e.g. examples.pid_controller:PidController from the "
                         "repository's root")
+    _add_substeps(p, "recorded in summary.json")
     p.add_argument("--plots", action="store_true", help="also write the plot of the run")
     p.set_defaults(handler=_run)
 
@@ -388,7 +417,7 @@ def _run(args: argparse.Namespace) -> int:
     from .io.output import RUN_LAYOUT, OutputDirectory, run_files, write_run
     from .resources import scenario_path
 
-    scenario = load_scenario(scenario_path(args.scenario))
+    scenario = _with_substeps(load_scenario(scenario_path(args.scenario)), args)
     sim = scenario_simulation(scenario)  # an unknown aircraft fails here, before any design
     controller, settings = None, None
     if args.controller != "none":
@@ -432,6 +461,7 @@ def add_reproduce(commands) -> None:
     p.add_argument("--scenario", default=DEFAULT_MANEUVER, metavar="SCENARIO",
                    help="the maneuver: a file or a shipped scenario name (default: "
                         f"{DEFAULT_MANEUVER})")
+    _add_substeps(p, "recorded in design.json, report.md and the runs' summary.json")
     p.add_argument("--no-plots", action="store_true", help="skip the figures")
     p.set_defaults(handler=_reproduce)
 
@@ -443,7 +473,7 @@ def _reproduce(args: argparse.Namespace) -> int:
     from .io.output import OutputDirectory
     from .resources import scenario_path
 
-    scenario = load_scenario(scenario_path(args.scenario))
+    scenario = _with_substeps(load_scenario(scenario_path(args.scenario)), args)
     plots = not args.no_plots
     with OutputDirectory(args.out, REPRODUCTION_LAYOUT) as out:
         rep = run_all(scenario, progress=lambda key: print(f"flying {RUN_TITLES[key]} ...",
@@ -462,13 +492,17 @@ def add_bench(commands) -> None:
     p = commands.add_parser(
         "bench", help="benchmark: bare JSBSim stepping vs the P controller vs the GRBFN",
         description="Fly the maneuver in one process with fixed inputs and no controller "
-                    "(bare), with the P controller and with the GRBFN; report the wall time "
-                    "of the frame loop per simulated second and the ratios to bare stepping.")
+                    "(bare) and with the controllers p, grbf, p_sched and grbf_paper, JSBSim "
+                    "integrating N sub-steps per frame; report the wall time of the frame loop "
+                    "per simulated second, the ratios to bare stepping, and bare stepping at "
+                    "1 and at 4 N sub-steps (what sub-stepping costs; see nfc/campaign/bench.py "
+                    "for the keys).")
     p.add_argument("--scenario", default=DEFAULT_MANEUVER, metavar="SCENARIO",
                    help="the maneuver: a file or a shipped scenario name (default: "
                         f"{DEFAULT_MANEUVER})")
     p.add_argument("--repeat", type=count(REPEAT_MAX), default=3, metavar="N",
                    help=f"repetitions, the best is kept (1 to {REPEAT_MAX}, default 3)")
+    _add_substeps(p, "bare stepping is also timed at 1 and at 4 N")
     _add_json(p, "the timings")
     p.set_defaults(handler=_bench)
 
@@ -478,7 +512,8 @@ def _bench(args: argparse.Namespace) -> int:
     from .config.scenario import load_scenario
     from .resources import scenario_path
 
-    result = run_bench(load_scenario(scenario_path(args.scenario)), repeat=args.repeat)
+    scenario = _with_substeps(load_scenario(scenario_path(args.scenario)), args)
+    result = run_bench(scenario, repeat=args.repeat)
     _print(args.json, result, lambda: "\n".join(
         f"  {k:<26} {v:.6g}" if isinstance(v, float) else f"  {k:<26} {v}"
         for k, v in result.items()))

@@ -54,6 +54,9 @@ unstable                        the run oscillates or ends on a stop (below)
 unstable_reason                 why ``unstable`` is true, one line; null if false
 sim_time_s                      simulated time [s]
 frames                          rows of the time series
+substeps                        JSBSim integration steps per frame of the run
+                                (scenario ``substeps:``, else the profile's, or
+                                ``--substeps``); null on the linear plant
 wall_time_s                     wall-clock time of the run [s]
 *(controller keys)*             what the controller's ``summary()`` adds besides
                                 ``neurons_final`` (:mod:`nfc.control.protocol`;
@@ -385,6 +388,7 @@ def summarize(result, limits: dict | None = None) -> dict:
     else:
         out.update(dict.fromkeys(settling_keys()))
     out.update({"sim_time_s": float(t[-1]), "frames": int(len(t)),
+                "substeps": result.info.get("substeps"),
                 "wall_time_s": float(result.wall_time_s)})
     out.update(_controller_keys(result, out))
     return out

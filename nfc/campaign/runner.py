@@ -17,6 +17,12 @@ the state the previous commands produced and row k+1 the surface positions
 the actuators reached under it (the aerodynamics, and so the rigid body, feel
 those positions from then on).
 
+Integration.  JSBSim integrates ``substeps`` steps per frame: the scenario's
+``substeps:`` if it has one, else the aircraft profile's
+(:func:`scenario_simulation`; the command line's ``--substeps`` replaces the
+scenario's).  ``result.info["substeps"]`` records the value flown (``None`` on
+the linear plant, which is discretised exactly).
+
 A run that leaves the aerodynamic data's range or diverges stops there; its
 result keeps every frame computed so far and is marked incomplete.
 """
@@ -121,12 +127,14 @@ def open_loop_inputs(scenario: Scenario, trim_result: TrimResult, times_s: np.nd
 
 def scenario_simulation(scenario: Scenario) -> Simulation:
     """The simulation of the scenario's aircraft: a profile name, or a profile
-    path relative to the scenario file.  An unknown aircraft names the file and line."""
+    path relative to the scenario file, integrating the scenario's ``substeps``
+    per frame (the profile's if it has none).  An unknown aircraft names the
+    file and line."""
     aircraft = scenario.aircraft
     if Path(aircraft).suffix in (".yaml", ".yml"):
         aircraft = Path(scenario.source).parent / aircraft
     try:
-        return Simulation(aircraft)
+        return Simulation(aircraft, substeps=scenario.substeps)
     except ProfileError as exc:
         raise ScenarioError(f"{scenario.where('aircraft')}: {exc}") from exc
 
@@ -225,7 +233,7 @@ def _fly(scenario: Scenario, controller: ControllerProtocol | None, sim: Simulat
     controller_summary = dict(controller.summary()) if closed_loop else {}
     # what was commanded (the time series has the positions only)
     flown = commanded[:len(data)].T if closed_loop else [inputs[s][:len(data)] for s in SURFACES]
-    info = {"closed_loop": closed_loop,
+    info = {"closed_loop": closed_loop, "substeps": None if linear else sim.substeps,
             "neurons_final": controller_summary.get("neurons_final", 0),
             "surface_cmd_deg": {s.removesuffix("_deg"): c for s, c in zip(SURFACES, flown)},
             "loop_time_s": loop_time_s,

@@ -11,6 +11,7 @@ the module constants ``MAX_*``)::
       alt_m: 1000                          #   altitude, m, 0..30,000
       psi_deg: 0                           #   optional heading, deg (default 0), within +-360
     duration_s: 6                          # required, s, > 0, <= 3600
+    substeps: 4                            # optional, JSBSim steps per frame, 1..64
     surfaces:                              # optional, open loop: offsets added
       elevator_deg: {interp: step, points: [[0, 0], [1, -2], [1.5, 2], [2, 0]]}
       aileron_deg: {interp: step, points: [[0, 0], [3, 5], [3.5, 0]]}
@@ -35,7 +36,11 @@ value outside is refused), absolute and held by no controller, e.g.
 the first second.  ``faults`` is a list of the faults of
 :mod:`nfc.plant.faults` (one class per ``type``).  ``controller`` is applied
 over the defaults and validated once: :attr:`Scenario.controller` is the
-resulting :class:`~nfc.control.settings.ControllerSettings`.
+resulting :class:`~nfc.control.settings.ControllerSettings`.  ``substeps``
+(optional, an integer from 1 to :data:`~nfc.plant.profile.MAX_SUBSTEPS`) is the
+number of JSBSim integration steps per controller frame, overriding the
+aircraft profile's ``substeps`` (``nfc ... --substeps N`` overrides both);
+:attr:`Scenario.substeps` is ``None`` when the file has none.
 
 Each channel is one of
 
@@ -77,6 +82,7 @@ from nfc.errors import ScenarioError
 from nfc.io.schema import Model, invalid, number, validate
 from nfc.io.yamlio import FileLocations, LocatedDict, format_value, is_number, load_yaml, where
 from nfc.plant.faults import AnyFault, Fault
+from nfc.plant.profile import Substeps
 
 SURFACE_CHANNELS: tuple[str, ...] = ("elevator_deg", "aileron_deg", "rudder_deg")
 COMMAND_CHANNELS: tuple[str, ...] = ("alpha_deg", "beta_deg", "mu_dot_dps")
@@ -165,6 +171,8 @@ class Scenario(FileLocations):
     throttle: ScenarioProfile
     faults: tuple[Fault, ...]
     controller: ControllerSettings
+    #: JSBSim integration steps per frame; None: the aircraft profile's.
+    substeps: int | None
     source: str
     line: int = field(compare=False, repr=False)
     key_lines: Mapping[str, int] = field(compare=False, repr=False)
@@ -264,6 +272,7 @@ class _ScenarioFile(Model):
     throttle: _ThrottleChannel = None
     faults: tuple[AnyFault, ...] = ()
     controller: ControllerSettings = ControllerSettings()
+    substeps: Substeps | None = None
 
 
 def _profiles(block: Model, written: Mapping) -> dict[str, ScenarioProfile]:
@@ -294,6 +303,7 @@ def parse_scenario(mapping: LocatedDict, source: str | os.PathLike[str]) -> Scen
         faults=tuple(fault.at(faults.source, faults.line_of(i), f"faults[{i}]")
                      for i, fault in enumerate(spec.faults)),
         controller=spec.controller,
+        substeps=spec.substeps,
         source=str(source),
         line=mapping.line,
         key_lines=dict(mapping.key_lines),

@@ -31,6 +31,8 @@ scenario (with the sweep file's faults appended):
 ``initial.alt_m``,           the base scenario)
 ``initial.psi_deg``
 ``duration_s``               the duration
+``substeps``                 JSBSim integration steps per frame (integers
+                             only: 4.0 is 4, 4.5 is refused)
 ``commands.<channel>.scale`` a factor on every numeric value of that command of
                              the base scenario; ``trim`` values stay: alpha
                              ``[trim, 30, 30, trim]`` x 0.8 is
@@ -276,9 +278,10 @@ def _initial_put(steps: tuple, draft: _Draft) -> Put:
     return _put_at(lambda d: d.scenario["initial"], steps[1:])
 
 
-def _duration_put(steps: tuple, draft: _Draft) -> Put:
+def _top_level_put(steps: tuple, draft: _Draft) -> Put:
+    """A number at the top of the scenario (``duration_s``, ``substeps``)."""
     if len(steps) != 1:
-        raise ConfigError("expected duration_s")
+        raise ConfigError(f"expected {steps[0]}")
     return _put_at(lambda d: d.scenario, steps)
 
 
@@ -354,7 +357,8 @@ def _input_scale_put(steps: tuple, draft: _Draft) -> Put:
 # The first name of a path and how its target is found (a new target is a new entry).
 _ROOTS: dict[str, Callable[[tuple, _Draft], Put]] = {
     "initial": _initial_put,
-    "duration_s": _duration_put,
+    "duration_s": _top_level_put,
+    "substeps": _top_level_put,
     "commands": _command_put,
     "faults": _fault_put,
     **{part: _setting_put for part in SETTINGS_PARTS},

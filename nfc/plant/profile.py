@@ -22,6 +22,7 @@ another aircraft means writing one of these files::
     engine_steady_state: true
     fault_hooks: {stuck: fcs/{surface}-actuator/malfunction/fail_stuck}
     aero_scale_terms: []          # the terms an aero_scale fault may scale (with its hook)
+    substeps: 1                   # JSBSim integration steps per controller frame (default 1)
 
 Surface units: ``deg``, ``rad``, or ``norm`` — a normalised value mapped
 zero-centred onto the deflections ``norm_deg: [at -1, at +1]`` (JSBSim's
@@ -32,6 +33,12 @@ Every property name (commands, positions, throttle, read-outs, ``set``) must
 match :data:`PROPERTY_PATH`, and each fault hook of :data:`FAULT_HOOKS` may use
 only its own placeholders, so that JSBSim never sees a name it cannot take (it
 aborts the process on some) and a fault cannot reach an arbitrary property.
+``substeps`` (an integer from 1 to :data:`MAX_SUBSTEPS`, default 1) is the
+aircraft's default integration: JSBSim integrates that many steps of
+``dt_s / substeps`` per controller frame (:class:`~nfc.plant.sim.Simulation`).  A
+scenario's ``substeps:`` overrides it, and ``--substeps`` on the command line
+overrides both (README, "Integration").
+
 The file is read by :func:`nfc.io.yamlio.load_yaml` and checked by the pydantic
 model ``_ProfileFile``; every problem is a :class:`~nfc.errors.ProfileError`
 of one line ``file:line: ...`` naming the key.
@@ -49,7 +56,7 @@ from pydantic import AfterValidator, Field, create_model, model_validator
 
 from ..errors import ProfileError
 from ..io import yamlio
-from ..io.schema import Model, Number, invalid, number, validate, vector
+from ..io.schema import Model, Number, integer, invalid, number, validate, vector
 from ..resources import AIRCRAFT_ROOT
 
 SURFACE_NAMES = ("elevator", "aileron", "rudder")
@@ -66,6 +73,8 @@ MAX_DEFLECTION_DEG = 180.0
 #: Largest actuator rate limit [deg/s] and bandwidth [rad/s].
 MAX_RATE_DPS = 1e4
 MAX_LAG_RADPS = 1e4
+#: Most JSBSim integration steps per controller frame.
+MAX_SUBSTEPS = 64
 
 #: A JSBSim property path: names (a letter or '_', then letters, digits, '_', '-',
 #: '.'), each with an optional [index], joined by '/'; so no '..' segment, no spaces.
@@ -145,6 +154,8 @@ class AircraftProfile:
     engine_steady_state: bool = False
     fault_hooks: dict[str, str] = field(default_factory=dict)
     aero_scale_terms: tuple[str, ...] = ()
+    #: JSBSim integration steps per controller frame, the aircraft's default.
+    substeps: int = 1
     source: Path | None = None
 
 
@@ -185,6 +196,8 @@ def _interval(limit: float):
 PropertyPath = Annotated[str, AfterValidator(_property_path)]
 Angle = _interval(MAX_DEFLECTION_DEG)
 Flag = Annotated[bool, Field(strict=True)]
+#: JSBSim integration steps per controller frame (also a scenario's ``substeps:``).
+Substeps = integer(ge=1, le=MAX_SUBSTEPS)
 
 
 class _SurfaceFile(Model):
@@ -242,6 +255,7 @@ class _ProfileFile(Model):
     engine_steady_state: Flag = False
     fault_hooks: _FaultHooks = _FaultHooks()
     aero_scale_terms: tuple[Annotated[str, Field(pattern=r"^[A-Za-z][A-Za-z0-9_]*$")], ...] = ()
+    substeps: Substeps = 1
 
     @model_validator(mode="after")
     def _terms_of_the_hook(self) -> _ProfileFile:
@@ -285,6 +299,7 @@ def parse_profile(doc: yamlio.LocatedDict, path: Path) -> AircraftProfile:
         engine_steady_state=spec.engine_steady_state,
         fault_hooks=spec.fault_hooks.model_dump(exclude_none=True),
         aero_scale_terms=spec.aero_scale_terms,
+        substeps=spec.substeps,
         source=path,
     )
 

@@ -12,9 +12,10 @@ run (``dt_s``).
 Sub-steps.  The controller's frame and JSBSim's integration step are
 separate: JSBSim integrates ``substeps`` steps of ``dt_s / substeps`` per
 frame, with the commands held over the frame (a zero-order hold, as a
-digital flight computer would).  The aircraft's actuators and filters take
-the integration step when the model is loaded, so both are fixed for the
-life of a :class:`Simulation`.
+digital flight computer would).  The default is the profile's ``substeps``
+(1 for the shipped aircraft: scripts/convergence.py, README "Integration").
+The aircraft's actuators and filters take the integration step when the
+model is loaded, so both are fixed for the life of a :class:`Simulation`.
 
 Timing.  Frame k is at t_k = k dt exactly: :meth:`initialize` starts at frame
 0, every :meth:`step` advances one frame, and ``time_s`` (the first output) is
@@ -42,11 +43,9 @@ import numpy as np
 from . import jsbsim_log
 from ..errors import ConfigError, EnvelopeError, ProfileError
 from ..units import DEG_PER_RAD, FT_M
-from .profile import SURFACE_NAMES, AircraftProfile, load_profile
+from .profile import MAX_SUBSTEPS, SURFACE_NAMES, AircraftProfile, load_profile
 
 DEFAULT_DT_S = 0.01
-#: Most JSBSim integration steps per frame.
-MAX_SUBSTEPS = 64
 
 #: Outputs of :meth:`Simulation.read`, in order (the profile's read-outs follow).
 OUTPUT_NAMES = ("time_s", "vt_mps", "alt_m", "north_m", "east_m", "alpha_deg", "beta_deg",
@@ -131,16 +130,20 @@ class Simulation:
     dt_s
         Frame time [s] of the controller; default 1/100 s.
     substeps
-        JSBSim integration steps per frame; the integration step is
-        ``dt_s / substeps``.
+        JSBSim integration steps per frame, 1 to :data:`MAX_SUBSTEPS`; the
+        integration step is ``dt_s / substeps``.  ``None`` (the default): the
+        profile's ``substeps``.
     """
 
     def __init__(self, aircraft: str | Path | AircraftProfile, dt_s: float = DEFAULT_DT_S,
-                 substeps: int = 1):
+                 substeps: int | None = None):
         self.profile = aircraft if isinstance(aircraft, AircraftProfile) else load_profile(aircraft)
         if not dt_s > 0:
             raise ConfigError(f"dt_s must be positive, got {dt_s}")
-        if not (isinstance(substeps, int) and 1 <= substeps <= MAX_SUBSTEPS):
+        if substeps is None:
+            substeps = self.profile.substeps
+        if not (isinstance(substeps, int) and not isinstance(substeps, bool)
+                and 1 <= substeps <= MAX_SUBSTEPS):
             raise ConfigError(f"substeps must be an integer from 1 to {MAX_SUBSTEPS}, "
                               f"got {substeps!r}")
         self.dt_s = float(dt_s)

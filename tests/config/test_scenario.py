@@ -141,7 +141,7 @@ def test_resolving_trim_without_a_trim_value_is_an_error():
 
 INVALID_CASES = {
     "unknown_top_key.yaml": "unknown key 'durations_s' in scenario (expected one of: aircraft, commands, "
-    "controller, description, duration_s, faults, initial, name, surfaces, throttle)",
+    "controller, description, duration_s, faults, initial, name, substeps, surfaces, throttle)",
     "missing_name.yaml": "missing key 'name' in scenario",
     "unknown_initial_key.yaml": "unknown key 'gamma_deg' in initial (expected one of: alt_m, psi_deg, vt_mps)",
     "missing_alt.yaml": "missing key 'alt_m' in initial",

@@ -165,7 +165,7 @@ INVALID_CASES = {
     "zero_samples.yaml": "'sampling.random.samples' must be >= 1, got 0",
     "empty_parameters.yaml": "'parameters' must name at least one parameter",
     "unknown_path_root.yaml": "parameter 'wind.speed_mps': unknown parameter (paths start with: "
-    "initial, duration_s, commands, faults, design, schedule, grbf, rbf, input_scale)",
+    "initial, duration_s, substeps, commands, faults, design, schedule, grbf, rbf, input_scale)",
     "unknown_initial_field.yaml": "parameter 'initial.gamma_deg': expected initial.<field>, "
     "field one of: vt_mps, alt_m, psi_deg",
     "bad_path_syntax.yaml": "parameter 'faults[01].scale': is not a path like initial.vt_mps "
