@@ -461,3 +461,57 @@ def test_issue8_interrupt_while_the_library_loads_is_one_line():
     proc.send_signal(signal.SIGINT)
     out, err = proc.communicate(timeout=60)
     assert (proc.returncode, err) in ((130, "nfc: interrupted\n"), (0, "")), err
+
+
+# ---------------------------------------------------------------- issue 9
+SUBSTEP_COMMANDS = {
+    "run": ("run", DOUBLET, "--out", "unused"),
+    "reproduce": ("reproduce", "--out", "unused"),
+    "bench": ("bench",),
+    "trim": ("trim", *F16, "--vt-mps", "152.4", "--alt-m", "1000"),
+    "linearize": ("linearize", *F16, "--vt-mps", "152.4", "--alt-m", "1000"),
+}
+
+
+@pytest.mark.parametrize("value", ["0", "65", "1.5", "two", ""])
+@pytest.mark.parametrize("command", sorted(SUBSTEP_COMMANDS))
+def test_issue9_bad_substeps_is_a_one_line_error_naming_the_argument(nfc, tmp_path, monkeypatch,
+                                                                      command, value):
+    monkeypatch.chdir(tmp_path)
+    code, out, err = nfc(*SUBSTEP_COMMANDS[command], "--substeps", value)
+    assert_one_line_error(code, out, err, f"argument --substeps: expected an integer from 1 to "
+                                          f"64, got '{value}'", f"nfc {command} --help")
+    assert os.listdir(tmp_path) == []
+
+
+@pytest.mark.parametrize("command", ["trim", "linearize"])
+def test_issue9_trim_and_linearize_do_not_depend_on_substeps(nfc, command):
+    """Both evaluate derivatives: the JSON is identical at any number of sub-steps."""
+    outputs = set()
+    for substeps in ("1", "3", "8"):
+        code, out, err = nfc(*SUBSTEP_COMMANDS[command], "--substeps", substeps, "--json")
+        assert code == 0, err
+        outputs.add(out)
+    assert len(outputs) == 1
+    default = nfc(*SUBSTEP_COMMANDS[command], "--json")[1]
+    assert outputs == {default}
+
+
+def test_issue9_run_substeps_precedence_cli_over_scenario_over_profile(nfc, tmp_path):
+    profile = (ROOT / "aircraft" / "f16_tp1538.yaml").read_text(encoding="utf-8")
+    (tmp_path / "fine.yaml").write_text(
+        profile.replace("substeps: 1", "substeps: 3").replace(
+            "aircraft_dir: .", f"aircraft_dir: {ROOT / 'aircraft'}"), encoding="utf-8")
+    base = ("name: short\naircraft: {aircraft}\ninitial: {{vt_mps: 152.4, alt_m: 1000}}\n"
+            "duration_s: 0.5\n")
+    cases = [  # (aircraft, scenario's substeps, --substeps, flown)
+        ("f16_tp1538", None, None, 1), ("fine.yaml", None, None, 3), ("fine.yaml", 5, None, 5),
+        ("fine.yaml", 5, "2", 2), ("f16_tp1538", None, "4", 4)]
+    for i, (aircraft, in_scenario, on_cli, flown) in enumerate(cases):
+        scenario = tmp_path / f"s{i}.yaml"
+        scenario.write_text(base.format(aircraft=aircraft)
+                            + (f"substeps: {in_scenario}\n" if in_scenario else ""))
+        extra = ("--substeps", on_cli) if on_cli else ()
+        run_ok(nfc, tmp_path / f"out{i}", *extra, scenario=scenario)
+        summary = json.loads((tmp_path / f"out{i}" / "summary.json").read_text())
+        assert summary["substeps"] == flown, (aircraft, in_scenario, on_cli)
