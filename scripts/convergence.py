@@ -48,8 +48,12 @@ TOLERANCES = {"alpha_deg": 0.02, "beta_deg": 0.02, "p_dps": 0.2, "q_dps": 0.2, "
               "vt_mps": 0.3}
 INTEGRATOR = "simulation/integrator/"
 #: Integrator choices of JSBSim (FGPropagate): 1 rectangular Euler, 2
-#: trapezoidal, 3/4/5 Adams-Bashforth 2/3/4; the default is rotational rate 1,
-#: translational rate 3, rotational position 1, translational position 4.
+#: trapezoidal, 3/4/5 Adams-Bashforth 2/3/4.  JSBSim's defaults, which every
+#: candidate starts from (so that the profile's own ``set:`` block, which
+#: chooses Adams-Bashforth 2 for the rotation, does not leak into the others):
+JSBSIM_DEFAULTS = {"rate/rotational": 1, "rate/translational": 3, "position/rotational": 1,
+                   "position/translational": 4}
+#: Each candidate's changes to :data:`JSBSIM_DEFAULTS`.
 INTEGRATORS = {
     "default": {},
     "ab2-rates": {"rate/rotational": 3, "position/rotational": 3},
@@ -67,7 +71,7 @@ CANDIDATES = ([("default", n) for n in (1, 2, 4, 8, 16, 32)]
 def fly(vt_mps: float, integrator: str, substeps: int) -> tuple[dict[str, np.ndarray], float]:
     """The doublets from the trim at ``vt_mps``: outputs per frame, and the loop's wall time."""
     sim = Simulation(AIRCRAFT, dt_s=DT_S, substeps=substeps)
-    for prop, value in INTEGRATORS[integrator].items():
+    for prop, value in {**JSBSIM_DEFAULTS, **INTEGRATORS[integrator]}.items():
         sim.fdm[INTEGRATOR + prop] = value
     point = trim(sim, vt_mps, ALT_M)
     times = np.arange(int(round(DURATION_S / DT_S)) + 1) * DT_S

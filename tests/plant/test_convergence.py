@@ -50,3 +50,26 @@ def test_issue9_trim_is_the_same_at_any_substeps():
     points = [trim(Simulation("f16_tp1538", substeps=n), 152.4, 1000.0) for n in (1, 3, 8)]
     for p in points[1:]:
         assert p.state == points[0].state and p.controls == points[0].controls
+
+
+def _convergence_script():
+    import importlib.util
+    from pathlib import Path
+
+    path = Path(__file__).resolve().parents[2] / "scripts" / "convergence.py"
+    spec = importlib.util.spec_from_file_location("convergence_script", path)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def test_issue9_convergence_script_flies_jsbsims_default_integrators_as_default():
+    """The profile chooses Adams-Bashforth 2 for the rotation in its set: block; the
+    script's "default" candidate must still be JSBSim's rectangular Euler (it was
+    silently the profile's AB2, so that both rows of the table were the same)."""
+    script = _convergence_script()
+    assert script.JSBSIM_DEFAULTS == {"rate/rotational": 1, "rate/translational": 3,
+                                      "position/rotational": 1, "position/translational": 4}
+    euler, _ = script.fly(152.4, "default", 1)
+    ab2, _ = script.fly(152.4, "ab2-rates", 1)
+    assert np.max(np.abs(euler["p_dps"] - ab2["p_dps"])) > 0.2
