@@ -7,11 +7,14 @@ in force, and a bad value is one line at the profile's line naming the key.
 """
 from __future__ import annotations
 
+import numpy as np
 import pytest
 
+from nfc.control.commands import CommandProfile
 from nfc.errors import ConfigError, ProfileError
 from nfc.plant.profile import AIRCRAFT_ROOT, MAX_SUBSTEPS, load_profile
 from nfc.plant.sim import Simulation
+from nfc.plant.trim import trim
 
 F16_YAML = AIRCRAFT_ROOT / "f16_tp1538.yaml"
 
@@ -81,3 +84,38 @@ def test_issue9_an_invalid_profile_substeps_is_one_line_at_its_line(tmp_path, wr
 def test_issue9_simulation_refuses_an_invalid_substeps(value):
     with pytest.raises(ConfigError, match="substeps must be an integer from 1 to 64, got "):
         Simulation("f16_tp1538", substeps=value)
+
+
+#: Offsets from the trim [deg], steps far beyond what the actuators follow at their rate limits.
+DOUBLETS = (CommandProfile("step", (0.0, 0.5, 1.0, 1.5), (0.0, -5.0, 5.0, 0.0)),
+            CommandProfile("step", (0.0, 1.0, 1.3), (0.0, 10.0, -10.0)),
+            CommandProfile("step", (0.0, 2.0, 2.2), (0.0, 10.0, 0.0)))
+SURFACES = ("elevator_deg", "aileron_deg", "rudder_deg")
+
+
+def _positions(substeps: int) -> np.ndarray:
+    """Surface positions at the frame times over 3 s of :data:`DOUBLETS` (frames x 3)."""
+    sim = Simulation("f16_tp1538", substeps=substeps)
+    c = trim(sim, 152.4, 1000.0).controls
+    times = np.arange(301) * sim.dt_s
+    inputs = np.column_stack([t0 + p.sample(times)[0] for t0, p in
+                              zip((c.elevator_deg, c.aileron_deg, c.rudder_deg), DOUBLETS)])
+    columns = [sim.output_names.index(name) for name in SURFACES]
+    row = np.empty(len(sim.output_names))
+    out = np.empty((len(times) - 1, 3))
+    for k in range(len(times) - 1):
+        sim.set_surfaces(*inputs[k])
+        sim.step()
+        sim.read(row)
+        out[k] = row[columns]
+    return out
+
+
+def test_issue9_surface_positions_at_the_frame_times_do_not_depend_on_substeps():
+    """The actuators are solved exactly over each JSBSim step for the command held
+    over it (scripts/generate_f16_tp1538.py, rate_limited_actuator): N steps of
+    dt/N compose to the solution over dt, so only rounding differs."""
+    one = _positions(1)
+    assert np.ptp(one[:, 1]) > 15  # the aileron ramps at its rate limit
+    for substeps in (4, 7):
+        assert np.max(np.abs(_positions(substeps) - one)) < 1e-9, substeps
