@@ -217,9 +217,9 @@ INVALID = [
 ]
 
 
-@pytest.mark.parametrize("edit, fragment, key", [c[1:] for c in INVALID],
-                         ids=[c[0] for c in INVALID])
-def test_invalid_profile_is_located(tmp_path, edit, fragment, key):
+def refused(tmp_path, edit, fragment) -> ProfileError:
+    """The one-line error of the base profile edited by ``edit``, checked to be located
+    at the line of ``fragment``."""
     text = edit(base_profile())
     path = tmp_path / "bad.yaml"
     path.write_text(text)
@@ -227,8 +227,15 @@ def test_invalid_profile_is_located(tmp_path, edit, fragment, key):
         load_profile(path)
     message = str(info.value)
     assert message.startswith(f"{path}:{line_of(text, fragment)}:"), message
-    assert key in message, message
     assert "\n" not in message
+    return info.value
+
+
+@pytest.mark.parametrize("edit, fragment, key", [c[1:] for c in INVALID],
+                         ids=[c[0] for c in INVALID])
+def test_invalid_profile_is_located(tmp_path, edit, fragment, key):
+    error = refused(tmp_path, edit, fragment)
+    assert key in str(error), str(error)
 
 
 def test_base_profile_of_the_invalid_cases_is_valid(tmp_path):
@@ -410,15 +417,7 @@ def test_issue8_property_names_and_magnitudes_are_checked_before_jsbsim(tmp_path
     """A profile's property names, hook patterns and limits are refused with one
     located line naming the key; JSBSim never sees them (it aborted the process on
     some, e.g. a hook '{surface.__class__}')."""
-    text = edit(base_profile())
-    path = tmp_path / "bad.yaml"
-    path.write_text(text)
-    with pytest.raises(ProfileError) as info:
-        load_profile(path)
-    message = str(info.value)
-    assert message.startswith(f"{path}:{line_of(text, fragment)}:"), message
-    assert info.value.key == key, message
-    assert "\n" not in message
+    assert refused(tmp_path, edit, fragment).key == key
 
 
 def test_the_f16_profile_lists_the_aero_scale_terms_of_its_model():
