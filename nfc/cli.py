@@ -3,11 +3,13 @@
 Implemented subcommands (``nfc <command> --help`` for each)::
 
     nfc list [--json]
-    nfc trim --aircraft NAME --vt-mps V --alt-m H [--psi-deg X] [--lateral beta|phi] [--json]
-    nfc linearize --aircraft NAME --vt-mps V --alt-m H [--throttle] [--json]
-    nfc run SCENARIO --out DIR [--controller none|p|rbf|grbf|module:Class|file.py:Class] [--plots]
-    nfc reproduce --out DIR [--scenario SCENARIO] [--no-plots]
-    nfc bench [--scenario SCENARIO] [--repeat N] [--json]
+    nfc trim --aircraft NAME --vt-mps V --alt-m H [--psi-deg X] [--lateral beta|phi]
+             [--substeps N] [--json]
+    nfc linearize --aircraft NAME --vt-mps V --alt-m H [--throttle] [--substeps N] [--json]
+    nfc run SCENARIO --out DIR [--controller none|p|rbf|grbf|module:Class|file.py:Class]
+            [--substeps N] [--plots]
+    nfc reproduce --out DIR [--scenario SCENARIO] [--substeps N] [--no-plots]
+    nfc bench [--scenario SCENARIO] [--repeat N] [--substeps N] [--json]
     nfc sweep SWEEP --out DIR [--workers N | --scheduler ADDRESS] [--no-plots] [--quiet]
 
 Exit codes: 0 success; 2 an error of the user's input (an invalid argument,
@@ -19,6 +21,12 @@ early (left the aerodynamic data's range), whose outputs are still written;
 workers stopped, the output directory as it was); 141, silently, when stdout
 is closed early (``nfc ... | head``).  JSON on stdout is one
 valid JSON document (NaN as null).
+
+``--substeps N`` is the number of JSBSim integration steps per controller frame
+(1 to :data:`~nfc.plant.profile.MAX_SUBSTEPS`); it overrides a scenario's
+``substeps:``, which overrides the aircraft profile's ``substeps`` (README,
+"Integration").  Trim and linearization evaluate derivatives, so their answers
+do not depend on it.
 
 Output directories (``--out``) are held by one nfc process at a time and their
 outputs replaced whole (:class:`nfc.io.output.OutputDirectory`).
@@ -262,6 +270,24 @@ def _add_json(parser: argparse.ArgumentParser, what: str) -> None:
                         help=f"print {what} as one JSON object on stdout (NaN as null)")
 
 
+def _add_substeps(parser: argparse.ArgumentParser, effect: str) -> None:
+    from .plant.profile import MAX_SUBSTEPS
+
+    parser.add_argument("--substeps", type=count(MAX_SUBSTEPS), metavar="N",
+                        help=f"JSBSim integration steps per controller frame, 1 to "
+                             f"{MAX_SUBSTEPS} (default: the scenario's substeps:, else the "
+                             f"aircraft profile's); {effect}")
+
+
+def _with_substeps(scenario, args: argparse.Namespace):
+    """``scenario`` with the command line's ``--substeps`` in place of its own, if given."""
+    if args.substeps is None:
+        return scenario
+    import dataclasses
+
+    return dataclasses.replace(scenario, substeps=args.substeps)
+
+
 def _add_out(parser: argparse.ArgumentParser, what: str) -> None:
     parser.add_argument("--out", required=True, metavar="DIR", type=out_dir,
                         help=f"output directory: {what}")
@@ -278,7 +304,7 @@ def _trimmed(args: argparse.Namespace, **options):
     from .plant.sim import Simulation
     from .plant.trim import trim
 
-    sim = Simulation(args.aircraft)
+    sim = Simulation(args.aircraft, substeps=args.substeps)
     return sim, trim(sim, args.vt_mps, args.alt_m, **options)
 
 
@@ -300,6 +326,7 @@ def add_trim(commands) -> None:
                                      "(default 0)")
     p.add_argument("--lateral", choices=LATERAL_MODES, default="beta",
                    help="lateral unknown: beta (wings level, default) or phi (zero sideslip)")
+    _add_substeps(p, "the trim does not depend on it (it evaluates derivatives)")
     _add_json(p, "the trim (state, controls, residuals)")
     p.set_defaults(handler=_trim)
 
@@ -323,6 +350,7 @@ def add_linearize(commands) -> None:
         epilog="example: nfc linearize --aircraft f16_tp1538 --vt-mps 70 --alt-m 1000")
     _add_flight_condition(p)
     p.add_argument("--throttle", action="store_true", help="add the throttle as a fourth input")
+    _add_substeps(p, "the linearization does not depend on it (it evaluates derivatives)")
     _add_json(p, '{"trim": ..., "model": ...} with named rows and columns')
     p.set_defaults(handler=_linearize)
 
@@ -367,6 +395,7 @@ def add_run(commands) -> None:
                         "class (see nfc.control.protocol), constructed as Class(design, "
                         "settings), e.g. examples.pid_controller:PidController from the "
                         "repository's root")
+    _add_substeps(p, "recorded in summary.json")
     p.add_argument("--plots", action="store_true", help="also write the plot of the run")
     p.set_defaults(handler=_run)
 
@@ -388,7 +417,7 @@ def _run(args: argparse.Namespace) -> int:
     from .io.output import RUN_LAYOUT, OutputDirectory, run_files, write_run
     from .resources import scenario_path
 
-    scenario = load_scenario(scenario_path(args.scenario))
+    scenario = _with_substeps(load_scenario(scenario_path(args.scenario)), args)
     sim = scenario_simulation(scenario)  # an unknown aircraft fails here, before any design
     controller, settings = None, None
     if args.controller != "none":
@@ -435,6 +464,7 @@ def add_reproduce(commands) -> None:
     p.add_argument("--scenario", default=DEFAULT_MANEUVER, metavar="SCENARIO",
                    help="the maneuver: a file or a shipped scenario name (default: "
                         f"{DEFAULT_MANEUVER})")
+    _add_substeps(p, "recorded in design.json, report.md and the runs' summary.json")
     p.add_argument("--no-plots", action="store_true", help="skip the figures")
     p.set_defaults(handler=_reproduce)
 
@@ -446,7 +476,7 @@ def _reproduce(args: argparse.Namespace) -> int:
     from .io.output import OutputDirectory
     from .resources import scenario_path
 
-    scenario = load_scenario(scenario_path(args.scenario))
+    scenario = _with_substeps(load_scenario(scenario_path(args.scenario)), args)
     plots = not args.no_plots
     with OutputDirectory(args.out, REPRODUCTION_LAYOUT) as out:
         rep = run_all(scenario, progress=lambda key: print(f"flying {RUN_TITLES[key]} ...",
@@ -465,13 +495,17 @@ def add_bench(commands) -> None:
     p = commands.add_parser(
         "bench", help="benchmark: bare JSBSim stepping vs the P controller vs the GRBFN",
         description="Fly the maneuver in one process with fixed inputs and no controller "
-                    "(bare), with the P controller and with the GRBFN; report the wall time "
-                    "of the frame loop per simulated second and the ratios to bare stepping.")
+                    "(bare) and with the controllers p, grbf, p_sched and grbf_paper, JSBSim "
+                    "integrating N sub-steps per frame; report the wall time of the frame loop "
+                    "per simulated second, the ratios to bare stepping, and bare stepping at "
+                    "1 and at 4 N sub-steps (what sub-stepping costs; see nfc/campaign/bench.py "
+                    "for the keys).")
     p.add_argument("--scenario", default=DEFAULT_MANEUVER, metavar="SCENARIO",
                    help="the maneuver: a file or a shipped scenario name (default: "
                         f"{DEFAULT_MANEUVER})")
     p.add_argument("--repeat", type=count(REPEAT_MAX), default=3, metavar="N",
                    help=f"repetitions, the best is kept (1 to {REPEAT_MAX}, default 3)")
+    _add_substeps(p, "bare stepping is also timed at 1 and at 4 N")
     _add_json(p, "the timings")
     p.set_defaults(handler=_bench)
 
@@ -481,7 +515,8 @@ def _bench(args: argparse.Namespace) -> int:
     from .config.scenario import load_scenario
     from .resources import scenario_path
 
-    result = run_bench(load_scenario(scenario_path(args.scenario)), repeat=args.repeat)
+    scenario = _with_substeps(load_scenario(scenario_path(args.scenario)), args)
+    result = run_bench(scenario, repeat=args.repeat)
     _print(args.json, result, lambda: "\n".join(
         f"  {k:<26} {v:.6g}" if isinstance(v, float) else f"  {k:<26} {v}"
         for k, v in result.items()))
@@ -516,6 +551,9 @@ def add_sweep(commands) -> None:
     where.add_argument("--scheduler", metavar="ADDRESS",
                        help="fly on the Dask distributed cluster whose scheduler is at ADDRESS "
                             "(e.g. tcp://10.0.0.5:8786) instead of local processes")
+    p.add_argument("--half", metavar="HALF",
+                   help="for a split sweep (split: in the file, e.g. the envelope suite's): "
+                        "fly its tuning half, its held_out half, or all of it")
     p.add_argument("--no-plots", action="store_true", help="skip the plots")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.set_defaults(handler=_sweep)
@@ -526,7 +564,7 @@ def _sweep(args: argparse.Namespace) -> int:
     from .config.sweepfile import load_sweep
     from .resources import scenario_path
 
-    plan = prepare(load_sweep(scenario_path(args.sweep)))
+    plan = prepare(load_sweep(scenario_path(args.sweep), half=args.half))
     outcome = run_sweep(plan, args.out, workers=args.workers, scheduler=args.scheduler,
                         plot=None if args.no_plots else _sweep_plot(), quiet=args.quiet)
     for path in outcome.unreadable:
@@ -560,8 +598,61 @@ def _list(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
+def add_tune(commands) -> None:
+    """``nfc tune``: choose controller settings on the tuning half of a suite."""
+    p = commands.add_parser(
+        "tune", help="choose controller settings on a suite's tuning half (Optuna)",
+        description="Search the GRBFN's settings (nfc.campaign.tune.DEFAULT_SPACE) with "
+                    "Optuna's seeded TPE sampler on the tuning half of one or more split "
+                    "sweep files (the envelope suite: scenarios/suites/), each trial's runs on "
+                    "local workers, against the baseline flown once.  The objective puts "
+                    "stability first (failures: unstable, incomplete, or commands beyond a "
+                    "stop in more than 1 %% of frames, where the baseline completes), then the "
+                    "mean log ratio of alpha RMS, mu_dot RMS and max |beta| to the baseline's.  "
+                    "Writes DIR/trials.csv and DIR/best.json; the held-out half is never flown.",
+        epilog="example: nfc tune suites/envelope suites/faults --trials 30 --out out/tune")
+    p.add_argument("suites", nargs="+", metavar="SUITE",
+                   help="split sweep files (files or shipped names, e.g. suites/envelope)")
+    p.add_argument("--trials", type=count(1000), default=30, metavar="N",
+                   help="trials (1 to 1000, default 30)")
+    p.add_argument("--seed", type=count(2**31), default=1, metavar="S",
+                   help="the sampler's seed (default 1)")
+    _add_out(p, "created if missing, its outputs replaced whole")
+    p.add_argument("--workers", type=count(WORKERS_MAX), metavar="N",
+                   help="local worker processes (default: the number of CPUs)")
+    p.set_defaults(handler=_tune)
+
+
+def _tune(args: argparse.Namespace) -> int:
+    from .campaign.sweep import local_pool, prepare
+    from .campaign.tune import DEFAULT_SPACE, TUNING_LAYOUT, tune, write_tuning
+    from .config.sweepfile import load_sweep
+    from .io.output import OutputDirectory
+    from .resources import scenario_path
+
+    plans = [prepare(load_sweep(scenario_path(s), half="tuning")) for s in args.suites]
+    with OutputDirectory(args.out, TUNING_LAYOUT) as out, local_pool(args.workers) as pool:
+        def progress(trial: int, record: dict) -> None:
+            print(f"trial {trial}: objective {record['objective']:.4f} (failures "
+                  f"{record['failures']}, tracking {record['tracking']:+.4f})", flush=True)
+
+        records = tune(plans, DEFAULT_SPACE, trials=args.trials, seed=args.seed, pool=pool,
+                       progress=progress)
+        with out.replace() as stage:
+            top = write_tuning(records, DEFAULT_SPACE, [p.sweep.source for p in plans],
+                               args.seed, stage)
+    print(f"best: trial {top['trial']}, objective {top['objective']:.4f}, failure fraction "
+          f"{top['failure_frac']:.3f}, beats the baseline on every metric in "
+          f"{top['beats_baseline_frac']:.0%} of the samples")
+    from .io.output import json_text
+
+    print(f"wrote {Path(args.out) / 'best.json'}: {json_text(top['settings']).strip()}")
+    return EXIT_OK
+
+
 #: Functions adding one subcommand each to the subparsers of :func:`build_parser`.
-COMMANDS: list[Callable] = [add_list, add_trim, add_linearize, add_run, add_reproduce, add_bench, add_sweep]
+COMMANDS: list[Callable] = [add_list, add_trim, add_linearize, add_run, add_reproduce, add_bench,
+                            add_sweep, add_tune]
 
 
 def build_parser() -> ArgumentParser:

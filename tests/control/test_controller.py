@@ -208,7 +208,8 @@ def test_nfc_learning_direction_is_BT_P_e(gains):
     net = GrowingRBFN(learning_rate=eta, center_gain=gains[0], width_gain=gains[1],
                       dead_zone=0.0, weight_bound=1e9, error_threshold=0.0,
                       distance_threshold=0.0, rms_threshold=0.0, initial_width=0.5,
-                      overlap=100.0, min_width=1e-6, max_neurons=2)  # frames 0, 1 are close
+                      overlap=100.0, min_width=1e-6, max_neurons=2,  # frames 0, 1 are close
+                      normalization=0.0, leakage=0.0, dead_zone_p=0.0)  # Eq. 32 alone
     ctrl = NeuroFlightController(design, net, "grbf", SCALE, growth_gain=0.1)
     u0 = np.zeros(4)
     ctrl.start(build_reference(tracked, rates, tracked0, DT), u0, COLUMNS)
@@ -411,7 +412,7 @@ def test_issue10_output_filter_is_a_first_order_lag():
                         rtol=1e-12)
 
 
-@pytest.mark.parametrize("mode", ["freeze", "clip"])
+@pytest.mark.parametrize("mode", ["freeze", "clip", "limit"])
 def test_issue10_no_learning_towards_a_stop_and_clipped_network_share(mode):
     """A command beyond a stop: s_i = 0 if the step would push it further; with
     ``clip`` the network's share is cut back to the stop (never reversed)."""
@@ -431,8 +432,25 @@ def test_issue10_no_learning_towards_a_stop_and_clipped_network_share(mode):
     u = ctrl.command(0, rows[0]).copy()
     step = np.where(s < 0, 0.0, -0.05 * phi * s)
     assert_allclose(net.weights_[0], 5.0 + step, rtol=1e-12)
-    assert_allclose(u, 1.0 if mode == "clip" else 5.0 * phi, rtol=1e-12)
+    assert_allclose(u, 5.0 * phi if mode == "freeze" else 1.0, rtol=1e-12)
     assert (s < 0).any() and (s > 0).any()
+
+
+def test_issue10_limit_holds_the_whole_command_within_the_stops():
+    """``limit``: u = clip(u_0 + u_nn + K_p e, stops) even where K_p e alone is beyond
+    a stop (``clip`` then leaves the feedback's share as it is)."""
+    design = dataclasses.replace(synthetic_design(24), K=np.full((3, 5), 50.0))
+    rows, tracked, rates, tracked0 = synthetic_run(1, 25)
+    fb = design.K @ expected_errors(rows, tracked, rates)[0]
+    assert np.all(np.abs(fb) > 2.0)
+    limits = [(-2.0, 2.0)] * 3
+    u = {}
+    for mode in ("clip", "limit"):
+        ctrl = NeuroFlightController(design, frozen_fixed_net(), "rbf", SCALE, saturation=mode)
+        ctrl.start(build_reference(tracked, rates, tracked0, DT, limits), np.zeros(4), COLUMNS)
+        u[mode] = ctrl.command(0, rows[0]).copy()
+    assert_allclose(u["limit"], np.clip(u["clip"], -2.0, 2.0), rtol=1e-12)
+    assert np.all(np.abs(u["clip"]) > 2.0)
 
 
 def test_issue10_p_sched_gain_is_the_lqr_gain_at_a_design_point_and_linear_between():
@@ -481,11 +499,12 @@ def test_issue10_invalid_options_are_one_line_errors(overrides, message):
     assert "\n" not in str(info.value)
 
 
-def test_issue10_robust_preset_is_valid_and_options_default_off():
-    from nfc.control.settings import PAPER_RULE, ROBUST_OPTIONS, GrbfSettings
-    g = GrbfSettings()
-    assert g.paper().weight_bound_mode == "freeze"
-    assert {k: getattr(g, k) for k in PAPER_RULE if k != "weight_bound_mode"} == \
-        {k: v for k, v in PAPER_RULE.items() if k != "weight_bound_mode"}
-    robust = g.robust()
-    assert ROBUST_OPTIONS and all(getattr(robust, k) == v for k, v in ROBUST_OPTIONS.items())
+def test_issue10_paper_preset_is_the_rule_as_written_with_its_own_settings():
+    from nfc.control.settings import PAPER_RULE, GrbfSettings
+    paper = GrbfSettings().paper()
+    assert paper.weight_bound_mode == "freeze" and paper.saturation == "ignore"
+    assert (paper.learning_rate, paper.center_gain, paper.width_gain, paper.growth_gain) == (
+        0.015, 0.01, 0.01, 0.4)
+    assert paper.distance_threshold == 0.3
+    assert all(getattr(paper, k) == v for k, v in PAPER_RULE.items())
+    assert GrbfSettings.model_validate(paper.model_dump()) == paper
