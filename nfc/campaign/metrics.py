@@ -103,7 +103,12 @@ controller holds a steady offset.
   on the stops or not.  A swing is a move between alternating extremes
   (:func:`count_swings`), so noise smaller than the amplitude and one
   overshoot of a damped response do not count; or
-* a surface command is at or beyond a stop in the last frame.
+* a surface command is at or beyond a stop in the last frame; or
+* a tracked error reaches :data:`DEPARTURE_FACTOR` (5) times its threshold in
+  the final window (5 deg on alpha or beta, 15 deg/s on mu_dot): the aircraft
+  departed from the command -- a deep stall at full nose-down elevator, say --
+  and has not come back.  An offset or a slow settle is far smaller: over the
+  envelope suite P's final-window errors stay below twice the thresholds.
 
 Calibration: over the shipped maneuvers and the three shipped sweeps (about 150
 closed-loop runs) every run that settles or tracks makes at most 3 such swings
@@ -151,6 +156,8 @@ MIN_SWINGS = 4
 SURFACE_SWING_FRACTION = 0.1
 #: An error's swing counts from this multiple of its threshold.
 ERROR_SWING_FACTOR = 2.0
+#: An error of this multiple of its threshold in the final window is a departure.
+DEPARTURE_FACTOR = 5.0
 _UNITS = {"deg": "deg", "dps": "deg/s"}  # unit suffix -> unit text
 # A surface is "at" a limit within these tolerances (JSBSim clips exactly);
 # a command is "beyond" one by more than them.
@@ -303,6 +310,11 @@ def settling_and_stability(time_s: np.ndarray, errors: Mapping[str, np.ndarray],
             reasons.append(f"{name} error oscillates ({swings} swings of at least "
                            f"{ERROR_SWING_FACTOR * threshold:g} {_UNITS[unit]} in the final "
                            f"{FINAL_WINDOW_S:g} s)")
+        if not np.max(final) < DEPARTURE_FACTOR * threshold:  # NaN: departed too
+            reasons.append(f"{name} error reaches {np.max(final):.1f} {_UNITS[unit]} in the "
+                           f"final {FINAL_WINDOW_S:g} s, beyond "
+                           f"{DEPARTURE_FACTOR * threshold:g} {_UNITS[unit]}: departed from "
+                           "the command")
     for s, c in surface_commands.items():
         c = np.asarray(c, float)
         lim = limits_deg.get(s)

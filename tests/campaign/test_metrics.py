@@ -16,9 +16,10 @@ import pytest
 
 from nfc.control.factory import design_for, make_controller
 from nfc.control.settings import ControllerSettings, settings_with
-from nfc.campaign.metrics import (COMMAND_CHANGE_TOL, ERROR_THRESHOLDS, FINAL_WINDOW_S, MIN_SWINGS,
-                         SETTLE_TIME_S, SURFACES, command_saturation, count_swings,
-                         last_change_index, settle_time, settling_and_stability, settling_keys)
+from nfc.campaign.metrics import (COMMAND_CHANGE_TOL, DEPARTURE_FACTOR, ERROR_THRESHOLDS,
+                                  FINAL_WINDOW_S, MIN_SWINGS, SETTLE_TIME_S, SURFACES,
+                                  command_saturation, count_swings, last_change_index,
+                                  settle_time, settling_and_stability, settling_keys)
 from nfc.campaign.runner import run_scenario, scenario_simulation
 from nfc.config.scenario import load_scenario
 
@@ -204,6 +205,32 @@ def test_a_command_sitting_on_a_stop_at_the_end_is_unstable():
                                       "beyond a stop (travel [-30, 30] deg)")
     just_off = judge(t, surfaces={"rudder": np.minimum(rudder, 30.0 - 1e-3)})
     assert just_off["unstable"] is False
+
+
+def test_issue10_a_departure_that_does_not_oscillate_is_unstable():
+    """A deep stall after the roll (held-out envelope sample 97 of the GRBFN before the
+    check existed): alpha climbs to 60 deg at full nose-down elevator and is still 39 deg
+    off in the final window, with no swing and no command on a stop in the last frame."""
+    t = times(27.0)
+    alpha_err = np.interp(t, [0, 13, 19, 23, 26, 27], [0, 3, 55, 39, -2, -1])
+    elevator = np.where((t > 13) & (t < 26), 25.0, 0.0)
+    out = judge(t, {"alpha": alpha_err}, np.zeros((len(t), 3)), {"elevator": elevator})
+    assert out["alpha_final_err_swings"] < MIN_SWINGS
+    assert out["unstable"] is True
+    assert out["unstable_reason"].startswith("alpha error reaches 39.0 deg in the final 4 s, "
+                                             "beyond 5 deg: departed from the command")
+
+
+def test_issue10_departure_threshold_is_five_times_the_settling_threshold():
+    t = times(20.0)
+    for name, threshold in ERROR_THRESHOLDS.items():
+        limit = DEPARTURE_FACTOR * threshold
+        below = judge(t, {name: np.full_like(t, limit * (1 - 1e-9))}, np.zeros((len(t), 3)))
+        assert below["settled"] is False and below["unstable"] is False  # an offset
+        at = judge(t, {name: np.full_like(t, -limit)}, np.zeros((len(t), 3)))
+        assert at["unstable"] is True and "departed from the command" in at["unstable_reason"]
+        nan = judge(t, {name: np.where(t > 19, np.nan, 0.0)}, np.zeros((len(t), 3)))
+        assert nan["unstable"] is True
 
 
 def test_commands_active_to_the_end_judge_the_final_window():
