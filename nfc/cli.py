@@ -608,7 +608,7 @@ def add_tune(commands) -> None:
                     "local workers, against the baseline flown once.  The objective puts "
                     "stability first (failures: unstable, incomplete, or commands beyond a "
                     "stop in more than 1 %% of frames, where the baseline completes), then the "
-                    "mean log ratio of alpha RMS, mu_dot RMS and max |beta| to the baseline's.  "
+                    "largest log ratio of alpha RMS, mu_dot RMS and max |beta| to the baseline's.  "
                     "Writes DIR/trials.csv and DIR/best.json; the held-out half is never flown.",
         epilog="example: nfc tune suites/envelope suites/faults --trials 30 --out out/tune")
     p.add_argument("suites", nargs="+", metavar="SUITE",

@@ -9,11 +9,14 @@ never flown here.  Every sample is also flown once by a baseline controller
 
 The objective (lower is better) puts stability before accuracy:
 
-    J = 10 * failure fraction + mean over samples of (1/3) * sum over m of
+    J = 10 * failure fraction + mean over samples of max over m of
         ln(max(m_candidate, floor) / max(m_baseline, floor))
 
 with m over alpha RMS error [deg], mu_dot RMS error [deg/s] and max |beta|
-[deg] (floors :data:`FLOORS` keep a near-zero metric from dominating).  A
+[deg] (floors :data:`FLOORS` keep a near-zero metric from dominating).  The
+worst of the three ratios counts, not their mean: issue 10 asks the candidate to
+beat the baseline on every metric of a case, and a mean let a large mu_dot gain
+pay for a worse alpha error.  A
 sample is a *failure* of the candidate if the baseline completed it but the
 candidate did not (status not ``ok``), was flagged ``unstable``
 (:mod:`nfc.campaign.metrics`), or commanded a surface beyond a stop in more
@@ -31,7 +34,7 @@ from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
 
 from ..config.sweepfile import Sample
-from ..control.settings import settings_with
+from ..control.settings import DEFAULTS, settings_with
 from ..errors import ConfigError
 from ..io.output import Layout, write_csv, write_json
 from .sweep import Plan, Run, fly
@@ -67,8 +70,9 @@ class Range:
 
 #: What :func:`tune` searches by default: the GRBFN's step size, the robust options of
 #: issue 10 that measurably helped (normalisation, saturation awareness and command
-#: limiting, leakage, the dead zone on ||e||_P), the tuning and growth gains and the
-#: growth thresholds E_1 and E_2.
+#: limiting, leakage and e-modification, the dead zone on ||e||_P, the weight bound
+#: projected onto, the output anchored at trim, the q_bar-scaled direction), the tuning
+#: and growth gains and the growth thresholds E_1 and E_2.
 DEFAULT_SPACE: dict[str, Range] = {
     "grbf.learning_rate": Range(0.005, 0.05, log=True),
     "grbf.normalization": Range(0.0, 4.0),
@@ -80,6 +84,10 @@ DEFAULT_SPACE: dict[str, Range] = {
     "grbf.growth_gain": Range(0.1, 1.0),
     "grbf.error_threshold": Range(1.0, 4.0),
     "grbf.distance_threshold": Range(0.2, 0.6),
+    "grbf.weight_bound": Range(1.0, 20.0, log=True),
+    "grbf.e_modification": Range(0.0, 0.05),
+    "grbf.trim_anchor": Range(choices=(False, True)),
+    "grbf.qbar_exponent": Range(-1.0, 1.0),
 }
 
 
@@ -94,10 +102,10 @@ def failed(row: Mapping, baseline: Mapping) -> bool:
 
 
 def tracking_term(row: Mapping, baseline: Mapping) -> float:
-    """Mean log ratio of the candidate's metrics to the baseline's (floored)."""
-    logs = [math.log(max(float(row[m]), floor) / max(float(baseline[m]), floor))
-            for m, floor in FLOORS.items()]
-    return sum(logs) / len(logs)
+    """The largest log ratio of the candidate's metrics to the baseline's (floored):
+    negative only if the candidate beats the baseline on every metric."""
+    return max(math.log(max(float(row[m]), floor) / max(float(baseline[m]), floor))
+               for m, floor in FLOORS.items())
 
 
 def score(rows: Sequence[Mapping], baselines: Sequence[Mapping]) -> dict:
@@ -123,6 +131,13 @@ def _with_overrides(sample: Sample, overrides: Mapping) -> Sample:
     settings = settings_with(overrides, base=sample.scenario.controller)
     return dataclasses.replace(sample, scenario=dataclasses.replace(sample.scenario,
                                                                     controller=settings))
+
+
+def current_settings(settings, space: Mapping[str, Range]) -> dict:
+    """The values of ``settings`` at the searched paths: trial 0 flies them, so the
+    search starts from the defaults and can only improve on them."""
+    return {path: getattr(getattr(settings, part), name)
+            for path in space for part, _, name in [path.partition(".")]}
 
 
 def nest(flat: Mapping[str, float]) -> dict:
@@ -177,6 +192,7 @@ def tune(plans: Sequence[Plan], space: Mapping[str, Range], *, trials: int, seed
 
     study = optuna.create_study(direction="minimize",
                                 sampler=optuna.samplers.TPESampler(seed=seed))
+    study.enqueue_trial(current_settings(DEFAULTS, space))
     study.optimize(objective, n_trials=trials)
     return records
 

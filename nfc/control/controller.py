@@ -271,7 +271,7 @@ def _nfc_frame(y, idx, xd, xd_dot, prev, dt, zeta, K, S, P, u0, opt, e, u, extra
         k = (_qbar_pa(y[idx[3]], y[idx[4]]) / opt[_QDES]) ** opt[_QEXP]
         for i in range(3):
             s[i] *= k
-    dmin = _forward(zeta, c, sig, w, work, st, out)
+    dmin = _forward(zeta, c, sig, w, work, hp, st, out)
     _command(u0, fb, out, unn, s, opt, u)
     _learn(zeta, s, math.sqrt(norm2), err_p, new_w, dmin, c, sig, w, work, window, idle, hp, st)
     for i in range(3):

@@ -68,15 +68,20 @@ CONTROLLER_OPTIONS = frozenset({"growth_gain", "qbar_exponent", "output_filter_r
 
 # Layout of the float hyper-parameter vector handed to the kernel.
 (_ETA, _ETA_C, _ETA_S, _E0, _BOUND, _E1, _E2, _E3, _KAPPA, _W0, _WMIN, _NORM, _LEAK, _EMOD,
- _CBOX, _WMAX, _E0P, _E2_DECAY, _E2_MIN, _PRUNE) = range(20)
+ _CBOX, _WMAX, _E0P, _E2_DECAY, _E2_MIN, _PRUNE, _ANCHOR) = range(21)
 # Layout of the integer state vector.
 _N, _GROW, _TUNE_ALL, _WIN_POS, _WIN_LEN, _MAX, _FRAME, _FREEZE, _PRUNE_M = range(9)
 
 
-def network_output(zeta, centers, widths, weights) -> np.ndarray:
-    """g(zeta) = W^T phi(zeta), Eq. (10); ``centers`` (h, d), ``widths`` (h,), ``weights`` (h, p)."""
+def network_output(zeta, centers, widths, weights, anchor: bool = False) -> np.ndarray:
+    """g(zeta) = W^T phi(zeta), Eq. (10); ``centers`` (h, d), ``widths`` (h,), ``weights`` (h, p).
+
+    ``anchor``: g(zeta) - g(0), the output anchored at the trim input (``GrowingRBFN``)."""
     d2 = np.sum((np.asarray(zeta) - centers) ** 2, axis=1)
-    return np.exp(-d2 / widths**2) @ weights
+    phi = np.exp(-d2 / widths**2)
+    if anchor:
+        phi = phi - np.exp(-np.sum(centers**2, axis=1) / widths**2)
+    return phi @ weights
 
 
 def parameter_gradient(zeta, centers, widths, weights) -> np.ndarray:
@@ -110,15 +115,16 @@ def pack_parameters(centers, widths, weights) -> np.ndarray:
 def _kernel(zeta, s_dir, err_norm, err_p, new_w, c, sig, w, work, window, idle, hp, st,
             out):  # pragma: no cover
     """One step: :func:`_forward` (g with chi(n)) then :func:`_learn` (chi(n+1))."""
-    dmin = _forward(zeta, c, sig, w, work, st, out)
+    dmin = _forward(zeta, c, sig, w, work, hp, st, out)
     return _learn(zeta, s_dir, err_norm, err_p, new_w, dmin, c, sig, w, work, window, idle, hp,
                   st)
 
 
 @njit(cache=True, fastmath=False)
-def _forward(zeta, c, sig, w, work, st, out):  # pragma: no cover
-    """out = g(zeta) (Eq. 10); work[k] = (||zeta - mu_k||^2, phi_k); returns the
-    distance to the nearest centre (inf without units)."""
+def _forward(zeta, c, sig, w, work, hp, st, out):  # pragma: no cover
+    """out = g(zeta) (Eq. 10), or g(zeta) - g(0) anchored; work[k] = (||zeta - mu_k||^2,
+    phi_k, phi_k(0), ||mu_k||^2) (phi_k(0) = 0 unanchored); returns the distance to the
+    nearest centre (inf without units)."""
     n = st[_N]
     d = zeta.shape[0]
     p = out.shape[0]
@@ -127,14 +133,20 @@ def _forward(zeta, c, sig, w, work, st, out):  # pragma: no cover
     dmin = np.inf
     for k in range(n):
         d2 = 0.0
+        m2 = 0.0
         for i in range(d):
             diff = zeta[i] - c[k, i]
             d2 += diff * diff
+            m2 += c[k, i] * c[k, i]
         work[k, 0] = d2
-        phi = math.exp(-d2 / (sig[k] * sig[k]))
+        sk2 = sig[k] * sig[k]
+        phi = math.exp(-d2 / sk2)
         work[k, 1] = phi
+        phi0 = math.exp(-m2 / sk2) if hp[_ANCHOR] > 0.0 else 0.0
+        work[k, 2] = phi0
+        work[k, 3] = m2
         for j in range(p):
-            out[j] += phi * w[k, j]
+            out[j] += (phi - phi0) * w[k, j]
         if d2 < dmin:
             dmin = d2
     return math.sqrt(dmin) if n > 0 else np.inf
@@ -199,21 +211,26 @@ def _weight_norm2(w, n):  # pragma: no cover
 
 @njit(cache=True, fastmath=False)
 def _regressor_norm2(zeta, c, sig, w, work, hp, st):  # pragma: no cover
-    """||alpha(n)||^2 of Eq. (33), the centre and width blocks weighted by their
-    gains relative to the weights' (the norm of the step actually taken)."""
-    n, p = st[_N], w.shape[1]
+    """||alpha(n)||^2 of Eq. (33) (of g(zeta) - g(0) anchored), the centre and width
+    blocks weighted by their gains relative to the weights' (the norm of the step
+    actually taken)."""
+    n, p, d = st[_N], w.shape[1], zeta.shape[0]
     gc, gs = hp[_ETA_C] / hp[_ETA], hp[_ETA_S] / hp[_ETA]
     total = 0.0
     for k in range(n):
-        phi, d2 = work[k, 1], work[k, 0]
-        total += p * phi * phi
+        d2, phi, phi0, m2 = work[k, 0], work[k, 1], work[k, 2], work[k, 3]
+        total += p * (phi - phi0) * (phi - phi0)
         if st[_TUNE_ALL] == 1:
             wk2 = 0.0
             for j in range(p):
                 wk2 += w[k, j] * w[k, j]
             sk2 = sig[k] * sig[k]
-            a = 2.0 * phi / sk2
-            total += wk2 * a * a * (gc * d2 + gs * d2 * d2 / sk2)
+            dc2 = 0.0  # ||phi (zeta - mu) + phi0 mu||^2: d/d mu of phi - phi0, over 2 / sk2
+            for i in range(d):
+                g = phi * (zeta[i] - c[k, i]) + phi0 * c[k, i]
+                dc2 += g * g
+            ds = (phi * d2 - phi0 * m2) / sig[k]
+            total += wk2 * 4.0 / (sk2 * sk2) * (gc * dc2 + gs * ds * ds)
     return total
 
 
@@ -236,24 +253,24 @@ def _tune(zeta, s_dir, c, sig, w, work, hp, st):  # pragma: no cover
         leak += hp[_EMOD] * math.sqrt(snorm2)
     box, wmax = hp[_CBOX], hp[_WMAX]
     for k in range(n):
-        phi = work[k, 1]
+        phi, phi0 = work[k, 1], work[k, 2]  # phi0 = phi_k(0) anchored, else 0
         ws = 0.0
         for j in range(p):
             ws += w[k, j] * s_dir[j]
         if st[_TUNE_ALL] == 1:
             sk = sig[k]
-            gc = hp[_ETA_C] * phi * 2.0 * ws / (sk * sk) / m2
+            gc = hp[_ETA_C] * 2.0 * ws / (sk * sk) / m2
             for i in range(d):
-                c[k, i] -= gc * (zeta[i] - c[k, i])
+                c[k, i] -= gc * (phi * (zeta[i] - c[k, i]) + phi0 * c[k, i])
                 if box > 0.0:
                     c[k, i] = min(max(c[k, i], -box), box)
-            sig[k] = max(sk - hp[_ETA_S] * phi * 2.0 * ws * work[k, 0] / (sk * sk * sk) / m2,
-                         hp[_WMIN])
+            grad_s = 2.0 * ws * (phi * work[k, 0] - phi0 * work[k, 3]) / (sk * sk * sk)
+            sig[k] = max(sk - hp[_ETA_S] * grad_s / m2, hp[_WMIN])
             if wmax > 0.0:
                 sig[k] = min(sig[k], wmax)
         for j in range(p):
             wkj = w[k, j]
-            w[k, j] -= eta * phi * s_dir[j] / m2
+            w[k, j] -= eta * (phi - phi0) * s_dir[j] / m2
             if leak > 0.0:
                 w[k, j] -= eta * leak * wkj
 
@@ -337,10 +354,10 @@ class RBFNetwork:
         self._c = np.zeros((capacity, self.n_inputs_))
         self._s = np.ones(capacity)
         self._w = np.zeros((capacity, self.n_outputs_))
-        self._work = np.zeros((capacity, 2))
+        self._work = np.zeros((capacity, 4))
         self._out = np.zeros(self.n_outputs_)
         self._idle = np.zeros(capacity, dtype=np.int64)
-        self._hp = np.zeros(20)
+        self._hp = np.zeros(21)
         self._hp[[_ETA, _ETA_C, _ETA_S, _E0, _BOUND, _E2_DECAY]] = [
             self.learning_rate, self.learning_rate * getattr(self, "center_gain", 0.0),
             self.learning_rate * getattr(self, "width_gain", 0.0), self.dead_zone,
@@ -355,7 +372,8 @@ class RBFNetwork:
 
     def predict(self, zeta) -> np.ndarray:
         """g(zeta) with the current parameters (no learning)."""
-        return network_output(np.asarray(zeta, float), self.centers_, self.widths_, self.weights_)
+        return network_output(np.asarray(zeta, float), self.centers_, self.widths_, self.weights_,
+                              anchor=bool(self._hp[_ANCHOR]))
 
     def step(self, zeta, s_dir, err_norm: float, new_weight=None,
              err_p: float | None = None) -> np.ndarray:
@@ -419,6 +437,11 @@ class GrowingRBFN(RBFNetwork):
     prune_threshold, prune_window
         MRAN pruning: a unit whose phi_k ||w_k|| / max_j phi_j ||w_j|| stays below
         delta for M consecutive steps is removed (Lu et al. 1998); 0: none.
+    trim_anchor
+        Output g(zeta) - g(0) and its gradient alpha(zeta) - alpha(0) (Eq. 33) in the
+        step: zero at the trim input zeta = 0, where u_0 of Eq. (10) already holds the
+        trim.  Unanchored, what a unit near zeta = 0 learned during the pull-up stays
+        in the command after the maneuver, an offset that feedback must hold off.
     """
 
     _tune_all = True
@@ -439,7 +462,7 @@ class GrowingRBFN(RBFNetwork):
                  dead_zone_p: float = _G.dead_zone_p, distance_decay: float = _G.distance_decay,
                  distance_min: float = _G.distance_min,
                  prune_threshold: float = _G.prune_threshold,
-                 prune_window: int = _G.prune_window):
+                 prune_window: int = _G.prune_window, trim_anchor: bool = _G.trim_anchor):
         super().__init__(learning_rate=learning_rate, dead_zone=dead_zone,
                          weight_bound=weight_bound)
         self.center_gain = center_gain
@@ -463,6 +486,7 @@ class GrowingRBFN(RBFNetwork):
         self.distance_min = distance_min
         self.prune_threshold = prune_threshold
         self.prune_window = prune_window
+        self.trim_anchor = trim_anchor
 
     def start(self, n_inputs: int, n_outputs: int) -> "GrowingRBFN":
         """Validate the hyper-parameters and begin with no units."""
@@ -478,6 +502,7 @@ class GrowingRBFN(RBFNetwork):
         self._st[_WIN_LEN] = int(self.window)
         self._st[_FREEZE] = int(self.weight_bound_mode == "freeze")
         self._st[_PRUNE_M] = int(self.prune_window)
+        self._hp[_ANCHOR] = float(self.trim_anchor)
         return self
 
 

@@ -98,7 +98,8 @@ class GrbfSettings(_Settings):
     (0: none); ``dead_zone_p`` e_0 on ||e||_P = sqrt(e^T P e); MRAN's decaying
     distance threshold E_2(n) = max(E_2 ``distance_decay``^n, ``distance_min``)
     and pruning of units whose normalised contribution stays below
-    ``prune_threshold`` for ``prune_window`` frames (0: none);
+    ``prune_threshold`` for ``prune_window`` frames (0: none); ``trim_anchor`` the
+    output g(zeta) - g(0), zero at the trim input;
     ``qbar_exponent`` m of the learning direction (q_bar / q_bar_design)^m B_0^T P e
     (Case 1 of section 2.5 with k(t) from the dynamic pressure: m = 1; a step
     inversely proportional to the control effectiveness: m = -1);
@@ -135,6 +136,7 @@ class GrbfSettings(_Settings):
     distance_min: NonNegative = 0.0
     prune_threshold: number(ge=0, lt=1) = 0.0
     prune_window: integer(ge=1, le=MAX_WINDOW) = 50
+    trim_anchor: bool = False
     qbar_exponent: number(ge=-2, le=2) = 0.0
     output_filter_radps: NonNegative = 0.0
     saturation: Literal["ignore", "freeze", "clip", "limit"] = "limit"
@@ -167,7 +169,8 @@ PAPER_RULE: dict[str, Any] = {
     "max_width": 0.0, "dead_zone_p": 0.0, "distance_decay": 1.0, "distance_min": 0.0,
     "prune_threshold": 0.0, "qbar_exponent": 0.0, "output_filter_radps": 0.0,
     "saturation": "ignore", "weight_bound_mode": "freeze", "learning_rate": 0.015,
-    "center_gain": 0.01, "width_gain": 0.01, "growth_gain": 0.4, "distance_threshold": 0.3}
+    "center_gain": 0.01, "width_gain": 0.01, "growth_gain": 0.4, "distance_threshold": 0.3,
+    "trim_anchor": False}
 
 
 class RbfSettings(_Settings):

@@ -813,3 +813,30 @@ def test_issue8_a_width_whose_square_underflows_is_refused(width, tmp_path):
                     f"duration_s: 1\ncontroller:\n  rbf: {{width: {width!r}}}\n")
     with pytest.raises(ScenarioError, match=rf":6: 'controller.rbf.width' must be >= {MIN_WIDTH:g}"):
         load_scenario(path)
+
+
+# --------------------------------------------------------------------------
+# trim_anchor: g(zeta) - g(0) (issue 10)
+
+
+@pytest.mark.parametrize("h,d,p", [(1, 2, 1), (3, 6, 3)])
+def test_issue10_trim_anchor_is_zero_at_trim_and_tunes_along_its_own_gradient(h, d, p):
+    """Anchored, the output is g(zeta) - g(0) and the step Eq. (32) follows its gradient
+    alpha(zeta) - alpha(0), for weights, centres and widths; at zeta = 0 the output is 0."""
+    rng = np.random.default_rng(40 + h + d)
+    eta = 0.05
+    net = tuning_net(d, p, h, rng, learning_rate=eta, trim_anchor=True, normalization=0.5)
+    zero = np.zeros(d)
+    for _ in range(3):
+        c, s, w = snapshot(net)
+        zeta = c[rng.integers(h)] + rng.normal(0.0, 0.3, d)
+        s_dir = rng.normal(0.0, 1.0, p)
+        grad = ref_gradient(zeta, c, s, w) - ref_gradient(zero, c, s, w)
+        m2 = 1.0 + 0.5 * float(np.sum(grad ** 2))  # all gains 1: ||alpha||^2 unweighted
+        out = net.step(zeta, s_dir, 1.0, rng.normal(size=p)).copy()
+        assert_allclose(out, ref_output(zeta, c, s, w) - ref_output(zero, c, s, w),
+                        rtol=1e-12, atol=1e-14)
+        assert_allclose(pack(*snapshot(net)), pack(c, s, w) - eta / m2 * grad @ s_dir,
+                        rtol=1e-12, atol=1e-14)
+    assert_allclose(net.predict(zero), np.zeros(p), atol=1e-15)
+    assert_allclose(net.step(zero, np.ones(p), 1.0).copy(), np.zeros(p), atol=1e-15)

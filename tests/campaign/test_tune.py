@@ -1,0 +1,81 @@
+"""Issue 10: the honest search of ``nfc tune`` -- its objective on hand-computed rows,
+and a two-trial search of the shortened suite through the command line."""
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+import pandas as pd
+import pytest
+
+from nfc.campaign.tune import (CAP, DEFAULT_SPACE, FAILURE_WEIGHT, FLOORS, current_settings,
+                               failed, nest, score, tracking_term)
+from nfc.cli import main
+from nfc.control.settings import DEFAULTS
+
+SUITE = Path(__file__).parents[1] / "data" / "suites" / "short_suite.yaml"
+
+
+def row(alpha=0.5, mu_dot=5.0, beta=2.0, **extra):
+    return {"status": "ok", "unstable": False, "alpha_rms_err_deg": alpha,
+            "mu_dot_rms_err_dps": mu_dot, "beta_max_abs_deg": beta} | extra
+
+
+def test_issue10_tracking_term_is_the_worst_log_ratio():
+    base = row()
+    # alpha twice as large, mu_dot and beta halved: a mean of logs would be -ln(2)/3 < 0
+    assert tracking_term(row(1.0, 2.5, 1.0), base) == pytest.approx(math.log(2.0))
+    assert tracking_term(row(0.25, 2.5, 1.5), base) == pytest.approx(math.log(0.75))
+    # floors: 0.01 deg against 0.02 deg of alpha is no gain below the 0.05 deg floor
+    assert tracking_term(row(0.01, 5.0, 2.0), row(0.02)) == 0.0
+    assert FLOORS["alpha_rms_err_deg"] == 0.05
+
+
+def test_issue10_a_failure_is_unstable_incomplete_or_beyond_a_stop_where_the_baseline_flew():
+    base = row()
+    assert not failed(row(), base)
+    assert failed(row(unstable=True), base)
+    assert failed(row(status="incomplete"), base)
+    assert failed(row(rudder_cmd_position_limit_frac=0.0101), base)
+    assert not failed(row(rudder_cmd_position_limit_frac=0.01), base)
+    assert not failed(row(unstable=True), row(status="incomplete"))  # the baseline failed too
+
+
+def test_issue10_score_weights_failures_and_counts_wins_on_every_metric():
+    base = [row(), row(), row(), row()]
+    rows = [row(0.25, 2.5, 1.0), row(1.0, 2.5, 1.0), row(unstable=True), row(0.5, 5.0, 2.0)]
+    parts = score(rows, base)
+    terms = [math.log(0.5), math.log(2.0), math.log(CAP), 0.0]
+    assert parts["failures"] == 1 and parts["failure_frac"] == 0.25
+    assert parts["tracking"] == pytest.approx(sum(terms) / 4)
+    assert parts["objective"] == pytest.approx(FAILURE_WEIGHT * 0.25 + sum(terms) / 4)
+    assert parts["beats_baseline_frac"] == pytest.approx(1 / 3)  # 1 of the 3 compared
+
+
+def test_issue10_the_search_starts_from_the_defaults():
+    start = current_settings(DEFAULTS, DEFAULT_SPACE)
+    assert set(start) == set(DEFAULT_SPACE)
+    assert start["grbf.learning_rate"] == DEFAULTS.grbf.learning_rate
+    assert nest(start)["grbf"]["saturation"] == DEFAULTS.grbf.saturation
+    for path, rng in DEFAULT_SPACE.items():  # every default lies in its range
+        value = start[path]
+        assert value in rng.choices if rng.choices else rng.low <= value <= rng.high, path
+
+
+def test_issue10_nfc_tune_searches_the_tuning_half_and_writes_the_best(tmp_path, capsys):
+    out = tmp_path / "tune"
+    args = ["tune", str(SUITE), "--trials", "2", "--seed", "3", "--workers", "2",
+            "--out", str(out)]
+    assert main(args) == 0
+    trials = pd.read_csv(out / "trials.csv")
+    best = json.loads((out / "best.json").read_text())
+    assert list(trials["trial"]) == [0, 1]
+    assert trials.loc[0, "grbf.learning_rate"] == DEFAULTS.grbf.learning_rate  # trial 0
+    assert best["samples"] == 3  # the tuning half of 6
+    assert best["objective"] == pytest.approx(trials["objective"].min())
+    assert set(best["settings"]["grbf"]) == {p.split(".")[1] for p in DEFAULT_SPACE}
+    assert "best: trial" in capsys.readouterr().out
+    again = tmp_path / "again"  # same suite, trials and seed: the same search
+    assert main(args[:-1] + [str(again)]) == 0
+    pd.testing.assert_frame_equal(pd.read_csv(again / "trials.csv"), trials)
