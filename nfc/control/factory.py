@@ -37,16 +37,31 @@ def design_for(sim: Simulation, settings: DesignSettings) -> ProportionalDesign:
                                design_point=point.to_dict())
 
 
+#: Schedules designed in this process, by aircraft, integration and settings.
+_SCHEDULES: dict[tuple, GainSchedule] = {}
+_MAX_SCHEDULES = 16
+
+
 def schedule_for(sim: Simulation, settings: ControllerSettings) -> GainSchedule:
     """K_p, P and B designed (:func:`design_for`, the design weights) at every point
     of ``settings.schedule``, each on a fresh copy of ``sim``'s aircraft: a model
     with history (the c172x's elevator hysteresis) would otherwise trim each point
-    from where the previous one left it."""
+    from where the previous one left it.
+
+    Memoised per process: the schedule depends only on the aircraft profile, the
+    integration and the settings (trims are deterministic), and a sweep flies
+    ``p_sched`` on every sample -- five trims and linearisations a run otherwise."""
     sch = settings.schedule
-    designs = [design_for(Simulation(sim.profile, sim.dt_s, sim.substeps),
-                          settings.design.model_copy(update={"vt_mps": v, "alt_m": sch.alt_m}))
-               for v in sch.vt_mps]
-    return GainSchedule.from_designs(designs, sch.variable)
+    key = (repr(sim.profile), sim.dt_s, sim.substeps, sch, settings.design)
+    if key not in _SCHEDULES:
+        designs = [design_for(Simulation(sim.profile, sim.dt_s, sim.substeps),
+                              settings.design.model_copy(update={"vt_mps": v,
+                                                                 "alt_m": sch.alt_m}))
+                   for v in sch.vt_mps]
+        if len(_SCHEDULES) >= _MAX_SCHEDULES:
+            _SCHEDULES.clear()
+        _SCHEDULES[key] = GainSchedule.from_designs(designs, sch.variable)
+    return _SCHEDULES[key]
 
 
 def make_controller(name: str, design: ProportionalDesign,

@@ -471,6 +471,29 @@ def test_issue10_p_sched_gain_is_the_lqr_gain_at_a_design_point_and_linear_betwe
             assert_allclose(ctrl.command(n, rows[n]), expected @ E[n], rtol=1e-9, atol=1e-12)
 
 
+def test_issue10_a_schedule_is_designed_once_per_process_for_the_same_aircraft_and_settings(
+        monkeypatch):
+    """A sweep flies p_sched on every sample: the five trims of its schedule are made
+    once, not per run; other settings, integration or aircraft are designed anew."""
+    from nfc.control import factory
+
+    calls = []
+    monkeypatch.setattr(factory, "_SCHEDULES", {})
+    monkeypatch.setattr(factory, "design_for",
+                        lambda sim, s: calls.append((sim.substeps, s.vt_mps, s.alt_m))
+                        or design_for(sim, s))
+    settings = settings_with({"schedule": {"vt_mps": [100.0, 160.0], "alt_m": 3000.0}})
+    first = factory.schedule_for(Simulation("f16_tp1538"), settings)
+    assert calls == [(1, 100.0, 3000.0), (1, 160.0, 3000.0)]
+    assert factory.schedule_for(Simulation("f16_tp1538"), settings) is first
+    assert len(calls) == 2
+    factory.schedule_for(Simulation("f16_tp1538", substeps=2), settings)
+    other = settings_with({"schedule": {"vt_mps": [100.0, 160.0], "alt_m": 2000.0}})
+    factory.schedule_for(Simulation("f16_tp1538"), other)
+    assert calls[2:] == [(2, 100.0, 3000.0), (2, 160.0, 3000.0), (1, 100.0, 2000.0),
+                         (1, 160.0, 2000.0)]
+
+
 def test_issue10_grbf_paper_freezes_at_the_bound_and_grbf_sched_schedules(default_design):
     sim = Simulation("f16_tp1538")
     paper = make_controller("grbf_paper", default_design, ControllerSettings())
