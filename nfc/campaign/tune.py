@@ -31,10 +31,11 @@ from __future__ import annotations
 import dataclasses
 import math
 from collections.abc import Callable, Mapping, Sequence
+from typing import Any
 from pathlib import Path
 
 from ..config.sweepfile import Sample
-from ..control.settings import DEFAULTS, settings_with
+from ..control.settings import settings_with
 from ..errors import ConfigError
 from ..io.output import Layout, write_csv, write_json
 from .sweep import Plan, Run, fly
@@ -90,6 +91,16 @@ DEFAULT_SPACE: dict[str, Range] = {
     "grbf.qbar_exponent": Range(-1.0, 1.0),
 }
 
+#: Trial 0 of :func:`tune`: the settings of the search before this one (the first
+#: defaults of issue 10, chosen without the departure check), so that the search
+#: starts from them and can only improve on them, whatever the defaults are now.
+START: dict[str, Any] = {
+    "grbf.learning_rate": 0.027, "grbf.normalization": 2.7, "grbf.saturation": "limit",
+    "grbf.leakage": 0.046, "grbf.dead_zone_p": 1.1, "grbf.center_gain": 0.0027,
+    "grbf.width_gain": 0.0024, "grbf.growth_gain": 0.94, "grbf.error_threshold": 2.0,
+    "grbf.distance_threshold": 0.36, "grbf.weight_bound": 10.0, "grbf.e_modification": 0.0,
+    "grbf.trim_anchor": False, "grbf.qbar_exponent": 0.0}
+
 
 def failed(row: Mapping, baseline: Mapping) -> bool:
     """True if ``row`` fails where ``baseline`` completed (module docstring)."""
@@ -131,13 +142,6 @@ def _with_overrides(sample: Sample, overrides: Mapping) -> Sample:
     settings = settings_with(overrides, base=sample.scenario.controller)
     return dataclasses.replace(sample, scenario=dataclasses.replace(sample.scenario,
                                                                     controller=settings))
-
-
-def current_settings(settings, space: Mapping[str, Range]) -> dict:
-    """The values of ``settings`` at the searched paths: trial 0 flies them, so the
-    search starts from the defaults and can only improve on them."""
-    return {path: getattr(getattr(settings, part), name)
-            for path in space for part, _, name in [path.partition(".")]}
 
 
 def nest(flat: Mapping[str, float]) -> dict:
@@ -192,7 +196,7 @@ def tune(plans: Sequence[Plan], space: Mapping[str, Range], *, trials: int, seed
 
     study = optuna.create_study(direction="minimize",
                                 sampler=optuna.samplers.TPESampler(seed=seed))
-    study.enqueue_trial(current_settings(DEFAULTS, space))
+    study.enqueue_trial({path: value for path, value in START.items() if path in space})
     study.optimize(objective, n_trials=trials)
     return records
 

@@ -52,6 +52,7 @@ import math
 import numpy as np
 from numba import njit
 
+from ..errors import HyperParameterError
 from ..plant.atmosphere import dynamic_pressure_pa
 from .design import GainSchedule, ProportionalDesign
 from .protocol import TRACKED, Reference
@@ -182,6 +183,10 @@ class NeuroFlightController(Controller):
             self.qbar_exponent, 1.0 - math.exp(-self.output_filter_radps * reference.dt_s),
             SATURATION_MODES.index(self.saturation), self.growth_gain, self._var]
         if self.qbar_exponent:
+            if not {"vt_mps", "alt_m"} <= set(dp):
+                raise HyperParameterError("qbar_exponent needs the design point's vt_mps and "
+                                          "alt_m (q_bar at the design), the design has none; "
+                                          "set qbar_exponent 0")
             self._opt[_QDES] = dynamic_pressure_pa(dp["vt_mps"], dp["alt_m"])
         self._opt[_LO:_LO + 3], self._opt[_HI:_HI + 3] = self._limits[:, 0], self._limits[:, 1]
 

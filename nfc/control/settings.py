@@ -86,10 +86,12 @@ class GrbfSettings(_Settings):
     distance (the first ``initial_width``), at least ``min_width``, and weight
     ``growth_gain`` K_p e.
 
-    Robust adaptation (issue 10): the defaults (learning rate, the gains, and
-    normalisation, leakage, the dead zone on ||e||_P and command limiting on)
-    were chosen by ``nfc tune`` on the tuning half of the envelope suite
-    (README, "The envelope suite"), rounded to two digits; ``weight_bound_mode`` ``project`` (W scaled back onto the bound after
+    Robust adaptation (issue 10): the defaults (learning rate, the gains, the
+    growth thresholds, the weight bound, and normalisation, leakage,
+    e-modification, the dead zone on ||e||_P, the output anchored at trim, the
+    q_bar-scaled direction and command limiting on) were chosen by ``nfc tune``
+    on the tuning half of the envelope suite (README, "The envelope suite"),
+    rounded to two digits; ``weight_bound_mode`` ``project`` (W scaled back onto the bound after
     every step) or ``freeze`` (Eq. 34 as written: no tuning step while
     ||W|| > sqrt(h) N); ``normalization`` gamma of the normalised step
     eta / (1 + gamma ||alpha||^2); ``leakage`` sigma and ``e_modification`` nu
@@ -111,33 +113,33 @@ class GrbfSettings(_Settings):
     :mod:`nfc.control.rbf` and :mod:`nfc.control.controller`.
     """
 
-    learning_rate: Positive = 0.027
-    center_gain: NonNegative = 0.0027
-    width_gain: NonNegative = 0.0024
+    learning_rate: Positive = 0.048
+    center_gain: NonNegative = 0.020
+    width_gain: NonNegative = 0.0017
     dead_zone: NonNegative = 0.2
-    weight_bound: Positive = 10.0
-    error_threshold: NonNegative = 2.0
-    distance_threshold: NonNegative = 0.36
+    weight_bound: Positive = 16.0
+    error_threshold: NonNegative = 1.7
+    distance_threshold: NonNegative = 0.20
     rms_threshold: NonNegative = 1.0
     window: integer(ge=1, le=MAX_WINDOW) = 50
     overlap: Positive = 0.8
     initial_width: Width = 0.5
     min_width: Width = 0.05
     max_neurons: integer(ge=1, le=MAX_NEURONS) = 50
-    growth_gain: Finite = 0.94
+    growth_gain: Finite = 0.80
     weight_bound_mode: Literal["project", "freeze"] = "project"
-    normalization: NonNegative = 2.7
-    leakage: NonNegative = 0.046
-    e_modification: NonNegative = 0.0
+    normalization: NonNegative = 4.0
+    leakage: NonNegative = 0.049
+    e_modification: NonNegative = 0.040
     center_bound: NonNegative = 0.0
     max_width: NonNegative = 0.0
-    dead_zone_p: NonNegative = 1.1
+    dead_zone_p: NonNegative = 0.95
     distance_decay: number(gt=0, le=1) = 1.0
     distance_min: NonNegative = 0.0
     prune_threshold: number(ge=0, lt=1) = 0.0
     prune_window: integer(ge=1, le=MAX_WINDOW) = 50
-    trim_anchor: bool = False
-    qbar_exponent: number(ge=-2, le=2) = 0.0
+    trim_anchor: bool = True
+    qbar_exponent: number(ge=-2, le=2) = 0.27
     output_filter_radps: NonNegative = 0.0
     saturation: Literal["ignore", "freeze", "clip", "limit"] = "limit"
 
@@ -163,14 +165,14 @@ class GrbfSettings(_Settings):
 #: frozen while ||W|| > sqrt(h) N (Eq. 34), a constant E_2, no modification, the
 #: command not limited -- with the step and gains searched for it on the paper's
 #: roll before the envelope suite existed (eta 0.015, centre and width gains 0.01,
-#: growth gain 0.4, E_2 0.3).
+#: growth gain 0.4, E_1 2.0, E_2 0.3, N 10).
 PAPER_RULE: dict[str, Any] = {
     "normalization": 0.0, "leakage": 0.0, "e_modification": 0.0, "center_bound": 0.0,
     "max_width": 0.0, "dead_zone_p": 0.0, "distance_decay": 1.0, "distance_min": 0.0,
     "prune_threshold": 0.0, "qbar_exponent": 0.0, "output_filter_radps": 0.0,
     "saturation": "ignore", "weight_bound_mode": "freeze", "learning_rate": 0.015,
     "center_gain": 0.01, "width_gain": 0.01, "growth_gain": 0.4, "distance_threshold": 0.3,
-    "trim_anchor": False}
+    "trim_anchor": False, "weight_bound": 10.0, "error_threshold": 2.0}
 
 
 class RbfSettings(_Settings):

@@ -9,10 +9,10 @@ from pathlib import Path
 import pandas as pd
 import pytest
 
-from nfc.campaign.tune import (CAP, DEFAULT_SPACE, FAILURE_WEIGHT, FLOORS, current_settings,
-                               failed, nest, score, tracking_term)
+from nfc.campaign.tune import (CAP, DEFAULT_SPACE, FAILURE_WEIGHT, FLOORS, START, failed, nest,
+                               score, tracking_term)
 from nfc.cli import main
-from nfc.control.settings import DEFAULTS
+from nfc.control.settings import settings_with
 
 SUITE = Path(__file__).parents[1] / "data" / "suites" / "short_suite.yaml"
 
@@ -53,13 +53,11 @@ def test_issue10_score_weights_failures_and_counts_wins_on_every_metric():
     assert parts["beats_baseline_frac"] == pytest.approx(1 / 3)  # 1 of the 3 compared
 
 
-def test_issue10_the_search_starts_from_the_defaults():
-    start = current_settings(DEFAULTS, DEFAULT_SPACE)
-    assert set(start) == set(DEFAULT_SPACE)
-    assert start["grbf.learning_rate"] == DEFAULTS.grbf.learning_rate
-    assert nest(start)["grbf"]["saturation"] == DEFAULTS.grbf.saturation
-    for path, rng in DEFAULT_SPACE.items():  # every default lies in its range
-        value = start[path]
+def test_issue10_the_search_starts_from_valid_settings_in_its_space():
+    assert set(START) == set(DEFAULT_SPACE)
+    settings_with(nest(START))  # valid settings
+    for path, rng in DEFAULT_SPACE.items():
+        value = START[path]
         assert value in rng.choices if rng.choices else rng.low <= value <= rng.high, path
 
 
@@ -71,7 +69,7 @@ def test_issue10_nfc_tune_searches_the_tuning_half_and_writes_the_best(tmp_path,
     trials = pd.read_csv(out / "trials.csv")
     best = json.loads((out / "best.json").read_text())
     assert list(trials["trial"]) == [0, 1]
-    assert trials.loc[0, "grbf.learning_rate"] == DEFAULTS.grbf.learning_rate  # trial 0
+    assert trials.loc[0, "grbf.learning_rate"] == START["grbf.learning_rate"]  # trial 0
     assert best["samples"] == 3  # the tuning half of 6
     assert best["objective"] == pytest.approx(trials["objective"].min())
     assert set(best["settings"]["grbf"]) == {p.split(".")[1] for p in DEFAULT_SPACE}

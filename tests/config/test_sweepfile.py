@@ -352,3 +352,17 @@ def test_issue10_maneuver_and_text_parameters_reach_the_scenario():
             for s in faults.samples} == {(surface, scale)
                                          for surface in ("elevator", "aileron", "rudder")
                                          for scale in (1.0, 0.85, 0.7, 0.55, 0.4, 0.3)}
+
+
+@pytest.mark.parametrize("name,half", [("learning_rate_band.yaml", "all"),
+                                       ("learning_rate_band_paper_roll.yaml", None)])
+def test_issue10_learning_rate_bands_are_0_3_to_3_times_the_default(name, half):
+    """The committed band sweeps fly 0.3, 0.5, 1, 2 and 3 times the default learning
+    rate (nfc/control/settings.py): they cannot drift from the default they test."""
+    from nfc.control.settings import DEFAULTS
+
+    sweep = load_sweep(SUITES / name, half=half)
+    rates = sorted({s.scenario.controller.grbf.learning_rate for s in sweep.samples})
+    default = DEFAULTS.grbf.learning_rate
+    np.testing.assert_allclose(rates, [k * default for k in (0.3, 0.5, 1.0, 2.0, 3.0)],
+                               rtol=5e-3)

@@ -20,17 +20,33 @@ import numpy as np
 import pytest
 from numpy.testing import assert_allclose
 
-from nfc.control.controller import (EXTRA_COLUMNS, MEASURED, NeuroFlightController,
-                                    ProportionalController, network_inputs)
+from nfc.control.controller import EXTRA_COLUMNS, MEASURED, ProportionalController, network_inputs
+from nfc.control.controller import NeuroFlightController as _NeuroFlightController
 from nfc.control.protocol import build_reference
 from nfc.control.design import ProportionalDesign
 from nfc.control.factory import design_for, make_controller
 from nfc.control.settings import ControllerSettings, settings_with
-from nfc.control.rbf import FixedRBFN, GrowingRBFN
+from nfc.control.rbf import FixedRBFN
+from nfc.control.rbf import GrowingRBFN as _GrowingRBFN
 from nfc.campaign.runner import run_scenario
 from nfc.config.scenario import load_scenario
 from nfc.plant.sim import Simulation
 from nfc.errors import ConfigError, HyperParameterError
+
+
+def GrowingRBFN(**kwargs) -> _GrowingRBFN:  # noqa: N802 - stands in for the class
+    """The network with the options that change Eq. 32 off (they have tests of their
+    own): no normalisation, leakage, e-modification, dead zone on ||e||_P, anchor."""
+    plain = {"normalization": 0.0, "leakage": 0.0, "e_modification": 0.0,
+             "dead_zone_p": 0.0, "trim_anchor": False}
+    return _GrowingRBFN(**{**plain, **kwargs})
+
+
+def NeuroFlightController(*args, **kwargs) -> _NeuroFlightController:  # noqa: N802
+    """The NFC with the q_bar-scaled direction off unless a test sets it (the synthetic
+    designs have no design point)."""
+    return _NeuroFlightController(*args, **{"qbar_exponent": 0.0, **kwargs})
+
 
 DT = 0.01
 SCALE = (30.0, 10.0, 30.0, 15.0, 10.0, 30.0)
@@ -531,3 +547,10 @@ def test_issue10_paper_preset_is_the_rule_as_written_with_its_own_settings():
     assert paper.distance_threshold == 0.3
     assert all(getattr(paper, k) == v for k, v in PAPER_RULE.items())
     assert GrbfSettings.model_validate(paper.model_dump()) == paper
+
+def test_issue10_a_qbar_scaled_direction_without_a_design_point_is_a_named_error():
+    rows, tracked, rates, tracked0 = synthetic_run(1, 27)
+    ctrl = _NeuroFlightController(synthetic_design(27), frozen_fixed_net(), "rbf", SCALE,
+                                  qbar_exponent=0.5)
+    with pytest.raises(HyperParameterError, match="qbar_exponent needs the design point"):
+        ctrl.start(build_reference(tracked, rates, tracked0, DT), np.zeros(4), COLUMNS)
