@@ -9,14 +9,17 @@ never flown here.  Every sample is also flown once by a baseline controller
 
 The objective (lower is better) puts stability before accuracy:
 
-    J = 10 * failure fraction + mean over samples of max over m of
-        ln(max(m_candidate, floor) / max(m_baseline, floor))
+    J = 10 * failure fraction + (1 - win fraction) + mean over samples of
+        max over m of ln(max(m_candidate, floor) / max(m_baseline, floor))
 
 with m over alpha RMS error [deg], mu_dot RMS error [deg/s] and max |beta|
 [deg] (floors :data:`FLOORS` keep a near-zero metric from dominating).  The
 worst of the three ratios counts, not their mean: issue 10 asks the candidate to
 beat the baseline on every metric of a case, and a mean let a large mu_dot gain
-pay for a worse alpha error.  A
+pay for a worse alpha error.  The *win fraction* is the fraction of samples in
+which the candidate beats the baseline on all three metrics (a failure is no
+win): issue 10's target itself; the mean log ratio, about ten times smaller
+in its changes, orders settings that win equally often.  A
 sample is a *failure* of the candidate if the baseline completed it but the
 candidate did not (status not ``ok``), was flagged ``unstable``
 (:mod:`nfc.campaign.metrics`), or commanded a surface beyond a stop in more
@@ -91,15 +94,15 @@ DEFAULT_SPACE: dict[str, Range] = {
     "grbf.qbar_exponent": Range(-1.0, 1.0),
 }
 
-#: Trial 0 of :func:`tune`: the settings of the search before this one (the first
-#: defaults of issue 10, chosen without the departure check), so that the search
-#: starts from them and can only improve on them, whatever the defaults are now.
+#: Trial 0 of :func:`tune`: the settings the search before this one chose (README,
+#: "The envelope suite and honest tuning"), so that the search starts from them and
+#: can only improve on them, whatever the defaults are now.
 START: dict[str, Any] = {
-    "grbf.learning_rate": 0.027, "grbf.normalization": 2.7, "grbf.saturation": "limit",
-    "grbf.leakage": 0.046, "grbf.dead_zone_p": 1.1, "grbf.center_gain": 0.0027,
-    "grbf.width_gain": 0.0024, "grbf.growth_gain": 0.94, "grbf.error_threshold": 2.0,
-    "grbf.distance_threshold": 0.36, "grbf.weight_bound": 10.0, "grbf.e_modification": 0.0,
-    "grbf.trim_anchor": False, "grbf.qbar_exponent": 0.0}
+    "grbf.learning_rate": 0.048, "grbf.normalization": 4.0, "grbf.saturation": "limit",
+    "grbf.leakage": 0.049, "grbf.dead_zone_p": 0.95, "grbf.center_gain": 0.020,
+    "grbf.width_gain": 0.0017, "grbf.growth_gain": 0.80, "grbf.error_threshold": 1.7,
+    "grbf.distance_threshold": 0.20, "grbf.weight_bound": 16.0, "grbf.e_modification": 0.040,
+    "grbf.trim_anchor": True, "grbf.qbar_exponent": 0.27}
 
 
 def failed(row: Mapping, baseline: Mapping) -> bool:
@@ -132,7 +135,8 @@ def score(rows: Sequence[Mapping], baselines: Sequence[Mapping]) -> dict:
             wins += all(float(row[m]) < float(base[m]) for m in FLOORS)
     n = max(len(rows), 1)
     tracking = sum(terms) / max(len(terms), 1)
-    return {"objective": FAILURE_WEIGHT * fails / n + tracking, "failures": fails,
+    objective = FAILURE_WEIGHT * fails / n + (1.0 - wins / n) + tracking
+    return {"objective": objective, "failures": fails,
             "failure_frac": fails / n, "tracking": tracking,
             "beats_baseline_frac": wins / max(compared, 1), "samples": len(rows)}
 

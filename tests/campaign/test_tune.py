@@ -49,7 +49,8 @@ def test_issue10_score_weights_failures_and_counts_wins_on_every_metric():
     terms = [math.log(0.5), math.log(2.0), math.log(CAP), 0.0]
     assert parts["failures"] == 1 and parts["failure_frac"] == 0.25
     assert parts["tracking"] == pytest.approx(sum(terms) / 4)
-    assert parts["objective"] == pytest.approx(FAILURE_WEIGHT * 0.25 + sum(terms) / 4)
+    wins = 1 / 4  # of all samples: the failure is no win
+    assert parts["objective"] == pytest.approx(FAILURE_WEIGHT * 0.25 + (1 - wins) + sum(terms) / 4)
     assert parts["beats_baseline_frac"] == pytest.approx(1 / 3)  # 1 of the 3 compared
 
 
