@@ -97,5 +97,7 @@ def make_controller(name: str, design: ProportionalDesign,
         centers = grid_centers({0: r.alpha_levels, 2: r.mu_dot_levels}, len(settings.input_scale))
         net = FixedRBFN(centers=centers, width=r.width, learning_rate=r.learning_rate,
                         dead_zone=r.dead_zone, weight_bound=r.weight_bound)
-    # The paper's weights-only baseline: no growth, no saturation awareness.
-    return NeuroFlightController(design, net, name, settings.input_scale, saturation="ignore")
+    # The paper's weights-only baseline: no growth, no saturation awareness, none of the
+    # GRBFN's options (its defaults are the NFC constructor's).
+    return NeuroFlightController(design, net, name, settings.input_scale, saturation="ignore",
+                                 qbar_exponent=0.0, output_filter_radps=0.0)

@@ -113,12 +113,12 @@ class GrbfSettings(_Settings):
     :mod:`nfc.control.rbf` and :mod:`nfc.control.controller`.
     """
 
-    learning_rate: Positive = 0.048
-    center_gain: NonNegative = 0.020
-    width_gain: NonNegative = 0.0017
+    learning_rate: Positive = 0.040
+    center_gain: NonNegative = 0.017
+    width_gain: NonNegative = 0.0013
     dead_zone: NonNegative = 0.2
-    weight_bound: Positive = 16.0
-    error_threshold: NonNegative = 1.7
+    weight_bound: Positive = 12.0
+    error_threshold: NonNegative = 1.2
     distance_threshold: NonNegative = 0.20
     rms_threshold: NonNegative = 1.0
     window: integer(ge=1, le=MAX_WINDOW) = 50
@@ -126,20 +126,20 @@ class GrbfSettings(_Settings):
     initial_width: Width = 0.5
     min_width: Width = 0.05
     max_neurons: integer(ge=1, le=MAX_NEURONS) = 50
-    growth_gain: Finite = 0.80
+    growth_gain: Finite = 0.78
     weight_bound_mode: Literal["project", "freeze"] = "project"
-    normalization: NonNegative = 4.0
+    normalization: NonNegative = 3.6
     leakage: NonNegative = 0.049
-    e_modification: NonNegative = 0.040
+    e_modification: NonNegative = 0.048
     center_bound: NonNegative = 0.0
     max_width: NonNegative = 0.0
-    dead_zone_p: NonNegative = 0.95
+    dead_zone_p: NonNegative = 0.75
     distance_decay: number(gt=0, le=1) = 1.0
     distance_min: NonNegative = 0.0
     prune_threshold: number(ge=0, lt=1) = 0.0
     prune_window: integer(ge=1, le=MAX_WINDOW) = 50
     trim_anchor: bool = True
-    qbar_exponent: number(ge=-2, le=2) = 0.27
+    qbar_exponent: number(ge=-2, le=2) = 0.90
     output_filter_radps: NonNegative = 0.0
     saturation: Literal["ignore", "freeze", "clip", "limit"] = "limit"
 

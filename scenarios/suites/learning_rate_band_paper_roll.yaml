@@ -2,9 +2,9 @@
 name: learning-rate-band-paper-roll
 description: >-
   The paper's roll (scenarios/stability_axis_roll.yaml) with the GRBFN's learning
-  rate at 0.3, 0.5, 1, 2 and 3 times the default 0.048.
+  rate at 0.3, 0.5, 1, 2 and 3 times the default 0.040.
 base: ../stability_axis_roll.yaml
 controllers: [grbf]
 parameters:
-  grbf.learning_rate: {values: [0.0144, 0.024, 0.048, 0.096, 0.144]}
+  grbf.learning_rate: {values: [0.012, 0.02, 0.04, 0.08, 0.12]}
 success: {unstable: false, beta_max_abs_deg: 1.0}

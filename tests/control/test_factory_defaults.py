@@ -44,3 +44,13 @@ def test_issue7_constructors_default_to_the_settings():
     assert (library.Q, library.R, library.Q_lyapunov) == (design.Q, design.R, design.Q_lyapunov)
     assert_allclose(library.K, design.K, rtol=1e-12)
     assert_allclose(library.P, design.P, rtol=1e-12)
+
+
+def test_issue10_the_fixed_rbfn_takes_none_of_the_grbfns_options():
+    """The weights-only baseline is the paper's: the GRBFN's q_bar-scaled direction and
+    output lag (defaults of the NFC constructor) must not reach it."""
+    design = design_for(Simulation("f16_tp1538"), DEFAULTS.design)
+    assert DEFAULTS.grbf.qbar_exponent != 0.0  # else this test checks nothing
+    rbf = make_controller("rbf", design)
+    assert (rbf.qbar_exponent, rbf.output_filter_radps, rbf.saturation) == (0.0, 0.0, "ignore")
+    assert make_controller("grbf", design).qbar_exponent == DEFAULTS.grbf.qbar_exponent
