@@ -445,15 +445,10 @@ def test_issue8_a_profile_cannot_write_jsbsim_executive_commands(tmp_path, edit,
     JSBSim's TrimFailureError (a traceback); write-state-file wrote into JSBSim's own
     directory; terminate, pause and hold-down silently spoilt the trim.  Refused with
     one located line, also through a hook pattern filled with a term."""
-    text = edit(base_profile())
-    path = tmp_path / "executive.yaml"
-    path.write_text(text)
-    with pytest.raises(ProfileError) as info:
-        load_profile(path)
-    message = str(info.value)
-    assert message.startswith(f"{path}:{line_of(text, fragment)}: {key!r} must not write "), message
-    assert "a command of JSBSim's executive" in message
-    assert info.value.key == key
+    error = refused(tmp_path, edit, fragment)
+    assert f": {key!r} must not write " in str(error)
+    assert "a command of JSBSim's executive" in str(error)
+    assert error.key == key
 
 
 def test_issue8_a_set_value_jsbsim_refuses_is_a_profile_error(tmp_path, caplog):
