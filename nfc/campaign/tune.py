@@ -34,8 +34,8 @@ from __future__ import annotations
 import dataclasses
 import math
 from collections.abc import Callable, Mapping, Sequence
-from typing import Any
 from pathlib import Path
+from typing import Any
 
 from ..config.sweepfile import Sample
 from ..control.settings import settings_with
