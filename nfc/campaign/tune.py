@@ -75,8 +75,9 @@ class Range:
 #: What :func:`tune` searches by default: the GRBFN's step size, the robust options of
 #: issue 10 that measurably helped (normalisation, saturation awareness and command
 #: limiting, leakage and e-modification, the dead zone on ||e||_P, the weight bound
-#: projected onto, the output anchored at trim, the q_bar-scaled direction), the tuning
-#: and growth gains and the growth thresholds E_1 and E_2.
+#: projected onto, the output anchored at trim, the q_bar-scaled direction, the
+#: per-surface adaptation gains), the tuning and growth gains and the growth
+#: thresholds E_1 and E_2.
 DEFAULT_SPACE: dict[str, Range] = {
     "grbf.learning_rate": Range(0.005, 0.05, log=True),
     "grbf.normalization": Range(0.0, 4.0),
@@ -92,17 +93,21 @@ DEFAULT_SPACE: dict[str, Range] = {
     "grbf.e_modification": Range(0.0, 0.05),
     "grbf.trim_anchor": Range(choices=(False, True)),
     "grbf.qbar_exponent": Range(-1.0, 1.0),
+    "grbf.elevator_gain": Range(0.3, 3.0, log=True),
+    "grbf.aileron_gain": Range(0.3, 3.0, log=True),
+    "grbf.rudder_gain": Range(0.3, 3.0, log=True),
 }
 
 #: Trial 0 of :func:`tune`: the settings the search before this one chose (README,
 #: "The envelope suite and honest tuning"), so that the search starts from them and
 #: can only improve on them, whatever the defaults are now.
 START: dict[str, Any] = {
-    "grbf.learning_rate": 0.048, "grbf.normalization": 4.0, "grbf.saturation": "limit",
-    "grbf.leakage": 0.049, "grbf.dead_zone_p": 0.95, "grbf.center_gain": 0.020,
-    "grbf.width_gain": 0.0017, "grbf.growth_gain": 0.80, "grbf.error_threshold": 1.7,
-    "grbf.distance_threshold": 0.20, "grbf.weight_bound": 16.0, "grbf.e_modification": 0.040,
-    "grbf.trim_anchor": True, "grbf.qbar_exponent": 0.27}
+    "grbf.learning_rate": 0.040, "grbf.normalization": 3.6, "grbf.saturation": "limit",
+    "grbf.leakage": 0.049, "grbf.dead_zone_p": 0.75, "grbf.center_gain": 0.017,
+    "grbf.width_gain": 0.0013, "grbf.growth_gain": 0.78, "grbf.error_threshold": 1.2,
+    "grbf.distance_threshold": 0.20, "grbf.weight_bound": 12.0, "grbf.e_modification": 0.048,
+    "grbf.trim_anchor": True, "grbf.qbar_exponent": 0.90, "grbf.elevator_gain": 1.0,
+    "grbf.aileron_gain": 1.0, "grbf.rudder_gain": 1.0}
 
 
 def failed(row: Mapping, baseline: Mapping) -> bool:

@@ -34,6 +34,11 @@ Options of the NFC (issue 10, :class:`~nfc.control.settings.GrbfSettings`; off b
   k(t) = q_bar(t) / q_bar_design, the control effectiveness relative to the
   design point's (B(t) = k(t) B_0): m = 1 is Case 1 of section 2.5 (Eq. 24-25),
   m = -1 keeps the adaptation's loop gain eta k s constant instead;
+* ``elevator_gain``, ``aileron_gain``, ``rudder_gain``: a diagonal adaptation gain
+  Gamma on the learning direction, s = Gamma B_0^T P e: each surface's share of the
+  network learns at its own rate (a positive diagonal Gamma keeps the Lyapunov
+  argument of section 2.4, V = e^T P e + tr(W~ Gamma^-1 W~^T) / eta; Ioannou & Sun
+  1996, ch. 4); all 1: the paper's scalar eta;
 * ``output_filter_radps`` omega: u_nn passes a first-order lag,
   u_nn(n+1) = u_nn(n) + (1 - exp(-omega dt)) (g(n) - u_nn(n)), keeping the
   network's bandwidth below the actuators' (20.2 rad/s);
@@ -64,8 +69,8 @@ MEASURED = TRACKED + ("vt_mps", "alt_m")
 _qbar_pa = njit(cache=True)(dynamic_pressure_pa)
 #: Layout of the NFC's option vector: q_bar exponent, q_bar at the design point,
 #: output-filter coefficient, saturation mode (0 ignore, 1 freeze, 2 clip, 3 limit), growth
-#: gain, schedule variable (0 q_bar, 1 V_t), lower and upper stops [deg].
-_QEXP, _QDES, _FILT, _SAT, _GROWTH, _VAR, _LO, _HI = 0, 1, 2, 3, 4, 5, 6, 9
+#: gain, schedule variable (0 q_bar, 1 V_t), lower and upper stops [deg], channel gains.
+_QEXP, _QDES, _FILT, _SAT, _GROWTH, _VAR, _LO, _HI, _GAIN = 0, 1, 2, 3, 4, 5, 6, 9, 12
 SATURATION_MODES = ("ignore", "freeze", "clip", "limit")
 #: Network input scale [deg, deg, deg/s, deg/s, deg/s, deg/s^2] for
 #: [alpha_d, beta_d, mu_dot_d, alpha_d', beta_d', mu_dot_d'] (nfc.control.settings).
@@ -160,7 +165,8 @@ class NeuroFlightController(Controller):
                  schedule: GainSchedule | None = None,
                  qbar_exponent: float = _G.qbar_exponent,
                  output_filter_radps: float = _G.output_filter_radps,
-                 saturation: str = _G.saturation):
+                 saturation: str = _G.saturation,
+                 channel_gains=(_G.elevator_gain, _G.aileron_gain, _G.rudder_gain)):
         super().__init__(design, input_scale, schedule)
         self.network = network
         self.name = name
@@ -168,6 +174,7 @@ class NeuroFlightController(Controller):
         self.qbar_exponent = float(qbar_exponent)
         self.output_filter_radps = float(output_filter_radps)
         self.saturation = saturation
+        self.channel_gains = tuple(float(k) for k in channel_gains)
 
     def start(self, reference: Reference, u0, columns) -> None:
         super().start(reference, u0, columns)
@@ -178,7 +185,7 @@ class NeuroFlightController(Controller):
         self._new_w = np.zeros(3)
         self._unn = np.zeros(3)
         dp = self.design.design_point
-        self._opt = np.zeros(12)
+        self._opt = np.zeros(15)
         self._opt[[_QEXP, _FILT, _SAT, _GROWTH, _VAR]] = [
             self.qbar_exponent, 1.0 - math.exp(-self.output_filter_radps * reference.dt_s),
             SATURATION_MODES.index(self.saturation), self.growth_gain, self._var]
@@ -189,6 +196,7 @@ class NeuroFlightController(Controller):
                                           "set qbar_exponent 0")
             self._opt[_QDES] = dynamic_pressure_pa(dp["vt_mps"], dp["alt_m"])
         self._opt[_LO:_LO + 3], self._opt[_HI:_HI + 3] = self._limits[:, 0], self._limits[:, 1]
+        self._opt[_GAIN:_GAIN + 3] = self.channel_gains
 
     def _frame(self, k: int, y) -> None:
         n, r = self.network, self.reference
@@ -264,7 +272,7 @@ def _nfc_frame(y, idx, xd, xd_dot, prev, dt, zeta, K, S, P, u0, opt, e, u, extra
             acc_fb += K[i, j] * e[j]
             acc_s += S[i, j] * e[j]
         fb[i] = acc_fb
-        s[i] = acc_s
+        s[i] = opt[_GAIN + i] * acc_s  # Gamma B^T P e, Gamma = diag(channel gains)
         new_w[i] = opt[_GROWTH] * acc_fb
     err_p = 0.0
     if hp[_E0P] > 0.0:  # dead zone on ||e||_P = sqrt(e^T P e)

@@ -91,7 +91,9 @@ def make_controller(name: str, design: ProportionalDesign,
         return NeuroFlightController(design, net, name, settings.input_scale, g.growth_gain,
                                      schedule=schedule, qbar_exponent=g.qbar_exponent,
                                      output_filter_radps=g.output_filter_radps,
-                                     saturation=g.saturation)
+                                     saturation=g.saturation,
+                                     channel_gains=(g.elevator_gain, g.aileron_gain,
+                                                    g.rudder_gain))
     else:
         r = settings.rbf
         centers = grid_centers({0: r.alpha_levels, 2: r.mu_dot_levels}, len(settings.input_scale))
@@ -100,4 +102,5 @@ def make_controller(name: str, design: ProportionalDesign,
     # The paper's weights-only baseline: no growth, no saturation awareness, none of the
     # GRBFN's options (its defaults are the NFC constructor's).
     return NeuroFlightController(design, net, name, settings.input_scale, saturation="ignore",
-                                 qbar_exponent=0.0, output_filter_radps=0.0)
+                                 qbar_exponent=0.0, output_filter_radps=0.0,
+                                 channel_gains=(1.0, 1.0, 1.0))

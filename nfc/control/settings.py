@@ -109,7 +109,9 @@ class GrbfSettings(_Settings):
     none); ``saturation`` ``freeze`` stops learning in the direction of a
     surface command beyond its stop, ``clip`` also removes the network's
     share of a command beyond a stop, ``limit`` also holds the whole command
-    within the stops (command limiting).  The equations and references are in
+    within the stops (command limiting); ``elevator_gain``, ``aileron_gain`` and
+    ``rudder_gain`` a diagonal adaptation gain on the learning direction (1: the
+    paper's scalar eta).  The equations and references are in
     :mod:`nfc.control.rbf` and :mod:`nfc.control.controller`.
     """
 
@@ -142,6 +144,9 @@ class GrbfSettings(_Settings):
     qbar_exponent: number(ge=-2, le=2) = 0.90
     output_filter_radps: NonNegative = 0.0
     saturation: Literal["ignore", "freeze", "clip", "limit"] = "limit"
+    elevator_gain: Positive = 1.0
+    aileron_gain: Positive = 1.0
+    rudder_gain: Positive = 1.0
 
     @model_validator(mode="after")
     def _width_floor(self) -> GrbfSettings:
@@ -172,7 +177,8 @@ PAPER_RULE: dict[str, Any] = {
     "prune_threshold": 0.0, "qbar_exponent": 0.0, "output_filter_radps": 0.0,
     "saturation": "ignore", "weight_bound_mode": "freeze", "learning_rate": 0.015,
     "center_gain": 0.01, "width_gain": 0.01, "growth_gain": 0.4, "distance_threshold": 0.3,
-    "trim_anchor": False, "weight_bound": 10.0, "error_threshold": 2.0}
+    "trim_anchor": False, "weight_bound": 10.0, "error_threshold": 2.0,
+    "elevator_gain": 1.0, "aileron_gain": 1.0, "rudder_gain": 1.0}
 
 
 class RbfSettings(_Settings):

@@ -255,17 +255,20 @@ def test_nfc_learning_direction_is_BT_P_e(gains):
         assert np.array_equal(net.centers_, zetas[:2])
 
 
-def test_nfc_with_fixed_network_tunes_weights_along_BT_P_e():
+@pytest.mark.parametrize("gains", [(1.0, 1.0, 1.0), (2.0, 0.5, 1.3)])
+def test_nfc_with_fixed_network_tunes_weights_along_BT_P_e(gains):
+    """Eq. (28) along s = Gamma B^T P e; Gamma = diag(channel gains), the identity by
+    default (issue 10: a diagonal adaptation gain per surface)."""
     n, eta, width = 30, 0.01, 0.6
     design = synthetic_design(10)
     rows, tracked, rates, tracked0 = synthetic_run(n, 11)
     zetas = np.hstack([tracked - tracked0, rates]) / np.array(SCALE)
     centers = zetas[::6] + 0.05
     net = FixedRBFN(centers=centers, width=width, learning_rate=eta)
-    ctrl = NeuroFlightController(design, net, "rbf", SCALE)
+    ctrl = NeuroFlightController(design, net, "rbf", SCALE, channel_gains=gains)
     ctrl.start(build_reference(tracked, rates, tracked0, DT), np.zeros(4), COLUMNS)
     E = expected_errors(rows, tracked, rates)
-    S = design.B.T @ design.P
+    S = np.diag(gains) @ design.B.T @ design.P
     for k in range(n):
         w = net.weights_.copy()
         phi = np.exp(-np.sum((zetas[k] - centers) ** 2, axis=1) / width ** 2)
