@@ -115,38 +115,38 @@ class GrbfSettings(_Settings):
     :mod:`nfc.control.rbf` and :mod:`nfc.control.controller`.
     """
 
-    learning_rate: Positive = 0.040
-    center_gain: NonNegative = 0.017
-    width_gain: NonNegative = 0.0013
+    learning_rate: Positive = 0.043
+    center_gain: NonNegative = 0.024
+    width_gain: NonNegative = 0.0012
     dead_zone: NonNegative = 0.2
-    weight_bound: Positive = 12.0
+    weight_bound: Positive = 18.0
     error_threshold: NonNegative = 1.2
-    distance_threshold: NonNegative = 0.20
+    distance_threshold: NonNegative = 0.21
     rms_threshold: NonNegative = 1.0
     window: integer(ge=1, le=MAX_WINDOW) = 50
     overlap: Positive = 0.8
     initial_width: Width = 0.5
     min_width: Width = 0.05
     max_neurons: integer(ge=1, le=MAX_NEURONS) = 50
-    growth_gain: Finite = 0.78
+    growth_gain: Finite = 0.80
     weight_bound_mode: Literal["project", "freeze"] = "project"
-    normalization: NonNegative = 3.6
-    leakage: NonNegative = 0.049
-    e_modification: NonNegative = 0.048
+    normalization: NonNegative = 2.4
+    leakage: NonNegative = 0.037
+    e_modification: NonNegative = 0.043
     center_bound: NonNegative = 0.0
     max_width: NonNegative = 0.0
-    dead_zone_p: NonNegative = 0.75
+    dead_zone_p: NonNegative = 1.4
     distance_decay: number(gt=0, le=1) = 1.0
     distance_min: NonNegative = 0.0
     prune_threshold: number(ge=0, lt=1) = 0.0
     prune_window: integer(ge=1, le=MAX_WINDOW) = 50
     trim_anchor: bool = True
-    qbar_exponent: number(ge=-2, le=2) = 0.90
+    qbar_exponent: number(ge=-2, le=2) = 0.98
     output_filter_radps: NonNegative = 0.0
     saturation: Literal["ignore", "freeze", "clip", "limit"] = "limit"
-    elevator_gain: Positive = 1.0
-    aileron_gain: Positive = 1.0
-    rudder_gain: Positive = 1.0
+    elevator_gain: Positive = 2.6
+    aileron_gain: Positive = 0.61
+    rudder_gain: Positive = 0.78
 
     @model_validator(mode="after")
     def _width_floor(self) -> GrbfSettings:

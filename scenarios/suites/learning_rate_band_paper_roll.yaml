@@ -2,9 +2,9 @@
 name: learning-rate-band-paper-roll
 description: >-
   The paper's roll (scenarios/stability_axis_roll.yaml) with the GRBFN's learning
-  rate at 0.3, 0.5, 1, 2 and 3 times the default 0.040.
+  rate at 0.3, 0.5, 1, 2 and 3 times the default 0.043.
 base: ../stability_axis_roll.yaml
 controllers: [grbf]
 parameters:
-  grbf.learning_rate: {values: [0.012, 0.02, 0.04, 0.08, 0.12]}
+  grbf.learning_rate: {values: [0.0129, 0.0215, 0.043, 0.086, 0.129]}
 success: {unstable: false, beta_max_abs_deg: 1.0}

@@ -43,9 +43,10 @@ def GrowingRBFN(**kwargs) -> _GrowingRBFN:  # noqa: N802 - stands in for the cla
 
 
 def NeuroFlightController(*args, **kwargs) -> _NeuroFlightController:  # noqa: N802
-    """The NFC with the q_bar-scaled direction off unless a test sets it (the synthetic
-    designs have no design point)."""
-    return _NeuroFlightController(*args, **{"qbar_exponent": 0.0, **kwargs})
+    """The NFC with the q_bar-scaled direction off (the synthetic designs have no design
+    point) and the scalar eta of Eq. 32 (no per-surface gains), unless a test sets them."""
+    return _NeuroFlightController(*args, **{"qbar_exponent": 0.0,
+                                            "channel_gains": (1.0, 1.0, 1.0), **kwargs})
 
 
 DT = 0.01

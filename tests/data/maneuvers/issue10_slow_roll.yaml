@@ -21,4 +21,4 @@ controller:
   grbf: {learning_rate: 0.06, normalization: 0, leakage: 0, dead_zone_p: 0, saturation: ignore,
          center_gain: 0.01, width_gain: 0.01, growth_gain: 0.4, distance_threshold: 0.3,
          e_modification: 0, trim_anchor: false, qbar_exponent: 0, weight_bound: 10,
-         error_threshold: 2.0}
+         error_threshold: 2.0, elevator_gain: 1, aileron_gain: 1, rudder_gain: 1}
