@@ -27,19 +27,11 @@ from nfc.control.design import ProportionalDesign
 from nfc.control.factory import design_for, make_controller
 from nfc.control.settings import ControllerSettings, settings_with
 from nfc.control.rbf import FixedRBFN
-from nfc.control.rbf import GrowingRBFN as _GrowingRBFN
 from nfc.campaign.runner import run_scenario
 from nfc.config.scenario import load_scenario
 from nfc.plant.sim import Simulation
 from nfc.errors import ConfigError, HyperParameterError
-
-
-def GrowingRBFN(**kwargs) -> _GrowingRBFN:  # noqa: N802 - stands in for the class
-    """The network with the options that change Eq. 32 off (they have tests of their
-    own): no normalisation, leakage, e-modification, dead zone on ||e||_P, anchor."""
-    plain = {"normalization": 0.0, "leakage": 0.0, "e_modification": 0.0,
-             "dead_zone_p": 0.0, "trim_anchor": False}
-    return _GrowingRBFN(**{**plain, **kwargs})
+from plain_rule import GrowingRBFN
 
 
 def NeuroFlightController(*args, **kwargs) -> _NeuroFlightController:  # noqa: N802

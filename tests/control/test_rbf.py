@@ -21,16 +21,7 @@ from numpy.testing import assert_allclose
 
 from nfc.errors import HyperParameterError
 from nfc.control.rbf import FixedRBFN, network_output, pack_parameters, parameter_gradient
-from nfc.control.rbf import GrowingRBFN as _GrowingRBFN
-
-#: Eq. 32-34 alone: the robust options the defaults switch on (issue 10), off, so
-#: that each test checks the rule it names (the options have tests of their own).
-PLAIN = {"normalization": 0.0, "leakage": 0.0, "e_modification": 0.0, "dead_zone_p": 0.0,
-         "trim_anchor": False}
-
-
-def GrowingRBFN(**kwargs) -> _GrowingRBFN:  # noqa: N802 - stands in for the class
-    return _GrowingRBFN(**{**PLAIN, **kwargs})
+from plain_rule import GrowingRBFN
 
 # --------------------------------------------------------------------------
 # Independent reference implementations
