@@ -186,10 +186,11 @@ def _fly(scenario: Scenario, controller: ControllerProtocol | None, sim: Simulat
         cmd_values, cmd_rates = tracked_commands(scenario, point, times)
         columns += COMMAND_COLUMNS
     if closed_loop:
-        limits = [sim.profile.surfaces[s.removesuffix("_deg")].limits_deg for s in SURFACES]
+        surfaces = [sim.profile.surfaces[s.removesuffix("_deg")] for s in SURFACES]
         columns = _start(scenario, controller, point, build_reference(
             cmd_values, cmd_rates, [point.state.alpha_deg, point.state.beta_deg, 0.0],
-            plant.dt_s, limits), names, columns)
+            plant.dt_s, [s.limits_deg for s in surfaces],
+            [s.rate_limit_dps for s in surfaces]), names, columns)
     data = np.full((len(times), len(columns)), np.nan)
     outputs = data[:, :n_out]
     commanded = np.full((len(times), 3), np.nan)  # what the controller returned

@@ -76,21 +76,23 @@ class Range:
 #: issue 10 that measurably helped (normalisation, saturation awareness and command
 #: limiting, leakage and e-modification, the dead zone on ||e||_P, the weight bound
 #: projected onto, the output anchored at trim, the q_bar-scaled direction, the
-#: per-surface adaptation gains), the tuning and growth gains and the growth
-#: thresholds E_1 and E_2.
+#: per-surface adaptation gains, the switching onset of the leakage), the tuning and
+#: growth gains and the growth thresholds E_1 and E_2; ranges widened where the search
+#: before chose a value near an end.
 DEFAULT_SPACE: dict[str, Range] = {
-    "grbf.learning_rate": Range(0.005, 0.05, log=True),
+    "grbf.learning_rate": Range(0.005, 0.1, log=True),
     "grbf.normalization": Range(0.0, 4.0),
-    "grbf.saturation": Range(choices=("freeze", "clip", "limit")),
-    "grbf.leakage": Range(0.0, 0.05),
+    "grbf.saturation": Range(choices=("freeze", "clip", "limit", "rate")),
+    "grbf.leakage": Range(0.0, 0.1),
+    "grbf.leakage_onset": Range(0.0, 0.9),
     "grbf.dead_zone_p": Range(0.0, 1.5),
     "grbf.center_gain": Range(0.001, 0.03, log=True),
     "grbf.width_gain": Range(0.001, 0.03, log=True),
     "grbf.growth_gain": Range(0.1, 1.0),
-    "grbf.error_threshold": Range(1.0, 4.0),
-    "grbf.distance_threshold": Range(0.2, 0.6),
-    "grbf.weight_bound": Range(1.0, 20.0, log=True),
-    "grbf.e_modification": Range(0.0, 0.05),
+    "grbf.error_threshold": Range(0.5, 4.0),
+    "grbf.distance_threshold": Range(0.1, 0.6),
+    "grbf.weight_bound": Range(1.0, 40.0, log=True),
+    "grbf.e_modification": Range(0.0, 0.1),
     "grbf.trim_anchor": Range(choices=(False, True)),
     "grbf.qbar_exponent": Range(-1.0, 1.0),
     "grbf.elevator_gain": Range(0.3, 3.0, log=True),
@@ -102,12 +104,12 @@ DEFAULT_SPACE: dict[str, Range] = {
 #: "The envelope suite and honest tuning"), so that the search starts from them and
 #: can only improve on them, whatever the defaults are now.
 START: dict[str, Any] = {
-    "grbf.learning_rate": 0.040, "grbf.normalization": 3.6, "grbf.saturation": "limit",
-    "grbf.leakage": 0.049, "grbf.dead_zone_p": 0.75, "grbf.center_gain": 0.017,
-    "grbf.width_gain": 0.0013, "grbf.growth_gain": 0.78, "grbf.error_threshold": 1.2,
-    "grbf.distance_threshold": 0.20, "grbf.weight_bound": 12.0, "grbf.e_modification": 0.048,
-    "grbf.trim_anchor": True, "grbf.qbar_exponent": 0.90, "grbf.elevator_gain": 1.0,
-    "grbf.aileron_gain": 1.0, "grbf.rudder_gain": 1.0}
+    "grbf.learning_rate": 0.043, "grbf.normalization": 2.4, "grbf.saturation": "limit",
+    "grbf.leakage": 0.037, "grbf.leakage_onset": 0.0, "grbf.dead_zone_p": 1.4,
+    "grbf.center_gain": 0.024, "grbf.width_gain": 0.0012, "grbf.growth_gain": 0.80,
+    "grbf.error_threshold": 1.2, "grbf.distance_threshold": 0.21, "grbf.weight_bound": 18.0,
+    "grbf.e_modification": 0.043, "grbf.trim_anchor": True, "grbf.qbar_exponent": 0.98,
+    "grbf.elevator_gain": 2.6, "grbf.aileron_gain": 0.61, "grbf.rudder_gain": 0.78}
 
 
 def failed(row: Mapping, baseline: Mapping) -> bool:

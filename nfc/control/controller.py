@@ -48,7 +48,13 @@ Options of the NFC (issue 10, :class:`~nfc.control.settings.GrbfSettings`; off b
   share of such a command back to the stop (never reversing its sign);
   ``limit`` also holds the command u within the stops (command limiting: the
   surface then sits at its stop instead of being asked for more than it has,
-  and the frozen learning keeps the network from winding up against it).
+  and the frozen learning keeps the network from winding up against it);
+  ``rate`` also holds the command's change per frame within each surface's rate
+  limit, |u(n) - u(n-1)| <= r dt, and freezes s_i while the step would push against
+  it (a command rate limiter, as a flight control system has ahead of its actuators:
+  a new unit's weight K_p e (MRAN's growth) otherwise steps the command by far more
+  than the actuator can follow in one frame, and the network then learns on errors
+  the surface could not have removed).
 """
 from __future__ import annotations
 
@@ -69,9 +75,11 @@ MEASURED = TRACKED + ("vt_mps", "alt_m")
 _qbar_pa = njit(cache=True)(dynamic_pressure_pa)
 #: Layout of the NFC's option vector: q_bar exponent, q_bar at the design point,
 #: output-filter coefficient, saturation mode (0 ignore, 1 freeze, 2 clip, 3 limit), growth
-#: gain, schedule variable (0 q_bar, 1 V_t), lower and upper stops [deg], channel gains.
-_QEXP, _QDES, _FILT, _SAT, _GROWTH, _VAR, _LO, _HI, _GAIN = 0, 1, 2, 3, 4, 5, 6, 9, 12
-SATURATION_MODES = ("ignore", "freeze", "clip", "limit")
+#: gain, schedule variable (0 q_bar, 1 V_t), lower and upper stops [deg], channel gains,
+#: largest change of each command in one frame [deg] (rate limit x dt).
+_QEXP, _QDES, _FILT, _SAT, _GROWTH, _VAR, _LO, _HI, _GAIN, _STEP = 0, 1, 2, 3, 4, 5, 6, 9, 12, 15
+_N_OPT = 18
+SATURATION_MODES = ("ignore", "freeze", "clip", "limit", "rate")
 #: Network input scale [deg, deg, deg/s, deg/s, deg/s, deg/s^2] for
 #: [alpha_d, beta_d, mu_dot_d, alpha_d', beta_d', mu_dot_d'] (nfc.control.settings).
 DEFAULT_INPUT_SCALE = DEFAULTS.input_scale
@@ -185,7 +193,7 @@ class NeuroFlightController(Controller):
         self._new_w = np.zeros(3)
         self._unn = np.zeros(3)
         dp = self.design.design_point
-        self._opt = np.zeros(15)
+        self._opt = np.zeros(_N_OPT)
         self._opt[[_QEXP, _FILT, _SAT, _GROWTH, _VAR]] = [
             self.qbar_exponent, 1.0 - math.exp(-self.output_filter_radps * reference.dt_s),
             SATURATION_MODES.index(self.saturation), self.growth_gain, self._var]
@@ -197,6 +205,8 @@ class NeuroFlightController(Controller):
             self._opt[_QDES] = dynamic_pressure_pa(dp["vt_mps"], dp["alt_m"])
         self._opt[_LO:_LO + 3], self._opt[_HI:_HI + 3] = self._limits[:, 0], self._limits[:, 1]
         self._opt[_GAIN:_GAIN + 3] = self.channel_gains
+        self._opt[_STEP:_STEP + 3] = reference.rate_limits_dps * reference.dt_s
+        self._u[:] = self.u0  # the command of the frame before the first: trim
 
     def _frame(self, k: int, y) -> None:
         n, r = self.network, self.reference
@@ -299,14 +309,19 @@ def _command(u0, fb, g, unn, s, opt, u):  # pragma: no cover - compiled
     mode, s_i is zeroed when the step would push surface i further beyond a stop,
     (``clip``) the network's share of a command beyond a stop is cut back, and
     (``limit``) the command itself is held within the stops (command limiting, as a
-    flight control system does ahead of its actuators)."""
+    flight control system does ahead of its actuators), and (``rate``) its change
+    from the previous command, still in ``u``, within the rate limit."""
     a, mode = opt[_FILT], opt[_SAT]
     for i in range(3):
+        if mode > 3.0:
+            lo = max(opt[_LO + i], u[i] - opt[_STEP + i])
+            hi = min(opt[_HI + i], u[i] + opt[_STEP + i])
+        else:
+            lo, hi = opt[_LO + i], opt[_HI + i]
         v = g[i]
         if a > 0.0:
             v = unn[i] + a * (g[i] - unn[i])
         ui = u0[i] + v + fb[i]
-        lo, hi = opt[_LO + i], opt[_HI + i]
         if mode > 0.0 and ((ui >= hi and s[i] < 0.0) or (ui <= lo and s[i] > 0.0)):
             s[i] = 0.0
         if mode > 1.0:

@@ -67,18 +67,22 @@ class Reference:
     tracked0: np.ndarray  # (3,) the trimmed [alpha_deg, beta_deg, mu_dot_dps = 0] at t = 0
     dt_s: float  # frame time step [s]
     limits_deg: np.ndarray  # (3, 2) each surface's (lower, upper) stop [deg], SURFACES order
+    rate_limits_dps: np.ndarray  # (3,) each surface's rate limit [deg/s] (inf: none)
 
 
 def build_reference(tracked: np.ndarray, rates: np.ndarray, tracked0: np.ndarray,
-                    dt_s: float, limits_deg=None) -> Reference:
+                    dt_s: float, limits_deg=None, rate_limits_dps=None) -> Reference:
     """The :class:`Reference` of (n, 3) commands ``tracked``, their ``rates``, the
-    trimmed ``tracked0`` and the surfaces' stops ``limits_deg`` (default
-    unbounded), as contiguous copies."""
+    trimmed ``tracked0``, the surfaces' stops ``limits_deg`` and rate limits
+    ``rate_limits_dps`` (default unbounded; a None entry: no rate limit), as
+    contiguous copies."""
     limits = [(-np.inf, np.inf)] * 3 if limits_deg is None else limits_deg
+    rates_lim = [None] * 3 if rate_limits_dps is None else rate_limits_dps
     return Reference(np.ascontiguousarray(tracked, dtype=float),
                      np.ascontiguousarray(rates, dtype=float),
                      np.array(tracked0, dtype=float), float(dt_s),
-                     np.array(limits, dtype=float).reshape(3, 2))
+                     np.array(limits, dtype=float).reshape(3, 2),
+                     np.array([np.inf if r is None else r for r in rates_lim], dtype=float))
 
 
 class ControllerProtocol(Protocol):

@@ -68,7 +68,8 @@ CONTROLLER_OPTIONS = frozenset({"growth_gain", "qbar_exponent", "output_filter_r
 
 # Layout of the float hyper-parameter vector handed to the kernel.
 (_ETA, _ETA_C, _ETA_S, _E0, _BOUND, _E1, _E2, _E3, _KAPPA, _W0, _WMIN, _NORM, _LEAK, _EMOD,
- _CBOX, _WMAX, _E0P, _E2_DECAY, _E2_MIN, _PRUNE, _ANCHOR) = range(21)
+ _CBOX, _WMAX, _E0P, _E2_DECAY, _E2_MIN, _PRUNE, _ANCHOR, _LEAK_ON) = range(22)
+_N_HP = 22
 # Layout of the integer state vector.
 _N, _GROW, _TUNE_ALL, _WIN_POS, _WIN_LEN, _MAX, _FRAME, _FREEZE, _PRUNE_M = range(9)
 
@@ -236,8 +237,9 @@ def _regressor_norm2(zeta, c, sig, w, work, hp, st):  # pragma: no cover
 
 @njit(cache=True, fastmath=False)
 def _tune(zeta, s_dir, c, sig, w, work, hp, st):  # pragma: no cover
-    """chi(n+1) = chi(n) - eta/m^2 alpha(n) s - eta (sigma + nu ||s||) [W, 0, 0] (Eq. 32),
-    m^2 = 1 + gamma ||alpha||^2, with the centres and widths projected on their sets."""
+    """chi(n+1) = chi(n) - eta/m^2 alpha(n) s - eta f (sigma + nu ||s||) [W, 0, 0] (Eq. 32),
+    m^2 = 1 + gamma ||alpha||^2, with the centres and widths projected on their sets;
+    f = 1, or with a leakage onset the switching factor of :func:`_leak_switch`."""
     n = st[_N]
     d = zeta.shape[0]
     p = w.shape[1]
@@ -251,6 +253,9 @@ def _tune(zeta, s_dir, c, sig, w, work, hp, st):  # pragma: no cover
         for j in range(p):
             snorm2 += s_dir[j] * s_dir[j]
         leak += hp[_EMOD] * math.sqrt(snorm2)
+    if leak > 0.0 and hp[_LEAK_ON] > 0.0:
+        leak *= _leak_switch(math.sqrt(_weight_norm2(w, n)), math.sqrt(n) * hp[_BOUND],
+                             hp[_LEAK_ON])
     box, wmax = hp[_CBOX], hp[_WMAX]
     for k in range(n):
         phi, phi0 = work[k, 1], work[k, 2]  # phi0 = phi_k(0) anchored, else 0
@@ -273,6 +278,16 @@ def _tune(zeta, s_dir, c, sig, w, work, hp, st):  # pragma: no cover
             w[k, j] -= eta * (phi - phi0) * s_dir[j] / m2
             if leak > 0.0:
                 w[k, j] -= eta * leak * wkj
+
+
+@njit(cache=True, fastmath=False)
+def _leak_switch(wnorm, bound, onset):  # pragma: no cover
+    """Switching sigma-modification (Ioannou & Sun 1996, section 8.5.3, made continuous):
+    f = 0 while ||W|| <= M_0 = onset sqrt(h) N, rising linearly to 1 at the bound sqrt(h) N.
+    Below M_0 the law is the pure gradient and keeps its tracking; the leakage acts only
+    where the weights drift towards the bound."""
+    m0 = onset * bound
+    return min(max((wnorm - m0) / (bound - m0), 0.0), 1.0)
 
 
 @njit(cache=True, fastmath=False)
@@ -357,7 +372,7 @@ class RBFNetwork:
         self._work = np.zeros((capacity, 4))
         self._out = np.zeros(self.n_outputs_)
         self._idle = np.zeros(capacity, dtype=np.int64)
-        self._hp = np.zeros(21)
+        self._hp = np.zeros(_N_HP)
         self._hp[[_ETA, _ETA_C, _ETA_S, _E0, _BOUND, _E2_DECAY]] = [
             self.learning_rate, self.learning_rate * getattr(self, "center_gain", 0.0),
             self.learning_rate * getattr(self, "width_gain", 0.0), self.dead_zone,
@@ -424,6 +439,10 @@ class GrowingRBFN(RBFNetwork):
         sigma and nu of the leakage -eta (sigma + nu ||s||) W added to the weight
         step: sigma-modification (Ioannou & Kokotovic 1983) and e-modification
         (Narendra & Annaswamy 1987), ||s|| = ||B^T P e|| the signal driving the law.
+    leakage_onset
+        M_0 / (sqrt(h) N) in [0, 1) of the switching sigma-modification (Ioannou &
+        Sun 1996, section 8.5.3): the leakage is off while ||W|| <= M_0 and rises
+        linearly to its full value at the weight bound; 0: always on.
     center_bound, max_width
         Projection of every centre coordinate onto [-b, b] (the compact set of the
         scaled inputs, section 2.3) and of the widths onto [min_width, max_width]
@@ -462,7 +481,8 @@ class GrowingRBFN(RBFNetwork):
                  dead_zone_p: float = _G.dead_zone_p, distance_decay: float = _G.distance_decay,
                  distance_min: float = _G.distance_min,
                  prune_threshold: float = _G.prune_threshold,
-                 prune_window: int = _G.prune_window, trim_anchor: bool = _G.trim_anchor):
+                 prune_window: int = _G.prune_window, trim_anchor: bool = _G.trim_anchor,
+                 leakage_onset: float = _G.leakage_onset):
         super().__init__(learning_rate=learning_rate, dead_zone=dead_zone,
                          weight_bound=weight_bound)
         self.center_gain = center_gain
@@ -487,6 +507,7 @@ class GrowingRBFN(RBFNetwork):
         self.prune_threshold = prune_threshold
         self.prune_window = prune_window
         self.trim_anchor = trim_anchor
+        self.leakage_onset = leakage_onset
 
     def start(self, n_inputs: int, n_outputs: int) -> "GrowingRBFN":
         """Validate the hyper-parameters and begin with no units."""
@@ -503,6 +524,7 @@ class GrowingRBFN(RBFNetwork):
         self._st[_FREEZE] = int(self.weight_bound_mode == "freeze")
         self._st[_PRUNE_M] = int(self.prune_window)
         self._hp[_ANCHOR] = float(self.trim_anchor)
+        self._hp[_LEAK_ON] = self.leakage_onset
         return self
 
 

@@ -95,7 +95,9 @@ class GrbfSettings(_Settings):
     every step) or ``freeze`` (Eq. 34 as written: no tuning step while
     ||W|| > sqrt(h) N); ``normalization`` gamma of the normalised step
     eta / (1 + gamma ||alpha||^2); ``leakage`` sigma and ``e_modification`` nu
-    of -eta (sigma + nu ||B^T P e||) W on the weights; ``center_bound``
+    of -eta (sigma + nu ||B^T P e||) W on the weights, ``leakage_onset`` M_0 of the
+    switching sigma-modification (that leakage off while ||W|| <= M_0 sqrt(h) N,
+    full at the bound; 0: always on); ``center_bound``
     (the box |mu_i| <= b of the scaled inputs) and ``max_width`` projections
     (0: none); ``dead_zone_p`` e_0 on ||e||_P = sqrt(e^T P e); MRAN's decaying
     distance threshold E_2(n) = max(E_2 ``distance_decay``^n, ``distance_min``)
@@ -109,7 +111,8 @@ class GrbfSettings(_Settings):
     none); ``saturation`` ``freeze`` stops learning in the direction of a
     surface command beyond its stop, ``clip`` also removes the network's
     share of a command beyond a stop, ``limit`` also holds the whole command
-    within the stops (command limiting); ``elevator_gain``, ``aileron_gain`` and
+    within the stops (command limiting), ``rate`` also holds its change per frame
+    within the surface's rate limit (a command rate limiter); ``elevator_gain``, ``aileron_gain`` and
     ``rudder_gain`` a diagonal adaptation gain on the learning direction (1: the
     paper's scalar eta).  The equations and references are in
     :mod:`nfc.control.rbf` and :mod:`nfc.control.controller`.
@@ -133,6 +136,7 @@ class GrbfSettings(_Settings):
     normalization: NonNegative = 2.4
     leakage: NonNegative = 0.037
     e_modification: NonNegative = 0.043
+    leakage_onset: number(ge=0, lt=1) = 0.0
     center_bound: NonNegative = 0.0
     max_width: NonNegative = 0.0
     dead_zone_p: NonNegative = 1.4
@@ -143,7 +147,7 @@ class GrbfSettings(_Settings):
     trim_anchor: bool = True
     qbar_exponent: number(ge=-2, le=2) = 0.98
     output_filter_radps: NonNegative = 0.0
-    saturation: Literal["ignore", "freeze", "clip", "limit"] = "limit"
+    saturation: Literal["ignore", "freeze", "clip", "limit", "rate"] = "limit"
     elevator_gain: Positive = 2.6
     aileron_gain: Positive = 0.61
     rudder_gain: Positive = 0.78
@@ -172,7 +176,8 @@ class GrbfSettings(_Settings):
 #: roll before the envelope suite existed (eta 0.015, centre and width gains 0.01,
 #: growth gain 0.4, E_1 2.0, E_2 0.3, N 10).
 PAPER_RULE: dict[str, Any] = {
-    "normalization": 0.0, "leakage": 0.0, "e_modification": 0.0, "center_bound": 0.0,
+    "normalization": 0.0, "leakage": 0.0, "e_modification": 0.0, "leakage_onset": 0.0,
+    "center_bound": 0.0,
     "max_width": 0.0, "dead_zone_p": 0.0, "distance_decay": 1.0, "distance_min": 0.0,
     "prune_threshold": 0.0, "qbar_exponent": 0.0, "output_filter_radps": 0.0,
     "saturation": "ignore", "weight_bound_mode": "freeze", "learning_rate": 0.015,
