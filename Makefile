@@ -4,7 +4,7 @@ VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 
-.PHONY: run test lint wheel-check venv clean xml
+.PHONY: run test lint wheel-check venv clean clean-cache xml
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -33,3 +33,7 @@ xml: $(STAMP)
 
 clean:
 	rm -rf $(VENV) results out
+
+# numba's cached kernels (README, "Reproducibility"): drop them after editing a kernel.
+clean-cache:
+	find nfc -name '*.nbi' -delete -o -name '*.nbc' -delete

@@ -5,7 +5,8 @@ from __future__ import annotations
 
 from nfc.control.rbf import GrowingRBFN as _GrowingRBFN
 
-PLAIN = {"normalization": 0.0, "leakage": 0.0, "e_modification": 0.0, "dead_zone_p": 0.0,
+PLAIN = {"normalization": 0.0, "leakage": 0.0, "e_modification": 0.0, "leakage_onset": 0.0,
+         "dead_zone_p": 0.0,
          "trim_anchor": False}
 
 

@@ -118,39 +118,39 @@ class GrbfSettings(_Settings):
     :mod:`nfc.control.rbf` and :mod:`nfc.control.controller`.
     """
 
-    learning_rate: Positive = 0.043
-    center_gain: NonNegative = 0.024
-    width_gain: NonNegative = 0.0012
+    learning_rate: Positive = 0.092
+    center_gain: NonNegative = 0.027
+    width_gain: NonNegative = 0.0013
     dead_zone: NonNegative = 0.2
-    weight_bound: Positive = 18.0
-    error_threshold: NonNegative = 1.2
-    distance_threshold: NonNegative = 0.21
+    weight_bound: Positive = 3.1
+    error_threshold: NonNegative = 0.56
+    distance_threshold: NonNegative = 0.28
     rms_threshold: NonNegative = 1.0
     window: integer(ge=1, le=MAX_WINDOW) = 50
     overlap: Positive = 0.8
     initial_width: Width = 0.5
     min_width: Width = 0.05
     max_neurons: integer(ge=1, le=MAX_NEURONS) = 50
-    growth_gain: Finite = 0.80
+    growth_gain: Finite = 0.99
     weight_bound_mode: Literal["project", "freeze"] = "project"
-    normalization: NonNegative = 2.4
-    leakage: NonNegative = 0.037
-    e_modification: NonNegative = 0.043
-    leakage_onset: number(ge=0, lt=1) = 0.0
+    normalization: NonNegative = 3.0
+    leakage: NonNegative = 0.062
+    e_modification: NonNegative = 0.031
+    leakage_onset: number(ge=0, lt=1) = 0.011
     center_bound: NonNegative = 0.0
     max_width: NonNegative = 0.0
-    dead_zone_p: NonNegative = 1.4
+    dead_zone_p: NonNegative = 1.3
     distance_decay: number(gt=0, le=1) = 1.0
     distance_min: NonNegative = 0.0
     prune_threshold: number(ge=0, lt=1) = 0.0
     prune_window: integer(ge=1, le=MAX_WINDOW) = 50
     trim_anchor: bool = True
-    qbar_exponent: number(ge=-2, le=2) = 0.98
+    qbar_exponent: number(ge=-2, le=2) = 0.66
     output_filter_radps: NonNegative = 0.0
     saturation: Literal["ignore", "freeze", "clip", "limit", "rate"] = "limit"
-    elevator_gain: Positive = 2.6
-    aileron_gain: Positive = 0.61
-    rudder_gain: Positive = 0.78
+    elevator_gain: Positive = 2.2
+    aileron_gain: Positive = 0.36
+    rudder_gain: Positive = 0.50
 
     @model_validator(mode="after")
     def _width_floor(self) -> GrbfSettings:

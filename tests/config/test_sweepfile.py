@@ -337,6 +337,22 @@ def test_issue10_a_split_sweep_needs_a_half_and_an_unsplit_one_has_none(tmp_path
         load_sweep(SUITES / "envelope.yaml", half="test")
 
 
+def test_issue10_fresh_rolls_are_new_draws_over_the_envelope_ranges():
+    """envelope_fresh.yaml: the envelope suite's ranges and base, another seed, no split."""
+    from ruamel.yaml import YAML
+
+    read = YAML(typ="safe").load
+    env = read((SUITES / "envelope.yaml").read_text())
+    fresh = read((SUITES / "envelope_fresh.yaml").read_text())
+    assert fresh["parameters"] == env["parameters"] and fresh["base"] == env["base"]
+    assert fresh["controllers"] == env["controllers"] and "split" not in fresh
+    assert fresh["sampling"]["random"]["seed"] != env["sampling"]["random"]["seed"]
+    drawn = load_sweep(SUITES / "envelope.yaml", half="all").samples
+    new = load_sweep(SUITES / "envelope_fresh.yaml").samples
+    assert len(new) == 80
+    assert not {tuple(s.values.values()) for s in new} & {tuple(s.values.values()) for s in drawn}
+
+
 def test_issue10_maneuver_and_text_parameters_reach_the_scenario():
     sweep = load_sweep(SUITES / "envelope.yaml", half="all")
     for sample in sweep.samples[:20]:

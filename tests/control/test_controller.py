@@ -424,10 +424,14 @@ def test_issue10_output_filter_is_a_first_order_lag():
                         rtol=1e-12)
 
 
-@pytest.mark.parametrize("mode", ["freeze", "clip", "limit"])
-def test_issue10_no_learning_towards_a_stop_and_clipped_network_share(mode):
-    """A command beyond a stop: s_i = 0 if the step would push it further; with
-    ``clip`` the network's share is cut back to the stop (never reversed)."""
+@pytest.mark.parametrize("mode,limits,rate_limits", [
+    ("freeze", [(-1.0, 1.0)] * 3, None), ("clip", [(-1.0, 1.0)] * 3, None),
+    ("limit", [(-1.0, 1.0)] * 3, None),
+    ("rate", [(-30.0, 30.0)] * 3, [1.0 / DT] * 3)])  # the rate limit allows 1 deg from trim
+def test_issue10_no_learning_towards_a_stop_and_clipped_network_share(mode, limits, rate_limits):
+    """A command beyond a stop (``rate``: beyond what the rate limit allows in one frame
+    from the trim): s_i = 0 if the step would push it further; with ``clip`` the
+    network's share is cut back to the stop (never reversed)."""
     design = dataclasses.replace(synthetic_design(24), K=np.zeros((3, 5)))  # u = u_0 + u_nn
     rows, tracked, rates, tracked0 = synthetic_run(1, 25)
     S = design.B.T @ design.P
@@ -435,8 +439,8 @@ def test_issue10_no_learning_towards_a_stop_and_clipped_network_share(mode):
     s = S @ E[0]
     net = frozen_fixed_net()
     ctrl = NeuroFlightController(design, net, "rbf", SCALE, saturation=mode)
-    limits = [(-1.0, 1.0)] * 3
-    ctrl.start(build_reference(tracked, rates, tracked0, DT, limits), np.zeros(4), COLUMNS)
+    ctrl.start(build_reference(tracked, rates, tracked0, DT, limits, rate_limits), np.zeros(4),
+               COLUMNS)
     # the network commands 5 deg on every surface, 4 beyond the upper stop: learning
     # towards it (s_i < 0 raises u_nn) is off, away from it (s_i > 0) on
     net._w[0] = 5.0
@@ -463,6 +467,35 @@ def test_issue10_limit_holds_the_whole_command_within_the_stops():
         u[mode] = ctrl.command(0, rows[0]).copy()
     assert_allclose(u["limit"], np.clip(u["clip"], -2.0, 2.0), rtol=1e-12)
     assert np.all(np.abs(u["clip"]) > 2.0)
+
+
+def test_issue10_rate_holds_each_command_change_within_the_rate_limit():
+    """``rate``: u(n) = clip(the ``limit`` command, u(n-1) -/+ r dt), u(-1) = u_0 the trim;
+    the network frozen, so both modes see the same u_nn and K_p e."""
+    design = dataclasses.replace(synthetic_design(26), K=np.full((3, 5), 5.0))
+    n = 40
+    rows, tracked, rates, tracked0 = synthetic_run(n, 27)
+    u0 = np.array([1.0, -0.5, 0.2, 0.7])
+    limits, rate_dps = [(-25.0, 25.0), (-21.5, 21.5), (-30.0, 30.0)], np.array([60.0, 80.0, 120.0])
+    cmd = {}
+    for mode in ("limit", "rate"):
+        ctrl = NeuroFlightController(design, frozen_fixed_net(dead_zone=1e9), "rbf", SCALE,
+                                     saturation=mode)
+        ctrl.start(build_reference(tracked, rates, tracked0, DT, limits, rate_dps), u0,
+                   COLUMNS)
+        cmd[mode] = np.array([ctrl.command(k, rows[k]).copy() for k in range(n)])
+    prev = np.vstack([u0[:3], cmd["rate"][:-1]])
+    assert_allclose(cmd["rate"], np.clip(cmd["limit"], prev - rate_dps * DT,
+                                         prev + rate_dps * DT), rtol=1e-12)
+    moved = np.abs(np.diff(np.vstack([u0[:3], cmd["limit"]]), axis=0)) > rate_dps * DT
+    assert moved.sum() > 10 and not moved.all()  # the limiter acted, and not on every frame
+
+
+def test_build_reference_rate_limits_default_to_none():
+    rows, tracked, rates, tracked0 = synthetic_run(3)
+    assert np.all(np.isinf(build_reference(tracked, rates, tracked0, DT).rate_limits_dps))
+    ref = build_reference(tracked, rates, tracked0, DT, None, [60.0, None, 120.0])
+    assert_allclose(ref.rate_limits_dps, [60.0, np.inf, 120.0])
 
 
 def test_issue10_p_sched_gain_is_the_lqr_gain_at_a_design_point_and_linear_between():
@@ -526,6 +559,8 @@ def test_issue10_grbf_paper_freezes_at_the_bound_and_grbf_sched_schedules(defaul
     ({"grbf": {"min_width": 0.6}},
      "controller setting grbf: min_width (0.6) must not exceed initial_width (0.5)"),
     ({"grbf": {"saturation": "sometimes"}}, "controller setting grbf.saturation: Input should be"),
+    ({"grbf": {"leakage_onset": 1.0}},
+     "controller setting grbf.leakage_onset: Input should be less than 1"),
 ])
 def test_issue10_invalid_options_are_one_line_errors(overrides, message):
     with pytest.raises(HyperParameterError) as info:

@@ -20,7 +20,8 @@ import pytest
 from numpy.testing import assert_allclose
 
 from nfc.errors import HyperParameterError
-from nfc.control.rbf import FixedRBFN, network_output, pack_parameters, parameter_gradient
+from nfc.control.rbf import (FixedRBFN, _leak_switch, network_output, pack_parameters,
+                             parameter_gradient)
 from plain_rule import GrowingRBFN
 
 # --------------------------------------------------------------------------
@@ -707,6 +708,42 @@ def test_issue10_leakage_sigma_and_e_modification(sigma, nu):
     _, c_plain, s_plain = unpack(plain, d, p)[0], *unpack(plain, d, p)[:2]
     assert_allclose(c1, c_plain, rtol=1e-12)
     assert_allclose(s1, s_plain, rtol=1e-12)
+
+
+@pytest.mark.parametrize("ratio,expected", [(0.1, 0.0), (0.4, 0.0), (0.7, 0.5), (1.0, 1.0),
+                                            (1.3, 1.0)])
+def test_issue10_switching_leakage_factor(ratio, expected):
+    """Switching sigma: f = 0 up to M_0 = onset sqrt(h) N, then linear to 1 at the bound."""
+    assert _leak_switch(ratio * 8.0, 8.0, 0.4) == pytest.approx(expected, abs=1e-15)
+
+
+@pytest.mark.parametrize("scale,expected_f", [(0.01, 0.0), (30.0, 1.0)])
+def test_issue10_leakage_onset_switches_sigma_and_e_modification(scale, expected_f):
+    """w(n+1) = w(n) - eta (phi s^T + f (sigma + nu ||s||) w(n)) with f of the switching
+    sigma-modification: no leakage while ||W|| is small against the bound, full leakage at
+    it (the weight bound is large enough here not to project)."""
+    rng = np.random.default_rng(34)
+    h, d, p, eta, sigma, nu, bound = 3, 2, 3, 0.05, 0.3, 0.2, 10.0
+    net = tuning_net(d, p, h, rng, learning_rate=eta, leakage=sigma, e_modification=nu,
+                     leakage_onset=0.5, weight_bound=bound)
+    net._w[:h] *= scale / np.linalg.norm(net._w[:h])
+    c, s, w = snapshot(net)
+    assert (np.linalg.norm(w) >= math.sqrt(h) * bound) == bool(expected_f)
+    zeta, s_dir = c[0] + 0.1, rng.normal(0.0, 1.0, p)
+    phi = np.exp(-np.sum((zeta - c) ** 2, axis=1) / s ** 2)
+    net.step(zeta, s_dir, 1.0)
+    leak = expected_f * (sigma + nu * np.linalg.norm(s_dir))
+    expected = w - eta * (np.outer(phi, s_dir) + leak * w)
+    if expected_f:  # then projected back onto ||W|| <= sqrt(h) N
+        expected *= min(1.0, math.sqrt(h) * bound / np.linalg.norm(expected))
+    assert_allclose(net.weights_, expected, rtol=1e-12)
+
+
+def test_issue10_leakage_onset_must_be_below_one():
+    with pytest.raises(HyperParameterError, match="leakage_onset"):
+        GrowingRBFN(leakage_onset=1.0).start(2, 1)
+    with pytest.raises(HyperParameterError, match="leakage_onset"):
+        GrowingRBFN(leakage_onset=-0.1).start(2, 1)
 
 
 def test_issue10_centres_projected_on_the_input_box_and_widths_on_their_interval():
