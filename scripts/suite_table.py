@@ -76,11 +76,13 @@ def targets(t: pd.DataFrame, candidate: str = "grbf") -> str:
          f"{beats(t, candidate, 'p'):.0%}"),
         ("beats p_sched in most cases", f"{beats(t, candidate, 'p_sched'):.0%}"),
         ("median max |beta| below 1 deg", f"{g['beta_max_abs_deg'].median():.2f} deg"),
-        ("faults: never unstable", f"{int(((g['unstable'] == True) & faults).sum())} "  # noqa: E712
-         f"of {int(faults.sum())} fault cases unstable"),
-        ("faults: where P keeps max |beta| < 3 deg, lower max |beta|",
-         f"{lower:.0%} of {int(p_small.sum())} cases"),
     ]
+    if faults.any():  # a table of suites without fault cases has no fault targets
+        rows += [
+            ("faults: never unstable", f"{int(((g['unstable'] == True) & faults).sum())} "  # noqa: E712
+             f"of {int(faults.sum())} fault cases unstable"),
+            ("faults: where P keeps max |beta| < 3 deg, lower max |beta|",
+             f"{lower:.0%} of {int(p_small.sum())} cases")]
     return "\n".join(["| target | measured |", "|---|---|"]
                      + [f"| {a} | {b} |" for a, b in rows])
 
