@@ -74,9 +74,9 @@ from .settings import DEFAULTS
 MEASURED = TRACKED + ("vt_mps", "alt_m")
 _qbar_pa = njit(cache=True)(dynamic_pressure_pa)
 #: Layout of the NFC's option vector: q_bar exponent, q_bar at the design point,
-#: output-filter coefficient, saturation mode (0 ignore, 1 freeze, 2 clip, 3 limit), growth
-#: gain, schedule variable (0 q_bar, 1 V_t), lower and upper stops [deg], channel gains,
-#: largest change of each command in one frame [deg] (rate limit x dt).
+#: output-filter coefficient, saturation mode (0 ignore, 1 freeze, 2 clip, 3 limit,
+#: 4 rate), growth gain, schedule variable (0 q_bar, 1 V_t), lower and upper stops [deg],
+#: channel gains, largest change of each command in one frame [deg] (rate limit x dt).
 _QEXP, _QDES, _FILT, _SAT, _GROWTH, _VAR, _LO, _HI, _GAIN, _STEP = 0, 1, 2, 3, 4, 5, 6, 9, 12, 15
 _N_OPT = 18
 SATURATION_MODES = ("ignore", "freeze", "clip", "limit", "rate")
