@@ -75,11 +75,14 @@ MEASURED = TRACKED + ("vt_mps", "alt_m")
 _qbar_pa = njit(cache=True)(dynamic_pressure_pa)
 #: Layout of the NFC's option vector: q_bar exponent, q_bar at the design point,
 #: output-filter coefficient, saturation mode (0 ignore, 1 freeze, 2 clip, 3 limit,
-#: 4 rate), growth gain, schedule variable (0 q_bar, 1 V_t), lower and upper stops [deg],
-#: channel gains, largest change of each command in one frame [deg] (rate limit x dt).
+#: 4 rate), growth gain, schedule variable (0 q_bar, 1 V_t, 2 alpha), lower and upper
+#: stops [deg], channel gains, largest change of each command in one frame [deg] (rate
+#: limit x dt).
 _QEXP, _QDES, _FILT, _SAT, _GROWTH, _VAR, _LO, _HI, _GAIN, _STEP = 0, 1, 2, 3, 4, 5, 6, 9, 12, 15
 _N_OPT = 18
 SATURATION_MODES = ("ignore", "freeze", "clip", "limit", "rate")
+#: What a gain schedule interpolates on, by its index in the kernels.
+SCHEDULE_VARIABLES = ("qbar_pa", "vt_mps", "alpha_deg")
 #: Network input scale [deg, deg, deg/s, deg/s, deg/s, deg/s^2] for
 #: [alpha_d, beta_d, mu_dot_d, alpha_d', beta_d', mu_dot_d'] (nfc.control.settings).
 DEFAULT_INPUT_SCALE = DEFAULTS.input_scale
@@ -124,7 +127,7 @@ class Controller:
         self._limits = np.array(reference.limits_deg, float)
         d, sch = self.design, self.schedule
         self._knots = sch.knots if sch else np.zeros(1)
-        self._var = int(sch is not None and sch.variable == "vt_mps")
+        self._var = SCHEDULE_VARIABLES.index(sch.variable) if sch else 0
         self._Ks = sch.K if sch else d.K[None]
         self._Ss = sch.S if sch else np.ascontiguousarray(d.B.T @ d.P)[None]
         self._Ps = sch.P if sch else d.P[None]
@@ -252,12 +255,17 @@ def _p_frame(y, idx, xd, xd_dot, prev, dt, K, u0, e, u, extra):  # pragma: no co
 @njit(cache=True)
 def _schedule(y, idx, var, knots, stack, out):  # pragma: no cover - compiled
     """out = the stack's matrices interpolated linearly at the measured q_bar
-    (``var`` 0) or V_t (1) between ``knots``, held at the end points; a
+    (``var`` 0), V_t (1) or alpha (2) between ``knots``, held at the end points; a
     one-knot stack is constant (nothing to do)."""
     m = knots.shape[0]
     if m < 2:
         return
-    x = y[idx[3]] if var == 1 else _qbar_pa(y[idx[3]], y[idx[4]])
+    if var == 2:
+        x = y[idx[0]]
+    elif var == 1:
+        x = y[idx[3]]
+    else:
+        x = _qbar_pa(y[idx[3]], y[idx[4]])
     i = 0
     while i < m - 2 and x > knots[i + 1]:
         i += 1

@@ -138,9 +138,10 @@ def design_proportional(lm: LinearModel, Q=_DEFAULT.Q, R=_DEFAULT.R,
 class GainSchedule:
     """LQR designs at several trims and the scheduling variable at each.
 
-    ``knots`` are q_bar [Pa] (``variable`` ``qbar_pa``) or V_t [m/s] (``vt_mps``) at the
-    design points, increasing; ``K``, ``S`` = B^T P and ``P`` their matrices stacked
-    along the first axis, for interpolation each frame (:mod:`nfc.control.controller`).
+    ``knots`` are q_bar [Pa] (``variable`` ``qbar_pa``), V_t [m/s] (``vt_mps``) or the
+    trim alpha [deg] (``alpha_deg``) at the design points, the designs sorted so that
+    they increase; ``K``, ``S`` = B^T P and ``P`` their matrices stacked along the first
+    axis, for interpolation each frame (:mod:`nfc.control.controller`).
     """
 
     designs: tuple[ProportionalDesign, ...]
@@ -155,9 +156,13 @@ class GainSchedule:
         from ..plant.atmosphere import dynamic_pressure_pa
 
         def knot(d: ProportionalDesign) -> float:
-            vt, alt = d.design_point["vt_mps"], d.design_point["alt_m"]
+            point = d.design_point
+            if variable == "alpha_deg":
+                return point["alpha_deg"]
+            vt, alt = point["vt_mps"], point["alt_m"]
             return vt if variable == "vt_mps" else dynamic_pressure_pa(vt, alt)
 
+        designs = sorted(designs, key=knot)
         knots = np.array([knot(d) for d in designs])
         if len(knots) < 2 or np.any(np.diff(knots) <= 0):
             raise DesignError(f"a gain schedule needs at least two design points with "

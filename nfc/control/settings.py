@@ -112,8 +112,8 @@ class GrbfSettings(_Settings):
     surface command beyond its stop, ``clip`` also removes the network's
     share of a command beyond a stop, ``limit`` also holds the whole command
     within the stops (command limiting), ``rate`` also holds its change per frame
-    within the surface's rate limit (a command rate limiter); ``elevator_gain``, ``aileron_gain`` and
-    ``rudder_gain`` a diagonal adaptation gain on the learning direction (1: the
+    within the surface's rate limit (a command rate limiter); ``elevator_gain``,
+    ``aileron_gain`` and ``rudder_gain`` a diagonal adaptation gain on the learning direction (1: the
     paper's scalar eta).  The equations and references are in
     :mod:`nfc.control.rbf` and :mod:`nfc.control.controller`.
     """
@@ -203,12 +203,14 @@ class ScheduleSettings(_Settings):
     (as :class:`DesignSettings`' point, with its weights) at trims at each of
     ``vt_mps`` (increasing) and ``alt_m``, interpolated linearly each frame on
     ``variable``: the measured dynamic pressure ``qbar_pa`` (to which the
-    control effectiveness is proportional) or the airspeed ``vt_mps``; held at
-    the end points outside the schedule."""
+    control effectiveness is proportional), the airspeed ``vt_mps`` or the angle
+    of attack ``alpha_deg`` (the designs ordered by their trim alpha, which falls
+    as the trim speed rises: a high-alpha maneuver flown on the gains of a
+    high-alpha trim); held at the end points outside the schedule."""
 
     vt_mps: tuple[Positive, ...] = (70.0, 100.0, 130.0, 160.0, 200.0)
     alt_m: NonNegative = 1000.0
-    variable: Literal["qbar_pa", "vt_mps"] = "qbar_pa"
+    variable: Literal["qbar_pa", "vt_mps", "alpha_deg"] = "qbar_pa"
 
     @model_validator(mode="after")
     def _increasing(self) -> ScheduleSettings:

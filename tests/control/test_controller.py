@@ -516,6 +516,30 @@ def test_issue10_p_sched_gain_is_the_lqr_gain_at_a_design_point_and_linear_betwe
             assert_allclose(ctrl.command(n, rows[n]), expected @ E[n], rtol=1e-9, atol=1e-12)
 
 
+def test_issue10_alpha_schedule_orders_the_designs_by_trim_alpha_and_interpolates_on_alpha():
+    """``variable: alpha_deg``: the knots are the designs' trim alpha (the slower trim's
+    the larger, so first in the schedule), K_p linear in the measured alpha between them
+    and held outside."""
+    sim = Simulation("f16_tp1538")
+    settings = settings_with({"schedule": {"vt_mps": [60.0, 100.0], "alt_m": 1000.0,
+                                           "variable": "alpha_deg"}})
+    ctrl = make_controller("p_sched", design_for(sim, settings.design), settings, sim=sim)
+    slow, fast = (design_for(sim, settings.design.model_copy(update={"vt_mps": v}))
+                  for v in (60.0, 100.0))
+    a_fast, a_slow = fast.design_point["alpha_deg"], slow.design_point["alpha_deg"]
+    assert a_fast < a_slow
+    assert_allclose(ctrl.schedule.knots, [a_fast, a_slow])
+    for alpha, expected in [(a_fast, fast.K), (a_slow, slow.K),
+                            (0.25 * a_fast + 0.75 * a_slow, 0.25 * fast.K + 0.75 * slow.K),
+                            (a_fast - 5.0, fast.K), (a_slow + 5.0, slow.K)]:
+        rows, tracked, rates, tracked0 = rows_at(2, 150.0, 1000.0, seed=28)
+        rows[:, IDX5[0]] = alpha  # the measured alpha, constant
+        ctrl.start(build_reference(tracked, rates, tracked0, DT), np.zeros(4), COLUMNS)
+        E = expected_errors(rows, tracked, rates)
+        for n in range(2):
+            assert_allclose(ctrl.command(n, rows[n]), expected @ E[n], rtol=1e-9, atol=1e-12)
+
+
 def test_issue10_a_schedule_is_designed_once_per_process_for_the_same_aircraft_and_settings(
         monkeypatch):
     """A sweep flies p_sched on every sample: the five trims of its schedule are made
