@@ -36,7 +36,7 @@ from .metrics import FINAL_WINDOW_S, SURFACES
 from .runner import RunResult, run_scenario, scenario_simulation
 from ..config.scenario import Scenario
 
-RUNS = ("p_linear", "p", "rbf", "grbf", "grbf_paper", "p_sched")
+RUNS = ("p_linear", "p", "rbf", "grbf", "grbf_paper", "p_sched", "p_inner")
 #: Runs whose controller has a network (the others have no neurons to count).
 NETWORK_RUNS = ("rbf", "grbf", "grbf_paper")
 #: The paper's figures (:func:`nfc.plots.plotting.render_paper_figures`).
@@ -45,18 +45,20 @@ FIG3_PNG = "fig3_rbfn_vs_grbfn.png"
 FIG4_PNG = "fig4_controls_grbfn.png"
 FIG5_PNG = "fig5_flight_path_grbfn.png"
 NEURONS_PNG = "neurons.png"
+#: Beyond the paper: the GRBFN beside the baselines and the rule as written.
+BASELINES_PNG = "baselines.png"
 SUMMARY_JSON = "summary.json"
 DESIGN_JSON = "design.json"
 REPORT_MD = "report.md"
 #: What :func:`write_reproduction` writes (anything else in its directory is refused).
 REPRODUCTION_LAYOUT = Layout(frozenset({SUMMARY_JSON, DESIGN_JSON, REPORT_MD, FIG2_PNG, FIG3_PNG,
-                                        FIG4_PNG, FIG5_PNG, NEURONS_PNG}),
+                                        FIG4_PNG, FIG5_PNG, NEURONS_PNG, BASELINES_PNG}),
                              {key: RUN_LAYOUT for key in RUNS})
 #: Simulated time of each warm-up flight [s].
 WARM_UP_S = 0.05
 RUN_TITLES = {"p_linear": "P, linear model", "p": "P, nonlinear", "rbf": "P + RBFN (15, weights)",
               "grbf": "P + GRBFN (fully tuned)", "grbf_paper": "P + GRBFN, Eq. 34 as written",
-              "p_sched": "P, K_p scheduled on q_bar"}
+              "p_sched": "P, K_p scheduled on q_bar", "p_inner": "P on the GRBFN's inner loop"}
 PAPER = {
     "p_linear": "performs quite well on the linear model (Fig. 2)",
     "p": "tracking deteriorates greatly on the nonlinear model; beta about 5 deg (Fig. 2)",
@@ -65,6 +67,8 @@ PAPER = {
             "(Fig. 3-4)",
     "grbf_paper": "the tuning rule of Eq. (34): no update while ||W|| > sqrt(h) N",
     "p_sched": "(not in the paper: K_p from LQR designs at several trims)",
+    "p_inner": "(not in the paper: the GRBFN's K_p alone, designed at inner.speed_ratio "
+               "times the design speed; what the GRBFN adds to it is the network's)",
 }
 
 
@@ -108,6 +112,7 @@ def _fly(scenario: Scenario, key: str, design: ProportionalDesign,
 def targets(summaries: dict[str, dict]) -> list[tuple[str, str, bool]]:
     """The paper's targets: (target, measured, met) for each."""
     g, r, p = summaries.get("grbf"), summaries.get("rbf"), summaries.get("p")
+    inner = summaries.get("p_inner")
     out = []
     if g:
         out.append(("GRBFN: beta within 1 deg throughout", f"max abs(beta) = {g['beta_max_abs_deg']:.2f} deg",
@@ -127,7 +132,8 @@ def targets(summaries: dict[str, dict]) -> list[tuple[str, str, bool]]:
                     g["unstable"] is False))
         out.append(("GRBFN about 12 neurons, fewer than the RBFN's 15",
                     f"{g['neurons_final']} neurons", g["neurons_final"] < 15))
-    for other, label in ((r, "weights-only RBFN"), (p, "P controller")):
+    for other, label in ((r, "weights-only RBFN"), (p, "P controller"),
+                         (inner, "P on the same inner loop")):
         if g and other:
             better = (g["alpha_rms_err_deg"] < other["alpha_rms_err_deg"]
                       and g["mu_dot_rms_err_dps"] < other["mu_dot_rms_err_dps"]
@@ -219,10 +225,24 @@ def report_markdown(summaries: dict[str, dict], design: dict, settings: dict, sc
               f"{', '.join(design['error_states'])}; Q = {design['Q']}, R = {design['R']}; "
               f"Lyapunov Q_P = {design['Q_lyapunov']}.", "",
               f"Closed-loop eigenvalues of J = A + B K_p: {eig}.", "",
+              _inner_text(summaries, settings), "",
               "## Settings", "", "```json", _json(settings), "```", ""]
     if figures:
         lines += ["## Figures", ""] + [f"![{f}]({f})" for f in figures] + [""]
     return "\n".join(lines)
+
+
+def _inner_text(summaries: dict[str, dict], settings: dict) -> str:
+    """Where the GRBFN's and p_inner's K_p was designed (``inner`` settings)."""
+    inner = settings.get("inner", {})
+    vt = next((summaries[k]["design_vt_mps"] for k in ("grbf", "p_inner")
+               if "design_vt_mps" in summaries.get(k, {})), None)
+    where = f"V_t = {vt:g} m/s" if vt is not None else "the inner loop's trim"
+    return (f"The GRBFN and p_inner fly K_p, B_0 and P designed at {where} "
+            f"(`inner.speed_ratio` = {inner.get('speed_ratio')} of the design speed, same "
+            f"altitude and weights), scaled by min(1, (q_bar_d / q_bar)^m), m = "
+            f"`inner.qbar_exponent` = {inner.get('qbar_exponent')}; P, the RBFN and the "
+            "paper's rule fly the design point's.")
 
 
 def _integration_text(integration: dict) -> str:

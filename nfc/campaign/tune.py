@@ -80,16 +80,16 @@ class Range:
 #: growth gains and the growth thresholds E_1 and E_2; ranges widened where the search
 #: before chose a value near an end.
 DEFAULT_SPACE: dict[str, Range] = {
-    "grbf.learning_rate": Range(0.005, 0.1, log=True),
-    "grbf.normalization": Range(0.0, 4.0),
+    "grbf.learning_rate": Range(0.005, 0.2, log=True),
+    "grbf.normalization": Range(0.0, 6.0),
     "grbf.saturation": Range(choices=("freeze", "clip", "limit", "rate")),
     "grbf.leakage": Range(0.0, 0.1),
     "grbf.leakage_onset": Range(0.0, 0.9),
-    "grbf.dead_zone_p": Range(0.0, 1.5),
-    "grbf.center_gain": Range(0.001, 0.03, log=True),
+    "grbf.dead_zone_p": Range(0.0, 2.5),
+    "grbf.center_gain": Range(0.001, 0.1, log=True),
     "grbf.width_gain": Range(0.001, 0.03, log=True),
-    "grbf.growth_gain": Range(0.1, 1.0),
-    "grbf.error_threshold": Range(0.5, 4.0),
+    "grbf.growth_gain": Range(0.1, 1.5),
+    "grbf.error_threshold": Range(0.2, 4.0),
     "grbf.distance_threshold": Range(0.1, 0.6),
     "grbf.weight_bound": Range(1.0, 40.0, log=True),
     "grbf.e_modification": Range(0.0, 0.1),
@@ -104,12 +104,12 @@ DEFAULT_SPACE: dict[str, Range] = {
 #: "The envelope suite and honest tuning"), so that the search starts from them and
 #: can only improve on them, whatever the defaults are now.
 START: dict[str, Any] = {
-    "grbf.learning_rate": 0.043, "grbf.normalization": 2.4, "grbf.saturation": "limit",
-    "grbf.leakage": 0.037, "grbf.leakage_onset": 0.0, "grbf.dead_zone_p": 1.4,
-    "grbf.center_gain": 0.024, "grbf.width_gain": 0.0012, "grbf.growth_gain": 0.80,
-    "grbf.error_threshold": 1.2, "grbf.distance_threshold": 0.21, "grbf.weight_bound": 18.0,
-    "grbf.e_modification": 0.043, "grbf.trim_anchor": True, "grbf.qbar_exponent": 0.98,
-    "grbf.elevator_gain": 2.6, "grbf.aileron_gain": 0.61, "grbf.rudder_gain": 0.78}
+    "grbf.learning_rate": 0.092, "grbf.normalization": 3.0, "grbf.saturation": "limit",
+    "grbf.leakage": 0.062, "grbf.leakage_onset": 0.011, "grbf.dead_zone_p": 1.3,
+    "grbf.center_gain": 0.027, "grbf.width_gain": 0.0013, "grbf.growth_gain": 0.99,
+    "grbf.error_threshold": 0.56, "grbf.distance_threshold": 0.28, "grbf.weight_bound": 3.1,
+    "grbf.e_modification": 0.031, "grbf.trim_anchor": True, "grbf.qbar_exponent": 0.66,
+    "grbf.elevator_gain": 2.2, "grbf.aileron_gain": 0.36, "grbf.rudder_gain": 0.50}
 
 
 def failed(row: Mapping, baseline: Mapping) -> bool:

@@ -28,6 +28,12 @@ interpolated linearly each frame on the measured dynamic pressure
 q_bar = rho(h) V_t^2 / 2 (or V_t) between LQR designs at several trims --
 K_p(t) and P(t) of Eq. (10)-(13) -- and held at the end points outside them.
 
+The inner loop of ``grbf`` and ``p_inner`` (:class:`~nfc.control.settings.InnerLoopSettings`)
+may be designed at a slower, higher-alpha trim than the design point, and its gain
+scaled on the dynamic pressure, K_p(t) = K_p min(1, (q_bar_d / q_bar)^m): the
+control effectiveness is proportional to q_bar, so the loop gain of the
+high-alpha design stays that of its trim where the aircraft flies faster.
+
 Options of the NFC (issue 10, :class:`~nfc.control.settings.GrbfSettings`; off by default):
 
 * ``qbar_exponent`` m: the learning direction s = k^m B_0^T P e with
@@ -109,10 +115,14 @@ class Controller:
     extra_columns = EXTRA_COLUMNS
 
     def __init__(self, design: ProportionalDesign, input_scale=DEFAULT_INPUT_SCALE,
-                 schedule: GainSchedule | None = None):
+                 schedule: GainSchedule | None = None, *, gain_qbar_exponent: float = 0.0):
         self.design = design
         self.input_scale = tuple(float(s) for s in input_scale)
         self.schedule = schedule
+        self.gain_qbar_exponent = float(gain_qbar_exponent)
+        if self.gain_qbar_exponent and schedule is not None:
+            raise HyperParameterError("a gain schedule interpolates K_p itself: "
+                                      "inner.qbar_exponent needs a controller without one")
 
     def start(self, reference: Reference, u0, columns) -> None:
         """Prepare a run; ``columns`` names the plant's output row (:data:`MEASURED`
@@ -132,6 +142,24 @@ class Controller:
         self._Ss = sch.S if sch else np.ascontiguousarray(d.B.T @ d.P)[None]
         self._Ps = sch.P if sch else d.P[None]
         self._K, self._S, self._P = self._Ks[0].copy(), self._Ss[0].copy(), self._Ps[0].copy()
+        self._gain_q = np.zeros(2)  # m and q_bar_d of K_p(t) = K_p min(1, (q_bar_d/q_bar)^m)
+        if self.gain_qbar_exponent:
+            self._gain_q[:] = self.gain_qbar_exponent, self._design_qbar_pa("inner.qbar_exponent")
+
+    def _design_qbar_pa(self, setting: str) -> float:
+        """q_bar [Pa] at the design point, for a setting scaled by q_bar / q_bar_d."""
+        dp = self.design.design_point
+        if not {"vt_mps", "alt_m"} <= set(dp):
+            raise HyperParameterError(f"{setting} needs the design point's vt_mps and alt_m "
+                                      f"(q_bar at the design), the design has none; "
+                                      f"set {setting} 0")
+        return dynamic_pressure_pa(dp["vt_mps"], dp["alt_m"])
+
+    def _gains(self, y) -> None:
+        """K_p(t) of this frame: scheduled, and scaled on q_bar (both optional)."""
+        _schedule(y, self._idx, self._var, self._knots, self._Ks, self._K)
+        if self._gain_q[0]:
+            _scale_gain(y, self._idx, self._gain_q, self._Ks[0], self._K)
 
     def command(self, k: int, y) -> np.ndarray:
         """Surface commands [deg] at frame ``k`` from the output row ``y``."""
@@ -149,7 +177,13 @@ class Controller:
         return self._extra
 
     def summary(self) -> dict:
-        return {"neurons_final": 0}
+        """``neurons_final``, and ``design_vt_mps``: where K_p was designed (the
+        design point's speed, or the inner loop's)."""
+        return {"neurons_final": 0, **self._design_speed()}
+
+    def _design_speed(self) -> dict:
+        vt = self.design.design_point.get("vt_mps")
+        return {} if vt is None else {"design_vt_mps": float(vt)}
 
 
 class ProportionalController(Controller):
@@ -157,13 +191,14 @@ class ProportionalController(Controller):
     K_p(t) from a gain schedule (``p_sched``)."""
 
     def __init__(self, design: ProportionalDesign, input_scale=DEFAULT_INPUT_SCALE,
-                 schedule: GainSchedule | None = None):
-        super().__init__(design, input_scale, schedule)
-        self.name = "p_sched" if schedule else "p"
+                 schedule: GainSchedule | None = None, *, name: str | None = None,
+                 gain_qbar_exponent: float = 0.0):
+        super().__init__(design, input_scale, schedule, gain_qbar_exponent=gain_qbar_exponent)
+        self.name = name or ("p_sched" if schedule else "p")
 
     def _frame(self, k: int, y) -> None:
         r = self.reference
-        _schedule(y, self._idx, self._var, self._knots, self._Ks, self._K)
+        self._gains(y)
         _p_frame(y, self._idx, r.tracked[k], r.rates[k], self._prev, r.dt_s, self._K,
                  self.u0, self._e, self._u, self._extra)
 
@@ -173,12 +208,12 @@ class NeuroFlightController(Controller):
 
     def __init__(self, design: ProportionalDesign, network: RBFNetwork, name: str,
                  input_scale=DEFAULT_INPUT_SCALE, growth_gain: float = _G.growth_gain, *,
-                 schedule: GainSchedule | None = None,
+                 schedule: GainSchedule | None = None, gain_qbar_exponent: float = 0.0,
                  qbar_exponent: float = _G.qbar_exponent,
                  output_filter_radps: float = _G.output_filter_radps,
                  saturation: str = _G.saturation,
                  channel_gains=(_G.elevator_gain, _G.aileron_gain, _G.rudder_gain)):
-        super().__init__(design, input_scale, schedule)
+        super().__init__(design, input_scale, schedule, gain_qbar_exponent=gain_qbar_exponent)
         self.network = network
         self.name = name
         self.growth_gain = float(growth_gain)
@@ -195,17 +230,12 @@ class NeuroFlightController(Controller):
         self._s = np.zeros(3)
         self._new_w = np.zeros(3)
         self._unn = np.zeros(3)
-        dp = self.design.design_point
         self._opt = np.zeros(_N_OPT)
         self._opt[[_QEXP, _FILT, _SAT, _GROWTH, _VAR]] = [
             self.qbar_exponent, 1.0 - math.exp(-self.output_filter_radps * reference.dt_s),
             SATURATION_MODES.index(self.saturation), self.growth_gain, self._var]
         if self.qbar_exponent:
-            if not {"vt_mps", "alt_m"} <= set(dp):
-                raise HyperParameterError("qbar_exponent needs the design point's vt_mps and "
-                                          "alt_m (q_bar at the design), the design has none; "
-                                          "set qbar_exponent 0")
-            self._opt[_QDES] = dynamic_pressure_pa(dp["vt_mps"], dp["alt_m"])
+            self._opt[_QDES] = self._design_qbar_pa("qbar_exponent")
         self._opt[_LO:_LO + 3], self._opt[_HI:_HI + 3] = self._limits[:, 0], self._limits[:, 1]
         self._opt[_GAIN:_GAIN + 3] = self.channel_gains
         self._opt[_STEP:_STEP + 3] = reference.rate_limits_dps * reference.dt_s
@@ -213,7 +243,7 @@ class NeuroFlightController(Controller):
 
     def _frame(self, k: int, y) -> None:
         n, r = self.network, self.reference
-        _schedule(y, self._idx, self._var, self._knots, self._Ks, self._K)
+        self._gains(y)
         _schedule(y, self._idx, self._var, self._knots, self._Ss, self._S)
         _schedule(y, self._idx, self._var, self._knots, self._Ps, self._P)
         _nfc_frame(y, self._idx, r.tracked[k], r.rates[k], self._prev, r.dt_s, self._zeta[k],
@@ -222,7 +252,7 @@ class NeuroFlightController(Controller):
                    n._work, n._window, n._idle, n._hp, n._st, n._out)
 
     def summary(self) -> dict:
-        return {"neurons_final": self.network.n_neurons_}
+        return {"neurons_final": self.network.n_neurons_, **self._design_speed()}
 
 
 @njit(cache=True)
@@ -273,6 +303,15 @@ def _schedule(y, idx, var, knots, stack, out):  # pragma: no cover - compiled
     for a in range(out.shape[0]):
         for b in range(out.shape[1]):
             out[a, b] = (1.0 - t) * stack[i, a, b] + t * stack[i + 1, a, b]
+
+
+@njit(cache=True)
+def _scale_gain(y, idx, gain_q, K0, K):  # pragma: no cover - compiled
+    """K = K0 min(1, (q_bar_d / q_bar)^m), gain_q = [m, q_bar_d] (``inner.qbar_exponent``)."""
+    f = min(1.0, (gain_q[1] / _qbar_pa(y[idx[3]], y[idx[4]])) ** gain_q[0])
+    for a in range(K.shape[0]):
+        for b in range(K.shape[1]):
+            K[a, b] = f * K0[a, b]
 
 
 @njit(cache=True)

@@ -37,31 +37,63 @@ def design_for(sim: Simulation, settings: DesignSettings) -> ProportionalDesign:
                                design_point=point.to_dict())
 
 
-#: Schedules designed in this process, by aircraft, integration and settings.
+#: Schedules and inner loops designed in this process, by aircraft, integration and
+#: settings.
 _SCHEDULES: dict[tuple, GainSchedule] = {}
+_INNER: dict[tuple, ProportionalDesign] = {}
 _MAX_SCHEDULES = 16
+
+
+def _fresh(sim: Simulation) -> Simulation:
+    """A new copy of ``sim``'s aircraft: a model with history (the c172x's elevator
+    hysteresis) would otherwise trim from where the previous trim left it."""
+    return Simulation(sim.profile, sim.dt_s, sim.substeps)
+
+
+def _memo(cache: dict, key: tuple, build):
+    if key not in cache:
+        if len(cache) >= _MAX_SCHEDULES:
+            cache.clear()
+        cache[key] = build()
+    return cache[key]
 
 
 def schedule_for(sim: Simulation, settings: ControllerSettings) -> GainSchedule:
     """K_p, P and B designed (:func:`design_for`, the design weights) at every point
-    of ``settings.schedule``, each on a fresh copy of ``sim``'s aircraft: a model
-    with history (the c172x's elevator hysteresis) would otherwise trim each point
-    from where the previous one left it.
+    of ``settings.schedule``, each on a fresh copy of ``sim``'s aircraft.
 
     Memoised per process: the schedule depends only on the aircraft profile, the
     integration and the settings (trims are deterministic), and a sweep flies
     ``p_sched`` on every sample -- five trims and linearisations a run otherwise."""
     sch = settings.schedule
-    key = (repr(sim.profile), sim.dt_s, sim.substeps, sch, settings.design)
-    if key not in _SCHEDULES:
-        designs = [design_for(Simulation(sim.profile, sim.dt_s, sim.substeps),
-                              settings.design.model_copy(update={"vt_mps": v,
-                                                                 "alt_m": sch.alt_m}))
-                   for v in sch.vt_mps]
-        if len(_SCHEDULES) >= _MAX_SCHEDULES:
-            _SCHEDULES.clear()
-        _SCHEDULES[key] = GainSchedule.from_designs(designs, sch.variable)
-    return _SCHEDULES[key]
+
+    def build() -> GainSchedule:
+        designs = [design_for(_fresh(sim), settings.design.model_copy(
+            update={"vt_mps": v, "alt_m": sch.alt_m})) for v in sch.vt_mps]
+        return GainSchedule.from_designs(designs, sch.variable)
+
+    return _memo(_SCHEDULES, (repr(sim.profile), sim.dt_s, sim.substeps, sch, settings.design),
+                 build)
+
+
+def inner_design_for(design: ProportionalDesign, settings: ControllerSettings,
+                     sim: Simulation | None) -> ProportionalDesign:
+    """The inner loop of ``grbf`` and ``p_inner`` (:class:`~nfc.control.settings.
+    InnerLoopSettings`): ``design`` itself at ``speed_ratio`` 1, else K_p, B_0 and P
+    designed at ``speed_ratio`` times the design speed on a fresh copy of ``sim``'s
+    aircraft (memoised per process, as :func:`schedule_for`)."""
+    ratio = settings.inner.speed_ratio
+    if ratio == 1.0:
+        return design
+    if sim is None:
+        raise ConfigError(f"inner.speed_ratio {ratio:g} designs the inner loop on the "
+                          "aircraft: make_controller needs sim")
+    point = settings.design.model_copy(update={"vt_mps": ratio * settings.design.vt_mps})
+    try:
+        return _memo(_INNER, (repr(sim.profile), sim.dt_s, sim.substeps, point),
+                     lambda: design_for(_fresh(sim), point))
+    except DesignError as exc:
+        raise DesignError(f"inner.speed_ratio {ratio:g} ({point.vt_mps:g} m/s): {exc}") from exc
 
 
 def make_controller(name: str, design: ProportionalDesign,
@@ -71,7 +103,8 @@ def make_controller(name: str, design: ProportionalDesign,
     ``none`` gives None) or a user spec ``module:Class`` / ``file.py:Class``, constructed
     as ``Class(design, settings)`` (:func:`~nfc.control.plugins.build_controller`).
 
-    The scheduled ones (``p_sched``, ``grbf_sched``) design their schedule on ``sim``.
+    The scheduled ones (``p_sched``, ``grbf_sched``) design their schedule on ``sim``,
+    ``grbf`` and ``p_inner`` their inner loop (:func:`inner_design_for`).
     """
     if not is_builtin(check_controller_spec(name)):
         return build_controller(name, design, settings)
@@ -83,13 +116,19 @@ def make_controller(name: str, design: ProportionalDesign,
             raise ConfigError(f"controller '{name}' designs its gain schedule on the aircraft: "
                               "make_controller needs sim")
         schedule = schedule_for(sim, settings)
-    if name in ("p", "p_sched"):
-        return ProportionalController(design, settings.input_scale, schedule)
+    gain_qbar_exponent = 0.0
+    if name in ("grbf", "p_inner"):
+        design = inner_design_for(design, settings, sim)
+        gain_qbar_exponent = settings.inner.qbar_exponent
+    if name in ("p", "p_sched", "p_inner"):
+        return ProportionalController(design, settings.input_scale, schedule, name=name,
+                                      gain_qbar_exponent=gain_qbar_exponent)
     if name in ("grbf", "grbf_paper", "grbf_sched"):
         g = settings.grbf.paper() if name == "grbf_paper" else settings.grbf
         net = GrowingRBFN(**g.model_dump(exclude=CONTROLLER_OPTIONS))
         return NeuroFlightController(design, net, name, settings.input_scale, g.growth_gain,
-                                     schedule=schedule, qbar_exponent=g.qbar_exponent,
+                                     schedule=schedule, gain_qbar_exponent=gain_qbar_exponent,
+                                     qbar_exponent=g.qbar_exponent,
                                      output_filter_radps=g.output_filter_radps,
                                      saturation=g.saturation,
                                      channel_gains=(g.elevator_gain, g.aileron_gain,

@@ -27,7 +27,9 @@ from ..io.schema import Model, Number, integer, number
 #: with K_p(t) interpolated over a gain schedule (:class:`ScheduleSettings`);
 #: ``grbf_sched`` the GRBFN on top of it (K_p(t), P(t), B(t)); ``grbf_paper`` the GRBFN
 #: with the paper's rule as written (:meth:`GrbfSettings.paper`).
-CONTROLLERS = ("none", "p", "rbf", "grbf", "grbf_paper", "p_sched", "grbf_sched")
+#: ``p_inner`` is P on the inner loop of ``grbf`` (:class:`InnerLoopSettings`), the
+#: baseline a difference between ``grbf`` and it is the network's.
+CONTROLLERS = ("none", "p", "rbf", "grbf", "grbf_paper", "p_sched", "grbf_sched", "p_inner")
 
 #: Largest network and growth window a run may ask for (each unit and window
 #: slot is preallocated, so a typo such as 1e9 must not reach the allocator).
@@ -222,11 +224,35 @@ class ScheduleSettings(_Settings):
         return self
 
 
+class InnerLoopSettings(_Settings):
+    """The inner loop of the default NFC (``grbf``) and of ``p_inner``: K_p, B_0 and P
+    designed (with :class:`DesignSettings`' weights, at its altitude) at a trim
+    ``speed_ratio`` times the design point's speed -- a slower trim sits at a higher
+    alpha, where the LQR coordinates a roll about the velocity vector with the rudder
+    (README, "What sets max |beta|") -- and K_p(t) = K_p min(1, (q_bar_d / q_bar)^m)
+    with m = ``qbar_exponent``: the gains scaled down as the dynamic pressure, to
+    which the control effectiveness is proportional, rises above the inner loop's
+    design q_bar_d (scheduling on dynamic pressure; Rugh & Shamma 2000, Automatica
+    36(10)), so that the loop gain of a high-alpha design stays that of its trim.
+    ``speed_ratio`` 1 and ``qbar_exponent`` 0: the design point's constant K_p, the
+    paper's experiment (``p``, ``rbf`` and ``grbf_paper`` always fly that).
+
+    The default, 0.86 (60.2 m/s for the F-16's 70 m/s design, trim alpha 22 deg), and
+    the constant K_p were chosen on the tuning half of the envelope suite
+    (``scripts/baseline_study.sh``; README, "The NFC's inner loop"): of the speed
+    ratios 0.79-0.86 and q_bar exponents 0-1 flown there, the only one with no
+    failure of the GRBFN."""
+
+    speed_ratio: number(gt=0, le=2) = 0.86
+    qbar_exponent: number(ge=0, le=2) = 0.0
+
+
 class ControllerSettings(_Settings):
     """Every setting of the conventional controller and the two networks."""
 
     design: DesignSettings = DesignSettings()
     schedule: ScheduleSettings = ScheduleSettings()
+    inner: InnerLoopSettings = InnerLoopSettings()
     grbf: GrbfSettings = GrbfSettings()
     rbf: RbfSettings = RbfSettings()
     input_scale: tuple[Positive, ...] = _vector(6, (30.0, 10.0, 30.0, 15.0, 10.0, 30.0))
@@ -237,15 +263,18 @@ class ControllerSettings(_Settings):
 
 
 #: The parts of :class:`ControllerSettings` that are groups of fields.
-SETTINGS_PARTS = {"design": DesignSettings, "schedule": ScheduleSettings, "grbf": GrbfSettings,
-                  "rbf": RbfSettings}
+SETTINGS_PARTS = {"design": DesignSettings, "schedule": ScheduleSettings,
+                  "inner": InnerLoopSettings, "grbf": GrbfSettings, "rbf": RbfSettings}
 DEFAULTS = ControllerSettings()
 
 
 def validation_message(exc: ValidationError) -> tuple[str, str]:
     """(dotted location, message) of the first error of ``exc``, for one-line errors."""
     err = exc.errors()[0]
-    loc = ".".join(str(part) for part in err["loc"])
+    ctx = err.get("ctx") or {}
+    loc = ".".join(str(part) for part in tuple(err["loc"]) + tuple(ctx.get("at", ())))
+    if err["type"] == "nfc_unknown_key":
+        return loc, f"unknown key (expected one of: {', '.join(ctx['expected'])})"
     msg = err["msg"].removeprefix("Value error, ")
     if "input" in err and err["type"] != "missing" and not isinstance(err["input"], Mapping):
         msg += f", got {err['input']!r}"

@@ -35,7 +35,8 @@ from dataclasses import dataclass, field
 import numpy as np
 from matplotlib.figure import Figure
 
-from ..campaign.reproduce import FIG2_PNG, FIG3_PNG, FIG4_PNG, FIG5_PNG, NEURONS_PNG
+from ..campaign.reproduce import (BASELINES_PNG, FIG2_PNG, FIG3_PNG, FIG4_PNG, FIG5_PNG,
+                                  NEURONS_PNG)
 from ..io.output import write_bytes
 
 DPI = 150
@@ -193,7 +194,12 @@ def _draw_limits(ax, limits) -> None:
 RUN_STYLE = {"p_linear": ("#2e8b57", "--", "P, linear model"),
              "p": ("#c0392b", "-.", "P, nonlinear model"),
              "rbf": ("#c0392b", "-.", "RBFN (15 units, weights only)"),
-             "grbf": ("#1f5fa8", "-", "GRBFN (fully tuned)")}
+             "grbf": ("#1f5fa8", "-", "GRBFN (fully tuned)"),
+             "grbf_paper": ("#8e44ad", ":", "GRBFN, Eq. 34 as written"),
+             "p_sched": ("#d35400", "--", "P, K_p scheduled on q_bar"),
+             "p_inner": ("#7f8c8d", "-.", "P on the GRBFN's inner loop")}
+#: Runs of the figure beyond the paper (BASELINES_PNG), those present in the order given.
+BASELINE_RUNS = ("p", "p_sched", "p_inner", "grbf_paper", "grbf")
 TRACKED = (("alpha_deg", "alpha_cmd_deg", r"$\alpha$ [deg]"),
            ("mu_dot_dps", "mu_dot_cmd_dps", r"$\dot\mu$ [deg/s]"),
            ("beta_deg", "beta_cmd_deg", r"$\beta$ [deg]"))
@@ -298,4 +304,7 @@ def render_paper_figures(frames: Mapping, limits: Mapping) -> dict[str, bytes]:
             frames["grbf"], "Fig. 4: surface deflections (GRBFN)", limits)
         out[FIG5_PNG] = render_flight_path(
             frames["grbf"], "Fig. 5: flight path (GRBFN), time marks [s]")
+        runs = [run for run in BASELINE_RUNS if run in frames]
+        out[BASELINES_PNG] = render_tracking(
+            frames, runs, "Beyond the paper: GRBFN, baselines and Eq. 34 as written")
     return out

@@ -6,7 +6,7 @@ description: >-
   c172x coordinated +-30 deg banks from 45-60 m/s at 0.5-2 times the 10 deg/s
   roll rate.
 base: ../c172x_coordinated_roll.yaml
-controllers: [p, p_sched, grbf, grbf_paper]
+controllers: [p, p_sched, p_inner, grbf, grbf_paper]
 sampling: {random: {samples: 16, seed: 172}}
 split: {seed: 13}
 parameters:

@@ -6,7 +6,7 @@ description: >-
   Control mixing B0 (I + dB), dB[0][0] and dB[1][1] in {-0.3, 0, 0.3}, the
   paper's roll from 152.4 m/s, 1000 m.
 base: envelope_roll.yaml
-controllers: [p, p_sched, grbf, grbf_paper]
+controllers: [p, p_sched, p_inner, grbf, grbf_paper]
 faults:
   - {type: mixing, delta_b: [[0, 0, 0], [0, 0, 0], [0, 0, 0]]}
 split: {seed: 12}

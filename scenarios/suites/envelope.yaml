@@ -7,7 +7,7 @@ description: >-
   Start 100-200 m/s and 500-6000 m; alpha 10-30 deg; roll rate 20-60 deg/s;
   roll angle 90-360 deg; full or trim throttle; smooth or sharp commands.
 base: envelope_roll.yaml
-controllers: [p, p_sched, grbf, grbf_paper]
+controllers: [p, p_sched, p_inner, grbf, grbf_paper]
 sampling: {random: {samples: 160, seed: 2026}}
 split: {seed: 10}
 parameters:

@@ -6,7 +6,7 @@ description: >-
   Elevator, aileron or rudder effectiveness 100, 85, 70, 55, 40 or 30 % from 5 s,
   the paper's roll from 152.4 m/s, 1000 m.
 base: envelope_roll.yaml
-controllers: [p, p_sched, grbf, grbf_paper]
+controllers: [p, p_sched, p_inner, grbf, grbf_paper]
 faults:
   - {type: effectiveness, surface: elevator, scale: 1.0, time_s: 5}
 split: {seed: 11}

@@ -4,7 +4,7 @@ name: envelope-paper-roll
 description: >-
   The paper's high-alpha stability-axis roll from 140, 152.4 and 165 m/s, 1000 m.
 base: ../stability_axis_roll.yaml
-controllers: [p, p_sched, grbf, grbf_paper]
+controllers: [p, p_sched, p_inner, grbf, grbf_paper]
 split: {seed: 15}
 parameters:
   initial.vt_mps: {values: [140, 152.4, 165]}

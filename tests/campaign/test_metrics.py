@@ -329,7 +329,8 @@ def test_issue10_grbf_limit_cycle_flagged_unstable(design):
     flagged unstable, and P on the same maneuver must not."""
     scenario = load_scenario(ISSUE10)
     settings = scenario.controller  # learning rate 0.06 (the file says why)
-    grbf = run_scenario(scenario, make_controller("grbf", design, settings)).summary()
+    grbf = run_scenario(scenario, make_controller("grbf", design, settings,
+                                                  sim=scenario_simulation(scenario))).summary()
     p = run_scenario(scenario, make_controller("p", design)).summary()
     assert grbf["complete"] and not grbf["diverged"]
     assert grbf["unstable"] is True

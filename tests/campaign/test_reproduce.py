@@ -119,13 +119,21 @@ def test_written_outputs(reproduction, tmp_path):
         assert len(frame) == 1001 and frame["time_s"].iloc[0] == 0.0
         assert combined[key] == json.loads((tmp_path / key / "summary.json").read_text())
     for name in ("fig2_p_linear_vs_nonlinear.png", "fig3_rbfn_vs_grbfn.png",
-                 "fig4_controls_grbfn.png", "fig5_flight_path_grbfn.png", "neurons.png"):
+                 "fig4_controls_grbfn.png", "fig5_flight_path_grbfn.png", "neurons.png",
+                 "baselines.png"):
         assert (tmp_path / name).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     report = (tmp_path / "report.md").read_text()
     assert "P + GRBFN" in report and f"{summaries['grbf']['beta_max_abs_deg']:.2f}" in report
     assert (f"| peak rudder command [deg] | {summaries['p_linear']['rudder_cmd_max_abs_deg']:.2f}"
             in report)
     assert "| unstable (limit cycle or on a stop) | no |" in report
+    inner = reproduction.settings.inner
+    vt = inner.speed_ratio * reproduction.settings.design.vt_mps
+    assert summaries["grbf"]["design_vt_mps"] == summaries["p_inner"]["design_vt_mps"] == (
+        pytest.approx(vt))
+    assert summaries["p"]["design_vt_mps"] == reproduction.settings.design.vt_mps
+    assert f"designed at V_t = {vt:g} m/s" in report
+    assert "GRBFN errors below the P on the same inner loop's" in report
     design = json.loads((tmp_path / "design.json").read_text())
     assert np.max(np.real([complex(*z) for z in design["design"]["closed_loop_eigenvalues"]])) < 0
 
@@ -145,7 +153,7 @@ def test_issue8_report_shows_no_neuron_count_for_controllers_without_a_network(s
                if line.startswith("| neurons at the end"))
     cells = [cell.strip() for cell in row.strip("|").split("|")[1:]]
     assert cells == ["–", "–", "15", str(summaries["grbf"]["neurons_final"]),
-                     str(summaries["grbf_paper"]["neurons_final"]), "–"]
+                     str(summaries["grbf_paper"]["neurons_final"]), "–", "–"]
 
 
 def test_issue8_reproduce_refuses_a_directory_holding_other_outputs(tmp_path, capsys):

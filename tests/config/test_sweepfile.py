@@ -165,8 +165,8 @@ INVALID_CASES = {
     "zero_samples.yaml": "'sampling.random.samples' must be >= 1, got 0",
     "empty_parameters.yaml": "'parameters' must name at least one parameter",
     "unknown_path_root.yaml": "parameter 'wind.speed_mps': unknown parameter (paths start with: "
-    "initial, duration_s, substeps, maneuver, commands, faults, design, schedule, grbf, rbf, "
-    "input_scale)",
+    "initial, duration_s, substeps, maneuver, commands, faults, design, schedule, inner, grbf, "
+    "rbf, input_scale)",
     "unknown_initial_field.yaml": "parameter 'initial.gamma_deg': expected initial.<field>, "
     "field one of: vt_mps, alt_m, psi_deg",
     "bad_path_syntax.yaml": "parameter 'faults[01].scale': is not a path like initial.vt_mps "
@@ -337,20 +337,25 @@ def test_issue10_a_split_sweep_needs_a_half_and_an_unsplit_one_has_none(tmp_path
         load_sweep(SUITES / "envelope.yaml", half="test")
 
 
-def test_issue10_fresh_rolls_are_new_draws_over_the_envelope_ranges():
-    """envelope_fresh.yaml: the envelope suite's ranges and base, another seed, no split."""
+def test_issue10_fresh_and_unseen_rolls_are_new_draws_over_the_envelope_ranges():
+    """envelope_fresh.yaml and envelope_unseen.yaml: the envelope suite's ranges and
+    base, other seeds, no split, no sample of the suite or of each other."""
     from ruamel.yaml import YAML
 
     read = YAML(typ="safe").load
     env = read((SUITES / "envelope.yaml").read_text())
-    fresh = read((SUITES / "envelope_fresh.yaml").read_text())
-    assert fresh["parameters"] == env["parameters"] and fresh["base"] == env["base"]
-    assert fresh["controllers"] == env["controllers"] and "split" not in fresh
-    assert fresh["sampling"]["random"]["seed"] != env["sampling"]["random"]["seed"]
-    drawn = load_sweep(SUITES / "envelope.yaml", half="all").samples
-    new = load_sweep(SUITES / "envelope_fresh.yaml").samples
-    assert len(new) == 80
-    assert not {tuple(s.values.values()) for s in new} & {tuple(s.values.values()) for s in drawn}
+    seen = {tuple(s.values.values()) for s in load_sweep(SUITES / "envelope.yaml",
+                                                          half="all").samples}
+    seeds = {env["sampling"]["random"]["seed"]}
+    for name in ("envelope_fresh.yaml", "envelope_unseen.yaml"):
+        fresh = read((SUITES / name).read_text())
+        assert fresh["parameters"] == env["parameters"] and fresh["base"] == env["base"]
+        assert fresh["controllers"] == env["controllers"] and "split" not in fresh
+        assert fresh["sampling"]["random"]["seed"] not in seeds
+        seeds.add(fresh["sampling"]["random"]["seed"])
+        new = {tuple(s.values.values()) for s in load_sweep(SUITES / name).samples}
+        assert len(new) == 80 and not new & seen
+        seen |= new
 
 
 def test_issue10_maneuver_and_text_parameters_reach_the_scenario():

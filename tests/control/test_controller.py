@@ -324,7 +324,7 @@ LOW_THRESHOLDS = settings_with({"grbf": {"error_threshold": 0.2, "rms_threshold"
 def test_closed_loop_run(scenario, default_design, name, settings):
     runs, controllers = [], []
     for _ in range(2):
-        ctrl = make_controller(name, default_design, settings)
+        ctrl = make_controller(name, default_design, settings, sim=Simulation("f16_tp1538"))
         runs.append(run_scenario(scenario, ctrl))
         controllers.append(ctrl)
     r1, r2 = runs
@@ -344,7 +344,8 @@ def test_closed_loop_run(scenario, default_design, name, settings):
     nn = np.column_stack([r1.column(c) for c in ("elevator_nn_deg", "aileron_nn_deg",
                                                  "rudder_nn_deg")])
     u0 = r1.trim.controls.as_array()[:3]
-    assert_allclose(cmd[0] - nn[0], u0 + default_design.K @ _frame0_error(r1), atol=1e-9)
+    K = controllers[0].design.K  # grbf: its inner loop (InnerLoopSettings)
+    assert_allclose(cmd[0] - nn[0], u0 + K @ _frame0_error(r1), atol=1e-9)
     if name == "p":
         assert np.all(nn == 0)
     else:
@@ -585,6 +586,12 @@ def test_issue10_grbf_paper_freezes_at_the_bound_and_grbf_sched_schedules(defaul
     ({"grbf": {"saturation": "sometimes"}}, "controller setting grbf.saturation: Input should be"),
     ({"grbf": {"leakage_onset": 1.0}},
      "controller setting grbf.leakage_onset: Input should be less than 1"),
+    ({"inner": {"speed_ratio": 0}},
+     "controller setting inner.speed_ratio: Input should be greater than 0"),
+    ({"inner": {"qbar_exponent": -0.5}},
+     "controller setting inner.qbar_exponent: Input should be greater than or equal to 0"),
+    ({"inner": {"speed": 0.8}}, "controller setting inner.speed: unknown key (expected one "
+                                "of: qbar_exponent, speed_ratio)"),
 ])
 def test_issue10_invalid_options_are_one_line_errors(overrides, message):
     with pytest.raises(HyperParameterError) as info:
@@ -609,3 +616,70 @@ def test_issue10_a_qbar_scaled_direction_without_a_design_point_is_a_named_error
                                   qbar_exponent=0.5)
     with pytest.raises(HyperParameterError, match="qbar_exponent needs the design point"):
         ctrl.start(build_reference(tracked, rates, tracked0, DT), np.zeros(4), COLUMNS)
+
+
+@pytest.mark.parametrize("vt_mps,alt_m", [(50.0, 1000.0), (70.0, 1000.0), (140.0, 1000.0),
+                                          (200.0, 3000.0)])
+def test_issue10_inner_gain_is_scaled_down_by_the_qbar_ratio_above_its_design(vt_mps, alt_m):
+    """K_p(t) = K_p min(1, (q_bar_d / q_bar)^m), q_bar = rho V^2 / 2 (InnerLoopSettings)."""
+    from nfc.plant.atmosphere import dynamic_pressure_pa
+
+    design = dataclasses.replace(synthetic_design(29), design_point={"vt_mps": 70.0,
+                                                                      "alt_m": 1000.0})
+    m = 0.7
+    ctrl = ProportionalController(design, SCALE, name="p_inner", gain_qbar_exponent=m)
+    rows, tracked, rates, tracked0 = rows_at(3, vt_mps, alt_m, seed=30)
+    ctrl.start(build_reference(tracked, rates, tracked0, DT), np.zeros(4), COLUMNS)
+    ratio = dynamic_pressure_pa(70.0, 1000.0) / dynamic_pressure_pa(vt_mps, alt_m)
+    E = expected_errors(rows, tracked, rates)
+    for n in range(3):
+        assert_allclose(ctrl.command(n, rows[n]), min(1.0, ratio**m) * design.K @ E[n],
+                        rtol=1e-12, atol=1e-12)
+    assert ctrl.name == "p_inner" and ctrl.summary()["design_vt_mps"] == 70.0
+
+
+def test_issue10_inner_gain_scaling_and_a_schedule_are_refused_together():
+    design = synthetic_design(31)  # no design point: q_bar_d is unknown
+    with pytest.raises(HyperParameterError, match="interpolates K_p itself"):
+        ProportionalController(design, SCALE, object(), gain_qbar_exponent=0.5)
+    ctrl = ProportionalController(design, SCALE, gain_qbar_exponent=0.5)
+    rows, tracked, rates, tracked0 = synthetic_run(1, 32)
+    with pytest.raises(HyperParameterError, match="inner.qbar_exponent needs the design point"):
+        ctrl.start(build_reference(tracked, rates, tracked0, DT), np.zeros(4), COLUMNS)
+
+
+def test_issue10_grbf_and_p_inner_fly_the_inner_loop_designed_at_the_speed_ratio(monkeypatch):
+    """``inner.speed_ratio`` r: grbf and p_inner share K_p, B_0 and P designed at r times
+    the design speed (at its altitude, with its weights), designed once per process; p and
+    grbf_paper keep the design point's."""
+    from nfc.control import factory
+
+    monkeypatch.setattr(factory, "_INNER", {})
+    sim = Simulation("f16_tp1538")
+    settings = settings_with({"inner": {"speed_ratio": 0.8, "qbar_exponent": 0.25}})
+    design = design_for(sim, settings.design)
+    slow = design_for(Simulation("f16_tp1538"), settings.design.model_copy(
+        update={"vt_mps": 56.0}))
+    grbf = make_controller("grbf", design, settings, sim=sim)
+    p_inner = make_controller("p_inner", design, settings, sim=sim)
+    assert p_inner.design is grbf.design
+    assert grbf.design.design_point["vt_mps"] == pytest.approx(56.0)
+    assert_allclose(grbf.design.K, slow.K, rtol=1e-9)
+    assert_allclose(grbf.design.P, slow.P, rtol=1e-9)
+    assert grbf.gain_qbar_exponent == p_inner.gain_qbar_exponent == 0.25
+    for name in ("p", "grbf_paper", "rbf"):
+        built = make_controller(name, design, settings, sim=sim)
+        assert built.design is design and built.gain_qbar_exponent == 0.0
+    assert len(factory._INNER) == 1
+    with pytest.raises(ConfigError, match="inner.speed_ratio 0.8 designs the inner loop"):
+        make_controller("grbf", design, settings)
+
+
+def test_issue10_an_inner_loop_without_a_trim_names_the_setting():
+    from nfc.errors import DesignError
+
+    sim = Simulation("f16_tp1538")
+    settings = settings_with({"inner": {"speed_ratio": 0.2}})
+    with pytest.raises(DesignError, match=r"inner.speed_ratio 0.2 \(14 m/s\): design point "
+                                          "cannot be trimmed"):
+        make_controller("p_inner", design_for(sim, settings.design), settings, sim=sim)

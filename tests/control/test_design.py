@@ -238,7 +238,8 @@ def test_make_controller_unknown_name(design):
     assert "nonsense" in msg
     for name in CONTROLLERS:
         assert f"{name}" in msg
-    assert set(CONTROLLERS) == {"none", "p", "rbf", "grbf", "grbf_paper", "p_sched", "grbf_sched"}
+    assert set(CONTROLLERS) == {"none", "p", "rbf", "grbf", "grbf_paper", "p_sched", "grbf_sched",
+                                "p_inner"}
 
 
 def test_make_controller_known_names(design):
@@ -247,7 +248,7 @@ def test_make_controller_known_names(design):
     p = make_controller("p", design, s)
     assert isinstance(p, ProportionalController) and p.name == "p"
     assert p.input_scale == s.input_scale
-    g = make_controller("grbf", design, s)
+    g = make_controller("grbf", design, s, sim=Simulation("f16_tp1538"))
     assert isinstance(g, NeuroFlightController) and isinstance(g.network, GrowingRBFN)
     assert g.name == "grbf" and g.growth_gain == s.grbf.growth_gain
     assert g.network.learning_rate == s.grbf.learning_rate

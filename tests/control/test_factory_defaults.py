@@ -31,7 +31,7 @@ def test_issue7_constructors_default_to_the_settings():
     ones the factory builds from the default settings."""
     sim = Simulation("f16_tp1538")
     design = design_for(sim, DEFAULTS.design)
-    built = make_controller("grbf", design)
+    built = make_controller("grbf", design, sim=sim)
     assert isinstance(built, NeuroFlightController)
     assert vars(GrowingRBFN()) == vars(built.network)
     assert built.input_scale == DEFAULT_INPUT_SCALE == DEFAULTS.input_scale
@@ -53,4 +53,5 @@ def test_issue10_the_fixed_rbfn_takes_none_of_the_grbfns_options():
     assert DEFAULTS.grbf.qbar_exponent != 0.0  # else this test checks nothing
     rbf = make_controller("rbf", design)
     assert (rbf.qbar_exponent, rbf.output_filter_radps, rbf.saturation) == (0.0, 0.0, "ignore")
-    assert make_controller("grbf", design).qbar_exponent == DEFAULTS.grbf.qbar_exponent
+    grbf = make_controller("grbf", design, sim=Simulation("f16_tp1538"))
+    assert grbf.qbar_exponent == DEFAULTS.grbf.qbar_exponent

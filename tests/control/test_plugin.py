@@ -236,8 +236,8 @@ def test_make_controller_builds_a_user_class_with_the_design_and_settings(in_use
 
 
 def test_built_in_controllers_follow_the_protocol(design):
-    for name in ("p", "rbf", "grbf"):
-        controller = make_controller(name, design)
+    for name in ("p", "rbf", "grbf", "p_inner"):
+        controller = make_controller(name, design, sim=Simulation("f16_tp1538"))
         check_controller(controller, name)  # before start: extra is not read
         assert controller.extra_columns == EXTRA_COLUMNS
 
@@ -342,7 +342,7 @@ def test_a_summary_key_may_not_replace_a_metric(in_user_dir, design, short):
 def test_built_in_runs_keep_their_columns(design, short):
     result = run_scenario(short, ProportionalController(design))
     assert result.columns[-len(EXTRA_COLUMNS):] == EXTRA_COLUMNS
-    assert result.controller_summary == {"neurons_final": 0}
+    assert result.controller_summary == {"neurons_final": 0, "design_vt_mps": 70.0}
     assert TRACKED == ("alpha_deg", "beta_deg", "mu_dot_dps")
 
 

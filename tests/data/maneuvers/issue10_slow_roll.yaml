@@ -8,6 +8,7 @@
 # limiting; eta 0.015, centre and width gains 0.01, growth gain 0.4) stay
 # stable here up to eta 0.03; at 0.06 the adaptation limit-cycles with the
 # aileron command on its stops: that is the run the metrics must flag.
+# (On the inner loop of the design point, as the rule was flown then.)
 name: issue10-slow-high-alpha-roll
 aircraft: f16_tp1538
 initial: {vt_mps: 130, alt_m: 1500}
@@ -18,6 +19,7 @@ commands:
   beta_deg: 0
   mu_dot_dps: {interp: smooth, points: [[5, 0], [6, 40], [9.5, 40], [10.5, 0]]}
 controller:
+  inner: {speed_ratio: 1}   # the design point's K_p, as before issue 10
   grbf: {learning_rate: 0.06, normalization: 0, leakage: 0, dead_zone_p: 0, saturation: ignore,
          center_gain: 0.01, width_gain: 0.01, growth_gain: 0.4, distance_threshold: 0.3,
          e_modification: 0, trim_anchor: false, qbar_exponent: 0, weight_bound: 10,
