@@ -36,7 +36,7 @@ def row(scenario, name: str, summary: dict) -> str:
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("scenarios", nargs="+")
-    parser.add_argument("--controllers", default="p,p_sched,rbf,grbf,grbf_paper")
+    parser.add_argument("--controllers", default="p,p_sched,p_inner,rbf,grbf,grbf_paper")
     args = parser.parse_args(argv)
     print("| maneuver | controller | " + " | ".join(c for c, _ in COLUMNS) + " |")
     print("|---|---|" + "---|" * len(COLUMNS))

@@ -77,6 +77,9 @@ def targets(t: pd.DataFrame, candidate: str = "grbf") -> str:
         ("beats p_sched in most cases", f"{beats(t, candidate, 'p_sched'):.0%}"),
         ("median max |beta| below 1 deg", f"{g['beta_max_abs_deg'].median():.2f} deg"),
     ]
+    if "p_inner" in set(t["controller"]):  # what the network adds to its own inner loop
+        rows.append(("(not a target) beats p_inner, P on the same inner loop",
+                     f"{beats(t, candidate, 'p_inner'):.0%}"))
     if faults.any():  # a table of suites without fault cases has no fault targets
         rows += [
             ("faults: never unstable", f"{int(((g['unstable'] == True) & faults).sum())} "  # noqa: E712

@@ -92,8 +92,8 @@ class GrbfSettings(_Settings):
     growth thresholds, the weight bound, and normalisation, leakage,
     e-modification, the dead zone on ||e||_P, the output anchored at trim, the
     q_bar-scaled direction and command limiting on) were chosen by ``nfc tune``
-    on the tuning half of the envelope suite (README, "The envelope suite"),
-    rounded to two digits; ``weight_bound_mode`` ``project`` (W scaled back onto the bound after
+    on the tuning half of the envelope suite (README, "The envelope suite"; the sixth
+    search, on the inner loop of :class:`InnerLoopSettings`), rounded to two digits; ``weight_bound_mode`` ``project`` (W scaled back onto the bound after
     every step) or ``freeze`` (Eq. 34 as written: no tuning step while
     ||W|| > sqrt(h) N); ``normalization`` gamma of the normalised step
     eta / (1 + gamma ||alpha||^2); ``leakage`` sigma and ``e_modification`` nu
@@ -120,39 +120,39 @@ class GrbfSettings(_Settings):
     :mod:`nfc.control.rbf` and :mod:`nfc.control.controller`.
     """
 
-    learning_rate: Positive = 0.092
-    center_gain: NonNegative = 0.027
-    width_gain: NonNegative = 0.0013
+    learning_rate: Positive = 0.15
+    center_gain: NonNegative = 0.069
+    width_gain: NonNegative = 0.0030
     dead_zone: NonNegative = 0.2
-    weight_bound: Positive = 3.1
-    error_threshold: NonNegative = 0.56
-    distance_threshold: NonNegative = 0.28
+    weight_bound: Positive = 4.1
+    error_threshold: NonNegative = 0.62
+    distance_threshold: NonNegative = 0.16
     rms_threshold: NonNegative = 1.0
     window: integer(ge=1, le=MAX_WINDOW) = 50
     overlap: Positive = 0.8
     initial_width: Width = 0.5
     min_width: Width = 0.05
     max_neurons: integer(ge=1, le=MAX_NEURONS) = 50
-    growth_gain: Finite = 0.99
+    growth_gain: Finite = 1.2
     weight_bound_mode: Literal["project", "freeze"] = "project"
-    normalization: NonNegative = 3.0
-    leakage: NonNegative = 0.062
-    e_modification: NonNegative = 0.031
-    leakage_onset: number(ge=0, lt=1) = 0.011
+    normalization: NonNegative = 5.1
+    leakage: NonNegative = 0.072
+    e_modification: NonNegative = 0.046
+    leakage_onset: number(ge=0, lt=1) = 0.075
     center_bound: NonNegative = 0.0
     max_width: NonNegative = 0.0
-    dead_zone_p: NonNegative = 1.3
+    dead_zone_p: NonNegative = 0.43
     distance_decay: number(gt=0, le=1) = 1.0
     distance_min: NonNegative = 0.0
     prune_threshold: number(ge=0, lt=1) = 0.0
     prune_window: integer(ge=1, le=MAX_WINDOW) = 50
     trim_anchor: bool = True
-    qbar_exponent: number(ge=-2, le=2) = 0.66
+    qbar_exponent: number(ge=-2, le=2) = 0.74
     output_filter_radps: NonNegative = 0.0
     saturation: Literal["ignore", "freeze", "clip", "limit", "rate"] = "limit"
-    elevator_gain: Positive = 2.2
-    aileron_gain: Positive = 0.36
-    rudder_gain: Positive = 0.50
+    elevator_gain: Positive = 2.5
+    aileron_gain: Positive = 0.51
+    rudder_gain: Positive = 0.61
 
     @model_validator(mode="after")
     def _width_floor(self) -> GrbfSettings:

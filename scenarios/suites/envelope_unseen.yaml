@@ -10,7 +10,7 @@ description: >-
   roll angle 90-360 deg; full or trim throttle; smooth or sharp commands (new draws).
 base: envelope_roll.yaml
 controllers: [p, p_sched, p_inner, grbf, grbf_paper]
-sampling: {random: {samples: 80, seed: 2028}}
+sampling: {random: {samples: 80, seed: 3031}}
 parameters:
   initial.vt_mps: {range: [100, 200]}
   initial.alt_m: {range: [500, 6000]}

@@ -7,7 +7,7 @@ description: >-
   B = B0 (I + dB) from t = 0 with dB = diag(d_e, d_a, 0), d_e and d_a each
   -0.3, 0, 0.3; P, RBFN and GRBFN on the stability-axis roll.
 base: ../stability_axis_roll.yaml
-controllers: [p, p_sched, rbf, grbf, grbf_paper]
+controllers: [p, p_sched, p_inner, rbf, grbf, grbf_paper]
 faults:
   - {type: mixing, delta_b: [[0, 0, 0], [0, 0, 0], [0, 0, 0]], time_s: 0}
 parameters:

@@ -9,4 +9,5 @@ base: ../stability_axis_roll.yaml
 controllers: [p, grbf]
 parameters:
   design.vt_mps: {values: [50, 55, 60, 70, 100]}
+  inner.speed_ratio: {values: [1]}   # the GRBFN on the same K_p as P (its own inner loop off)
 success: {unstable: false, beta_max_abs_deg: 1.0}

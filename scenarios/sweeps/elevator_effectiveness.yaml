@@ -6,7 +6,7 @@ description: >-
   Elevator loss of effectiveness from 5 s, 100 % down to 30 %, at 140, 152.4
   and 165 m/s; P, gain-scheduled P, RBFN, GRBFN and the paper's rule.
 base: ../stability_axis_roll.yaml
-controllers: [p, p_sched, rbf, grbf, grbf_paper]
+controllers: [p, p_sched, p_inner, rbf, grbf, grbf_paper]
 faults:
   - {type: effectiveness, surface: elevator, scale: 1.0, time_s: 5}
 parameters:
