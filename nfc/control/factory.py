@@ -93,7 +93,8 @@ def inner_design_for(design: ProportionalDesign, settings: ControllerSettings,
         return _memo(_INNER, (repr(sim.profile), sim.dt_s, sim.substeps, point),
                      lambda: design_for(_fresh(sim), point))
     except DesignError as exc:
-        raise DesignError(f"inner.speed_ratio {ratio:g} ({point.vt_mps:g} m/s): {exc}") from exc
+        raise DesignError(f"inner.speed_ratio {ratio:g} ({point.vt_mps:g} m/s): {exc}; "
+                          "inner: {speed_ratio: 1} flies the design point's K_p") from exc
 
 
 def make_controller(name: str, design: ProportionalDesign,

@@ -208,6 +208,16 @@ def test_prepare_refuses_a_design_point_that_cannot_be_trimmed(tmp_path):
         prepare(load_sweep(path))
 
 
+def test_issue10_prepare_refuses_an_inner_loop_that_cannot_be_trimmed(tmp_path):
+    """The GRBFN's inner loop at 0.3 x 70 m/s = 21 m/s: no trim, named before any run."""
+    path = copy_sweep(tmp_path, ("  faults[1].time_s: {values: [10, 0.5]}",
+                                 "  inner.speed_ratio: {values: [0.3]}"))
+    with pytest.raises(ConfigError, match=rf"^{path}:9: sample 0, controller grbf: "
+                                          r"inner.speed_ratio 0.3 \(21 m/s\): design point "
+                                          r"cannot be trimmed: .*; inner: \{speed_ratio: 1\}"):
+        prepare(load_sweep(path))
+
+
 def test_prepare_refuses_a_network_hyper_parameter_out_of_range(tmp_path):
     path = copy_sweep(tmp_path, ("  faults[1].time_s: {values: [10, 0.5]}",
                                  "  grbf.learning_rate: {values: [0.01, 0]}"))

@@ -681,5 +681,6 @@ def test_issue10_an_inner_loop_without_a_trim_names_the_setting():
     sim = Simulation("f16_tp1538")
     settings = settings_with({"inner": {"speed_ratio": 0.2}})
     with pytest.raises(DesignError, match=r"inner.speed_ratio 0.2 \(14 m/s\): design point "
-                                          "cannot be trimmed"):
+                                          "cannot be trimmed.*; inner: \\{speed_ratio: 1\\} "
+                                          "flies the design point's K_p$"):
         make_controller("p_inner", design_for(sim, settings.design), settings, sim=sim)
