@@ -93,7 +93,8 @@ class GrbfSettings(_Settings):
     e-modification, the dead zone on ||e||_P, the output anchored at trim, the
     q_bar-scaled direction and command limiting on) were chosen by ``nfc tune``
     on the tuning half of the envelope suite (README, "The envelope suite"; the sixth
-    search, on the inner loop of :class:`InnerLoopSettings`), rounded to two digits; ``weight_bound_mode`` ``project`` (W scaled back onto the bound after
+    search, on the inner loop of :class:`InnerLoopSettings`), rounded to two digits;
+    ``weight_bound_mode`` ``project`` (W scaled back onto the bound after
     every step) or ``freeze`` (Eq. 34 as written: no tuning step while
     ||W|| > sqrt(h) N); ``normalization`` gamma of the normalised step
     eta / (1 + gamma ||alpha||^2); ``leakage`` sigma and ``e_modification`` nu

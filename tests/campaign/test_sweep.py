@@ -200,30 +200,21 @@ def test_plots_are_written(serial):
         assert out / name in outcome.files
 
 
-def test_prepare_refuses_a_design_point_that_cannot_be_trimmed(tmp_path):
-    path = copy_sweep(tmp_path, ("  faults[1].time_s: {values: [10, 0.5]}",
-                                 "  design.vt_mps: {values: [20]}"))
-    with pytest.raises(ConfigError, match=rf"^{path}:9: sample 0, controller p: design point "
-                                          r"cannot be trimmed: no level-flight trim"):
-        prepare(load_sweep(path))
-
-
-def test_issue10_prepare_refuses_an_inner_loop_that_cannot_be_trimmed(tmp_path):
-    """The GRBFN's inner loop at 0.3 x 70 m/s = 21 m/s: no trim, named before any run."""
-    path = copy_sweep(tmp_path, ("  faults[1].time_s: {values: [10, 0.5]}",
-                                 "  inner.speed_ratio: {values: [0.3]}"))
-    with pytest.raises(ConfigError, match=rf"^{path}:9: sample 0, controller grbf: "
-                                          r"inner.speed_ratio 0.3 \(21 m/s\): design point "
-                                          r"cannot be trimmed: .*; inner: \{speed_ratio: 1\}"):
-        prepare(load_sweep(path))
-
-
-def test_prepare_refuses_a_network_hyper_parameter_out_of_range(tmp_path):
-    path = copy_sweep(tmp_path, ("  faults[1].time_s: {values: [10, 0.5]}",
-                                 "  grbf.learning_rate: {values: [0.01, 0]}"))
-    with pytest.raises(ConfigError, match=rf"^{path}:11: sample 1: grbf.learning_rate = 0: "
-                                          r".*'controller.grbf.learning_rate' must be > 0, "
-                                          r"got 0.0$"):
+@pytest.mark.parametrize("parameter,message", [
+    ("design.vt_mps: {values: [20]}",
+     r":9: sample 0, controller p: design point cannot be trimmed: no level-flight trim"),
+    # issue 10: the GRBFN's inner loop at 0.3 x 70 m/s = 21 m/s, named before any run
+    ("inner.speed_ratio: {values: [0.3]}",
+     r":9: sample 0, controller grbf: inner.speed_ratio 0.3 \(21 m/s\): design point "
+     r"cannot be trimmed: .*; inner: \{speed_ratio: 1\}"),
+    ("grbf.learning_rate: {values: [0.01, 0]}",
+     r":11: sample 1: grbf.learning_rate = 0: .*'controller.grbf.learning_rate' must be > 0, "
+     r"got 0.0$"),
+], ids=["design_point_without_trim", "issue10_inner_loop_without_trim",
+        "network_hyper_parameter_out_of_range"])
+def test_prepare_refuses_a_bad_sample_naming_its_line(tmp_path, parameter, message):
+    path = copy_sweep(tmp_path, ("  faults[1].time_s: {values: [10, 0.5]}", f"  {parameter}"))
+    with pytest.raises(ConfigError, match=rf"^{re.escape(str(path))}{message}"):
         prepare(load_sweep(path))
 
 
