@@ -1,9 +1,9 @@
 # Second set of unseen envelope rolls (issue 10): 80 more draws over the envelope
 # suite's ranges (envelope.yaml, a fourth seed), written before the seventh search
 # (the GRBFN's inner loop at inner.speed_ratio 0.82) started, after the unseen rolls
-# (envelope_unseen.yaml) had been flown once. Flown once, with the settings the
-# search's tuning-half objective ships, to report. No setting was chosen on them and
-# none may be.
+# (envelope_unseen.yaml) had been flown once. That search scored worse on the tuning
+# half than the sixth, so the sixth's settings stayed; these rolls were flown once,
+# with them, to report. No setting was chosen on them and none may be.
 name: envelope-unseen2
 description: >-
   Start 100-200 m/s and 500-6000 m; alpha 10-30 deg; roll rate 20-60 deg/s;
