@@ -607,8 +607,10 @@ def add_tune(commands) -> None:
                     "sweep files (the envelope suite: scenarios/suites/), each trial's runs on "
                     "local workers, against the baseline flown once.  The objective puts "
                     "stability first (failures: unstable, incomplete, or commands beyond a "
-                    "stop in more than 1 %% of frames, where the baseline completes), then the "
-                    "largest log ratio of alpha RMS, mu_dot RMS and max |beta| to the baseline's.  "
+                    "stop in more than 1 % of frames, where the baseline completes), then the "
+                    "fraction of samples not won on alpha RMS, mu_dot RMS and max |beta| at "
+                    "once, then the mean of the largest log ratio of the three to the "
+                    "baseline's.  "
                     "Writes DIR/trials.csv and DIR/best.json; the held-out half is never flown.",
         epilog="example: nfc tune suites/envelope suites/faults --trials 30 --out out/tune")
     p.add_argument("suites", nargs="+", metavar="SUITE",
