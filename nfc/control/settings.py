@@ -236,7 +236,8 @@ class InnerLoopSettings(_Settings):
     design q_bar_d (scheduling on dynamic pressure; Rugh & Shamma 2000, Automatica
     36(10)), so that the loop gain of a high-alpha design stays that of its trim.
     ``speed_ratio`` 1 and ``qbar_exponent`` 0: the design point's constant K_p, the
-    paper's experiment (``p``, ``rbf`` and ``grbf_paper`` always fly that).
+    paper's experiment (``p``, ``rbf`` and ``grbf_paper`` always fly that; ``p_sched``
+    and ``grbf_sched`` their schedule).
 
     The default, 0.86 (60.2 m/s for the F-16's 70 m/s design, trim alpha 22 deg), and
     the constant K_p were chosen on the tuning half of the envelope suite
