@@ -338,9 +338,8 @@ def test_issue10_a_split_sweep_needs_a_half_and_an_unsplit_one_has_none(tmp_path
 
 
 def test_issue10_fresh_and_unseen_rolls_are_new_draws_over_the_envelope_ranges():
-    """envelope_fresh.yaml, envelope_unseen.yaml and envelope_unseen2.yaml: the envelope
-    suite's ranges and base, other seeds, no split, no sample of the suite or of each
-    other."""
+    """envelope_fresh.yaml and envelope_unseen{,2,3}.yaml: the envelope suite's ranges
+    and base, other seeds, no split, no sample of the suite or of each other."""
     from ruamel.yaml import YAML
 
     read = YAML(typ="safe").load
@@ -348,14 +347,15 @@ def test_issue10_fresh_and_unseen_rolls_are_new_draws_over_the_envelope_ranges()
     seen = {tuple(s.values.values()) for s in load_sweep(SUITES / "envelope.yaml",
                                                           half="all").samples}
     seeds = {env["sampling"]["random"]["seed"]}
-    for name in ("envelope_fresh.yaml", "envelope_unseen.yaml", "envelope_unseen2.yaml"):
+    for name, size in (("envelope_fresh.yaml", 80), ("envelope_unseen.yaml", 80),
+                       ("envelope_unseen2.yaml", 80), ("envelope_unseen3.yaml", 120)):
         fresh = read((SUITES / name).read_text())
         assert fresh["parameters"] == env["parameters"] and fresh["base"] == env["base"]
         assert fresh["controllers"] == env["controllers"] and "split" not in fresh
         assert fresh["sampling"]["random"]["seed"] not in seeds
         seeds.add(fresh["sampling"]["random"]["seed"])
         new = {tuple(s.values.values()) for s in load_sweep(SUITES / name).samples}
-        assert len(new) == 80 and not new & seen
+        assert len(new) == size and not new & seen
         seen |= new
 
 
