@@ -607,10 +607,11 @@ def add_tune(commands) -> None:
                     "sweep files (the envelope suite: scenarios/suites/), each trial's runs on "
                     "local workers, against the baseline flown once.  The objective puts "
                     "stability first (failures: unstable, incomplete, or commands beyond a "
-                    "stop in more than 1 % of frames, where the baseline completes), then the "
-                    "fraction of samples not won on alpha RMS, mu_dot RMS and max |beta| at "
-                    "once, then the mean of the largest log ratio of the three to the "
-                    "baseline's.  "
+                    "stop or faster than the rate limit in more than 1 % of frames, where the "
+                    "baseline completes), then the fraction of samples not won on alpha RMS, "
+                    "mu_dot RMS and max |beta| at once, then the mean of the largest log "
+                    "ratio of the three to the baseline's, then the network's size (hidden "
+                    "units above 15).  "
                     "Writes DIR/trials.csv and DIR/best.json; the held-out half is never flown.",
         epilog="example: nfc tune suites/envelope suites/faults --trials 30 --out out/tune")
     p.add_argument("suites", nargs="+", metavar="SUITE",
@@ -636,7 +637,8 @@ def _tune(args: argparse.Namespace) -> int:
     with OutputDirectory(args.out, TUNING_LAYOUT) as out, local_pool(args.workers) as pool:
         def progress(trial: int, record: dict) -> None:
             print(f"trial {trial}: objective {record['objective']:.4f} (failures "
-                  f"{record['failures']}, tracking {record['tracking']:+.4f})", flush=True)
+                  f"{record['failures']}, tracking {record['tracking']:+.4f}, size "
+                  f"{record['size']:.3f})", flush=True)
 
         records = tune(plans, DEFAULT_SPACE, trials=args.trials, seed=args.seed, pool=pool,
                        progress=progress)

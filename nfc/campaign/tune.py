@@ -11,6 +11,7 @@ The objective (lower is better) puts stability before accuracy:
 
     J = 10 * failure fraction + (1 - win fraction) + mean over samples of
         max over m of ln(max(m_candidate, floor) / max(m_baseline, floor))
+        + 0.1 * mean over samples of max(0, n - 15) / 15
 
 with m over alpha RMS error [deg], mu_dot RMS error [deg/s] and max |beta|
 [deg] (floors :data:`FLOORS` keep a near-zero metric from dominating).  The
@@ -22,9 +23,17 @@ win): issue 10's target itself; the mean log ratio, about ten times smaller
 in its changes, orders settings that win equally often.  A
 sample is a *failure* of the candidate if the baseline completed it but the
 candidate did not (status not ``ok``), was flagged ``unstable``
-(:mod:`nfc.campaign.metrics`), or commanded a surface beyond a stop in more
-than :data:`MAX_CMD_LIMIT_FRAC` of its frames; a failed sample's tracking term
-is its worst possible value, ln(:data:`CAP`).
+(:mod:`nfc.campaign.metrics`), or commanded a surface beyond a stop, or faster
+than its rate limit, in more than :data:`MAX_CMD_LIMIT_FRAC` of its frames
+(issue 10 counts both as command saturation; before the eighth search only the
+stops counted, and the sixth search's network commanded the rate limit away in
+most runs); a failed sample's tracking term is its worst possible value,
+ln(:data:`CAP`).  The last term prices the network's size: n is a run's hidden
+units at the end (``neurons_final``), above :data:`MAX_UNITS`, issue 10's bound on
+the paper's roll, in units of that bound (a minimal network is MRAN's aim: Lu,
+Sundararajan & Saratchandran 1997, Neural Computation 9(2)); its weight,
+:data:`UNIT_WEIGHT`, makes 15 extra units in every run cost what ten more wins
+in a hundred gain.
 
 The same suite, space, trials and seed give the same trials and the same best
 settings (the runs are deterministic, the sampler seeded).
@@ -51,6 +60,9 @@ FLOORS = {"alpha_rms_err_deg": 0.05, "mu_dot_rms_err_dps": 0.2, "beta_max_abs_de
 FAILURE_WEIGHT = 10.0
 #: Ratio to the baseline counted for a failed sample.
 CAP = 10.0
+#: Hidden units above which a run's size is priced, and the weight of that price.
+MAX_UNITS = 15
+UNIT_WEIGHT = 0.1
 SURFACES = ("elevator", "aileron", "rudder")
 #: Files of :func:`write_tuning` in its directory.
 TRIALS_CSV = "trials.csv"
@@ -78,8 +90,10 @@ class Range:
 #: projected onto, the output anchored at trim, the q_bar-scaled direction, the
 #: per-surface adaptation gains, the switching onset of the leakage), the tuning and
 #: growth gains and the growth thresholds E_1 and E_2; ranges widened where the search
-#: before chose a value near an end.
+#: before chose a value near an end; and the inner loop's LQR weight on beta, on a few
+#: values so that each worker designs each inner loop once.
 DEFAULT_SPACE: dict[str, Range] = {
+    "inner.beta_weight_scale": Range(choices=(1.0, 1.5, 2.0, 3.0, 4.0)),
     "grbf.learning_rate": Range(0.005, 0.2, log=True),
     "grbf.normalization": Range(0.0, 6.0),
     "grbf.saturation": Range(choices=("freeze", "clip", "limit", "rate")),
@@ -101,15 +115,19 @@ DEFAULT_SPACE: dict[str, Range] = {
 }
 
 #: Trial 0 of :func:`tune`: the settings the search before this one chose (README,
-#: "The envelope suite and honest tuning"), so that the search starts from them and
-#: can only improve on them, whatever the defaults are now.
+#: "The envelope suite and honest tuning"; the sixth search), so that the search starts
+#: from them and can only improve on them, whatever the defaults are now.
 START: dict[str, Any] = {
-    "grbf.learning_rate": 0.092, "grbf.normalization": 3.0, "grbf.saturation": "limit",
-    "grbf.leakage": 0.062, "grbf.leakage_onset": 0.011, "grbf.dead_zone_p": 1.3,
-    "grbf.center_gain": 0.027, "grbf.width_gain": 0.0013, "grbf.growth_gain": 0.99,
-    "grbf.error_threshold": 0.56, "grbf.distance_threshold": 0.28, "grbf.weight_bound": 3.1,
-    "grbf.e_modification": 0.031, "grbf.trim_anchor": True, "grbf.qbar_exponent": 0.66,
-    "grbf.elevator_gain": 2.2, "grbf.aileron_gain": 0.36, "grbf.rudder_gain": 0.50}
+    "inner.beta_weight_scale": 1.0,
+    "grbf.learning_rate": 0.15, "grbf.normalization": 5.1, "grbf.saturation": "limit",
+    "grbf.leakage": 0.072, "grbf.leakage_onset": 0.075, "grbf.dead_zone_p": 0.43,
+    "grbf.center_gain": 0.069, "grbf.width_gain": 0.0030, "grbf.growth_gain": 1.2,
+    "grbf.error_threshold": 0.62, "grbf.distance_threshold": 0.16, "grbf.weight_bound": 4.1,
+    "grbf.e_modification": 0.046, "grbf.trim_anchor": True, "grbf.qbar_exponent": 0.74,
+    "grbf.elevator_gain": 2.5, "grbf.aileron_gain": 0.51, "grbf.rudder_gain": 0.61}
+#: Trial 1: the same with the command rate limited (``saturation: rate``), which on
+#: the paper's roll removed the command-rate saturation that now counts as a failure.
+START_RATE: dict[str, Any] = {**START, "grbf.saturation": "rate"}
 
 
 def failed(row: Mapping, baseline: Mapping) -> bool:
@@ -118,8 +136,13 @@ def failed(row: Mapping, baseline: Mapping) -> bool:
         return False
     if row.get("status") != "ok" or row.get("unstable"):
         return True
-    return any((row.get(f"{s}_cmd_position_limit_frac") or 0.0) > MAX_CMD_LIMIT_FRAC
-               for s in SURFACES)
+    return any((row.get(f"{s}_cmd_{kind}_limit_frac") or 0.0) > MAX_CMD_LIMIT_FRAC
+               for s in SURFACES for kind in ("position", "rate"))
+
+
+def size_term(row: Mapping) -> float:
+    """The price of ``row``'s network size (module docstring), before its weight."""
+    return max(0.0, float(row.get("neurons_final") or 0) - MAX_UNITS) / MAX_UNITS
 
 
 def tracking_term(row: Mapping, baseline: Mapping) -> float:
@@ -142,9 +165,10 @@ def score(rows: Sequence[Mapping], baselines: Sequence[Mapping]) -> dict:
             wins += all(float(row[m]) < float(base[m]) for m in FLOORS)
     n = max(len(rows), 1)
     tracking = sum(terms) / max(len(terms), 1)
-    objective = FAILURE_WEIGHT * fails / n + (1.0 - wins / n) + tracking
+    size = sum(size_term(row) for row in rows) / n
+    objective = FAILURE_WEIGHT * fails / n + (1.0 - wins / n) + tracking + UNIT_WEIGHT * size
     return {"objective": objective, "failures": fails,
-            "failure_frac": fails / n, "tracking": tracking,
+            "failure_frac": fails / n, "tracking": tracking, "size": size,
             "beats_baseline_frac": wins / max(compared, 1), "samples": len(rows)}
 
 
@@ -207,7 +231,8 @@ def tune(plans: Sequence[Plan], space: Mapping[str, Range], *, trials: int, seed
 
     study = optuna.create_study(direction="minimize",
                                 sampler=optuna.samplers.TPESampler(seed=seed))
-    study.enqueue_trial({path: value for path, value in START.items() if path in space})
+    for start in (START, START_RATE):
+        study.enqueue_trial({path: value for path, value in start.items() if path in space})
     study.optimize(objective, n_trials=trials)
     return records
 
@@ -220,7 +245,7 @@ def best(records: Sequence[Mapping], space: Mapping[str, Range]) -> dict:
     top = min(finite, key=lambda r: (r["objective"], r["trial"]))
     return {"trial": top["trial"], "settings": nest({p: top[p] for p in space}),
             "samples": top["samples"],
-            **{k: top[k] for k in ("objective", "failure_frac", "tracking",
+            **{k: top[k] for k in ("objective", "failure_frac", "tracking", "size",
                                    "beats_baseline_frac")}}
 
 

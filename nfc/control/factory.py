@@ -79,16 +79,20 @@ def schedule_for(sim: Simulation, settings: ControllerSettings) -> GainSchedule:
 def inner_design_for(design: ProportionalDesign, settings: ControllerSettings,
                      sim: Simulation | None) -> ProportionalDesign:
     """The inner loop of ``grbf`` and ``p_inner`` (:class:`~nfc.control.settings.
-    InnerLoopSettings`): ``design`` itself at ``speed_ratio`` 1, else K_p, B_0 and P
-    designed at ``speed_ratio`` times the design speed on a fresh copy of ``sim``'s
-    aircraft (memoised per process, as :func:`schedule_for`)."""
-    ratio = settings.inner.speed_ratio
-    if ratio == 1.0:
+    InnerLoopSettings`): ``design`` itself at ``speed_ratio`` 1 and ``beta_weight_scale``
+    1, else K_p, B_0 and P designed at ``speed_ratio`` times the design speed, with the
+    inner loop's weights, on a fresh copy of ``sim``'s aircraft (memoised per process,
+    as :func:`schedule_for`)."""
+    inner = settings.inner
+    ratio = inner.speed_ratio
+    if ratio == 1.0 and inner.beta_weight_scale == 1.0:
         return design
     if sim is None:
-        raise ConfigError(f"inner.speed_ratio {ratio:g} designs the inner loop on the "
+        raise ConfigError(f"inner: {{speed_ratio: {ratio:g}, beta_weight_scale: "
+                          f"{inner.beta_weight_scale:g}}} designs the inner loop on the "
                           "aircraft: make_controller needs sim")
-    point = settings.design.model_copy(update={"vt_mps": ratio * settings.design.vt_mps})
+    point = settings.design.model_copy(update={"vt_mps": ratio * settings.design.vt_mps,
+                                               "Q": inner.weights(settings.design)})
     try:
         return _memo(_INNER, (repr(sim.profile), sim.dt_s, sim.substeps, point),
                      lambda: design_for(_fresh(sim), point))

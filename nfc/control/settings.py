@@ -235,9 +235,12 @@ class InnerLoopSettings(_Settings):
     which the control effectiveness is proportional, rises above the inner loop's
     design q_bar_d (scheduling on dynamic pressure; Rugh & Shamma 2000, Automatica
     36(10)), so that the loop gain of a high-alpha design stays that of its trim.
-    ``speed_ratio`` 1 and ``qbar_exponent`` 0: the design point's constant K_p, the
-    paper's experiment (``p``, ``rbf`` and ``grbf_paper`` always fly that; ``p_sched``
-    and ``grbf_sched`` their schedule).
+    ``beta_weight_scale`` multiplies the LQR weight on beta (Q[1] of
+    :class:`DesignSettings`) in that design alone: the price of sideslip against the
+    other errors and the surfaces, of which max |beta| is the target the inner loop
+    missed.  ``speed_ratio`` 1, ``qbar_exponent`` 0 and ``beta_weight_scale`` 1: the
+    design point's constant K_p, the paper's experiment (``p``, ``rbf`` and
+    ``grbf_paper`` always fly that; ``p_sched`` and ``grbf_sched`` their schedule).
 
     The default, 0.86 (60.2 m/s for the F-16's 70 m/s design, trim alpha 22 deg), and
     the constant K_p were chosen on the tuning half of the envelope suite
@@ -247,6 +250,13 @@ class InnerLoopSettings(_Settings):
 
     speed_ratio: number(gt=0, le=2) = 0.86
     qbar_exponent: number(ge=0, le=2) = 0.0
+    beta_weight_scale: number(gt=0, le=100) = 1.0
+
+    def weights(self, design: DesignSettings) -> tuple[float, ...]:
+        """The LQR weights Q of the inner loop: ``design``'s, Q_beta scaled."""
+        Q = list(design.Q)
+        Q[1] *= self.beta_weight_scale
+        return tuple(Q)
 
 
 class ControllerSettings(_Settings):

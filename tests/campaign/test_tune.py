@@ -9,8 +9,9 @@ from pathlib import Path
 import pandas as pd
 import pytest
 
-from nfc.campaign.tune import (CAP, DEFAULT_SPACE, FAILURE_WEIGHT, FLOORS, START, failed, nest,
-                               score, tracking_term)
+from nfc.campaign.tune import (CAP, DEFAULT_SPACE, FAILURE_WEIGHT, FLOORS, MAX_UNITS, START,
+                               START_RATE, UNIT_WEIGHT, failed, nest, score, size_term,
+                               tracking_term)
 from nfc.cli import main
 from nfc.control.settings import settings_with
 
@@ -39,6 +40,9 @@ def test_issue10_a_failure_is_unstable_incomplete_or_beyond_a_stop_where_the_bas
     assert failed(row(status="incomplete"), base)
     assert failed(row(rudder_cmd_position_limit_frac=0.0101), base)
     assert not failed(row(rudder_cmd_position_limit_frac=0.01), base)
+    # command-rate saturation counts as much (issue 10: "count command saturation")
+    assert failed(row(aileron_cmd_rate_limit_frac=0.0101), base)
+    assert not failed(row(aileron_cmd_rate_limit_frac=0.01, elevator_rate_limit_frac=0.5), base)
     assert not failed(row(unstable=True), row(status="incomplete"))  # the baseline failed too
 
 
@@ -52,14 +56,29 @@ def test_issue10_score_weights_failures_and_counts_wins_on_every_metric():
     wins = 1 / 4  # of all samples: the failure is no win
     assert parts["objective"] == pytest.approx(FAILURE_WEIGHT * 0.25 + (1 - wins) + sum(terms) / 4)
     assert parts["beats_baseline_frac"] == pytest.approx(1 / 3)  # 1 of the 3 compared
+    assert parts["size"] == 0.0
 
 
-def test_issue10_the_search_starts_from_valid_settings_in_its_space():
-    assert set(START) == set(DEFAULT_SPACE)
-    settings_with(nest(START))  # valid settings
+def test_issue10_score_prices_hidden_units_above_the_paper_rolls_bound():
+    assert (MAX_UNITS, UNIT_WEIGHT) == (15, 0.1)
+    assert size_term(row()) == size_term(row(neurons_final=15)) == 0.0
+    assert size_term(row(neurons_final=24)) == pytest.approx(9 / 15)
+    rows = [row(0.25, 2.5, 1.0, neurons_final=45), row(0.25, 2.5, 1.0, neurons_final=3)]
+    small = score([row(0.25, 2.5, 1.0)] * 2, [row()] * 2)
+    parts = score(rows, [row()] * 2)
+    assert parts["size"] == pytest.approx((30 / 15 + 0) / 2)
+    assert parts["objective"] - small["objective"] == pytest.approx(0.1 * 1.0)
+
+
+@pytest.mark.parametrize("start", [START, START_RATE])
+def test_issue10_the_search_starts_from_valid_settings_in_its_space(start):
+    assert set(start) == set(DEFAULT_SPACE)
+    settings_with(nest(start))  # valid settings
     for path, rng in DEFAULT_SPACE.items():
-        value = START[path]
+        value = start[path]
         assert value in rng.choices if rng.choices else rng.low <= value <= rng.high, path
+    assert {k: v for k, v in start.items() if k != "grbf.saturation"} == {
+        k: v for k, v in START.items() if k != "grbf.saturation"}
 
 
 def test_issue10_nfc_tune_searches_the_tuning_half_and_writes_the_best(tmp_path, capsys):
@@ -73,7 +92,9 @@ def test_issue10_nfc_tune_searches_the_tuning_half_and_writes_the_best(tmp_path,
     assert trials.loc[0, "grbf.learning_rate"] == START["grbf.learning_rate"]  # trial 0
     assert best["samples"] == 3  # the tuning half of 6
     assert best["objective"] == pytest.approx(trials["objective"].min())
-    assert set(best["settings"]["grbf"]) == {p.split(".")[1] for p in DEFAULT_SPACE}
+    assert {f"{part}.{key}" for part, keys in best["settings"].items()
+            for key in keys} == set(DEFAULT_SPACE)
+    assert trials.loc[1, "grbf.saturation"] == "rate"  # trial 1: START_RATE
     assert "best: trial" in capsys.readouterr().out
     again = tmp_path / "again"  # same suite, trials and seed: the same search
     assert main(args[:-1] + [str(again)]) == 0

@@ -591,7 +591,9 @@ def test_issue10_grbf_paper_freezes_at_the_bound_and_grbf_sched_schedules(defaul
     ({"inner": {"qbar_exponent": -0.5}},
      "controller setting inner.qbar_exponent: Input should be greater than or equal to 0"),
     ({"inner": {"speed": 0.8}}, "controller setting inner.speed: unknown key (expected one "
-                                "of: qbar_exponent, speed_ratio)"),
+                                "of: beta_weight_scale, qbar_exponent, speed_ratio)"),
+    ({"inner": {"beta_weight_scale": 0}},
+     "controller setting inner.beta_weight_scale: Input should be greater than 0"),
 ])
 def test_issue10_invalid_options_are_one_line_errors(overrides, message):
     with pytest.raises(HyperParameterError) as info:
@@ -671,8 +673,30 @@ def test_issue10_grbf_and_p_inner_fly_the_inner_loop_designed_at_the_speed_ratio
         built = make_controller(name, design, settings, sim=sim)
         assert built.design is design and built.gain_qbar_exponent == 0.0
     assert len(factory._INNER) == 1
-    with pytest.raises(ConfigError, match="inner.speed_ratio 0.8 designs the inner loop"):
+    with pytest.raises(ConfigError, match=r"inner: \{speed_ratio: 0.8, beta_weight_scale: 1\} "
+                                          "designs the inner loop on the aircraft"):
         make_controller("grbf", design, settings)
+
+
+def test_issue10_the_inner_loop_prices_beta_at_its_own_weight(monkeypatch):
+    """``inner.beta_weight_scale`` s: the inner loop's LQR weighs beta s times the design
+    weight (the other weights, the point and Q_P the design's); P keeps Q_beta."""
+    from nfc.control import factory
+
+    monkeypatch.setattr(factory, "_INNER", {})
+    sim = Simulation("f16_tp1538")
+    settings = settings_with({"inner": {"speed_ratio": 1, "beta_weight_scale": 2.5}})
+    design = design_for(sim, settings.design)
+    Q = list(settings.design.Q)
+    Q[1] *= 2.5
+    priced = design_for(Simulation("f16_tp1538"), settings.design.model_copy(
+        update={"Q": tuple(Q)}))
+    grbf = make_controller("grbf", design, settings, sim=sim)
+    assert grbf.design.Q == tuple(Q) and grbf.design.Q[1] == 25.0
+    assert grbf.design.design_point["vt_mps"] == 70.0
+    assert_allclose(grbf.design.K, priced.K, rtol=1e-9)
+    assert not np.allclose(grbf.design.K, design.K)
+    assert make_controller("p", design, settings, sim=sim).design is design
 
 
 def test_issue10_an_inner_loop_without_a_trim_names_the_setting():
