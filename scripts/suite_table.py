@@ -3,9 +3,9 @@
 
 Reads the output directories of ``nfc sweep SUITE --half H`` (one or more suite
 files) and prints, per controller over all their samples: cases, runs flagged
-unstable, runs that stopped early, runs commanding a surface beyond a stop in
-more than 1 % of their frames, the medians of alpha RMS, mu_dot RMS and max
-|beta|, and how often the GRBFN beats P and p_sched on all three metrics;
+unstable, runs that stopped early, runs commanding a surface beyond a stop, and
+faster than its rate limit, in more than 1 % of their frames, the medians of
+alpha RMS, mu_dot RMS, max |beta| and of the hidden units at the end, and how often the GRBFN beats P and p_sched on all three metrics;
 then each target of the issue with the measured figure.  The README's suite
 tables come from::
 
@@ -35,6 +35,7 @@ def load(dirs) -> pd.DataFrame:
         tables.append(table)
     t = pd.concat(tables, ignore_index=True)
     t["cmd_beyond_stop"] = t[[f"{s}_cmd_position_limit_frac" for s in SURFACES]].max(axis=1)
+    t["cmd_beyond_rate"] = t[[f"{s}_cmd_rate_limit_frac" for s in SURFACES]].max(axis=1)
     return t
 
 
@@ -50,13 +51,16 @@ def beats(t: pd.DataFrame, a: str, b: str) -> float:
 
 def table(t: pd.DataFrame) -> str:
     lines = ["| controller | cases | unstable | stopped early | commands beyond a stop > 1 % | "
-             "median alpha RMS [deg] | median mu_dot RMS [deg/s] | median max abs beta [deg] |",
-             "|---|---|---|---|---|---|---|---|"]
+             "commands beyond the rate limit > 1 % | median alpha RMS [deg] | "
+             "median mu_dot RMS [deg/s] | median max abs beta [deg] | median units |",
+             "|---|---|---|---|---|---|---|---|---|---|"]
     for name, g in t.groupby("controller", sort=False):
         lines.append(f"| {name} | {len(g)} | {int((g['unstable'] == True).sum())} | "  # noqa: E712
                      f"{int((g['status'] != 'ok').sum())} | "
                      f"{int((g['cmd_beyond_stop'] > MAX_CMD_LIMIT_FRAC).sum())} | "
-                     + " | ".join(f"{g[m].median():.2f}" for m in METRICS) + " |")
+                     f"{int((g['cmd_beyond_rate'] > MAX_CMD_LIMIT_FRAC).sum())} | "
+                     + " | ".join(f"{g[m].median():.2f}" for m in METRICS)
+                     + f" | {g['neurons_final'].median():.0f} |")
     return "\n".join(lines)
 
 
@@ -72,6 +76,9 @@ def targets(t: pd.DataFrame, candidate: str = "grbf") -> str:
          f"{int(p_ok.sum())} cases fail"),
         ("no run commands beyond a stop in more than 1 % of its frames",
          f"{int((g['cmd_beyond_stop'] > MAX_CMD_LIMIT_FRAC).sum())} runs do"),
+        ("(command saturation) no run commands faster than the rate limit in more than "
+         "1 % of its frames",
+         f"{int((g['cmd_beyond_rate'] > MAX_CMD_LIMIT_FRAC).sum())} runs do"),
         ("beats P on alpha RMS, mu_dot RMS and max |beta| in >= 90 % of the cases",
          f"{beats(t, candidate, 'p'):.0%}"),
         ("beats p_sched in most cases", f"{beats(t, candidate, 'p_sched'):.0%}"),

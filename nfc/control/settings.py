@@ -92,8 +92,9 @@ class GrbfSettings(_Settings):
     growth thresholds, the weight bound, and normalisation, leakage,
     e-modification, the dead zone on ||e||_P, the output anchored at trim, the
     q_bar-scaled direction and command limiting on) were chosen by ``nfc tune``
-    on the tuning half of the envelope suite (README, "The envelope suite"; the sixth
-    search, on the inner loop of :class:`InnerLoopSettings`), rounded to two digits;
+    on the tuning half of the envelope suite (README, "The envelope suite"; the eighth
+    search, on the inner loop of :class:`InnerLoopSettings`, with command-rate
+    saturation a failure: the command rate limiter on), rounded to two digits;
     ``weight_bound_mode`` ``project`` (W scaled back onto the bound after
     every step) or ``freeze`` (Eq. 34 as written: no tuning step while
     ||W|| > sqrt(h) N); ``normalization`` gamma of the normalised step
@@ -122,12 +123,12 @@ class GrbfSettings(_Settings):
     """
 
     learning_rate: Positive = 0.15
-    center_gain: NonNegative = 0.069
-    width_gain: NonNegative = 0.0030
+    center_gain: NonNegative = 0.050
+    width_gain: NonNegative = 0.0053
     dead_zone: NonNegative = 0.2
-    weight_bound: Positive = 4.1
-    error_threshold: NonNegative = 0.62
-    distance_threshold: NonNegative = 0.16
+    weight_bound: Positive = 9.2
+    error_threshold: NonNegative = 0.54
+    distance_threshold: NonNegative = 0.29
     rms_threshold: NonNegative = 1.0
     window: integer(ge=1, le=MAX_WINDOW) = 50
     overlap: Positive = 0.8
@@ -136,24 +137,24 @@ class GrbfSettings(_Settings):
     max_neurons: integer(ge=1, le=MAX_NEURONS) = 50
     growth_gain: Finite = 1.2
     weight_bound_mode: Literal["project", "freeze"] = "project"
-    normalization: NonNegative = 5.1
-    leakage: NonNegative = 0.072
-    e_modification: NonNegative = 0.046
-    leakage_onset: number(ge=0, lt=1) = 0.075
+    normalization: NonNegative = 5.0
+    leakage: NonNegative = 0.073
+    e_modification: NonNegative = 0.057
+    leakage_onset: number(ge=0, lt=1) = 0.078
     center_bound: NonNegative = 0.0
     max_width: NonNegative = 0.0
-    dead_zone_p: NonNegative = 0.43
+    dead_zone_p: NonNegative = 0.29
     distance_decay: number(gt=0, le=1) = 1.0
     distance_min: NonNegative = 0.0
     prune_threshold: number(ge=0, lt=1) = 0.0
     prune_window: integer(ge=1, le=MAX_WINDOW) = 50
     trim_anchor: bool = True
-    qbar_exponent: number(ge=-2, le=2) = 0.74
+    qbar_exponent: number(ge=-2, le=2) = 0.69
     output_filter_radps: NonNegative = 0.0
-    saturation: Literal["ignore", "freeze", "clip", "limit", "rate"] = "limit"
-    elevator_gain: Positive = 2.5
-    aileron_gain: Positive = 0.51
-    rudder_gain: Positive = 0.61
+    saturation: Literal["ignore", "freeze", "clip", "limit", "rate"] = "rate"
+    elevator_gain: Positive = 2.0
+    aileron_gain: Positive = 0.56
+    rudder_gain: Positive = 0.68
 
     @model_validator(mode="after")
     def _width_floor(self) -> GrbfSettings:
