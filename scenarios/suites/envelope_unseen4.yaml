@@ -1,0 +1,22 @@
+# Fourth set of unseen envelope rolls (issue 10): 120 more draws over the envelope
+# suite's ranges (envelope.yaml, a sixth seed), written before the ninth search (the
+# one that also counts a departure at any time of a run as a failure) started, after
+# every other set had been flown. It is flown once, with the settings that search
+# ships (or with the eighth's if it ships none), to report. No setting is chosen on
+# it and none may be.
+name: envelope-unseen4
+description: >-
+  Start 100-200 m/s and 500-6000 m; alpha 10-30 deg; roll rate 20-60 deg/s;
+  roll angle 90-360 deg; full or trim throttle; smooth or sharp commands (new draws).
+base: envelope_roll.yaml
+controllers: [p, p_sched, p_inner, grbf, grbf_paper]
+sampling: {random: {samples: 120, seed: 6089}}
+parameters:
+  initial.vt_mps: {range: [100, 200]}
+  initial.alt_m: {range: [500, 6000]}
+  maneuver.alpha_deg: {range: [10, 30]}
+  maneuver.mu_dot_dps: {range: [20, 60]}
+  maneuver.roll_deg: {range: [90, 360]}
+  maneuver.throttle: {values: [full, trim]}
+  maneuver.shape: {values: [smooth, sharp]}
+success: {unstable: false, beta_max_abs_deg: 1.0}
