@@ -23,7 +23,11 @@ win): issue 10's target itself; the mean log ratio, about ten times smaller
 in its changes, orders settings that win equally often.  A
 sample is a *failure* of the candidate if the baseline completed it but the
 candidate did not (status not ``ok``), was flagged ``unstable``
-(:mod:`nfc.campaign.metrics`), or commanded a surface beyond a stop, or faster
+(:mod:`nfc.campaign.metrics`), departed at any time where the baseline did not (a
+tracked error beyond :data:`EXCURSION_FACTOR` times the metrics' departure bound --
+10 deg of alpha or beta, 30 deg/s of mu_dot -- at any frame: ``unstable`` judges
+the final seconds only, and a deep stall recovered from before them is still a
+departure; from the ninth search on), or commanded a surface beyond a stop, or faster
 than its rate limit, in more than :data:`MAX_CMD_LIMIT_FRAC` of its frames
 (issue 10 counts both as command saturation; before the eighth search only the
 stops counted, and the sixth search's network commanded the rate limit away in
@@ -50,6 +54,7 @@ from ..config.sweepfile import Sample
 from ..control.settings import settings_with
 from ..errors import ConfigError
 from ..io.output import Layout, write_csv, write_json
+from .metrics import DEPARTURE_FACTOR, ERROR_THRESHOLDS
 from .sweep import Plan, Run, fly
 
 #: Commanded-beyond-a-stop fraction of frames above which a run fails (issue 10).
@@ -60,6 +65,14 @@ FLOORS = {"alpha_rms_err_deg": 0.05, "mu_dot_rms_err_dps": 0.2, "beta_max_abs_de
 FAILURE_WEIGHT = 10.0
 #: Ratio to the baseline counted for a failed sample.
 CAP = 10.0
+#: A departure during the run: a largest error beyond this many times the departure
+#: bound of :mod:`nfc.campaign.metrics` (the beta command is 0 in every suite, so max
+#: |beta| is its largest error).
+EXCURSION_FACTOR = 2.0
+EXCURSIONS = {column: EXCURSION_FACTOR * DEPARTURE_FACTOR * ERROR_THRESHOLDS[channel]
+              for column, channel in (("alpha_max_err_deg", "alpha"),
+                                      ("beta_max_abs_deg", "beta"),
+                                      ("mu_dot_max_err_dps", "mu_dot"))}
 #: Hidden units above which a run's size is priced, and the weight of that price.
 MAX_UNITS = 15
 UNIT_WEIGHT = 0.1
@@ -115,19 +128,17 @@ DEFAULT_SPACE: dict[str, Range] = {
 }
 
 #: Trial 0 of :func:`tune`: the settings the search before this one chose (README,
-#: "The envelope suite and honest tuning"; the sixth search), so that the search starts
-#: from them and can only improve on them, whatever the defaults are now.
+#: "The envelope suite and honest tuning"; the eighth search, rounded as shipped), so
+#: that the search starts from them and can only improve on them, whatever the
+#: defaults are now.
 START: dict[str, Any] = {
     "inner.beta_weight_scale": 1.0,
-    "grbf.learning_rate": 0.15, "grbf.normalization": 5.1, "grbf.saturation": "limit",
-    "grbf.leakage": 0.072, "grbf.leakage_onset": 0.075, "grbf.dead_zone_p": 0.43,
-    "grbf.center_gain": 0.069, "grbf.width_gain": 0.0030, "grbf.growth_gain": 1.2,
-    "grbf.error_threshold": 0.62, "grbf.distance_threshold": 0.16, "grbf.weight_bound": 4.1,
-    "grbf.e_modification": 0.046, "grbf.trim_anchor": True, "grbf.qbar_exponent": 0.74,
-    "grbf.elevator_gain": 2.5, "grbf.aileron_gain": 0.51, "grbf.rudder_gain": 0.61}
-#: Trial 1: the same with the command rate limited (``saturation: rate``), which on
-#: the paper's roll removed the command-rate saturation that now counts as a failure.
-START_RATE: dict[str, Any] = {**START, "grbf.saturation": "rate"}
+    "grbf.learning_rate": 0.15, "grbf.normalization": 5.0, "grbf.saturation": "rate",
+    "grbf.leakage": 0.073, "grbf.leakage_onset": 0.078, "grbf.dead_zone_p": 0.29,
+    "grbf.center_gain": 0.050, "grbf.width_gain": 0.0053, "grbf.growth_gain": 1.2,
+    "grbf.error_threshold": 0.54, "grbf.distance_threshold": 0.29, "grbf.weight_bound": 9.2,
+    "grbf.e_modification": 0.057, "grbf.trim_anchor": True, "grbf.qbar_exponent": 0.69,
+    "grbf.elevator_gain": 2.0, "grbf.aileron_gain": 0.56, "grbf.rudder_gain": 0.68}
 
 
 def failed(row: Mapping, baseline: Mapping) -> bool:
@@ -135,6 +146,9 @@ def failed(row: Mapping, baseline: Mapping) -> bool:
     if baseline.get("status") != "ok":
         return False
     if row.get("status") != "ok" or row.get("unstable"):
+        return True
+    if any(float(row.get(m, 0.0)) > bound >= float(baseline.get(m, 0.0))
+           for m, bound in EXCURSIONS.items()):
         return True
     return any((row.get(f"{s}_cmd_{kind}_limit_frac") or 0.0) > MAX_CMD_LIMIT_FRAC
                for s in SURFACES for kind in ("position", "rate"))
@@ -231,8 +245,7 @@ def tune(plans: Sequence[Plan], space: Mapping[str, Range], *, trials: int, seed
 
     study = optuna.create_study(direction="minimize",
                                 sampler=optuna.samplers.TPESampler(seed=seed))
-    for start in (START, START_RATE):
-        study.enqueue_trial({path: value for path, value in start.items() if path in space})
+    study.enqueue_trial({path: value for path, value in START.items() if path in space})
     study.optimize(objective, n_trials=trials)
     return records
 

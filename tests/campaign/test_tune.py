@@ -9,8 +9,8 @@ from pathlib import Path
 import pandas as pd
 import pytest
 
-from nfc.campaign.tune import (CAP, DEFAULT_SPACE, FAILURE_WEIGHT, FLOORS, MAX_UNITS, START,
-                               START_RATE, UNIT_WEIGHT, failed, nest, score, size_term,
+from nfc.campaign.tune import (CAP, DEFAULT_SPACE, EXCURSIONS, FAILURE_WEIGHT, FLOORS,
+                               MAX_UNITS, START, UNIT_WEIGHT, failed, nest, score, size_term,
                                tracking_term)
 from nfc.cli import main
 from nfc.control.settings import settings_with
@@ -43,6 +43,17 @@ def test_issue10_a_failure_is_unstable_incomplete_or_beyond_a_stop_where_the_bas
     # command-rate saturation counts as much (issue 10: "count command saturation")
     assert failed(row(aileron_cmd_rate_limit_frac=0.0101), base)
     assert not failed(row(aileron_cmd_rate_limit_frac=0.01, elevator_rate_limit_frac=0.5), base)
+
+
+def test_issue10_a_departure_recovered_from_is_a_failure_where_the_baseline_did_not_depart():
+    """Twice the metrics' departure bound (5 x 1 deg, 5 x 3 deg/s) at any frame."""
+    assert EXCURSIONS == {"alpha_max_err_deg": 10.0, "beta_max_abs_deg": 10.0,
+                          "mu_dot_max_err_dps": 30.0}
+    calm = row(alpha_max_err_deg=4.0, mu_dot_max_err_dps=20.0)
+    assert failed(row(alpha_max_err_deg=32.5), calm)  # tuning sample 51 of the eighth search
+    assert failed(row(beta=10.5), calm) and failed(row(mu_dot_max_err_dps=31.0), calm)
+    assert not failed(row(alpha_max_err_deg=10.0), calm)
+    assert not failed(row(alpha_max_err_deg=34.0), row(alpha_max_err_deg=35.0))  # both depart
     assert not failed(row(unstable=True), row(status="incomplete"))  # the baseline failed too
 
 
@@ -70,15 +81,12 @@ def test_issue10_score_prices_hidden_units_above_the_paper_rolls_bound():
     assert parts["objective"] - small["objective"] == pytest.approx(0.1 * 1.0)
 
 
-@pytest.mark.parametrize("start", [START, START_RATE])
-def test_issue10_the_search_starts_from_valid_settings_in_its_space(start):
-    assert set(start) == set(DEFAULT_SPACE)
-    settings_with(nest(start))  # valid settings
+def test_issue10_the_search_starts_from_valid_settings_in_its_space():
+    assert set(START) == set(DEFAULT_SPACE)
+    settings_with(nest(START))  # valid settings
     for path, rng in DEFAULT_SPACE.items():
-        value = start[path]
+        value = START[path]
         assert value in rng.choices if rng.choices else rng.low <= value <= rng.high, path
-    assert {k: v for k, v in start.items() if k != "grbf.saturation"} == {
-        k: v for k, v in START.items() if k != "grbf.saturation"}
 
 
 def test_issue10_nfc_tune_searches_the_tuning_half_and_writes_the_best(tmp_path, capsys):
@@ -94,7 +102,6 @@ def test_issue10_nfc_tune_searches_the_tuning_half_and_writes_the_best(tmp_path,
     assert best["objective"] == pytest.approx(trials["objective"].min())
     assert {f"{part}.{key}" for part, keys in best["settings"].items()
             for key in keys} == set(DEFAULT_SPACE)
-    assert trials.loc[1, "grbf.saturation"] == "rate"  # trial 1: START_RATE
     assert "best: trial" in capsys.readouterr().out
     again = tmp_path / "again"  # same suite, trials and seed: the same search
     assert main(args[:-1] + [str(again)]) == 0
