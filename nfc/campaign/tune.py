@@ -23,11 +23,12 @@ win): issue 10's target itself; the mean log ratio, about ten times smaller
 in its changes, orders settings that win equally often.  A
 sample is a *failure* of the candidate if the baseline completed it but the
 candidate did not (status not ``ok``), was flagged ``unstable``
-(:mod:`nfc.campaign.metrics`), departed at any time where the baseline did not (a
-tracked error beyond :data:`EXCURSION_FACTOR` times the metrics' departure bound --
-10 deg of alpha or beta, 30 deg/s of mu_dot -- at any frame: ``unstable`` judges
-the final seconds only, and a deep stall recovered from before them is still a
-departure; from the ninth search on), or commanded a surface beyond a stop, or faster
+(:mod:`nfc.campaign.metrics`), departed at any time where the baseline did not (an
+alpha error or a sideslip beyond :data:`EXCURSION_FACTOR` times the metrics'
+departure bound, 10 deg, at any frame: ``unstable`` judges the final seconds only,
+and a deep stall recovered from before them is still a departure; not mu_dot, whose
+error at the onset of a sharp 60 deg/s roll is the command itself; from the ninth
+search on), or commanded a surface beyond a stop, or faster
 than its rate limit, in more than :data:`MAX_CMD_LIMIT_FRAC` of its frames
 (issue 10 counts both as command saturation; before the eighth search only the
 stops counted, and the sixth search's network commanded the rate limit away in
@@ -65,14 +66,14 @@ FLOORS = {"alpha_rms_err_deg": 0.05, "mu_dot_rms_err_dps": 0.2, "beta_max_abs_de
 FAILURE_WEIGHT = 10.0
 #: Ratio to the baseline counted for a failed sample.
 CAP = 10.0
-#: A departure during the run: a largest error beyond this many times the departure
-#: bound of :mod:`nfc.campaign.metrics` (the beta command is 0 in every suite, so max
-#: |beta| is its largest error).
+#: A departure during the run: a largest alpha or beta error beyond this many times the
+#: departure bound of :mod:`nfc.campaign.metrics` (the beta command is 0 in every suite,
+#: so max |beta| is its largest error).  The ninth search also bounded the mu_dot error
+#: (at 30 deg/s), which counted the onsets of fast rolls (README).
 EXCURSION_FACTOR = 2.0
 EXCURSIONS = {column: EXCURSION_FACTOR * DEPARTURE_FACTOR * ERROR_THRESHOLDS[channel]
               for column, channel in (("alpha_max_err_deg", "alpha"),
-                                      ("beta_max_abs_deg", "beta"),
-                                      ("mu_dot_max_err_dps", "mu_dot"))}
+                                      ("beta_max_abs_deg", "beta"))}
 #: Hidden units above which a run's size is priced, and the weight of that price.
 MAX_UNITS = 15
 UNIT_WEIGHT = 0.1

@@ -1,15 +1,21 @@
 #!/usr/bin/env python3
-"""Score a search's best trials with their settings rounded to two significant digits.
+"""Score settings on the tuning half with ``nfc tune``'s objective (nothing else is flown).
 
-The defaults are shipped rounded; this checks, on the tuning half only, that the
-rounding keeps what the search measured.  From the eighth search on, the default is
-the best-ranked trial whose rounded settings still have no failure on the tuning
-half (README, "The envelope suite and honest tuning"): the search's own best lost
-a gentle roll to rounding.  Prints one line per trial: its number, the search's and
-the rounded objective, failures, the fraction that beats P, the failed samples and
-the rounded settings as JSON::
+Two uses, both on the tuning halves of the suites ``nfc tune`` searches:
 
-    .venv/bin/python scripts/round_trials.py out/tune/trials.csv --top 6
+* ``--trials trials.csv --top N``: a search's N best trials with their settings rounded
+  to two significant digits, as the defaults are shipped.  From the eighth search on,
+  the default is the best-ranked trial whose rounded settings still have no failure
+  (README, "The envelope suite and honest tuning"): that search's own best lost a
+  gentle roll to rounding.
+* ``--variant JSON`` (repeatable): the defaults with these settings, by path, e.g.
+  ``'{"inner.speed_ratio": 1.0, "inner.beta_weight_scale": 3.0}'``.
+
+Prints one line per candidate: the search's objective (trials only), the objective
+measured here, failures and the failed samples, the fraction that beats P, and the
+settings as JSON::
+
+    .venv/bin/python scripts/score_tuning.py --trials out/tune/trials.csv --top 6
 """
 from __future__ import annotations
 
@@ -35,7 +41,7 @@ def rounded(value):
     return float(f"{value:.2g}")
 
 
-def settings_of(trial: pd.Series) -> dict:
+def trial_settings(trial: pd.Series) -> dict:
     flat = {path: rounded(trial[path].item() if hasattr(trial[path], "item") else trial[path])
             for path in DEFAULT_SPACE}
     if isinstance(flat.get("grbf.trim_anchor"), str):  # read back from the CSV
@@ -43,28 +49,37 @@ def settings_of(trial: pd.Series) -> dict:
     return flat
 
 
+def candidates(args) -> list[tuple[str, dict]]:
+    if args.trials:
+        trials = pd.read_csv(args.trials)
+        top = trials[trials["objective"].notna()].sort_values(["objective", "trial"])
+        return [(f"trial {int(t['trial'])}: search {t['objective']:.4f}", trial_settings(t))
+                for _, t in top.head(args.top).iterrows()]
+    return [("variant", json.loads(v)) for v in args.variant]
+
+
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("trials", help="trials.csv of nfc tune")
+    group = parser.add_mutually_exclusive_group(required=True)
+    group.add_argument("--trials", help="trials.csv of nfc tune")
+    group.add_argument("--variant", action="append", help="settings by path, as JSON")
     parser.add_argument("--top", type=int, default=6, help="how many of the best trials")
     parser.add_argument("--workers", type=int, default=2)
     args = parser.parse_args(argv)
-    trials = pd.read_csv(args.trials)
-    top = trials[trials["objective"].notna()].sort_values(["objective", "trial"]).head(args.top)
+    todo = candidates(args)
     plans = [prepare(load_sweep(scenario_path(s), half="tuning")) for s in SUITES]
     cases = [(plan, sample) for plan in plans for sample in plan.sweep.samples]
     with local_pool(args.workers) as pool:
         baselines = fly_samples(cases, "p", pool)
-        for _, trial in top.iterrows():
-            flat = settings_of(trial)
+        for label, flat in todo:
             tried = [(plan, _with_overrides(s, nest(flat))) for plan, s in cases]
             rows = fly_samples(tried, "grbf", pool)
             parts = score(rows, baselines)
             lost = [f"{plan.sweep.name}:{sample.index}" for (plan, sample), row, base
                     in zip(cases, rows, baselines) if failed(row, base)]
-            print(f"trial {int(trial['trial'])}: search {trial['objective']:.4f}, rounded "
-                  f"{parts['objective']:.4f}, failures {parts['failures']} {lost}, beats P "
-                  f"{parts['beats_baseline_frac']:.1%}: {json.dumps(flat)}", flush=True)
+            print(f"{label}, measured {parts['objective']:.4f}, failures {parts['failures']} "
+                  f"{lost}, beats P {parts['beats_baseline_frac']:.1%}: {json.dumps(flat)}",
+                  flush=True)
     return 0
 
 
