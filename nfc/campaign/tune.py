@@ -58,7 +58,8 @@ from ..io.output import Layout, write_csv, write_json
 from .metrics import DEPARTURE_FACTOR, ERROR_THRESHOLDS
 from .sweep import Plan, Run, fly
 
-#: Commanded-beyond-a-stop fraction of frames above which a run fails (issue 10).
+#: Fraction of frames commanded beyond a stop, or faster than a rate limit, above which a
+#: run fails (issue 10).
 MAX_CMD_LIMIT_FRAC = 0.01
 #: Compared metrics and the floor of each [deg, deg/s, deg].
 FLOORS = {"alpha_rms_err_deg": 0.05, "mu_dot_rms_err_dps": 0.2, "beta_max_abs_deg": 0.05}
