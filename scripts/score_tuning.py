@@ -26,7 +26,8 @@ import sys
 import pandas as pd
 
 from nfc.campaign.sweep import local_pool, prepare
-from nfc.campaign.tune import DEFAULT_SPACE, failed, fly_samples, nest, score, _with_overrides
+from nfc.campaign.tune import (DEFAULT_SPACE, cases_of, failed, fly_samples, fly_with, nest,
+                               score)
 from nfc.config.sweepfile import load_sweep
 from nfc.resources import scenario_path
 
@@ -68,12 +69,11 @@ def main(argv=None) -> int:
     args = parser.parse_args(argv)
     todo = candidates(args)
     plans = [prepare(load_sweep(scenario_path(s), half="tuning")) for s in SUITES]
-    cases = [(plan, sample) for plan in plans for sample in plan.sweep.samples]
+    cases = cases_of(plans)
     with local_pool(args.workers) as pool:
         baselines = fly_samples(cases, "p", pool)
         for label, flat in todo:
-            tried = [(plan, _with_overrides(s, nest(flat))) for plan, s in cases]
-            rows = fly_samples(tried, "grbf", pool)
+            rows = fly_with(cases, nest(flat), "grbf", pool)
             parts = score(rows, baselines)
             lost = [f"{plan.sweep.name}:{sample.index}" for (plan, sample), row, base
                     in zip(cases, rows, baselines) if failed(row, base)]

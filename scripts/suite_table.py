@@ -5,7 +5,8 @@ Reads the output directories of ``nfc sweep SUITE --half H`` (one or more suite
 files) and prints, per controller over all their samples: cases, runs flagged
 unstable, runs that stopped early, runs commanding a surface beyond a stop, and
 faster than its rate limit, in more than 1 % of their frames, the medians of
-alpha RMS, mu_dot RMS, max |beta| and of the hidden units at the end, and how often the GRBFN beats P and p_sched on all three metrics;
+alpha RMS, mu_dot RMS, max |beta| and of the hidden units at the end, and how
+often the GRBFN beats P and p_sched on all three metrics;
 then each target of the issue with the measured figure.  The README's suite
 tables come from::
 
@@ -22,9 +23,9 @@ from pathlib import Path
 
 import pandas as pd
 
+from nfc.campaign.tune import MAX_CMD_LIMIT_FRAC, SURFACES
+
 METRICS = ("alpha_rms_err_deg", "mu_dot_rms_err_dps", "beta_max_abs_deg")
-SURFACES = ("elevator", "aileron", "rudder")
-MAX_CMD_LIMIT_FRAC = 0.01
 
 
 def load(dirs) -> pd.DataFrame:
@@ -34,9 +35,14 @@ def load(dirs) -> pd.DataFrame:
         table.insert(0, "suite", Path(d).name)
         tables.append(table)
     t = pd.concat(tables, ignore_index=True)
-    t["cmd_beyond_stop"] = t[[f"{s}_cmd_position_limit_frac" for s in SURFACES]].max(axis=1)
-    t["cmd_beyond_rate"] = t[[f"{s}_cmd_rate_limit_frac" for s in SURFACES]].max(axis=1)
+    for kind, column in (("position", "cmd_beyond_stop"), ("rate", "cmd_beyond_rate")):
+        t[column] = t[[f"{s}_cmd_{kind}_limit_frac" for s in SURFACES]].max(axis=1)
     return t
+
+
+def saturated(g: pd.DataFrame, column: str) -> int:
+    """Runs of ``g`` with ``column`` (a fraction of frames) above the 1 % bound."""
+    return int((g[column] > MAX_CMD_LIMIT_FRAC).sum())
 
 
 def wide(t: pd.DataFrame, name: str) -> pd.DataFrame:
@@ -57,8 +63,7 @@ def table(t: pd.DataFrame) -> str:
     for name, g in t.groupby("controller", sort=False):
         lines.append(f"| {name} | {len(g)} | {int((g['unstable'] == True).sum())} | "  # noqa: E712
                      f"{int((g['status'] != 'ok').sum())} | "
-                     f"{int((g['cmd_beyond_stop'] > MAX_CMD_LIMIT_FRAC).sum())} | "
-                     f"{int((g['cmd_beyond_rate'] > MAX_CMD_LIMIT_FRAC).sum())} | "
+                     f"{saturated(g, 'cmd_beyond_stop')} | {saturated(g, 'cmd_beyond_rate')} | "
                      + " | ".join(f"{g[m].median():.2f}" for m in METRICS)
                      + f" | {g['neurons_final'].median():.0f} |")
     return "\n".join(lines)
@@ -75,10 +80,10 @@ def targets(t: pd.DataFrame, candidate: str = "grbf") -> str:
         ("never unstable or stopped early where P completes", f"{int(bad.sum())} of "
          f"{int(p_ok.sum())} cases fail"),
         ("no run commands beyond a stop in more than 1 % of its frames",
-         f"{int((g['cmd_beyond_stop'] > MAX_CMD_LIMIT_FRAC).sum())} runs do"),
+         f"{saturated(g, 'cmd_beyond_stop')} runs do"),
         ("(command saturation) no run commands faster than the rate limit in more than "
          "1 % of its frames",
-         f"{int((g['cmd_beyond_rate'] > MAX_CMD_LIMIT_FRAC).sum())} runs do"),
+         f"{saturated(g, 'cmd_beyond_rate')} runs do"),
         ("beats P on alpha RMS, mu_dot RMS and max |beta| in >= 90 % of the cases",
          f"{beats(t, candidate, 'p'):.0%}"),
         ("beats p_sched in most cases", f"{beats(t, candidate, 'p_sched'):.0%}"),

@@ -206,6 +206,19 @@ def nest(flat: Mapping[str, float]) -> dict:
     return out
 
 
+def cases_of(plans: Sequence[Plan]) -> list[tuple[Plan, Sample]]:
+    """Every (plan, sample) of ``plans``, in order: what a search flies."""
+    return [(plan, sample) for plan in plans for sample in plan.sweep.samples]
+
+
+def fly_with(cases: Sequence[tuple[Plan, Sample]], overrides: Mapping, controller: str,
+             pool) -> list[dict]:
+    """:func:`fly_samples` with the controller settings ``overrides`` (nested) applied
+    over each sample's own; a :class:`~nfc.errors.ConfigError` if they are invalid."""
+    tried = [(plan, _with_overrides(sample, overrides)) for plan, sample in cases]
+    return fly_samples(tried, controller, pool)
+
+
 def fly_samples(cases: Sequence[tuple[Plan, Sample]], controller: str, pool) -> list[dict]:
     """Every (plan, sample) flown by ``controller`` on ``pool``: their rows, in order."""
     futures = []
@@ -223,7 +236,7 @@ def tune(plans: Sequence[Plan], space: Mapping[str, Range], *, trials: int, seed
     import optuna
 
     optuna.logging.set_verbosity(optuna.logging.WARNING)
-    cases = [(plan, sample) for plan in plans for sample in plan.sweep.samples]
+    cases = cases_of(plans)
     baselines = fly_samples(cases, baseline, pool)
     for overrides_path in space:  # refuse a bad path before the first trial
         nest({overrides_path: 0})
@@ -232,14 +245,14 @@ def tune(plans: Sequence[Plan], space: Mapping[str, Range], *, trials: int, seed
     def objective(trial) -> float:
         flat = {path: rng.suggest(trial, path) for path, rng in space.items()}
         overrides = nest(flat)
-        try:
-            tried = [(plan, _with_overrides(s, overrides)) for plan, s in cases]
+        try:  # every sample's settings are validated before the first is flown
+            rows = fly_with(cases, overrides, controller, pool)
         except ConfigError as exc:  # an invalid combination (e.g. min_width > initial_width)
             trial.set_user_attr("error", str(exc))
             records.append({"trial": trial.number, **flat, "objective": math.inf,
                             "error": str(exc)})
             return math.inf
-        parts = score(fly_samples(tried, controller, pool), baselines)
+        parts = score(rows, baselines)
         records.append({"trial": trial.number, **flat, **parts, "error": None})
         if progress:
             progress(trial.number, records[-1])
