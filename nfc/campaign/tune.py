@@ -105,10 +105,12 @@ class Range:
 #: projected onto, the output anchored at trim, the q_bar-scaled direction, the
 #: per-surface adaptation gains, the switching onset of the leakage), the tuning and
 #: growth gains and the growth thresholds E_1 and E_2; ranges widened where the search
-#: before chose a value near an end; and the inner loop's LQR weight on beta, on a few
-#: values so that each worker designs each inner loop once.
+#: before chose a value near an end; the inner loop's LQR weight on beta, on a few
+#: values so that each worker designs each inner loop once; and the inner loop's
+#: roll-rate limit (from the tenth search on).
 DEFAULT_SPACE: dict[str, Range] = {
     "inner.beta_weight_scale": Range(choices=(1.0, 1.5, 2.0, 3.0, 4.0)),
+    "inner.roll_rate_limit_dps": Range(30.0, 100.0),
     "grbf.learning_rate": Range(0.005, 0.2, log=True),
     "grbf.normalization": Range(0.0, 6.0),
     "grbf.saturation": Range(choices=("freeze", "clip", "limit", "rate")),
@@ -129,12 +131,13 @@ DEFAULT_SPACE: dict[str, Range] = {
     "grbf.rudder_gain": Range(0.3, 3.0, log=True),
 }
 
-#: Trial 0 of :func:`tune`: the settings the search before this one chose (README,
-#: "The envelope suite and honest tuning"; the eighth search, rounded as shipped), so
-#: that the search starts from them and can only improve on them, whatever the
-#: defaults are now.
+#: Trial 0 of :func:`tune`: the settings chosen before this search (README,
+#: "The envelope suite and honest tuning"; the eighth search's, rounded as shipped, with
+#: the roll-rate limit measured best of 0 and 30-100 deg/s on the tuning half), so that
+#: the search starts from them and can only improve on them, whatever the defaults are
+#: now.
 START: dict[str, Any] = {
-    "inner.beta_weight_scale": 1.0,
+    "inner.beta_weight_scale": 1.0, "inner.roll_rate_limit_dps": 60.0,
     "grbf.learning_rate": 0.15, "grbf.normalization": 5.0, "grbf.saturation": "rate",
     "grbf.leakage": 0.073, "grbf.leakage_onset": 0.078, "grbf.dead_zone_p": 0.29,
     "grbf.center_gain": 0.050, "grbf.width_gain": 0.0053, "grbf.growth_gain": 1.2,

@@ -32,7 +32,20 @@ The inner loop of ``grbf`` and ``p_inner`` (:class:`~nfc.control.settings.InnerL
 may be designed at a slower, higher-alpha trim than the design point, and its gain
 scaled on the dynamic pressure, K_p(t) = K_p min(1, (q_bar_d / q_bar)^m): the
 control effectiveness is proportional to q_bar, so the loop gain of the
-high-alpha design stays that of its trim where the aircraft flies faster.
+high-alpha design stays that of its trim where the aircraft flies faster.  That inner
+loop may also limit the roll-rate command it tracks at low dynamic pressure
+(``inner.roll_rate_limit_dps`` L),
+
+    |mu_dot_d(t)| <= L sqrt(q_bar / q_bar_d),
+
+an envelope limiter, as a flight control system has ahead of its loops: rolling about
+the velocity vector at alpha pitches the nose up by inertia coupling,
+(I_z - I_x) p r / I_y with body rates p = mu_dot cos(alpha), r = mu_dot sin(alpha) (the
+rigid body's pitching-moment equation; Stevens, Lewis & Johnson 2016, Aircraft Control and
+Simulation, 3rd ed., ch. 1), while the elevator's nose-down authority is proportional to q_bar; the largest roll rate
+whose coupling the elevator can hold scales as sqrt(q_bar).  The metrics still compare
+mu_dot with the pilot's command, so a limited roll rate counts as tracking error; the
+network's input stays the pilot's command.
 
 Options of the NFC (issue 10, :class:`~nfc.control.settings.GrbfSettings`; off by default):
 
@@ -115,11 +128,13 @@ class Controller:
     extra_columns = EXTRA_COLUMNS
 
     def __init__(self, design: ProportionalDesign, input_scale=DEFAULT_INPUT_SCALE,
-                 schedule: GainSchedule | None = None, *, gain_qbar_exponent: float = 0.0):
+                 schedule: GainSchedule | None = None, *, gain_qbar_exponent: float = 0.0,
+                 roll_rate_limit_dps: float = 0.0):
         self.design = design
         self.input_scale = tuple(float(s) for s in input_scale)
         self.schedule = schedule
         self.gain_qbar_exponent = float(gain_qbar_exponent)
+        self.roll_rate_limit_dps = float(roll_rate_limit_dps)
         if self.gain_qbar_exponent and schedule is not None:
             raise HyperParameterError("a gain schedule interpolates K_p itself: "
                                       "inner.qbar_exponent needs a controller without one")
@@ -145,6 +160,11 @@ class Controller:
         self._gain_q = np.zeros(2)  # m and q_bar_d of K_p(t) = K_p min(1, (q_bar_d/q_bar)^m)
         if self.gain_qbar_exponent:
             self._gain_q[:] = self.gain_qbar_exponent, self._design_qbar_pa("inner.qbar_exponent")
+        self._xd = np.zeros(3)  # this frame's commands, the roll rate limited
+        self._roll_lim = np.zeros(2)  # L and q_bar_d of |mu_dot_d| <= L sqrt(q_bar / q_bar_d)
+        if self.roll_rate_limit_dps:
+            self._roll_lim[:] = (self.roll_rate_limit_dps,
+                                 self._design_qbar_pa("inner.roll_rate_limit_dps"))
 
     def _design_qbar_pa(self, setting: str) -> float:
         """q_bar [Pa] at the design point, for a setting scaled by q_bar / q_bar_d."""
@@ -160,6 +180,12 @@ class Controller:
         _schedule(y, self._idx, self._var, self._knots, self._Ks, self._K)
         if self._gain_q[0]:
             _scale_gain(y, self._idx, self._gain_q, self._Ks[0], self._K)
+
+    def _commands(self, k: int, y) -> np.ndarray:
+        """The commands tracked at frame ``k``: the reference's, the roll rate limited
+        (module docstring; optional)."""
+        _limit_roll_rate(y, self._idx, self.reference.tracked[k], self._roll_lim, self._xd)
+        return self._xd
 
     def command(self, k: int, y) -> np.ndarray:
         """Surface commands [deg] at frame ``k`` from the output row ``y``."""
@@ -192,14 +218,15 @@ class ProportionalController(Controller):
 
     def __init__(self, design: ProportionalDesign, input_scale=DEFAULT_INPUT_SCALE,
                  schedule: GainSchedule | None = None, *, name: str | None = None,
-                 gain_qbar_exponent: float = 0.0):
-        super().__init__(design, input_scale, schedule, gain_qbar_exponent=gain_qbar_exponent)
+                 gain_qbar_exponent: float = 0.0, roll_rate_limit_dps: float = 0.0):
+        super().__init__(design, input_scale, schedule, gain_qbar_exponent=gain_qbar_exponent,
+                         roll_rate_limit_dps=roll_rate_limit_dps)
         self.name = name or ("p_sched" if schedule else "p")
 
     def _frame(self, k: int, y) -> None:
         r = self.reference
         self._gains(y)
-        _p_frame(y, self._idx, r.tracked[k], r.rates[k], self._prev, r.dt_s, self._K,
+        _p_frame(y, self._idx, self._commands(k, y), r.rates[k], self._prev, r.dt_s, self._K,
                  self.u0, self._e, self._u, self._extra)
 
 
@@ -209,11 +236,13 @@ class NeuroFlightController(Controller):
     def __init__(self, design: ProportionalDesign, network: RBFNetwork, name: str,
                  input_scale=DEFAULT_INPUT_SCALE, growth_gain: float = _G.growth_gain, *,
                  schedule: GainSchedule | None = None, gain_qbar_exponent: float = 0.0,
+                 roll_rate_limit_dps: float = 0.0,
                  qbar_exponent: float = _G.qbar_exponent,
                  output_filter_radps: float = _G.output_filter_radps,
                  saturation: str = _G.saturation,
                  channel_gains=(_G.elevator_gain, _G.aileron_gain, _G.rudder_gain)):
-        super().__init__(design, input_scale, schedule, gain_qbar_exponent=gain_qbar_exponent)
+        super().__init__(design, input_scale, schedule, gain_qbar_exponent=gain_qbar_exponent,
+                         roll_rate_limit_dps=roll_rate_limit_dps)
         self.network = network
         self.name = name
         self.growth_gain = float(growth_gain)
@@ -246,7 +275,7 @@ class NeuroFlightController(Controller):
         self._gains(y)
         _schedule(y, self._idx, self._var, self._knots, self._Ss, self._S)
         _schedule(y, self._idx, self._var, self._knots, self._Ps, self._P)
-        _nfc_frame(y, self._idx, r.tracked[k], r.rates[k], self._prev, r.dt_s, self._zeta[k],
+        _nfc_frame(y, self._idx, self._commands(k, y), r.rates[k], self._prev, r.dt_s, self._zeta[k],
                    self._K, self._S, self._P, self.u0, self._opt, self._e, self._u,
                    self._extra, self._fb, self._s, self._new_w, self._unn, n._c, n._s, n._w,
                    n._work, n._window, n._idle, n._hp, n._st, n._out)
@@ -303,6 +332,18 @@ def _schedule(y, idx, var, knots, stack, out):  # pragma: no cover - compiled
     for a in range(out.shape[0]):
         for b in range(out.shape[1]):
             out[a, b] = (1.0 - t) * stack[i, a, b] + t * stack[i + 1, a, b]
+
+
+@njit(cache=True)
+def _limit_roll_rate(y, idx, xd, lim, out):  # pragma: no cover - compiled
+    """out = xd with |mu_dot_d| <= L sqrt(q_bar / q_bar_d), lim = [L, q_bar_d]
+    (``inner.roll_rate_limit_dps``; L = 0: none)."""
+    out[0] = xd[0]
+    out[1] = xd[1]
+    out[2] = xd[2]
+    if lim[0] > 0.0:
+        top = lim[0] * math.sqrt(_qbar_pa(y[idx[3]], y[idx[4]]) / lim[1])
+        out[2] = min(max(xd[2], -top), top)
 
 
 @njit(cache=True)

@@ -121,18 +121,19 @@ def make_controller(name: str, design: ProportionalDesign,
             raise ConfigError(f"controller '{name}' designs its gain schedule on the aircraft: "
                               "make_controller needs sim")
         schedule = schedule_for(sim, settings)
-    gain_qbar_exponent = 0.0
+    inner = {"gain_qbar_exponent": 0.0, "roll_rate_limit_dps": 0.0}
     if name in ("grbf", "p_inner"):
         design = inner_design_for(design, settings, sim)
-        gain_qbar_exponent = settings.inner.qbar_exponent
+        inner = {"gain_qbar_exponent": settings.inner.qbar_exponent,
+                 "roll_rate_limit_dps": settings.inner.roll_rate_limit_dps}
     if name in ("p", "p_sched", "p_inner"):
         return ProportionalController(design, settings.input_scale, schedule, name=name,
-                                      gain_qbar_exponent=gain_qbar_exponent)
+                                      **inner)
     if name in ("grbf", "grbf_paper", "grbf_sched"):
         g = settings.grbf.paper() if name == "grbf_paper" else settings.grbf
         net = GrowingRBFN(**g.model_dump(exclude=CONTROLLER_OPTIONS))
         return NeuroFlightController(design, net, name, settings.input_scale, g.growth_gain,
-                                     schedule=schedule, gain_qbar_exponent=gain_qbar_exponent,
+                                     schedule=schedule, **inner,
                                      qbar_exponent=g.qbar_exponent,
                                      output_filter_radps=g.output_filter_radps,
                                      saturation=g.saturation,

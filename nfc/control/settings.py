@@ -239,7 +239,11 @@ class InnerLoopSettings(_Settings):
     ``beta_weight_scale`` multiplies the LQR weight on beta (Q[1] of
     :class:`DesignSettings`) in that design alone: the price of sideslip against the
     other errors and the surfaces, of which max |beta| is the target the inner loop
-    missed.  ``speed_ratio`` 1, ``qbar_exponent`` 0 and ``beta_weight_scale`` 1: the
+    missed.  ``roll_rate_limit_dps`` L limits the roll-rate command the loop tracks to
+    |mu_dot_d| <= L sqrt(q_bar / q_bar_d) (an envelope limiter against the inertia
+    coupling of a fast roll at low dynamic pressure, :mod:`nfc.control.controller`;
+    0: none).  ``speed_ratio`` 1, ``qbar_exponent`` 0, ``beta_weight_scale`` 1 and
+    ``roll_rate_limit_dps`` 0: the
     design point's constant K_p, the paper's experiment (``p``, ``rbf`` and
     ``grbf_paper`` always fly that; ``p_sched`` and ``grbf_sched`` their schedule).
 
@@ -252,6 +256,7 @@ class InnerLoopSettings(_Settings):
     speed_ratio: number(gt=0, le=2) = 0.86
     qbar_exponent: number(ge=0, le=2) = 0.0
     beta_weight_scale: number(gt=0, le=100) = 1.0
+    roll_rate_limit_dps: number(ge=0, le=1000) = 0.0
 
     def weights(self, design: DesignSettings) -> tuple[float, ...]:
         """The LQR weights Q of the inner loop: ``design``'s, Q_beta scaled."""

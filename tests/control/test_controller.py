@@ -591,7 +591,10 @@ def test_issue10_grbf_paper_freezes_at_the_bound_and_grbf_sched_schedules(defaul
     ({"inner": {"qbar_exponent": -0.5}},
      "controller setting inner.qbar_exponent: Input should be greater than or equal to 0"),
     ({"inner": {"speed": 0.8}}, "controller setting inner.speed: unknown key (expected one "
-                                "of: beta_weight_scale, qbar_exponent, speed_ratio)"),
+                                "of: beta_weight_scale, qbar_exponent, roll_rate_limit_dps, "
+                                "speed_ratio)"),
+    ({"inner": {"roll_rate_limit_dps": -5}},
+     "controller setting inner.roll_rate_limit_dps: Input should be greater than or equal to 0"),
     ({"inner": {"beta_weight_scale": 0}},
      "controller setting inner.beta_weight_scale: Input should be greater than 0"),
 ])
@@ -640,6 +643,33 @@ def test_issue10_inner_gain_is_scaled_down_by_the_qbar_ratio_above_its_design(vt
     assert ctrl.name == "p_inner" and ctrl.summary()["design_vt_mps"] == 70.0
 
 
+@pytest.mark.parametrize("vt_mps,alt_m", [(30.0, 1000.0), (70.0, 1000.0), (140.0, 4000.0)])
+def test_issue10_roll_rate_limit_bounds_the_tracked_roll_rate_by_sqrt_qbar(vt_mps, alt_m):
+    """|mu_dot_d| <= L sqrt(q_bar / q_bar_d): the error fed to K_p is against the limited
+    roll-rate command (alpha and beta commands untouched); the pilot's command stays the
+    reference."""
+    from nfc.plant.atmosphere import dynamic_pressure_pa
+
+    design = dataclasses.replace(synthetic_design(33), design_point={"vt_mps": 70.0,
+                                                                      "alt_m": 1000.0})
+    L = 40.0
+    ctrl = ProportionalController(design, SCALE, name="p_inner", roll_rate_limit_dps=L)
+    rows, tracked, rates, tracked0 = rows_at(4, vt_mps, alt_m, seed=34)
+    tracked[:, 2] = [0.0, 25.0, -90.0, 90.0]
+    ctrl.start(build_reference(tracked, rates, tracked0, DT), np.zeros(4), COLUMNS)
+    top = L * math.sqrt(dynamic_pressure_pa(vt_mps, alt_m) / dynamic_pressure_pa(70.0, 1000.0))
+    limited = tracked.copy()
+    limited[:, 2] = np.clip(tracked[:, 2], -top, top)
+    E = expected_errors(rows, limited, rates)
+    for n in range(4):
+        assert_allclose(ctrl.command(n, rows[n]), design.K @ E[n], rtol=1e-12, atol=1e-12)
+    assert ctrl.reference.tracked[2, 2] == -90.0
+    unlimited = ProportionalController(design, SCALE)
+    unlimited.start(build_reference(tracked, rates, tracked0, DT), np.zeros(4), COLUMNS)
+    assert_allclose(unlimited.command(0, rows[0]), design.K @ expected_errors(
+        rows, tracked, rates)[0], rtol=1e-12)
+
+
 def test_issue10_inner_gain_scaling_and_a_schedule_are_refused_together():
     design = synthetic_design(31)  # no design point: q_bar_d is unknown
     with pytest.raises(HyperParameterError, match="interpolates K_p itself"):
@@ -669,9 +699,13 @@ def test_issue10_grbf_and_p_inner_fly_the_inner_loop_designed_at_the_speed_ratio
     assert_allclose(grbf.design.K, slow.K, rtol=1e-9)
     assert_allclose(grbf.design.P, slow.P, rtol=1e-9)
     assert grbf.gain_qbar_exponent == p_inner.gain_qbar_exponent == 0.25
+    limited = settings_with({"inner": {"roll_rate_limit_dps": 35.0}}, base=settings)
+    assert (make_controller("grbf", design, limited, sim=sim).roll_rate_limit_dps
+            == make_controller("p_inner", design, limited, sim=sim).roll_rate_limit_dps == 35.0)
     for name in ("p", "grbf_paper", "rbf"):
-        built = make_controller(name, design, settings, sim=sim)
+        built = make_controller(name, design, limited, sim=sim)
         assert built.design is design and built.gain_qbar_exponent == 0.0
+        assert built.roll_rate_limit_dps == 0.0
     assert len(factory._INNER) == 1
     with pytest.raises(ConfigError, match=r"inner: \{speed_ratio: 0.8, beta_weight_scale: 1\} "
                                           "designs the inner loop on the aircraft"):
