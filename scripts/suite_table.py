@@ -7,7 +7,8 @@ unstable, runs that stopped early, runs commanding a surface beyond a stop, and
 faster than its rate limit, in more than 1 % of their frames, the medians of
 alpha RMS, mu_dot RMS, max |beta| and of the hidden units at the end, and how
 often the GRBFN beats P and p_sched on all three metrics;
-then each target of the issue with the measured figure.  The README's suite
+then each target of the issue with the measured figure, the failures by ``nfc tune``'s
+criterion and how many runs the roll-rate limiter acted in.  The README's suite
 tables come from::
 
     for s in envelope faults delta_b c172x; do
@@ -23,7 +24,7 @@ from pathlib import Path
 
 import pandas as pd
 
-from nfc.campaign.tune import MAX_CMD_LIMIT_FRAC, SURFACES
+from nfc.campaign.tune import MAX_CMD_LIMIT_FRAC, SURFACES, failed
 
 METRICS = ("alpha_rms_err_deg", "mu_dot_rms_err_dps", "beta_max_abs_deg")
 
@@ -89,6 +90,13 @@ def targets(t: pd.DataFrame, candidate: str = "grbf") -> str:
         ("beats p_sched in most cases", f"{beats(t, candidate, 'p_sched'):.0%}"),
         ("median max |beta| below 1 deg", f"{g['beta_max_abs_deg'].median():.2f} deg"),
     ]
+    tuned = sum(failed(row, base) for row, base in zip(
+        g.reset_index().to_dict("records"), p.reindex(g.index).reset_index().to_dict("records")))
+    rows.append(("(not a target) fails by nfc tune's criterion, departures during the run "
+                 "included", f"{tuned} of {len(g)} cases"))
+    if "roll_rate_limited_frac" in g:
+        rows.append(("(not a target) runs whose roll-rate command the limiter cut",
+                     f"{int((g['roll_rate_limited_frac'] > 0).sum())} of {len(g)}"))
     if "p_inner" in set(t["controller"]):  # what the network adds to its own inner loop
         rows.append(("(not a target) beats p_inner, P on the same inner loop",
                      f"{beats(t, candidate, 'p_inner'):.0%}"))

@@ -60,7 +60,11 @@ substeps                        JSBSim integration steps per frame of the run
 wall_time_s                     wall-clock time of the run [s]
 *(controller keys)*             what the controller's ``summary()`` adds besides
                                 ``neurons_final`` (:mod:`nfc.control.protocol`;
-                                none for the built-in controllers)
+                                the built-in controllers: ``design_vt_mps``, the
+                                speed K_p was designed at [m/s], and with
+                                ``inner.roll_rate_limit_dps`` set
+                                ``roll_rate_limited_frac``, the fraction of frames
+                                whose roll-rate command the limit cut)
 =============================== ================================================
 
 Tracking metrics are ``null`` for a run without commands.

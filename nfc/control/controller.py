@@ -161,6 +161,7 @@ class Controller:
         if self.gain_qbar_exponent:
             self._gain_q[:] = self.gain_qbar_exponent, self._design_qbar_pa("inner.qbar_exponent")
         self._xd = np.zeros(3)  # this frame's commands, the roll rate limited
+        self._limited = 0  # frames whose roll-rate command was limited
         self._roll_lim = np.zeros(2)  # L and q_bar_d of |mu_dot_d| <= L sqrt(q_bar / q_bar_d)
         if self.roll_rate_limit_dps:
             self._roll_lim[:] = (self.roll_rate_limit_dps,
@@ -184,7 +185,8 @@ class Controller:
     def _commands(self, k: int, y) -> np.ndarray:
         """The commands tracked at frame ``k``: the reference's, the roll rate limited
         (module docstring; optional)."""
-        _limit_roll_rate(y, self._idx, self.reference.tracked[k], self._roll_lim, self._xd)
+        self._limited += _limit_roll_rate(y, self._idx, self.reference.tracked[k],
+                                          self._roll_lim, self._xd)
         return self._xd
 
     def command(self, k: int, y) -> np.ndarray:
@@ -203,13 +205,17 @@ class Controller:
         return self._extra
 
     def summary(self) -> dict:
-        """``neurons_final``, and ``design_vt_mps``: where K_p was designed (the
-        design point's speed, or the inner loop's)."""
+        """``neurons_final``, ``design_vt_mps``: where K_p was designed (the design
+        point's speed, or the inner loop's), and with a roll-rate limit
+        ``roll_rate_limited_frac``, the fraction of frames it cut the command."""
         return {"neurons_final": 0, **self._design_speed()}
 
     def _design_speed(self) -> dict:
         vt = self.design.design_point.get("vt_mps")
-        return {} if vt is None else {"design_vt_mps": float(vt)}
+        out = {} if vt is None else {"design_vt_mps": float(vt)}
+        if self.roll_rate_limit_dps:
+            out["roll_rate_limited_frac"] = self._limited / max(len(self.reference.tracked), 1)
+        return out
 
 
 class ProportionalController(Controller):
@@ -337,13 +343,14 @@ def _schedule(y, idx, var, knots, stack, out):  # pragma: no cover - compiled
 @njit(cache=True)
 def _limit_roll_rate(y, idx, xd, lim, out):  # pragma: no cover - compiled
     """out = xd with |mu_dot_d| <= L sqrt(q_bar / q_bar_d), lim = [L, q_bar_d]
-    (``inner.roll_rate_limit_dps``; L = 0: none)."""
+    (``inner.roll_rate_limit_dps``; L = 0: none); 1 if the limit cut the command."""
     out[0] = xd[0]
     out[1] = xd[1]
     out[2] = xd[2]
     if lim[0] > 0.0:
         top = lim[0] * math.sqrt(_qbar_pa(y[idx[3]], y[idx[4]]) / lim[1])
         out[2] = min(max(xd[2], -top), top)
+    return 1 if out[2] != xd[2] else 0
 
 
 @njit(cache=True)

@@ -664,6 +664,8 @@ def test_issue10_roll_rate_limit_bounds_the_tracked_roll_rate_by_sqrt_qbar(vt_mp
     for n in range(4):
         assert_allclose(ctrl.command(n, rows[n]), design.K @ E[n], rtol=1e-12, atol=1e-12)
     assert ctrl.reference.tracked[2, 2] == -90.0
+    cut = int(np.sum(np.abs(tracked[:, 2]) > top))
+    assert ctrl.summary()["roll_rate_limited_frac"] == cut / 4
     unlimited = ProportionalController(design, SCALE)
     unlimited.start(build_reference(tracked, rates, tracked0, DT), np.zeros(4), COLUMNS)
     assert_allclose(unlimited.command(0, rows[0]), design.K @ expected_errors(
