@@ -41,11 +41,12 @@ loop may also limit the roll-rate command it tracks at low dynamic pressure
 an envelope limiter, as a flight control system has ahead of its loops: rolling about
 the velocity vector at alpha pitches the nose up by inertia coupling,
 (I_z - I_x) p r / I_y with body rates p = mu_dot cos(alpha), r = mu_dot sin(alpha) (the
-rigid body's pitching-moment equation; Stevens, Lewis & Johnson 2016, Aircraft Control and
-Simulation, 3rd ed., ch. 1), while the elevator's nose-down authority is proportional to q_bar; the largest roll rate
-whose coupling the elevator can hold scales as sqrt(q_bar).  The metrics still compare
-mu_dot with the pilot's command, so a limited roll rate counts as tracking error; the
-network's input stays the pilot's command.
+rigid body's pitching-moment equation; Stevens, Lewis & Johnson 2016, Aircraft Control
+and Simulation, 3rd ed., ch. 1), while the elevator's nose-down authority is
+proportional to q_bar; the largest roll rate whose coupling the elevator can hold
+scales as sqrt(q_bar).  The metrics still compare mu_dot with the pilot's command, so a
+limited roll rate counts as tracking error; the network's input stays the pilot's
+command.
 
 Options of the NFC (issue 10, :class:`~nfc.control.settings.GrbfSettings`; off by default):
 
@@ -208,9 +209,9 @@ class Controller:
         """``neurons_final``, ``design_vt_mps``: where K_p was designed (the design
         point's speed, or the inner loop's), and with a roll-rate limit
         ``roll_rate_limited_frac``, the fraction of frames it cut the command."""
-        return {"neurons_final": 0, **self._design_speed()}
+        return {"neurons_final": 0, **self._inner_keys()}
 
-    def _design_speed(self) -> dict:
+    def _inner_keys(self) -> dict:
         vt = self.design.design_point.get("vt_mps")
         out = {} if vt is None else {"design_vt_mps": float(vt)}
         if self.roll_rate_limit_dps:
@@ -281,13 +282,13 @@ class NeuroFlightController(Controller):
         self._gains(y)
         _schedule(y, self._idx, self._var, self._knots, self._Ss, self._S)
         _schedule(y, self._idx, self._var, self._knots, self._Ps, self._P)
-        _nfc_frame(y, self._idx, self._commands(k, y), r.rates[k], self._prev, r.dt_s, self._zeta[k],
-                   self._K, self._S, self._P, self.u0, self._opt, self._e, self._u,
+        _nfc_frame(y, self._idx, self._commands(k, y), r.rates[k], self._prev, r.dt_s,
+                   self._zeta[k], self._K, self._S, self._P, self.u0, self._opt, self._e, self._u,
                    self._extra, self._fb, self._s, self._new_w, self._unn, n._c, n._s, n._w,
                    n._work, n._window, n._idle, n._hp, n._st, n._out)
 
     def summary(self) -> dict:
-        return {"neurons_final": self.network.n_neurons_, **self._design_speed()}
+        return {"neurons_final": self.network.n_neurons_, **self._inner_keys()}
 
 
 @njit(cache=True)
