@@ -251,12 +251,15 @@ class InnerLoopSettings(_Settings):
     the constant K_p were chosen on the tuning half of the envelope suite
     (``scripts/baseline_study.sh``; README, "The NFC's inner loop"): of the speed
     ratios 0.79-0.86 and q_bar exponents 0-1 flown there, the only one with no
-    failure of the GRBFN."""
+    failure of the GRBFN.  The roll-rate limit, 60 deg/s, was measured best of 0 and
+    30-100 deg/s on the tuning half with the eighth search's network settings (README,
+    "The roll-rate limiter"): without it, or below 50 and above 80 deg/s, a long
+    fast roll at trim throttle departs in pitch at its arrest."""
 
     speed_ratio: number(gt=0, le=2) = 0.86
     qbar_exponent: number(ge=0, le=2) = 0.0
     beta_weight_scale: number(gt=0, le=100) = 1.0
-    roll_rate_limit_dps: number(ge=0, le=1000) = 0.0
+    roll_rate_limit_dps: number(ge=0, le=1000) = 60.0
 
     def weights(self, design: DesignSettings) -> tuple[float, ...]:
         """The LQR weights Q of the inner loop: ``design``'s, Q_beta scaled."""
