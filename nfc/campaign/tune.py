@@ -131,13 +131,13 @@ DEFAULT_SPACE: dict[str, Range] = {
     "grbf.rudder_gain": Range(0.3, 3.0, log=True),
 }
 
-#: Trial 0 of :func:`tune`: the settings chosen before this search (README,
-#: "The envelope suite and honest tuning"; the eighth search's, rounded as shipped, with
-#: the roll-rate limit measured best of 0 and 30-100 deg/s on the tuning half), so that
-#: the search starts from them and can only improve on them, whatever the defaults are
-#: now.
+#: Trial 0 of :func:`tune`: the shipped settings (README, "The envelope suite and honest
+#: tuning"; the eighth search's, rounded as shipped, with the roll-rate limit measured on
+#: the tuning half and the extra tuning rolls after the tenth search, which ran with 60
+#: here and kept it), so that the search starts from them and can only improve on them,
+#: whatever the defaults are now.
 START: dict[str, Any] = {
-    "inner.beta_weight_scale": 1.0, "inner.roll_rate_limit_dps": 60.0,
+    "inner.beta_weight_scale": 1.0, "inner.roll_rate_limit_dps": 55.0,
     "grbf.learning_rate": 0.15, "grbf.normalization": 5.0, "grbf.saturation": "rate",
     "grbf.leakage": 0.073, "grbf.leakage_onset": 0.078, "grbf.dead_zone_p": 0.29,
     "grbf.center_gain": 0.050, "grbf.width_gain": 0.0053, "grbf.growth_gain": 1.2,

@@ -251,15 +251,16 @@ class InnerLoopSettings(_Settings):
     the constant K_p were chosen on the tuning half of the envelope suite
     (``scripts/baseline_study.sh``; README, "The NFC's inner loop"): of the speed
     ratios 0.79-0.86 and q_bar exponents 0-1 flown there, the only one with no
-    failure of the GRBFN.  The roll-rate limit, 60 deg/s, was measured best of 0 and
-    30-100 deg/s on the tuning half with the eighth search's network settings (README,
-    "The roll-rate limiter"): without it, or below 50 and above 80 deg/s, a long
-    fast roll at trim throttle departs in pitch at its arrest."""
+    failure of the GRBFN.  The roll-rate limit, 55 deg/s, was measured best of 0 and
+    30-100 deg/s with the eighth search's network settings on the tuning half and the
+    extra tuning rolls of ``suites/envelope_tuning2.yaml`` (README, "The roll-rate
+    limiter"): without it, or above 55 deg/s, a long fast roll at trim throttle departs
+    in pitch at its arrest; below 50 deg/s fewer rolls beat P."""
 
     speed_ratio: number(gt=0, le=2) = 0.86
     qbar_exponent: number(ge=0, le=2) = 0.0
     beta_weight_scale: number(gt=0, le=100) = 1.0
-    roll_rate_limit_dps: number(ge=0, le=1000) = 60.0
+    roll_rate_limit_dps: number(ge=0, le=1000) = 55.0
 
     def weights(self, design: DesignSettings) -> tuple[float, ...]:
         """The LQR weights Q of the inner loop: ``design``'s, Q_beta scaled."""

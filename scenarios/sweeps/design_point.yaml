@@ -10,4 +10,5 @@ controllers: [p, grbf]
 parameters:
   design.vt_mps: {values: [50, 55, 60, 70, 100]}
   inner.speed_ratio: {values: [1]}   # the GRBFN on the same K_p as P (its own inner loop off)
+  inner.roll_rate_limit_dps: {values: [0]}   # and on P's command (no roll-rate limit)
 success: {unstable: false, beta_max_abs_deg: 1.0}
