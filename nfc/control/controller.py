@@ -161,7 +161,6 @@ class Controller:
         self._gain_q = np.zeros(2)  # m and q_bar_d of K_p(t) = K_p min(1, (q_bar_d/q_bar)^m)
         if self.gain_qbar_exponent:
             self._gain_q[:] = self.gain_qbar_exponent, self._design_qbar_pa("inner.qbar_exponent")
-        self._xd = np.zeros(3)  # this frame's commands, the roll rate limited
         self._limited = 0  # frames whose roll-rate command was limited
         self._roll_lim = np.zeros(2)  # L and q_bar_d of |mu_dot_d| <= L sqrt(q_bar / q_bar_d)
         if self.roll_rate_limit_dps:
@@ -182,13 +181,6 @@ class Controller:
         _schedule(y, self._idx, self._var, self._knots, self._Ks, self._K)
         if self._gain_q[0]:
             _scale_gain(y, self._idx, self._gain_q, self._Ks[0], self._K)
-
-    def _commands(self, k: int, y) -> np.ndarray:
-        """The commands tracked at frame ``k``: the reference's, the roll rate limited
-        (module docstring; optional)."""
-        self._limited += _limit_roll_rate(y, self._idx, self.reference.tracked[k],
-                                          self._roll_lim, self._xd)
-        return self._xd
 
     def command(self, k: int, y) -> np.ndarray:
         """Surface commands [deg] at frame ``k`` from the output row ``y``."""
@@ -233,8 +225,9 @@ class ProportionalController(Controller):
     def _frame(self, k: int, y) -> None:
         r = self.reference
         self._gains(y)
-        _p_frame(y, self._idx, self._commands(k, y), r.rates[k], self._prev, r.dt_s, self._K,
-                 self.u0, self._e, self._u, self._extra)
+        self._limited += _p_frame(y, self._idx, r.tracked[k], r.rates[k], self._roll_lim,
+                                  self._prev, r.dt_s, self._K, self.u0, self._e, self._u,
+                                  self._extra)
 
 
 class NeuroFlightController(Controller):
@@ -282,32 +275,41 @@ class NeuroFlightController(Controller):
         self._gains(y)
         _schedule(y, self._idx, self._var, self._knots, self._Ss, self._S)
         _schedule(y, self._idx, self._var, self._knots, self._Ps, self._P)
-        _nfc_frame(y, self._idx, self._commands(k, y), r.rates[k], self._prev, r.dt_s,
-                   self._zeta[k], self._K, self._S, self._P, self.u0, self._opt, self._e, self._u,
-                   self._extra, self._fb, self._s, self._new_w, self._unn, n._c, n._s, n._w,
-                   n._work, n._window, n._idle, n._hp, n._st, n._out)
+        self._limited += _nfc_frame(
+            y, self._idx, r.tracked[k], r.rates[k], self._roll_lim, self._prev, r.dt_s,
+            self._zeta[k], self._K, self._S, self._P, self.u0, self._opt, self._e, self._u,
+            self._extra, self._fb, self._s, self._new_w, self._unn, n._c, n._s, n._w,
+            n._work, n._window, n._idle, n._hp, n._st, n._out)
 
     def summary(self) -> dict:
         return {"neurons_final": self.network.n_neurons_, **self._inner_keys()}
 
 
 @njit(cache=True)
-def _error(y, idx, xd, xd_dot, prev, dt, e):  # pragma: no cover - compiled
+def _error(y, idx, xd, xd_dot, lim, prev, dt, e):  # pragma: no cover - compiled
     """e = [alpha - alpha_d, beta - beta_d, mu_dot - mu_dot_d, alpha' - alpha_d',
-    beta' - beta_d'] with backward-difference alpha', beta'."""
+    beta' - beta_d'] with backward-difference alpha', beta' and mu_dot_d limited to
+    |mu_dot_d| <= L sqrt(q_bar / q_bar_d), lim = [L, q_bar_d] (``inner.roll_rate_limit_dps``;
+    L = 0: none); 1 if the limit cut the command, else 0."""
     alpha, beta = y[idx[0]], y[idx[1]]
+    mu_dot_d = xd[2]
+    if lim[0] > 0.0:
+        top = lim[0] * math.sqrt(_qbar_pa(y[idx[3]], y[idx[4]]) / lim[1])
+        mu_dot_d = min(max(mu_dot_d, -top), top)
     e[0] = alpha - xd[0]
     e[1] = beta - xd[1]
-    e[2] = y[idx[2]] - xd[2]
+    e[2] = y[idx[2]] - mu_dot_d
     e[3] = (alpha - prev[0]) / dt - xd_dot[0]
     e[4] = (beta - prev[1]) / dt - xd_dot[1]
     prev[0] = alpha
     prev[1] = beta
+    return 1 if mu_dot_d != xd[2] else 0
 
 
 @njit(cache=True)
-def _p_frame(y, idx, xd, xd_dot, prev, dt, K, u0, e, u, extra):  # pragma: no cover - compiled
-    _error(y, idx, xd, xd_dot, prev, dt, e)
+def _p_frame(y, idx, xd, xd_dot, lim, prev, dt, K, u0, e, u,
+             extra):  # pragma: no cover - compiled
+    cut = _error(y, idx, xd, xd_dot, lim, prev, dt, e)
     for i in range(3):
         fb = 0.0
         for j in range(5):
@@ -316,6 +318,7 @@ def _p_frame(y, idx, xd, xd_dot, prev, dt, K, u0, e, u, extra):  # pragma: no co
         extra[i] = u[i]
         extra[3 + i] = 0.0
     extra[6] = 0.0
+    return cut
 
 
 @njit(cache=True)
@@ -342,19 +345,6 @@ def _schedule(y, idx, var, knots, stack, out):  # pragma: no cover - compiled
 
 
 @njit(cache=True)
-def _limit_roll_rate(y, idx, xd, lim, out):  # pragma: no cover - compiled
-    """out = xd with |mu_dot_d| <= L sqrt(q_bar / q_bar_d), lim = [L, q_bar_d]
-    (``inner.roll_rate_limit_dps``; L = 0: none); 1 if the limit cut the command."""
-    out[0] = xd[0]
-    out[1] = xd[1]
-    out[2] = xd[2]
-    if lim[0] > 0.0:
-        top = lim[0] * math.sqrt(_qbar_pa(y[idx[3]], y[idx[4]]) / lim[1])
-        out[2] = min(max(xd[2], -top), top)
-    return 1 if out[2] != xd[2] else 0
-
-
-@njit(cache=True)
 def _scale_gain(y, idx, gain_q, K0, K):  # pragma: no cover - compiled
     """K = K0 min(1, (q_bar_d / q_bar)^m), gain_q = [m, q_bar_d] (``inner.qbar_exponent``)."""
     f = min(1.0, (gain_q[1] / _qbar_pa(y[idx[3]], y[idx[4]])) ** gain_q[0])
@@ -364,10 +354,10 @@ def _scale_gain(y, idx, gain_q, K0, K):  # pragma: no cover - compiled
 
 
 @njit(cache=True)
-def _nfc_frame(y, idx, xd, xd_dot, prev, dt, zeta, K, S, P, u0, opt, e, u, extra, fb, s,
+def _nfc_frame(y, idx, xd, xd_dot, lim, prev, dt, zeta, K, S, P, u0, opt, e, u, extra, fb, s,
                new_w, unn, c, sig, w, work, window, idle, hp, st,
                out):  # pragma: no cover - compiled
-    _error(y, idx, xd, xd_dot, prev, dt, e)
+    cut = _error(y, idx, xd, xd_dot, lim, prev, dt, e)
     norm2 = 0.0
     for j in range(5):
         norm2 += e[j] * e[j]
@@ -397,6 +387,7 @@ def _nfc_frame(y, idx, xd, xd_dot, prev, dt, zeta, K, S, P, u0, opt, e, u, extra
         extra[i] = u[i]
         extra[3 + i] = unn[i]
     extra[6] = st[0]
+    return cut
 
 
 @njit(cache=True)
