@@ -604,7 +604,8 @@ def add_tune(commands) -> None:
         "tune", help="choose controller settings on a suite's tuning half (Optuna)",
         description="Search the GRBFN's settings (nfc.campaign.tune.DEFAULT_SPACE) with "
                     "Optuna's seeded TPE sampler on the tuning half of one or more split "
-                    "sweep files (the envelope suite: scenarios/suites/), each trial's runs on "
+                    "sweep files (the envelope suite: scenarios/suites/), and on unsplit "
+                    "files of extra tuning rolls whole (--more), each trial's runs on "
                     "local workers, against the baseline flown once.  The objective puts "
                     "stability first (failures: unstable, incomplete, a departure at any "
                     "time, or commands beyond a stop or faster than the rate limit in more "
@@ -617,6 +618,9 @@ def add_tune(commands) -> None:
         epilog="example: nfc tune suites/envelope suites/faults --trials 30 --out out/tune")
     p.add_argument("suites", nargs="+", metavar="SUITE",
                    help="split sweep files (files or shipped names, e.g. suites/envelope)")
+    p.add_argument("--more", action="append", default=[], metavar="SUITE",
+                   help="an unsplit sweep file of extra tuning rolls, flown whole "
+                        "(repeatable; e.g. suites/envelope_tuning2); a split one is refused")
     p.add_argument("--trials", type=count(1000), default=30, metavar="N",
                    help="trials (1 to 1000, default 30)")
     p.add_argument("--seed", type=count(2**31), default=1, metavar="S",
@@ -635,6 +639,7 @@ def _tune(args: argparse.Namespace) -> int:
     from .resources import scenario_path
 
     plans = [prepare(load_sweep(scenario_path(s), half="tuning")) for s in args.suites]
+    plans += [prepare(load_sweep(scenario_path(s))) for s in args.more]  # unsplit: whole
     with OutputDirectory(args.out, TUNING_LAYOUT) as out, local_pool(args.workers) as pool:
         def progress(trial: int, record: dict) -> None:
             print(f"trial {trial}: objective {record['objective']:.4f} (failures "

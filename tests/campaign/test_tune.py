@@ -16,6 +16,7 @@ from nfc.cli import main
 from nfc.control.settings import settings_with
 
 SUITE = Path(__file__).parents[1] / "data" / "suites" / "short_suite.yaml"
+MORE = SUITE.with_name("short_more.yaml")
 
 
 def row(alpha=0.5, mu_dot=5.0, beta=2.0, **extra):
@@ -108,3 +109,19 @@ def test_issue10_nfc_tune_searches_the_tuning_half_and_writes_the_best(tmp_path,
     again = tmp_path / "again"  # same suite, trials and seed: the same search
     assert main(args[:-1] + [str(again)]) == 0
     pd.testing.assert_frame_equal(pd.read_csv(again / "trials.csv"), trials)
+
+
+def test_issue10_nfc_tune_flies_extra_tuning_rolls_whole_and_refuses_a_split_file(
+        tmp_path, capsys):
+    out = tmp_path / "tune"
+    assert main(["tune", str(SUITE), "--more", str(MORE), "--trials", "1", "--workers", "2",
+                 "--out", str(out)]) == 0
+    best = json.loads((out / "best.json").read_text())
+    assert best["samples"] == 3 + 2  # the tuning half of 6 and both extra rolls
+    assert best["suites"] == [str(SUITE), str(MORE)]
+    capsys.readouterr()
+    assert main(["tune", str(SUITE), "--more", str(SUITE), "--trials", "1",
+                 "--out", str(tmp_path / "no")]) == 2
+    err = capsys.readouterr().err.strip()
+    assert "is split into a tuning and a held-out half" in err and "\n" not in err
+    assert not (tmp_path / "no").exists()
