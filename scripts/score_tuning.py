@@ -11,7 +11,8 @@ Two uses, both on the tuning halves of the suites ``nfc tune`` searches:
 * ``--variant JSON`` (repeatable): the defaults with these settings, by path, e.g.
   ``'{"inner.speed_ratio": 1.0, "inner.beta_weight_scale": 3.0}'``.
 
-``--more`` also flies the extra tuning rolls (``suites/envelope_tuning2.yaml``, whole).
+``--more SUITE`` (repeatable) also flies an unsplit file of extra tuning rolls whole, as
+``nfc tune --more`` does (``suites/envelope_tuning2``).
 
 Prints one line per candidate: the search's objective (trials only), the objective
 measured here, failures and the failed samples, the fraction that beats P, and the
@@ -35,10 +36,6 @@ from nfc.resources import scenario_path
 
 SUITES = ("suites/envelope", "suites/faults", "suites/delta_b", "suites/c172x",
           "suites/paper_roll")
-#: Unsplit files flown whole beside the tuning halves (``--more``): rolls drawn only to
-#: choose settings on.
-MORE = ("suites/envelope_tuning2",)
-
 
 def rounded(value):
     """``value`` to two significant digits (choices and booleans as they are)."""
@@ -71,13 +68,12 @@ def main(argv=None) -> int:
     group.add_argument("--variant", action="append", help="settings by path, as JSON")
     parser.add_argument("--top", type=int, default=6, help="how many of the best trials")
     parser.add_argument("--workers", type=int, default=2)
-    parser.add_argument("--more", action="store_true",
-                        help=f"also fly {', '.join(MORE)} whole (more tuning rolls)")
+    parser.add_argument("--more", action="append", default=[], metavar="SUITE",
+                        help="an unsplit file of extra tuning rolls, flown whole")
     args = parser.parse_args(argv)
     todo = candidates(args)
     plans = [prepare(load_sweep(scenario_path(s), half="tuning")) for s in SUITES]
-    if args.more:
-        plans += [prepare(load_sweep(scenario_path(s), half="all")) for s in MORE]
+    plans += [prepare(load_sweep(scenario_path(s))) for s in args.more]  # unsplit: whole
     cases = cases_of(plans)
     with local_pool(args.workers) as pool:
         baselines = fly_samples(cases, "p", pool)
