@@ -32,6 +32,7 @@ from nfc.campaign.sweep import local_pool, prepare
 from nfc.campaign.tune import (DEFAULT_SPACE, cases_of, failed, fly_samples, fly_with, nest,
                                score)
 from nfc.config.sweepfile import load_sweep
+from nfc.errors import NfcError
 from nfc.resources import scenario_path
 
 SUITES = ("suites/envelope", "suites/faults", "suites/delta_b", "suites/c172x",
@@ -72,8 +73,11 @@ def main(argv=None) -> int:
                         help="an unsplit file of extra tuning rolls, flown whole")
     args = parser.parse_args(argv)
     todo = candidates(args)
-    plans = [prepare(load_sweep(scenario_path(s), half="tuning")) for s in SUITES]
-    plans += [prepare(load_sweep(scenario_path(s))) for s in args.more]  # unsplit: whole
+    try:
+        plans = [prepare(load_sweep(scenario_path(s), half="tuning")) for s in SUITES]
+        plans += [prepare(load_sweep(scenario_path(s))) for s in args.more]  # unsplit: whole
+    except NfcError as exc:  # e.g. a split file given to --more
+        parser.exit(2, f"{parser.prog}: error: {exc}\n")
     cases = cases_of(plans)
     with local_pool(args.workers) as pool:
         baselines = fly_samples(cases, "p", pool)
