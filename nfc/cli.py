@@ -632,14 +632,11 @@ def add_tune(commands) -> None:
 
 
 def _tune(args: argparse.Namespace) -> int:
-    from .campaign.sweep import local_pool, prepare
-    from .campaign.tune import DEFAULT_SPACE, TUNING_LAYOUT, tune, write_tuning
-    from .config.sweepfile import load_sweep
+    from .campaign.sweep import local_pool
+    from .campaign.tune import DEFAULT_SPACE, TUNING_LAYOUT, tune, tuning_plans, write_tuning
     from .io.output import OutputDirectory
-    from .resources import scenario_path
 
-    plans = [prepare(load_sweep(scenario_path(s), half="tuning")) for s in args.suites]
-    plans += [prepare(load_sweep(scenario_path(s))) for s in args.more]  # unsplit: whole
+    plans = tuning_plans(args.suites, args.more)
     with OutputDirectory(args.out, TUNING_LAYOUT) as out, local_pool(args.workers) as pool:
         def progress(trial: int, record: dict) -> None:
             print(f"trial {trial}: objective {record['objective']:.4f} (failures "

@@ -28,12 +28,10 @@ import sys
 
 import pandas as pd
 
-from nfc.campaign.sweep import local_pool, prepare
+from nfc.campaign.sweep import local_pool
 from nfc.campaign.tune import (DEFAULT_SPACE, cases_of, failed, fly_samples, fly_with, nest,
-                               score)
-from nfc.config.sweepfile import load_sweep
+                               score, tuning_plans)
 from nfc.errors import NfcError
-from nfc.resources import scenario_path
 
 SUITES = ("suites/envelope", "suites/faults", "suites/delta_b", "suites/c172x",
           "suites/paper_roll")
@@ -74,8 +72,7 @@ def main(argv=None) -> int:
     args = parser.parse_args(argv)
     todo = candidates(args)
     try:
-        plans = [prepare(load_sweep(scenario_path(s), half="tuning")) for s in SUITES]
-        plans += [prepare(load_sweep(scenario_path(s))) for s in args.more]  # unsplit: whole
+        plans = tuning_plans(SUITES, args.more)
     except NfcError as exc:  # e.g. a split file given to --more
         parser.exit(2, f"{parser.prog}: error: {exc}\n")
     cases = cases_of(plans)

@@ -51,12 +51,13 @@ from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
-from ..config.sweepfile import Sample
+from ..config.sweepfile import Sample, load_sweep
 from ..control.settings import settings_with
 from ..errors import ConfigError
 from ..io.output import Layout, write_csv, write_json
 from .metrics import DEPARTURE_FACTOR, ERROR_THRESHOLDS
-from .sweep import Plan, Run, fly
+from ..resources import scenario_path
+from .sweep import Plan, Run, fly, prepare
 
 #: Fraction of frames commanded beyond a stop, or faster than a rate limit, above which a
 #: run fails (issue 10).
@@ -207,6 +208,14 @@ def nest(flat: Mapping[str, float]) -> dict:
             raise ConfigError(f"a searched setting is <part>.<field>, got {path!r}")
         out.setdefault(part, {})[name] = value
     return out
+
+
+def tuning_plans(suites: Sequence[str], more: Sequence[str] = ()) -> list[Plan]:
+    """What a search flies: the tuning half of each split sweep file of ``suites``, and
+    each unsplit file of ``more`` (extra tuning rolls) whole; a split file in ``more`` is
+    a :class:`~nfc.errors.ConfigError` (it would fly its held-out half)."""
+    plans = [prepare(load_sweep(scenario_path(s), half="tuning")) for s in suites]
+    return plans + [prepare(load_sweep(scenario_path(s))) for s in more]
 
 
 def cases_of(plans: Sequence[Plan]) -> list[tuple[Plan, Sample]]:
