@@ -338,7 +338,7 @@ def test_issue10_a_split_sweep_needs_a_half_and_an_unsplit_one_has_none(tmp_path
 
 
 def test_issue10_fresh_and_unseen_rolls_are_new_draws_over_the_envelope_ranges():
-    """envelope_fresh.yaml and envelope_unseen{,2,...,6}.yaml and envelope_tuning2.yaml: the envelope suite's ranges
+    """envelope_fresh.yaml and envelope_unseen{,2,...,7}.yaml and envelope_tuning2.yaml: the envelope suite's ranges
     and base, other seeds, no split, no sample of the suite or of each other."""
     from ruamel.yaml import YAML
 
@@ -350,7 +350,8 @@ def test_issue10_fresh_and_unseen_rolls_are_new_draws_over_the_envelope_ranges()
     for name, size in (("envelope_fresh.yaml", 80), ("envelope_unseen.yaml", 80),
                        ("envelope_unseen2.yaml", 80), ("envelope_unseen3.yaml", 120),
                        ("envelope_unseen4.yaml", 120), ("envelope_unseen5.yaml", 120),
-                       ("envelope_tuning2.yaml", 240), ("envelope_unseen6.yaml", 120)):
+                       ("envelope_tuning2.yaml", 240), ("envelope_unseen6.yaml", 120),
+                       ("envelope_unseen7.yaml", 120)):
         fresh = read((SUITES / name).read_text())
         assert fresh["parameters"] == env["parameters"] and fresh["base"] == env["base"]
         assert fresh["controllers"] == env["controllers"] and "split" not in fresh
