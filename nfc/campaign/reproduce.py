@@ -238,9 +238,12 @@ def _inner_text(summaries: dict[str, dict], settings: dict) -> str:
     vt = next((summaries[k]["design_vt_mps"] for k in ("grbf", "p_inner")
                if "design_vt_mps" in summaries.get(k, {})), None)
     where = f"V_t = {vt:g} m/s" if vt is not None else "the inner loop's trim"
+    pitch = inner.get("pitch_speed_ratio")
+    apart = (f"; the elevator's loop apart, at `inner.pitch_speed_ratio` = {pitch} of it"
+             if pitch else "")
     return (f"The GRBFN and p_inner fly K_p, B_0 and P designed at {where} "
             f"(`inner.speed_ratio` = {inner.get('speed_ratio')} of the design speed, same "
-            f"altitude and weights), scaled by min(1, (q_bar_d / q_bar)^m), m = "
+            f"altitude and weights{apart}), scaled by min(1, (q_bar_d / q_bar)^m), m = "
             f"`inner.qbar_exponent` = {inner.get('qbar_exponent')}, and track a roll-rate "
             f"command limited to L sqrt(q_bar / q_bar_d), L = `inner.roll_rate_limit_dps` = "
             f"{inner.get('roll_rate_limit_dps')} deg/s (0: none); P, the RBFN and the "

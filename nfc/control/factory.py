@@ -15,9 +15,10 @@ set of settings flies every shipped maneuver.
 from __future__ import annotations
 
 from .controller import NeuroFlightController, ProportionalController
-from .design import GainSchedule, ProportionalDesign, design_proportional
+from .design import (GainSchedule, ProportionalDesign, decoupled_model, design_on,
+                     design_proportional)
 from ..errors import ConfigError, DesignError, TrimError
-from ..plant.linearize import linearize
+from ..plant.linearize import LinearModel, linearize
 from .rbf import FixedRBFN, GrowingRBFN, grid_centers
 from .rbf import CONTROLLER_OPTIONS
 from .plugins import build_controller, check_controller_spec, is_builtin
@@ -26,15 +27,32 @@ from .settings import DEFAULTS, ControllerSettings, DesignSettings
 from ..plant.sim import Simulation
 from ..plant.trim import trim
 
-def design_for(sim: Simulation, settings: DesignSettings) -> ProportionalDesign:
-    """Trim and linearize at the design point, then design K_p and P."""
+def _linear_model(sim: Simulation, vt_mps: float, alt_m: float) -> tuple[LinearModel, dict]:
+    """The linearisation at a trim of ``sim`` and the trim's point."""
     try:
-        point = trim(sim, settings.vt_mps, settings.alt_m)
+        point = trim(sim, vt_mps, alt_m)
     except TrimError as exc:
         raise DesignError(f"design point cannot be trimmed: {exc}") from exc
-    model = linearize(sim, point)
+    return linearize(sim, point), point.to_dict()
+
+
+def design_for(sim: Simulation, settings: DesignSettings) -> ProportionalDesign:
+    """Trim and linearize at the design point, then design K_p and P."""
+    model, point = _linear_model(sim, settings.vt_mps, settings.alt_m)
     return design_proportional(model, settings.Q, settings.R, settings.Q_lyapunov,
-                               design_point=point.to_dict())
+                               design_point=point)
+
+
+def decoupled_design_for(sim: Simulation, settings: DesignSettings,
+                         pitch_vt_mps: float) -> ProportionalDesign:
+    """K_p and P on :func:`~nfc.control.design.decoupled_model`: the lateral-directional
+    loop at ``settings``' point, the longitudinal one at ``pitch_vt_mps`` (same altitude),
+    each trimmed on a fresh copy of ``sim``'s aircraft.  The design point recorded (the
+    q_bar of the roll-rate limit) is the lateral one's, with ``pitch_vt_mps``."""
+    lateral, point = _linear_model(_fresh(sim), settings.vt_mps, settings.alt_m)
+    pitch, _ = _linear_model(_fresh(sim), pitch_vt_mps, settings.alt_m)
+    return design_on(*decoupled_model(pitch, lateral), settings.Q, settings.R,
+                     settings.Q_lyapunov, design_point={**point, "pitch_vt_mps": pitch_vt_mps})
 
 
 #: Schedules and inner loops designed in this process, by aircraft, integration and
@@ -84,21 +102,32 @@ def inner_design_for(design: ProportionalDesign, settings: ControllerSettings,
     inner loop's weights, on a fresh copy of ``sim``'s aircraft (memoised per process,
     as :func:`schedule_for`)."""
     inner = settings.inner
-    ratio = inner.speed_ratio
-    if ratio == 1.0 and inner.beta_weight_scale == 1.0:
+    ratio, pitch = inner.speed_ratio, inner.pitch_speed_ratio
+    if ratio == 1.0 and inner.beta_weight_scale == 1.0 and not pitch:
         return design
+    pitch_text = f"pitch_speed_ratio: {pitch:g}, " if pitch else ""
     if sim is None:
-        raise ConfigError(f"inner: {{speed_ratio: {ratio:g}, beta_weight_scale: "
+        raise ConfigError(f"inner: {{speed_ratio: {ratio:g}, {pitch_text}beta_weight_scale: "
                           f"{inner.beta_weight_scale:g}}} designs the inner loop on the "
                           "aircraft: make_controller needs sim")
     point = settings.design.model_copy(update={"vt_mps": ratio * settings.design.vt_mps,
                                                "Q": inner.weights(settings.design)})
+    pitch_vt_mps = pitch * settings.design.vt_mps
+
+    def build() -> ProportionalDesign:
+        if pitch:
+            return decoupled_design_for(sim, point, pitch_vt_mps)
+        return design_for(_fresh(sim), point)
+
     try:
-        return _memo(_INNER, (repr(sim.profile), sim.dt_s, sim.substeps, point),
-                     lambda: design_for(_fresh(sim), point))
+        return _memo(_INNER, (repr(sim.profile), sim.dt_s, sim.substeps, point, pitch), build)
     except DesignError as exc:
-        raise DesignError(f"inner.speed_ratio {ratio:g} ({point.vt_mps:g} m/s): {exc}; "
-                          "inner: {speed_ratio: 1} flies the design point's K_p") from exc
+        where, fix = "", "speed_ratio: 1"
+        if pitch:
+            where = f", pitch_speed_ratio {pitch:g} ({pitch_vt_mps:g} m/s)"
+            fix += ", pitch_speed_ratio: 0"
+        raise DesignError(f"inner.speed_ratio {ratio:g} ({point.vt_mps:g} m/s){where}: {exc}; "
+                          f"inner: {{{fix}}} flies the design point's K_p") from exc
 
 
 def make_controller(name: str, design: ProportionalDesign,

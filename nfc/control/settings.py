@@ -242,7 +242,11 @@ class InnerLoopSettings(_Settings):
     missed.  ``roll_rate_limit_dps`` L limits the roll-rate command the loop tracks to
     |mu_dot_d| <= L sqrt(q_bar / q_bar_d) (an envelope limiter against the inertia
     coupling of a fast roll at low dynamic pressure, :mod:`nfc.control.controller`;
-    0: none).  ``speed_ratio`` 1, ``qbar_exponent`` 0, ``beta_weight_scale`` 1 and
+    0: none).  ``pitch_speed_ratio``, if not 0, designs the longitudinal loop (the
+    elevator from alpha and alpha') at that ratio times the design speed and the
+    lateral-directional loop at ``speed_ratio``, decoupled
+    (:func:`~nfc.control.design.decoupled_model`): the coordination of a high-alpha
+    trim without its pitch gains at high q_bar.  ``speed_ratio`` 1, ``qbar_exponent`` 0, ``beta_weight_scale`` 1 and
     ``roll_rate_limit_dps`` 0: the
     design point's constant K_p, the paper's experiment (``p``, ``rbf`` and
     ``grbf_paper`` always fly that; ``p_sched`` and ``grbf_sched`` their schedule).
@@ -258,6 +262,7 @@ class InnerLoopSettings(_Settings):
     in pitch at its arrest; below 50 deg/s fewer rolls beat P."""
 
     speed_ratio: number(gt=0, le=2) = 0.86
+    pitch_speed_ratio: number(ge=0, le=2) = 0.0
     qbar_exponent: number(ge=0, le=2) = 0.0
     beta_weight_scale: number(gt=0, le=100) = 1.0
     roll_rate_limit_dps: number(ge=0, le=1000) = 55.0

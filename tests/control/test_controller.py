@@ -591,8 +591,10 @@ def test_issue10_grbf_paper_freezes_at_the_bound_and_grbf_sched_schedules(defaul
     ({"inner": {"qbar_exponent": -0.5}},
      "controller setting inner.qbar_exponent: Input should be greater than or equal to 0"),
     ({"inner": {"speed": 0.8}}, "controller setting inner.speed: unknown key (expected one "
-                                "of: beta_weight_scale, qbar_exponent, roll_rate_limit_dps, "
-                                "speed_ratio)"),
+                                "of: beta_weight_scale, pitch_speed_ratio, qbar_exponent, "
+                                "roll_rate_limit_dps, speed_ratio)"),
+    ({"inner": {"pitch_speed_ratio": -1}},
+     "controller setting inner.pitch_speed_ratio: Input should be greater than or equal to 0"),
     ({"inner": {"roll_rate_limit_dps": -5}},
      "controller setting inner.roll_rate_limit_dps: Input should be greater than or equal to 0"),
     ({"inner": {"beta_weight_scale": 0}},
@@ -733,6 +735,44 @@ def test_issue10_the_inner_loop_prices_beta_at_its_own_weight(monkeypatch):
     assert_allclose(grbf.design.K, priced.K, rtol=1e-9)
     assert not np.allclose(grbf.design.K, design.K)
     assert make_controller("p", design, settings, sim=sim).design is design
+
+
+def test_issue10_pitch_speed_ratio_designs_pitch_and_lateral_loops_apart(monkeypatch):
+    """``inner.pitch_speed_ratio`` r_p: the elevator's loop designed at r_p times the design
+    speed, the lateral-directional loop at ``speed_ratio``, decoupled; the recorded design
+    point (the q_bar of the roll-rate limit) is the lateral one's."""
+    from nfc.control import factory
+    from nfc.control.design import decoupled_model, design_on
+    from nfc.errors import DesignError
+    from nfc.plant.linearize import linearize
+    from nfc.plant.trim import trim
+
+    monkeypatch.setattr(factory, "_INNER", {})
+    sim = Simulation("f16_tp1538")
+    settings = settings_with({"inner": {"speed_ratio": 0.8, "pitch_speed_ratio": 1.0}})
+    design = design_for(sim, settings.design)
+
+    def model(vt_mps):
+        fresh = Simulation("f16_tp1538")
+        return linearize(fresh, trim(fresh, vt_mps, 1000.0))
+
+    expected = design_on(*decoupled_model(model(70.0), model(56.0)))
+    grbf = make_controller("grbf", design, settings, sim=sim)
+    assert make_controller("p_inner", design, settings, sim=sim).design is grbf.design
+    assert_allclose(grbf.design.K, expected.K, rtol=1e-9)
+    assert_allclose(grbf.design.P, expected.P, rtol=1e-9)
+    assert grbf.design.design_point["vt_mps"] == pytest.approx(56.0)
+    assert grbf.design.design_point["pitch_vt_mps"] == 70.0
+    assert_allclose(grbf.design.K[0, 1:3], 0.0, atol=1e-12)  # no elevator from beta, mu_dot
+    assert make_controller("p", design, settings, sim=sim).design is design
+    with pytest.raises(ConfigError, match=r"inner: \{speed_ratio: 0.8, pitch_speed_ratio: 1, "
+                                          r"beta_weight_scale: 1\} designs the inner loop"):
+        make_controller("grbf", design, settings)
+    bad = settings_with({"inner": {"speed_ratio": 1, "pitch_speed_ratio": 0.2}})
+    with pytest.raises(DesignError, match=r"inner.speed_ratio 1 \(70 m/s\), pitch_speed_ratio "
+                                          r"0.2 \(14 m/s\): design point cannot be trimmed.*; "
+                                          r"inner: \{speed_ratio: 1, pitch_speed_ratio: 0\}"):
+        make_controller("grbf", design, bad, sim=sim)
 
 
 def test_issue10_an_inner_loop_without_a_trim_names_the_setting():
