@@ -637,17 +637,30 @@ def _tune(args: argparse.Namespace) -> int:
     from .io.output import OutputDirectory
 
     plans = tuning_plans(args.suites, args.more)
+    records: list[dict] = []
     with OutputDirectory(args.out, TUNING_LAYOUT) as out, local_pool(args.workers) as pool:
         def progress(trial: int, record: dict) -> None:
             print(f"trial {trial}: objective {record['objective']:.4f} (failures "
                   f"{record['failures']}, tracking {record['tracking']:+.4f}, size "
                   f"{record['size']:.3f})", flush=True)
 
-        records = tune(plans, DEFAULT_SPACE, trials=args.trials, seed=args.seed, pool=pool,
-                       progress=progress)
-        with out.replace() as stage:
-            top = write_tuning(records, DEFAULT_SPACE, [p.sweep.source for p in plans],
-                               args.seed, stage)
+        def write() -> dict:
+            with out.replace() as stage:
+                return write_tuning(records, DEFAULT_SPACE, [p.sweep.source for p in plans],
+                                    args.seed, stage)
+
+        try:
+            tune(plans, DEFAULT_SPACE, trials=args.trials, seed=args.seed, pool=pool,
+                 progress=progress, records=records)
+        except KeyboardInterrupt:  # keep the trials that ended: a search takes hours
+            if not any(math.isfinite(r["objective"]) for r in records):
+                raise
+            write()
+            print(f"nfc: interrupted after {len(records)} of {args.trials} trials; wrote "
+                  f"them to {Path(args.out) / 'trials.csv'} (rerun with --trials "
+                  f"{len(records)} for the same trials)", file=sys.stderr)
+            return EXIT_INTERRUPTED
+        top = write()
     print(f"best: trial {top['trial']}, objective {top['objective']:.4f}, failure fraction "
           f"{top['failure_frac']:.3f}, beats the baseline on every metric in "
           f"{top['beats_baseline_frac']:.0%} of the samples")

@@ -324,7 +324,7 @@ def _worker_start(parent_pid: int) -> None:
 
 
 @contextlib.contextmanager
-def _born_ignoring_sigint() -> Iterator[None]:
+def born_ignoring_sigint() -> Iterator[None]:
     """Processes started in the block ignore SIGINT from their start (an ignored
     signal stays ignored across exec, and Python then installs no handler), so a
     Ctrl-C while they load prints no traceback of theirs.  A Ctrl-C within the
@@ -388,7 +388,7 @@ def _fly_all(plan: Plan, todo: Sequence[Run], out: Path, pool: concurrent.future
     bar = tqdm(total=len(plan.runs), initial=len(plan.runs) - len(todo), unit="run",
                desc=plan.sweep.name, file=sys.stderr, disable=quiet or not sys.stderr.isatty())
     with bar:
-        with _born_ignoring_sigint():
+        with born_ignoring_sigint():
             futures = {pool.submit(fly, run, plan.design(run)): run for run in todo}
         try:
             for future in concurrent.futures.as_completed(futures):

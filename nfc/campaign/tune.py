@@ -57,7 +57,7 @@ from ..errors import ConfigError
 from ..io.output import Layout, write_csv, write_json
 from .metrics import DEPARTURE_FACTOR, ERROR_THRESHOLDS
 from ..resources import scenario_path
-from .sweep import Plan, Run, fly, prepare
+from .sweep import Plan, Run, born_ignoring_sigint, fly, prepare
 
 #: Fraction of frames commanded beyond a stop, or faster than a rate limit, above which a
 #: run fails (issue 10).
@@ -234,25 +234,30 @@ def fly_with(cases: Sequence[tuple[Plan, Sample]], overrides: Mapping, controlle
 def fly_samples(cases: Sequence[tuple[Plan, Sample]], controller: str, pool) -> list[dict]:
     """Every (plan, sample) flown by ``controller`` on ``pool``: their rows, in order."""
     futures = []
-    for plan, sample in cases:
-        run = Run(sample, controller, f"{sample.index:04d}-{controller}")
-        futures.append(pool.submit(fly, run, plan.design(run)))
+    with born_ignoring_sigint():  # a Ctrl-C stops the search, not the workers
+        for plan, sample in cases:
+            run = Run(sample, controller, f"{sample.index:04d}-{controller}")
+            futures.append(pool.submit(fly, run, plan.design(run)))
     return [future.result() for future in futures]
 
 
 def tune(plans: Sequence[Plan], space: Mapping[str, Range], *, trials: int, seed: int, pool,
          controller: str = "grbf", baseline: str = "p",
-         progress: Callable[[int, dict], None] | None = None) -> list[dict]:
+         progress: Callable[[int, dict], None] | None = None,
+         records: list[dict] | None = None) -> list[dict]:
     """Run the search (module docstring) over the samples of every plan; one record
-    per trial: number, the settings tried (by path), and :func:`score`'s parts."""
+    per trial: number, the settings tried (by path), and :func:`score`'s parts.
+
+    ``records``, if given, is the list the records are appended to as each trial ends
+    (and returned): what a caller keeps of a search that is interrupted."""
     import optuna
 
-    optuna.logging.set_verbosity(optuna.logging.WARNING)
+    optuna.logging.set_verbosity(optuna.logging.ERROR)  # an interrupted trial: one line
     cases = cases_of(plans)
-    baselines = fly_samples(cases, baseline, pool)
     for overrides_path in space:  # refuse a bad path before the first trial
         nest({overrides_path: 0})
-    records: list[dict] = []
+    baselines = fly_samples(cases, baseline, pool)
+    records = [] if records is None else records
 
     def objective(trial) -> float:
         flat = {path: rng.suggest(trial, path) for path, rng in space.items()}

@@ -111,6 +111,43 @@ def test_issue10_nfc_tune_searches_the_tuning_half_and_writes_the_best(tmp_path,
     pd.testing.assert_frame_equal(pd.read_csv(again / "trials.csv"), trials)
 
 
+def test_issue10_an_interrupted_search_writes_the_trials_that_ended(tmp_path, capsys,
+                                                                    monkeypatch):
+    """Ctrl-C (or SIGTERM) during trial 2: trials 0 and 1 are written, exit 130, and they
+    are the trials of the same search with --trials 2."""
+    from nfc.campaign import tune as tune_module
+
+    fly_with, calls = tune_module.fly_with, []
+
+    def interrupted_third(*args, **kwargs):
+        calls.append(1)
+        if len(calls) == 3:
+            raise KeyboardInterrupt
+        return fly_with(*args, **kwargs)
+
+    def interrupted(*args, **kwargs):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(tune_module, "fly_with", interrupted_third)
+    args = ["tune", str(SUITE), "--trials", "5", "--seed", "3", "--workers", "2", "--out"]
+    assert main(args + [str(tmp_path / "cut")]) == 130
+    err = capsys.readouterr().err.strip()
+    assert err == (f"nfc: interrupted after 2 of 5 trials; wrote them to "
+                   f"{tmp_path / 'cut' / 'trials.csv'} (rerun with --trials 2 for the same "
+                   f"trials)")
+    monkeypatch.setattr(tune_module, "fly_with", fly_with)
+    assert main(["tune", str(SUITE), "--trials", "2", "--seed", "3", "--workers", "2",
+                 "--out", str(tmp_path / "whole")]) == 0
+    pd.testing.assert_frame_equal(pd.read_csv(tmp_path / "cut" / "trials.csv"),
+                                  pd.read_csv(tmp_path / "whole" / "trials.csv"))
+    assert (json.loads((tmp_path / "cut" / "best.json").read_text())["settings"]
+            == json.loads((tmp_path / "whole" / "best.json").read_text())["settings"])
+    monkeypatch.setattr(tune_module, "fly_with", interrupted)  # no trial ended: nothing kept
+    assert main(args + [str(tmp_path / "none")]) == 130
+    assert capsys.readouterr().err.strip() == "nfc: interrupted"
+    assert not (tmp_path / "none").exists()
+
+
 def test_issue10_nfc_tune_flies_extra_tuning_rolls_whole_and_refuses_a_split_file(
         tmp_path, capsys):
     out = tmp_path / "tune"
