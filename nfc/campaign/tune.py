@@ -133,18 +133,17 @@ DEFAULT_SPACE: dict[str, Range] = {
 }
 
 #: Trial 0 of :func:`tune`: the shipped settings (README, "The envelope suite and honest
-#: tuning"; the eighth search's, rounded as shipped, with the roll-rate limit measured on
-#: the tuning half and the extra tuning rolls after the tenth search, which ran with 60
-#: here and kept it), so that the search starts from them and can only improve on them,
-#: whatever the defaults are now.
+#: tuning"; the eleventh search's trial 87, rounded as shipped; that search's trial 0 was
+#: the eighth's network with the roll-rate limit at 55 deg/s), so that the search starts
+#: from them and can only improve on them, whatever the defaults are now.
 START: dict[str, Any] = {
-    "inner.beta_weight_scale": 1.0, "inner.roll_rate_limit_dps": 55.0,
-    "grbf.learning_rate": 0.15, "grbf.normalization": 5.0, "grbf.saturation": "rate",
-    "grbf.leakage": 0.073, "grbf.leakage_onset": 0.078, "grbf.dead_zone_p": 0.29,
-    "grbf.center_gain": 0.050, "grbf.width_gain": 0.0053, "grbf.growth_gain": 1.2,
-    "grbf.error_threshold": 0.54, "grbf.distance_threshold": 0.29, "grbf.weight_bound": 9.2,
-    "grbf.e_modification": 0.057, "grbf.trim_anchor": True, "grbf.qbar_exponent": 0.69,
-    "grbf.elevator_gain": 2.0, "grbf.aileron_gain": 0.56, "grbf.rudder_gain": 0.68}
+    "inner.beta_weight_scale": 1.0, "inner.roll_rate_limit_dps": 59.0,
+    "grbf.learning_rate": 0.15, "grbf.normalization": 3.9, "grbf.saturation": "rate",
+    "grbf.leakage": 0.082, "grbf.leakage_onset": 0.041, "grbf.dead_zone_p": 0.13,
+    "grbf.center_gain": 0.046, "grbf.width_gain": 0.0038, "grbf.growth_gain": 0.78,
+    "grbf.error_threshold": 0.46, "grbf.distance_threshold": 0.31, "grbf.weight_bound": 9.4,
+    "grbf.e_modification": 0.055, "grbf.trim_anchor": True, "grbf.qbar_exponent": 0.65,
+    "grbf.elevator_gain": 2.1, "grbf.aileron_gain": 0.55, "grbf.rudder_gain": 0.6}
 
 
 def failed(row: Mapping, baseline: Mapping) -> bool:

@@ -92,9 +92,10 @@ class GrbfSettings(_Settings):
     growth thresholds, the weight bound, and normalisation, leakage,
     e-modification, the dead zone on ||e||_P, the output anchored at trim, the
     q_bar-scaled direction and command limiting on) were chosen by ``nfc tune``
-    on the tuning half of the envelope suite (README, "The envelope suite"; the eighth
-    search, on the inner loop of :class:`InnerLoopSettings`, with command-rate
-    saturation a failure: the command rate limiter on), rounded to two digits;
+    on the tuning halves of the envelope suite and the extra tuning rolls of
+    ``suites/envelope_tuning2.yaml`` (README, "The envelope suite"; the eleventh
+    search, on the inner loop of :class:`InnerLoopSettings` with its roll-rate limit,
+    command-rate saturation and departures failures), rounded to two digits;
     ``weight_bound_mode`` ``project`` (W scaled back onto the bound after
     every step) or ``freeze`` (Eq. 34 as written: no tuning step while
     ||W|| > sqrt(h) N); ``normalization`` gamma of the normalised step
@@ -123,38 +124,38 @@ class GrbfSettings(_Settings):
     """
 
     learning_rate: Positive = 0.15
-    center_gain: NonNegative = 0.050
-    width_gain: NonNegative = 0.0053
+    center_gain: NonNegative = 0.046
+    width_gain: NonNegative = 0.0038
     dead_zone: NonNegative = 0.2
-    weight_bound: Positive = 9.2
-    error_threshold: NonNegative = 0.54
-    distance_threshold: NonNegative = 0.29
+    weight_bound: Positive = 9.4
+    error_threshold: NonNegative = 0.46
+    distance_threshold: NonNegative = 0.31
     rms_threshold: NonNegative = 1.0
     window: integer(ge=1, le=MAX_WINDOW) = 50
     overlap: Positive = 0.8
     initial_width: Width = 0.5
     min_width: Width = 0.05
     max_neurons: integer(ge=1, le=MAX_NEURONS) = 50
-    growth_gain: Finite = 1.2
+    growth_gain: Finite = 0.78
     weight_bound_mode: Literal["project", "freeze"] = "project"
-    normalization: NonNegative = 5.0
-    leakage: NonNegative = 0.073
-    e_modification: NonNegative = 0.057
-    leakage_onset: number(ge=0, lt=1) = 0.078
+    normalization: NonNegative = 3.9
+    leakage: NonNegative = 0.082
+    e_modification: NonNegative = 0.055
+    leakage_onset: number(ge=0, lt=1) = 0.041
     center_bound: NonNegative = 0.0
     max_width: NonNegative = 0.0
-    dead_zone_p: NonNegative = 0.29
+    dead_zone_p: NonNegative = 0.13
     distance_decay: number(gt=0, le=1) = 1.0
     distance_min: NonNegative = 0.0
     prune_threshold: number(ge=0, lt=1) = 0.0
     prune_window: integer(ge=1, le=MAX_WINDOW) = 50
     trim_anchor: bool = True
-    qbar_exponent: number(ge=-2, le=2) = 0.69
+    qbar_exponent: number(ge=-2, le=2) = 0.65
     output_filter_radps: NonNegative = 0.0
     saturation: Literal["ignore", "freeze", "clip", "limit", "rate"] = "rate"
-    elevator_gain: Positive = 2.0
-    aileron_gain: Positive = 0.56
-    rudder_gain: Positive = 0.68
+    elevator_gain: Positive = 2.1
+    aileron_gain: Positive = 0.55
+    rudder_gain: Positive = 0.6
 
     @model_validator(mode="after")
     def _width_floor(self) -> GrbfSettings:
@@ -255,17 +256,18 @@ class InnerLoopSettings(_Settings):
     the constant K_p were chosen on the tuning half of the envelope suite
     (``scripts/baseline_study.sh``; README, "The NFC's inner loop"): of the speed
     ratios 0.79-0.86 and q_bar exponents 0-1 flown there, the only one with no
-    failure of the GRBFN.  The roll-rate limit, 55 deg/s, was measured best of 0 and
-    30-100 deg/s with the eighth search's network settings on the tuning half and the
-    extra tuning rolls of ``suites/envelope_tuning2.yaml`` (README, "The roll-rate
-    limiter"): without it, or above 55 deg/s, a long fast roll at trim throttle departs
-    in pitch at its arrest; below 50 deg/s fewer rolls beat P."""
+    failure of the GRBFN.  The roll-rate limit was first measured with the eighth
+    search's network settings on the tuning half and the extra tuning rolls of
+    ``suites/envelope_tuning2.yaml`` (README, "The roll-rate limiter": without it a
+    long fast roll at trim throttle departs in pitch at its arrest; 55 deg/s was best
+    of 0 and 30-100 deg/s), then searched with the network (30-100 deg/s) by the
+    eleventh search on the same rolls, which chose 59 deg/s."""
 
     speed_ratio: number(gt=0, le=2) = 0.86
     pitch_speed_ratio: number(ge=0, le=2) = 0.0
     qbar_exponent: number(ge=0, le=2) = 0.0
     beta_weight_scale: number(gt=0, le=100) = 1.0
-    roll_rate_limit_dps: number(ge=0, le=1000) = 55.0
+    roll_rate_limit_dps: number(ge=0, le=1000) = 59.0
 
     def weights(self, design: DesignSettings) -> tuple[float, ...]:
         """The LQR weights Q of the inner loop: ``design``'s, Q_beta scaled."""
