@@ -128,13 +128,14 @@ def decoupled_model(pitch: LinearModel, lateral: LinearModel) -> tuple[np.ndarra
     """
     A_lon, B_lon = tracking_model(pitch)
     A, B = tracking_model(lateral)
-    xl = list(LONGITUDINAL_STATES)
-    xd = [i for i in range(len(ERROR_STATES)) if i not in xl]
-    ul = list(LONGITUDINAL_INPUTS)
-    ud = [j for j in range(len(INPUTS)) if j not in ul]
-    A[np.ix_(xl, xl)], B[np.ix_(xl, ul)] = A_lon[np.ix_(xl, xl)], B_lon[np.ix_(xl, ul)]
-    A[np.ix_(xl, xd)], A[np.ix_(xd, xl)] = 0.0, 0.0
-    B[np.ix_(xl, ud)], B[np.ix_(xd, ul)] = 0.0, 0.0
+    lon_x = list(LONGITUDINAL_STATES)
+    lat_x = [i for i in range(len(ERROR_STATES)) if i not in lon_x]
+    lon_u = list(LONGITUDINAL_INPUTS)
+    lat_u = [j for j in range(len(INPUTS)) if j not in lon_u]
+    A[np.ix_(lon_x, lon_x)] = A_lon[np.ix_(lon_x, lon_x)]
+    B[np.ix_(lon_x, lon_u)] = B_lon[np.ix_(lon_x, lon_u)]
+    A[np.ix_(lon_x, lat_x)], A[np.ix_(lat_x, lon_x)] = 0.0, 0.0
+    B[np.ix_(lon_x, lat_u)], B[np.ix_(lat_x, lon_u)] = 0.0, 0.0
     return A, B
 
 
