@@ -36,6 +36,7 @@ from nfc.errors import NfcError
 SUITES = ("suites/envelope", "suites/faults", "suites/delta_b", "suites/c172x",
           "suites/paper_roll")
 
+
 def rounded(value):
     """``value`` to two significant digits (choices and booleans as they are)."""
     if isinstance(value, (bool, str)) or value == 0:
