@@ -1,4 +1,4 @@
-"""Parametric maneuvers: a stability-axis roll from a handful of numbers.
+"""Parametric maneuvers: a stability-axis roll or a doublet from a handful of numbers.
 
 A scenario may give ``maneuver:`` instead of ``commands:``, ``throttle:`` and
 ``duration_s:``; :func:`expand` writes those three from it, so everything
@@ -22,12 +22,32 @@ that the roll angle, the integral of the commanded mu_dot, is exactly
 ``roll_deg`` (each ramp contributes half its duration at full rate, for both
 shapes); alpha is held ``hold_s`` past the roll and returns to trim over
 ``recover_s``; the run ends ``settle_s`` after that.  beta is commanded 0.
+
+The doublet (:class:`Doublet`, the closed-loop counterpart of the open-loop
+``doublet.yaml``: a fast alpha reversal, then a roll-rate reversal)::
+
+    maneuver:
+      type: doublet
+      alpha_high_deg: 6    # first level of the alpha doublet [deg]
+      alpha_low_deg: 0     # second level [deg]
+      mu_dot_dps: 15       # roll-rate doublet: +mu_dot_dps, then -mu_dot_dps [deg/s]
+      ramp_s: 0.5          # each change of level [s]
+      hold_s: 1.0          # each level held [s]
+      shape: smooth
+      throttle: trim
+
+Timeline: at ``start_s`` alpha ramps from trim to ``alpha_high_deg``, holds,
+ramps to ``alpha_low_deg``, holds and ramps back to trim; ``gap_s`` later
+mu_dot ramps to ``+mu_dot_dps``, holds, reverses to ``-mu_dot_dps`` over one
+ramp, holds and ramps to 0 (the commanded bank angle returns to 0); the run
+ends ``settle_s`` after that.  Every ramp takes ``ramp_s`` and every hold
+``hold_s``.  The defaults are ``pid_doublet.yaml``'s commands.
 """
 from __future__ import annotations
 
-from typing import Literal
+from typing import Annotated, Literal
 
-from pydantic import model_validator
+from pydantic import Field, model_validator
 
 from ..io.schema import Model, invalid, number
 
@@ -89,10 +109,82 @@ class StabilityAxisRoll(Model):
                 [0.0, 0.0], [r0, 0.0], [r0 + self.ramp_s, rate], [r1 - self.ramp_s, rate],
                 [r1, 0.0]]},
         }
-        throttle = ({"interp": "linear", "points": [[0.0, "trim"], [1.0, 1.0]]}
-                    if self.throttle == "full" else "trim")
-        return {"commands": commands, "throttle": throttle, "duration_s": t["end"]}
+        return {"commands": commands, "throttle": _throttle(self.throttle),
+                "duration_s": t["end"]}
 
+
+def _throttle(setting: str) -> dict | str:
+    """The throttle profile of ``full`` (to 1 in the first second) or ``trim`` (held)."""
+    return ({"interp": "linear", "points": [[0.0, "trim"], [1.0, 1.0]]}
+            if setting == "full" else "trim")
+
+
+class Doublet(Model):
+    """The doublet of the module docstring; times [s], angles [deg], rates [deg/s]."""
+
+    type: Literal["doublet"] = "doublet"
+    alpha_high_deg: number(ge=-20, le=60) = 6.0
+    alpha_low_deg: number(ge=-20, le=60) = 0.0
+    mu_dot_dps: number(ge=0, le=360) = 15.0
+    shape: Literal["smooth", "sharp"] = "smooth"
+    throttle: Literal["full", "trim"] = "trim"
+    start_s: NonNegative = 1.0
+    ramp_s: Positive = 0.5
+    hold_s: NonNegative = 1.0
+    gap_s: NonNegative = 1.0
+    settle_s: Positive = 3.0
+
+    def times_s(self) -> dict[str, float]:
+        """The events of the timeline [s]: each doublet's start and end, the run's end."""
+        length = 3 * self.ramp_s + 2 * self.hold_s
+        alpha_end = self.start_s + length
+        roll_start = alpha_end + self.gap_s
+        roll_end = roll_start + length
+        return {"alpha_start": self.start_s, "alpha_end": alpha_end,
+                "roll_start": roll_start, "roll_end": roll_end,
+                "end": roll_end + self.settle_s}
+
+    def expand(self) -> dict:
+        """``commands``, ``throttle`` and ``duration_s`` in the scenario file's format."""
+        t = self.times_s()
+        ramp, hold = self.ramp_s, self.hold_s
+        a0 = self.start_s
+        alpha = [[0.0, "trim"], [a0, "trim"], [a0 + ramp, self.alpha_high_deg],
+                 [a0 + ramp + hold, self.alpha_high_deg],
+                 [a0 + 2 * ramp + hold, self.alpha_low_deg],
+                 [a0 + 2 * ramp + 2 * hold, self.alpha_low_deg], [t["alpha_end"], "trim"]]
+        r0, rate = t["roll_start"], self.mu_dot_dps
+        mu_dot = [[0.0, 0.0], [r0, 0.0], [r0 + ramp, rate], [r0 + ramp + hold, rate],
+                  [r0 + 2 * ramp + hold, -rate], [r0 + 2 * ramp + 2 * hold, -rate],
+                  [t["roll_end"], 0.0]]
+        interp = SHAPES[self.shape]
+        commands = {"alpha_deg": {"interp": interp, "points": _distinct(alpha)},
+                    "beta_deg": 0.0,
+                    "mu_dot_dps": {"interp": interp, "points": _distinct(mu_dot)}}
+        return {"commands": commands, "throttle": _throttle(self.throttle),
+                "duration_s": t["end"]}
+
+
+def _distinct(points: list[list]) -> list[list]:
+    """``points`` without a knot at the time of the one before it (a zero hold or a
+    start at 0), which a command profile refuses: its times must increase."""
+    out = [points[0]]
+    for point in points[1:]:
+        if point[0] > out[-1][0]:
+            out.append(point)
+        else:
+            out[-1] = point
+    return out
+
+
+#: A maneuver of either type, told apart by ``type`` (a scenario file may leave out
+#: ``type: stability_axis_roll``: the scenario reader writes it in).
+Maneuver = Annotated[StabilityAxisRoll | Doublet, Field(discriminator="type")]
+#: The type a maneuver mapping without ``type`` has.
+DEFAULT_TYPE = "stability_axis_roll"
+#: The fields each maneuver type takes (``type`` aside), for sweeps' ``maneuver.<field>``.
+FIELDS = {cls.model_fields["type"].default: [n for n in cls.model_fields if n != "type"]
+          for cls in (StabilityAxisRoll, Doublet)}
 
 #: Scenario keys a maneuver writes (a scenario with ``maneuver:`` may not give them).
 EXPANDED_KEYS = ("commands", "throttle", "duration_s")

@@ -31,6 +31,7 @@ parametric ``maneuver:`` (:mod:`nfc.config.maneuver`), which writes them::
 
     maneuver: {type: stability_axis_roll, alpha_deg: 25, mu_dot_dps: 40, roll_deg: 270,
                shape: sharp, throttle: trim}
+    maneuver: {type: doublet, alpha_high_deg: 10, alpha_low_deg: -2, mu_dot_dps: 40}
 
 ``surfaces`` may hold ``elevator_deg``, ``aileron_deg``, ``rudder_deg`` (deg);
 each is added to the trim deflection of that surface.  ``commands`` may hold
@@ -86,7 +87,8 @@ from nfc.control.commands import INTERPOLATIONS, CommandProfile
 from nfc.control.settings import ControllerSettings
 from nfc.errors import ScenarioError
 from nfc.io.schema import Model, invalid, number, validate
-from nfc.config.maneuver import EXPANDED_KEYS, StabilityAxisRoll
+from nfc.config.maneuver import (DEFAULT_TYPE, EXPANDED_KEYS, Doublet, Maneuver,
+                                  StabilityAxisRoll)
 from nfc.io.yamlio import (FileLocations, LocatedDict, as_located, format_value, is_number,
                            load_yaml, located, where)
 from nfc.plant.faults import AnyFault, Fault
@@ -179,7 +181,7 @@ class Scenario(FileLocations):
     throttle: ScenarioProfile
     faults: tuple[Fault, ...]
     controller: ControllerSettings
-    maneuver: StabilityAxisRoll | None
+    maneuver: StabilityAxisRoll | Doublet | None
     #: JSBSim integration steps per frame; None: the aircraft profile's.
     substeps: int | None
     source: str
@@ -290,10 +292,23 @@ def _profiles(block: Model, written: Mapping) -> dict[str, ScenarioProfile]:
 
 
 class _ManeuverBlock(Model):
-    maneuver: StabilityAxisRoll
+    maneuver: Maneuver
 
 
-def _expand_maneuver(mapping: LocatedDict) -> tuple[LocatedDict, StabilityAxisRoll | None]:
+def _typed(maneuver: Any) -> Any:
+    """A maneuver mapping with its ``type`` (:data:`~nfc.config.maneuver.DEFAULT_TYPE`
+    where the file leaves it out), so that pydantic can tell the types apart."""
+    if not isinstance(maneuver, LocatedDict) or "type" in maneuver:
+        return maneuver
+    out = LocatedDict(maneuver.source, maneuver.line)
+    out["type"], out.key_lines["type"] = DEFAULT_TYPE, maneuver.line
+    for key, value in maneuver.items():
+        out[key], out.key_lines[key] = value, maneuver.line_of(key)
+    return out
+
+
+def _expand_maneuver(mapping: LocatedDict
+                     ) -> tuple[LocatedDict, StabilityAxisRoll | Doublet | None]:
     """``mapping`` with its ``maneuver`` (:mod:`nfc.config.maneuver`) replaced by the
     commands, throttle and duration it writes, located at its line; and the maneuver."""
     if "maneuver" not in mapping:
@@ -305,7 +320,7 @@ def _expand_maneuver(mapping: LocatedDict) -> tuple[LocatedDict, StabilityAxisRo
                           f"{', '.join(EXPANDED_KEYS)}", key)
     line = mapping.line_of("maneuver")
     block = as_located({}, mapping.source, mapping.line)
-    block["maneuver"], block.key_lines["maneuver"] = mapping["maneuver"], line
+    block["maneuver"], block.key_lines["maneuver"] = _typed(mapping["maneuver"]), line
     maneuver = validate(_ManeuverBlock, block, ScenarioError, "scenario").maneuver
     out = as_located({}, mapping.source, mapping.line)
     for key, value in [*mapping.items(), *maneuver.expand().items()]:

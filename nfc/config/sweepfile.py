@@ -104,7 +104,8 @@ import numpy as np
 from pydantic import (AfterValidator, BeforeValidator, Field, StrictBool, create_model,
                       field_validator, model_validator)
 
-from nfc.config.maneuver import StabilityAxisRoll
+from nfc.config.maneuver import DEFAULT_TYPE
+from nfc.config.maneuver import FIELDS as MANEUVER_FIELDS
 from nfc.config.scenario import InitialCondition, Scenario, parse_scenario
 from nfc.control.commands import CHANNELS
 from nfc.control.plugins import check_controller_spec
@@ -359,9 +360,10 @@ def _input_scale_put(steps: tuple, draft: _Draft) -> Put:
 
 
 def _maneuver_put(steps: tuple, draft: _Draft) -> Put:
-    names = [name for name in StabilityAxisRoll.model_fields if name != "type"]
     if "maneuver" not in draft.scenario:
         raise ConfigError("the base scenario has no maneuver")
+    kind = draft.scenario["maneuver"].get("type", DEFAULT_TYPE)
+    names = MANEUVER_FIELDS.get(kind, ())
     if len(steps) != 2 or steps[1] not in names:
         raise ConfigError(f"expected maneuver.<field>, field one of: {', '.join(names)}")
     return _put_at(lambda d: d.scenario["maneuver"], steps[1:])

@@ -1,4 +1,4 @@
-"""Tests of nfc.config.maneuver: the parametric stability-axis roll."""
+"""Tests of nfc.config.maneuver: the parametric stability-axis roll and doublet."""
 from __future__ import annotations
 
 import numpy as np
@@ -6,8 +6,10 @@ import pytest
 from numpy.testing import assert_allclose
 from pydantic import ValidationError
 
-from nfc.config.maneuver import StabilityAxisRoll
+from nfc.config.maneuver import Doublet, StabilityAxisRoll
+from nfc.config.scenario import load_scenario
 from nfc.control.commands import CommandProfile
+from nfc.resources import scenario_path
 
 
 def _profile(spec, trim=0.0):
@@ -47,3 +49,47 @@ def test_timeline_of_the_papers_roll():
 def test_invalid_maneuvers_are_refused(bad):
     with pytest.raises(ValidationError):
         StabilityAxisRoll(**bad)
+
+
+@pytest.mark.parametrize("shape", ["smooth", "sharp"])
+@pytest.mark.parametrize("ramp,hold", [(0.5, 1.0), (0.3, 0.0), (1.0, 2.0)])
+def test_doublet_levels_and_timeline(shape, ramp, hold):
+    """Each level is reached one ramp after the last, held hold_s, and the roll-rate
+    doublet's bank angle (its integral) returns to 0."""
+    m = Doublet(alpha_high_deg=12, alpha_low_deg=-2, mu_dot_dps=40, ramp_s=ramp,
+                hold_s=hold, shape=shape, start_s=2, gap_s=0.5, settle_s=4)
+    out = m.expand()
+    t = m.times_s()
+    assert t["alpha_end"] == pytest.approx(2 + 3 * ramp + 2 * hold)
+    assert t["roll_start"] == pytest.approx(t["alpha_end"] + 0.5)
+    assert out["duration_s"] == pytest.approx(t["roll_end"] + 4)
+    trim = 3.0
+    alpha = _profile(out["commands"]["alpha_deg"], trim)
+    mu_dot = _profile(out["commands"]["mu_dot_dps"])
+    level = np.array([2 + ramp + hold / 2, 2 + 2 * ramp + 1.5 * hold])
+    assert_allclose(alpha.sample(level)[0], [12, -2])
+    assert_allclose(alpha.sample(np.array([1.0, t["alpha_end"], out["duration_s"]]))[0], trim)
+    r0 = t["roll_start"]
+    assert_allclose(mu_dot.sample(np.array([r0 + ramp + hold / 2,
+                                            r0 + 2 * ramp + 1.5 * hold]))[0], [40, -40])
+    grid = np.linspace(0.0, out["duration_s"], 100_001)
+    assert abs(np.trapezoid(mu_dot.sample(grid)[0], grid)) < 1e-6
+
+
+def test_doublet_defaults_are_the_pid_doublets_commands():
+    """The default doublet is pid_doublet.yaml's alpha and roll-rate doublets, written
+    there by hand: the same commands at every time."""
+    written = load_scenario(scenario_path("pid_doublet"))
+    made = Doublet().expand()
+    grid = np.linspace(0.0, written.duration_s, 2001)
+    assert made["duration_s"] == written.duration_s
+    for channel in ("alpha_deg", "mu_dot_dps"):
+        expected = written.commands[channel].resolve(2.5).sample(grid)[0]
+        assert_allclose(_profile(made["commands"][channel], 2.5).sample(grid)[0], expected)
+
+
+@pytest.mark.parametrize("bad", [{"mu_dot_dps": -1}, {"ramp_s": 0}, {"hold_s": -1},
+                                 {"alpha_low_deg": 90}, {"roll_deg": 90}, {"shape": "step"}])
+def test_invalid_doublets_are_refused(bad):
+    with pytest.raises(ValidationError):
+        Doublet(**bad)

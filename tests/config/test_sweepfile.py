@@ -362,6 +362,40 @@ def test_issue10_fresh_and_unseen_rolls_are_new_draws_over_the_envelope_ranges()
         seen |= new
 
 
+def test_issue10_doublet_suites_share_ranges_not_seeds_or_samples():
+    """doublets_tuning.yaml and doublets_unseen.yaml: the same ranges and base, a seed
+    no other suite uses, no common sample; each draw reaches the doublet it flies."""
+    from ruamel.yaml import YAML
+
+    read = YAML(typ="safe").load
+    tuning, unseen = (read((SUITES / f"doublets_{n}.yaml").read_text())
+                      for n in ("tuning", "unseen"))
+    assert tuning["parameters"] == unseen["parameters"] and tuning["base"] == unseen["base"]
+    others = {read(path.read_text()).get("sampling", {}).get("random", {}).get("seed")
+              for path in SUITES.glob("*.yaml") if not path.name.startswith("doublets_")}
+    seeds = {f["sampling"]["random"]["seed"] for f in (tuning, unseen)}
+    assert len(seeds) == 2 and not seeds & others
+    drawn = [load_sweep(SUITES / f"doublets_{n}.yaml").samples for n in ("tuning", "unseen")]
+    values = [{tuple(s.values.values()) for s in samples} for samples in drawn]
+    assert len(values[0]) == len(values[1]) == 120 and not values[0] & values[1]
+    for sample in drawn[0][:20]:
+        m, v = sample.scenario.maneuver, sample.values
+        assert (m.type, m.alpha_high_deg, m.ramp_s, m.throttle) == (
+            "doublet", v["maneuver.alpha_high_deg"], v["maneuver.ramp_s"],
+            v["maneuver.throttle"])
+        assert sample.scenario.controller.design.vt_mps == v["design.vt_mps"]
+        assert sample.scenario.duration_s == m.times_s()["end"]
+
+
+def test_issue10_a_roll_field_on_a_doublet_is_refused(tmp_path):
+    path = tmp_path / "sweep.yaml"
+    path.write_text(f"name: s\nbase: {SUITES / 'envelope_doublet.yaml'}\ncontrollers: [p]\n"
+                    "parameters:\n  maneuver.roll_deg: {values: [90]}\n")
+    with pytest.raises(ConfigError, match=r"expected maneuver.<field>, field one of: "
+                                          r"alpha_high_deg, alpha_low_deg, mu_dot_dps"):
+        load_sweep(path)
+
+
 def test_issue10_maneuver_and_text_parameters_reach_the_scenario():
     sweep = load_sweep(SUITES / "envelope.yaml", half="all")
     for sample in sweep.samples[:20]:
