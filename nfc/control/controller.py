@@ -74,7 +74,15 @@ Options of the NFC (issue 10, :class:`~nfc.control.settings.GrbfSettings`; off b
   it (a command rate limiter, as a flight control system has ahead of its actuators:
   a new unit's weight K_p e (MRAN's growth) otherwise steps the command by far more
   than the actuator can follow in one frame, and the network then learns on errors
-  the surface could not have removed).
+  the surface could not have removed); ``actuator`` holds the command instead within
+  r / omega + r dt of the actuator's position x, modelled in the controller as the
+  plant's actuator, x' = clip(omega (u - x), +-r) (the aircraft profile's rate limit r
+  and bandwidth omega): as near as the actuator can follow at its full rate, where a
+  command rate limiter lets the position lag the command by 1 / omega and slows every
+  reversal (the doublets of ``suites/doublets_tuning.yaml``: README);
+* ``growth_freeze`` (with a saturation mode): a new unit's starting weight is zeroed
+  on a surface whose command it would push further against a limit, as s_i is (MRAN's
+  growth is learning too; README, "Doublets").
 """
 from __future__ import annotations
 
@@ -97,10 +105,13 @@ _qbar_pa = njit(cache=True)(dynamic_pressure_pa)
 #: output-filter coefficient, saturation mode (0 ignore, 1 freeze, 2 clip, 3 limit,
 #: 4 rate), growth gain, schedule variable (0 q_bar, 1 V_t, 2 alpha), lower and upper
 #: stops [deg], channel gains, largest change of each command in one frame [deg] (rate
-#: limit x dt).
-_QEXP, _QDES, _FILT, _SAT, _GROWTH, _VAR, _LO, _HI, _GAIN, _STEP = 0, 1, 2, 3, 4, 5, 6, 9, 12, 15
-_N_OPT = 18
-SATURATION_MODES = ("ignore", "freeze", "clip", "limit", "rate")
+#: limit x dt), the actuator model's step coefficient 1 - exp(-omega dt) and the reach of
+#: the command beyond the modelled position, r / omega + r dt [deg] (``actuator``), and
+#: 1 to freeze growth against a limit.
+_QEXP, _QDES, _FILT, _SAT, _GROWTH, _VAR, _LO, _HI, _GAIN, _STEP, _ACTK, _REACH, _GFRZ = (
+    0, 1, 2, 3, 4, 5, 6, 9, 12, 15, 18, 21, 24)
+_N_OPT = 25
+SATURATION_MODES = ("ignore", "freeze", "clip", "limit", "rate", "actuator")
 #: What a gain schedule interpolates on, by its index in the kernels.
 SCHEDULE_VARIABLES = ("qbar_pa", "vt_mps", "alpha_deg")
 #: Network input scale [deg, deg, deg/s, deg/s, deg/s, deg/s^2] for
@@ -239,7 +250,7 @@ class NeuroFlightController(Controller):
                  roll_rate_limit_dps: float = 0.0,
                  qbar_exponent: float = _G.qbar_exponent,
                  output_filter_radps: float = _G.output_filter_radps,
-                 saturation: str = _G.saturation,
+                 saturation: str = _G.saturation, growth_freeze: bool = _G.growth_freeze,
                  channel_gains=(_G.elevator_gain, _G.aileron_gain, _G.rudder_gain)):
         super().__init__(design, input_scale, schedule, gain_qbar_exponent=gain_qbar_exponent,
                          roll_rate_limit_dps=roll_rate_limit_dps)
@@ -249,6 +260,7 @@ class NeuroFlightController(Controller):
         self.qbar_exponent = float(qbar_exponent)
         self.output_filter_radps = float(output_filter_radps)
         self.saturation = saturation
+        self.growth_freeze = bool(growth_freeze)
         self.channel_gains = tuple(float(k) for k in channel_gains)
 
     def start(self, reference: Reference, u0, columns) -> None:
@@ -263,12 +275,19 @@ class NeuroFlightController(Controller):
         self._opt[[_QEXP, _FILT, _SAT, _GROWTH, _VAR]] = [
             self.qbar_exponent, 1.0 - math.exp(-self.output_filter_radps * reference.dt_s),
             SATURATION_MODES.index(self.saturation), self.growth_gain, self._var]
+        self._opt[_GFRZ] = float(self.growth_freeze)
         if self.qbar_exponent:
             self._opt[_QDES] = self._design_qbar_pa("qbar_exponent")
         self._opt[_LO:_LO + 3], self._opt[_HI:_HI + 3] = self._limits[:, 0], self._limits[:, 1]
         self._opt[_GAIN:_GAIN + 3] = self.channel_gains
         self._opt[_STEP:_STEP + 3] = reference.rate_limits_dps * reference.dt_s
+        omega, rate = reference.lags_radps, reference.rate_limits_dps
+        self._opt[_ACTK:_ACTK + 3] = -np.expm1(-omega * reference.dt_s)
+        lead = np.divide(rate, omega, out=np.zeros(3), where=np.isfinite(omega))
+        self._opt[_REACH:_REACH + 3] = np.where(np.isinf(rate), np.inf,
+                                                lead + rate * reference.dt_s)
         self._u[:] = self.u0  # the command of the frame before the first: trim
+        self._act = self.u0.copy()  # the actuators trimmed at rest
 
     def _frame(self, k: int, y) -> None:
         n, r = self.network, self.reference
@@ -278,7 +297,7 @@ class NeuroFlightController(Controller):
         self._limited += _nfc_frame(
             y, self._idx, r.tracked[k], r.rates[k], self._roll_lim, self._prev, r.dt_s,
             self._zeta[k], self._K, self._S, self._P, self.u0, self._opt, self._e, self._u,
-            self._extra, self._fb, self._s, self._new_w, self._unn, n._c, n._s, n._w,
+            self._extra, self._fb, self._s, self._new_w, self._act, self._unn, n._c, n._s, n._w,
             n._work, n._window, n._idle, n._hp, n._st, n._out)
 
     def summary(self) -> dict:
@@ -355,7 +374,7 @@ def _scale_gain(y, idx, gain_q, K0, K):  # pragma: no cover - compiled
 
 @njit(cache=True)
 def _nfc_frame(y, idx, xd, xd_dot, lim, prev, dt, zeta, K, S, P, u0, opt, e, u, extra, fb, s,
-               new_w, unn, c, sig, w, work, window, idle, hp, st,
+               new_w, act, unn, c, sig, w, work, window, idle, hp, st,
                out):  # pragma: no cover - compiled
     cut = _error(y, idx, xd, xd_dot, lim, prev, dt, e)
     norm2 = 0.0
@@ -381,7 +400,7 @@ def _nfc_frame(y, idx, xd, xd_dot, lim, prev, dt, zeta, K, S, P, u0, opt, e, u, 
         for i in range(3):
             s[i] *= k
     dmin = _forward(zeta, c, sig, w, work, hp, st, out)
-    _command(u0, fb, out, unn, s, opt, u)
+    _command(u0, fb, out, unn, s, new_w, act, opt, u)
     _learn(zeta, s, math.sqrt(norm2), err_p, new_w, dmin, c, sig, w, work, window, idle, hp, st)
     for i in range(3):
         extra[i] = u[i]
@@ -391,16 +410,21 @@ def _nfc_frame(y, idx, xd, xd_dot, lim, prev, dt, zeta, K, S, P, u0, opt, e, u, 
 
 
 @njit(cache=True)
-def _command(u0, fb, g, unn, s, opt, u):  # pragma: no cover - compiled
+def _command(u0, fb, g, unn, s, new_w, act, opt, u):  # pragma: no cover - compiled
     """u = u_0 + u_nn + K_p e with u_nn = g or its filtered value; with a saturation
-    mode, s_i is zeroed when the step would push surface i further beyond a stop,
-    (``clip``) the network's share of a command beyond a stop is cut back, and
-    (``limit``) the command itself is held within the stops (command limiting, as a
-    flight control system does ahead of its actuators), and (``rate``) its change
-    from the previous command, still in ``u``, within the rate limit."""
+    mode, s_i (and with ``growth_freeze`` the new unit's weight) is zeroed when it
+    would push surface i further beyond its limits, (``clip``) the network's share of a command beyond
+    them is cut back, and (``limit``) the command itself is held within the stops
+    (command limiting, as a flight control system does ahead of its actuators),
+    (``rate``) its change from the previous command, still in ``u``, within the rate
+    limit, or (``actuator``) its distance from the modelled actuator position ``act``
+    within the reach r / omega + r dt; ``act`` then takes the frame's step."""
     a, mode = opt[_FILT], opt[_SAT]
     for i in range(3):
-        if mode > 3.0:
+        if mode > 4.0:
+            lo = max(opt[_LO + i], act[i] - opt[_REACH + i])
+            hi = min(opt[_HI + i], act[i] + opt[_REACH + i])
+        elif mode > 3.0:
             lo = max(opt[_LO + i], u[i] - opt[_STEP + i])
             hi = min(opt[_HI + i], u[i] + opt[_STEP + i])
         else:
@@ -411,6 +435,9 @@ def _command(u0, fb, g, unn, s, opt, u):  # pragma: no cover - compiled
         ui = u0[i] + v + fb[i]
         if mode > 0.0 and ((ui >= hi and s[i] < 0.0) or (ui <= lo and s[i] > 0.0)):
             s[i] = 0.0
+        if mode > 0.0 and opt[_GFRZ] > 0.0 and (
+                (ui >= hi and new_w[i] > 0.0) or (ui <= lo and new_w[i] < 0.0)):
+            new_w[i] = 0.0
         if mode > 1.0:
             if ui > hi and v > 0.0:
                 v = max(hi - u0[i] - fb[i], 0.0)
@@ -421,3 +448,6 @@ def _command(u0, fb, g, unn, s, opt, u):  # pragma: no cover - compiled
             ui = min(max(ui, lo), hi)
         unn[i] = v
         u[i] = ui
+        if mode > 4.0:  # x' = clip(omega (u - x), +-r) over one frame
+            step = (ui - act[i]) * opt[_ACTK + i]
+            act[i] += min(max(step, -opt[_STEP + i]), opt[_STEP + i])

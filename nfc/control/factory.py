@@ -165,7 +165,7 @@ def make_controller(name: str, design: ProportionalDesign,
                                      schedule=schedule, **inner,
                                      qbar_exponent=g.qbar_exponent,
                                      output_filter_radps=g.output_filter_radps,
-                                     saturation=g.saturation,
+                                     saturation=g.saturation, growth_freeze=g.growth_freeze,
                                      channel_gains=(g.elevator_gain, g.aileron_gain,
                                                     g.rudder_gain))
     else:

@@ -42,7 +42,7 @@ from __future__ import annotations
 
 import inspect
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Protocol
 
 import numpy as np
@@ -68,21 +68,28 @@ class Reference:
     dt_s: float  # frame time step [s]
     limits_deg: np.ndarray  # (3, 2) each surface's (lower, upper) stop [deg], SURFACES order
     rate_limits_dps: np.ndarray  # (3,) each surface's rate limit [deg/s] (inf: none)
+    #: (3,) each surface's first-order actuator bandwidth [rad/s] (inf: none)
+    lags_radps: np.ndarray = field(default_factory=lambda: np.full(3, np.inf))
+
+
+def _or_inf(values) -> np.ndarray:
+    """``values`` (3, or None) as floats, a None entry (or all) as inf: unbounded."""
+    return np.array([np.inf if v is None else v for v in ([None] * 3 if values is None else values)], dtype=float)
 
 
 def build_reference(tracked: np.ndarray, rates: np.ndarray, tracked0: np.ndarray,
-                    dt_s: float, limits_deg=None, rate_limits_dps=None) -> Reference:
+                    dt_s: float, limits_deg=None, rate_limits_dps=None,
+                    lags_radps=None) -> Reference:
     """The :class:`Reference` of (n, 3) commands ``tracked``, their ``rates``, the
-    trimmed ``tracked0``, the surfaces' stops ``limits_deg`` and rate limits
-    ``rate_limits_dps`` (default unbounded; a None entry: no rate limit), as
-    contiguous copies."""
+    trimmed ``tracked0``, the surfaces' stops ``limits_deg``, rate limits
+    ``rate_limits_dps`` and actuator bandwidths ``lags_radps`` (default unbounded; a
+    None entry: no rate limit, no lag), as contiguous copies."""
     limits = [(-np.inf, np.inf)] * 3 if limits_deg is None else limits_deg
-    rates_lim = [None] * 3 if rate_limits_dps is None else rate_limits_dps
     return Reference(np.ascontiguousarray(tracked, dtype=float),
                      np.ascontiguousarray(rates, dtype=float),
                      np.array(tracked0, dtype=float), float(dt_s),
                      np.array(limits, dtype=float).reshape(3, 2),
-                     np.array([np.inf if r is None else r for r in rates_lim], dtype=float))
+                     _or_inf(rate_limits_dps), _or_inf(lags_radps))
 
 
 class ControllerProtocol(Protocol):

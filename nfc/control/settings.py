@@ -117,7 +117,13 @@ class GrbfSettings(_Settings):
     surface command beyond its stop, ``clip`` also removes the network's
     share of a command beyond a stop, ``limit`` also holds the whole command
     within the stops (command limiting), ``rate`` also holds its change per frame
-    within the surface's rate limit (a command rate limiter); ``elevator_gain``,
+    within the surface's rate limit (a command rate limiter), ``actuator`` instead
+    holds it within reach of the modelled actuator position (as near as the
+    actuator can follow at its full rate); ``growth_freeze`` (with a saturation
+    mode) zeroes a new unit's starting weight on a surface whose command it would
+    push further against a limit, as the learning step is (measured on the doublets
+    of ``suites/doublets_tuning.yaml`` and on the tuning rolls: README, "Doublets");
+    ``elevator_gain``,
     ``aileron_gain`` and ``rudder_gain`` a diagonal adaptation gain on the learning direction (1: the
     paper's scalar eta).  The equations and references are in
     :mod:`nfc.control.rbf` and :mod:`nfc.control.controller`.
@@ -152,7 +158,8 @@ class GrbfSettings(_Settings):
     trim_anchor: bool = True
     qbar_exponent: number(ge=-2, le=2) = 0.65
     output_filter_radps: NonNegative = 0.0
-    saturation: Literal["ignore", "freeze", "clip", "limit", "rate"] = "rate"
+    saturation: Literal["ignore", "freeze", "clip", "limit", "rate", "actuator"] = "rate"
+    growth_freeze: bool = False
     elevator_gain: Positive = 2.1
     aileron_gain: Positive = 0.55
     rudder_gain: Positive = 0.6

@@ -492,6 +492,64 @@ def test_issue10_rate_holds_each_command_change_within_the_rate_limit():
     assert moved.sum() > 10 and not moved.all()  # the limiter acted, and not on every frame
 
 
+def test_issue10_actuator_holds_each_command_within_reach_of_the_modelled_position():
+    """``actuator``: u(n) = clip(the ``limit`` command, x(n) -/+ (r / omega + r dt)) with
+    x(0) = u_0 and x(n+1) = x(n) + clip((u(n) - x(n)) (1 - exp(-omega dt)), +-r dt), the
+    plant's actuator (aircraft/f16_tp1538.xml) run in the controller."""
+    design = dataclasses.replace(synthetic_design(26), K=np.full((3, 5), 5.0))
+    n = 60
+    rows, tracked, rates, tracked0 = synthetic_run(n, 27)
+    u0 = np.array([1.0, -0.5, 0.2, 0.7])
+    limits = [(-25.0, 25.0), (-21.5, 21.5), (-30.0, 30.0)]
+    rate_dps, omega = np.array([60.0, 80.0, 120.0]), np.array([20.2, 10.0, 40.0])
+    cmd = {}
+    for mode in ("limit", "actuator"):
+        ctrl = NeuroFlightController(design, frozen_fixed_net(dead_zone=1e9), "rbf", SCALE,
+                                     saturation=mode)
+        ctrl.start(build_reference(tracked, rates, tracked0, DT, limits, rate_dps, omega), u0,
+                   COLUMNS)
+        cmd[mode] = np.array([ctrl.command(k, rows[k]).copy() for k in range(n)])
+    reach = rate_dps / omega + rate_dps * DT
+    x, expected = u0[:3].copy(), []
+    for wanted in cmd["limit"]:
+        u = np.clip(wanted, x - reach, x + reach)
+        expected.append(u)
+        x = x + np.clip((u - x) * (1 - np.exp(-omega * DT)), -rate_dps * DT, rate_dps * DT)
+    assert_allclose(cmd["actuator"], expected, rtol=1e-12, atol=1e-12)
+    cut = np.abs(cmd["actuator"] - cmd["limit"]) > 1e-9
+    assert cut.sum() > 10 and not cut.all()  # the reach acted, and not on every frame
+
+
+def test_issue10_no_growth_towards_a_limit():
+    """``growth_freeze``: a new unit's weight growth_gain K_p e is zeroed on a surface
+    whose command is at or beyond a stop in the direction it would push, and kept on
+    the others (and everywhere without it, or without a saturation mode)."""
+    gain = 0.4
+    design = synthetic_design(6)
+    rows, tracked, rates, tracked0 = synthetic_run(1, 7)
+    fb = design.K @ expected_errors(rows, tracked, rates)[0]
+    limits = [(-abs(f) / 2, abs(f) / 2) for f in fb]  # every command beyond a stop
+    limits[0] = (-2 * abs(fb[0]), 2 * abs(fb[0]))  # but the first
+    for mode, freeze, kept in (("ignore", True, [1, 1, 1]), ("limit", False, [1, 1, 1]),
+                               ("limit", True, [1, 0, 0])):
+        net = GrowingRBFN(learning_rate=0.01, error_threshold=0.0, distance_threshold=0.0,
+                          rms_threshold=0.0, initial_width=0.7, max_neurons=5,
+                          weight_bound=1e9)
+        ctrl = NeuroFlightController(design, net, "grbf", SCALE, growth_gain=gain,
+                                     saturation=mode, growth_freeze=freeze)
+        ctrl.start(build_reference(tracked, rates, tracked0, DT, limits), np.zeros(4), COLUMNS)
+        ctrl.command(0, rows[0])
+        assert net.n_neurons_ == 1
+        assert_allclose(net.weights_[0], gain * fb * np.array(kept), rtol=1e-12)
+
+
+def test_build_reference_actuator_lags_default_to_none():
+    rows, tracked, rates, tracked0 = synthetic_run(3)
+    assert np.all(np.isinf(build_reference(tracked, rates, tracked0, DT).lags_radps))
+    ref = build_reference(tracked, rates, tracked0, DT, None, None, [20.2, None, 10.0])
+    assert_allclose(ref.lags_radps, [20.2, np.inf, 10.0])
+
+
 def test_build_reference_rate_limits_default_to_none():
     rows, tracked, rates, tracked0 = synthetic_run(3)
     assert np.all(np.isinf(build_reference(tracked, rates, tracked0, DT).rate_limits_dps))
