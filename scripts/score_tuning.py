@@ -47,8 +47,9 @@ def rounded(value):
 def trial_settings(trial: pd.Series) -> dict:
     flat = {path: rounded(trial[path].item() if hasattr(trial[path], "item") else trial[path])
             for path in DEFAULT_SPACE}
-    if isinstance(flat.get("grbf.trim_anchor"), str):  # read back from the CSV
-        flat["grbf.trim_anchor"] = flat["grbf.trim_anchor"] == "True"
+    for path, searched in DEFAULT_SPACE.items():  # a choice of booleans read back as text
+        if isinstance(flat[path], str) and True in searched.choices:
+            flat[path] = flat[path] == "True"
     return flat
 
 

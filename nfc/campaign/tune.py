@@ -108,9 +108,12 @@ class Range:
 #: growth gains and the growth thresholds E_1 and E_2; ranges widened where the search
 #: before chose a value near an end; the inner loop's LQR weight on beta, on a few
 #: values so that each worker designs each inner loop once; and the inner loop's
-#: roll-rate limit (from the tenth search on).
+#: roll-rate limit (from the tenth search on); from the twelfth search on, for the
+#: doublets (README, "Doublets"), the freeze of growth against a limit and the inner
+#: loop's q_bar exponent.
 DEFAULT_SPACE: dict[str, Range] = {
     "inner.beta_weight_scale": Range(choices=(1.0, 1.5, 2.0, 3.0, 4.0)),
+    "inner.qbar_exponent": Range(0.0, 1.0),
     "inner.roll_rate_limit_dps": Range(30.0, 100.0),
     "grbf.learning_rate": Range(0.005, 0.2, log=True),
     "grbf.normalization": Range(0.0, 6.0),
@@ -126,6 +129,7 @@ DEFAULT_SPACE: dict[str, Range] = {
     "grbf.weight_bound": Range(1.0, 40.0, log=True),
     "grbf.e_modification": Range(0.0, 0.1),
     "grbf.trim_anchor": Range(choices=(False, True)),
+    "grbf.growth_freeze": Range(choices=(False, True)),
     "grbf.qbar_exponent": Range(-1.0, 1.0),
     "grbf.elevator_gain": Range(0.3, 3.0, log=True),
     "grbf.aileron_gain": Range(0.3, 3.0, log=True),
@@ -137,12 +141,13 @@ DEFAULT_SPACE: dict[str, Range] = {
 #: the eighth's network with the roll-rate limit at 55 deg/s), so that the search starts
 #: from them and can only improve on them, whatever the defaults are now.
 START: dict[str, Any] = {
-    "inner.beta_weight_scale": 1.0, "inner.roll_rate_limit_dps": 59.0,
-    "grbf.learning_rate": 0.15, "grbf.normalization": 3.9, "grbf.saturation": "rate",
+    "inner.beta_weight_scale": 1.0, "inner.qbar_exponent": 0.0,
+    "inner.roll_rate_limit_dps": 59.0, "grbf.learning_rate": 0.15, "grbf.normalization": 3.9, "grbf.saturation": "rate",
     "grbf.leakage": 0.082, "grbf.leakage_onset": 0.041, "grbf.dead_zone_p": 0.13,
     "grbf.center_gain": 0.046, "grbf.width_gain": 0.0038, "grbf.growth_gain": 0.78,
     "grbf.error_threshold": 0.46, "grbf.distance_threshold": 0.31, "grbf.weight_bound": 9.4,
-    "grbf.e_modification": 0.055, "grbf.trim_anchor": True, "grbf.qbar_exponent": 0.65,
+    "grbf.e_modification": 0.055, "grbf.trim_anchor": True, "grbf.growth_freeze": False,
+    "grbf.qbar_exponent": 0.65,
     "grbf.elevator_gain": 2.1, "grbf.aileron_gain": 0.55, "grbf.rudder_gain": 0.6}
 
 
