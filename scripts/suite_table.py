@@ -115,6 +115,10 @@ def main(argv=None) -> int:
     parser.add_argument("dirs", nargs="+", type=Path, help="output directories of nfc sweep")
     parser.add_argument("--candidate", default="grbf", help="the controller the targets judge")
     args = parser.parse_args(argv)
+    missing = [str(d) for d in args.dirs if not (d / "results.csv").is_file()]
+    if missing:  # e.g. a sweep still flying, or a typo
+        parser.exit(2, f"{parser.prog}: error: no results.csv in {', '.join(missing)} "
+                       "(give output directories of nfc sweep)\n")
     t = load(args.dirs)
     print(table(t) + "\n\n" + targets(t, args.candidate))
     return 0
