@@ -137,18 +137,18 @@ DEFAULT_SPACE: dict[str, Range] = {
 }
 
 #: Trial 0 of :func:`tune`: the shipped settings (README, "The envelope suite and honest
-#: tuning"; the eleventh search's trial 87, rounded as shipped; that search's trial 0 was
-#: the eighth's network with the roll-rate limit at 55 deg/s), so that the search starts
+#: tuning"; the twelfth search's trial 39, rounded as shipped; that search's trial 0 was
+#: the eleventh's trial 87), so that the search starts
 #: from them and can only improve on them, whatever the defaults are now.
 START: dict[str, Any] = {
-    "inner.beta_weight_scale": 1.0, "inner.qbar_exponent": 0.0,
-    "inner.roll_rate_limit_dps": 59.0, "grbf.learning_rate": 0.15, "grbf.normalization": 3.9, "grbf.saturation": "rate",
-    "grbf.leakage": 0.082, "grbf.leakage_onset": 0.041, "grbf.dead_zone_p": 0.13,
-    "grbf.center_gain": 0.046, "grbf.width_gain": 0.0038, "grbf.growth_gain": 0.78,
-    "grbf.error_threshold": 0.46, "grbf.distance_threshold": 0.31, "grbf.weight_bound": 9.4,
-    "grbf.e_modification": 0.055, "grbf.trim_anchor": True, "grbf.growth_freeze": False,
-    "grbf.qbar_exponent": 0.65,
-    "grbf.elevator_gain": 2.1, "grbf.aileron_gain": 0.55, "grbf.rudder_gain": 0.6}
+    "inner.beta_weight_scale": 1.0, "inner.qbar_exponent": 0.012,
+    "inner.roll_rate_limit_dps": 59.0, "grbf.learning_rate": 0.016,
+    "grbf.normalization": 2.4, "grbf.saturation": "rate", "grbf.leakage": 0.09,
+    "grbf.leakage_onset": 0.21, "grbf.dead_zone_p": 0.61, "grbf.center_gain": 0.0013,
+    "grbf.width_gain": 0.0011, "grbf.growth_gain": 0.47, "grbf.error_threshold": 0.37,
+    "grbf.distance_threshold": 0.19, "grbf.weight_bound": 9.3, "grbf.e_modification": 0.049,
+    "grbf.trim_anchor": False, "grbf.growth_freeze": True, "grbf.qbar_exponent": 0.88,
+    "grbf.elevator_gain": 2.7, "grbf.aileron_gain": 0.99, "grbf.rudder_gain": 0.34}
 
 
 def failed(row: Mapping, baseline: Mapping) -> bool:

@@ -90,10 +90,11 @@ class GrbfSettings(_Settings):
 
     Robust adaptation (issue 10): the defaults (learning rate, the gains, the
     growth thresholds, the weight bound, and normalisation, leakage,
-    e-modification, the dead zone on ||e||_P, the output anchored at trim, the
-    q_bar-scaled direction and command limiting on) were chosen by ``nfc tune``
-    on the tuning halves of the envelope suite and the extra tuning rolls of
-    ``suites/envelope_tuning2.yaml`` (README, "The envelope suite"; the eleventh
+    e-modification, the dead zone on ||e||_P, the q_bar-scaled direction, command
+    limiting and the growth freeze on, the output not anchored at trim) were chosen
+    by ``nfc tune`` on the tuning halves of the envelope suite, the extra tuning
+    rolls of ``suites/envelope_tuning2.yaml`` and the tuning doublets of
+    ``suites/doublets_tuning.yaml`` (README, "The envelope suite"; the twelfth
     search, on the inner loop of :class:`InnerLoopSettings` with its roll-rate limit,
     command-rate saturation and departures failures), rounded to two digits;
     ``weight_bound_mode`` ``project`` (W scaled back onto the bound after
@@ -129,40 +130,40 @@ class GrbfSettings(_Settings):
     :mod:`nfc.control.rbf` and :mod:`nfc.control.controller`.
     """
 
-    learning_rate: Positive = 0.15
-    center_gain: NonNegative = 0.046
-    width_gain: NonNegative = 0.0038
+    learning_rate: Positive = 0.016
+    center_gain: NonNegative = 0.0013
+    width_gain: NonNegative = 0.0011
     dead_zone: NonNegative = 0.2
-    weight_bound: Positive = 9.4
-    error_threshold: NonNegative = 0.46
-    distance_threshold: NonNegative = 0.31
+    weight_bound: Positive = 9.3
+    error_threshold: NonNegative = 0.37
+    distance_threshold: NonNegative = 0.19
     rms_threshold: NonNegative = 1.0
     window: integer(ge=1, le=MAX_WINDOW) = 50
     overlap: Positive = 0.8
     initial_width: Width = 0.5
     min_width: Width = 0.05
     max_neurons: integer(ge=1, le=MAX_NEURONS) = 50
-    growth_gain: Finite = 0.78
+    growth_gain: Finite = 0.47
     weight_bound_mode: Literal["project", "freeze"] = "project"
-    normalization: NonNegative = 3.9
-    leakage: NonNegative = 0.082
-    e_modification: NonNegative = 0.055
-    leakage_onset: number(ge=0, lt=1) = 0.041
+    normalization: NonNegative = 2.4
+    leakage: NonNegative = 0.09
+    e_modification: NonNegative = 0.049
+    leakage_onset: number(ge=0, lt=1) = 0.21
     center_bound: NonNegative = 0.0
     max_width: NonNegative = 0.0
-    dead_zone_p: NonNegative = 0.13
+    dead_zone_p: NonNegative = 0.61
     distance_decay: number(gt=0, le=1) = 1.0
     distance_min: NonNegative = 0.0
     prune_threshold: number(ge=0, lt=1) = 0.0
     prune_window: integer(ge=1, le=MAX_WINDOW) = 50
-    trim_anchor: bool = True
-    qbar_exponent: number(ge=-2, le=2) = 0.65
+    trim_anchor: bool = False
+    qbar_exponent: number(ge=-2, le=2) = 0.88
     output_filter_radps: NonNegative = 0.0
     saturation: Literal["ignore", "freeze", "clip", "limit", "rate", "actuator"] = "rate"
-    growth_freeze: bool = False
-    elevator_gain: Positive = 2.1
-    aileron_gain: Positive = 0.55
-    rudder_gain: Positive = 0.6
+    growth_freeze: bool = True
+    elevator_gain: Positive = 2.7
+    aileron_gain: Positive = 0.99
+    rudder_gain: Positive = 0.34
 
     @model_validator(mode="after")
     def _width_floor(self) -> GrbfSettings:
@@ -268,11 +269,13 @@ class InnerLoopSettings(_Settings):
     ``suites/envelope_tuning2.yaml`` (README, "The roll-rate limiter": without it a
     long fast roll at trim throttle departs in pitch at its arrest; 55 deg/s was best
     of 0 and 30-100 deg/s), then searched with the network (30-100 deg/s) by the
-    eleventh search on the same rolls, which chose 59 deg/s."""
+    eleventh search on the same rolls, which chose 59 deg/s; the twelfth, with the
+    tuning doublets too, kept 59 deg/s and set the q_bar exponent to 0.012 (K_p all
+    but constant: 2.7 % lower at ten times q_bar_d)."""
 
     speed_ratio: number(gt=0, le=2) = 0.86
     pitch_speed_ratio: number(ge=0, le=2) = 0.0
-    qbar_exponent: number(ge=0, le=2) = 0.0
+    qbar_exponent: number(ge=0, le=2) = 0.012
     beta_weight_scale: number(gt=0, le=100) = 1.0
     roll_rate_limit_dps: number(ge=0, le=1000) = 59.0
 

@@ -2,9 +2,9 @@
 name: learning-rate-band-paper-roll
 description: >-
   The paper's roll (scenarios/stability_axis_roll.yaml) with the GRBFN's learning
-  rate at 0.3, 0.5, 1, 2 and 3 times the default 0.15.
+  rate at 0.3, 0.5, 1, 2 and 3 times the default 0.016.
 base: ../stability_axis_roll.yaml
 controllers: [grbf]
 parameters:
-  grbf.learning_rate: {values: [0.045, 0.075, 0.15, 0.3, 0.45]}
+  grbf.learning_rate: {values: [0.0048, 0.008, 0.016, 0.032, 0.048]}
 success: {unstable: false, beta_max_abs_deg: 1.0}

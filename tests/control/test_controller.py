@@ -29,6 +29,7 @@ from nfc.control.settings import ControllerSettings, settings_with
 from nfc.control.rbf import FixedRBFN
 from nfc.campaign.runner import run_scenario
 from nfc.config.scenario import load_scenario
+from nfc.plant.atmosphere import dynamic_pressure_pa
 from nfc.plant.sim import Simulation
 from nfc.errors import ConfigError, HyperParameterError
 from plain_rule import GrowingRBFN
@@ -344,7 +345,12 @@ def test_closed_loop_run(scenario, default_design, name, settings):
     nn = np.column_stack([r1.column(c) for c in ("elevator_nn_deg", "aileron_nn_deg",
                                                  "rudder_nn_deg")])
     u0 = r1.trim.controls.as_array()[:3]
-    K = controllers[0].design.K  # grbf: its inner loop (InnerLoopSettings)
+    ctrl = controllers[0]
+    # grbf: its inner loop (InnerLoopSettings), K_p(t) = K_p min(1, (q_bar_d / q_bar)^m)
+    point = ctrl.design.design_point
+    ratio = (dynamic_pressure_pa(point["vt_mps"], point["alt_m"])
+             / dynamic_pressure_pa(r1.column("vt_mps")[0], r1.column("alt_m")[0]))
+    K = ctrl.design.K * min(1.0, ratio ** ctrl.gain_qbar_exponent)
     assert_allclose(cmd[0] - nn[0], u0 + K @ _frame0_error(r1), atol=1e-9)
     if name == "p":
         assert np.all(nn == 0)
