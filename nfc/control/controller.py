@@ -103,7 +103,7 @@ MEASURED = TRACKED + ("vt_mps", "alt_m")
 _qbar_pa = njit(cache=True)(dynamic_pressure_pa)
 #: Layout of the NFC's option vector: q_bar exponent, q_bar at the design point,
 #: output-filter coefficient, saturation mode (0 ignore, 1 freeze, 2 clip, 3 limit,
-#: 4 rate), growth gain, schedule variable (0 q_bar, 1 V_t, 2 alpha), lower and upper
+#: 4 rate, 5 actuator), growth gain, schedule variable (0 q_bar, 1 V_t, 2 alpha), lower and upper
 #: stops [deg], channel gains, largest change of each command in one frame [deg] (rate
 #: limit x dt), the actuator model's step coefficient 1 - exp(-omega dt) and the reach of
 #: the command beyond the modelled position, r / omega + r dt [deg] (``actuator``), and
