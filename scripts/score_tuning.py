@@ -48,7 +48,7 @@ def trial_settings(trial: pd.Series) -> dict:
     flat = {path: rounded(trial[path].item() if hasattr(trial[path], "item") else trial[path])
             for path in DEFAULT_SPACE}
     for path, searched in DEFAULT_SPACE.items():  # a choice of booleans read back as text
-        if isinstance(flat[path], str) and True in searched.choices:
+        if isinstance(flat[path], str) and any(c is True for c in searched.choices):
             flat[path] = flat[path] == "True"
     return flat
 

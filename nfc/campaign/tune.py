@@ -138,8 +138,8 @@ DEFAULT_SPACE: dict[str, Range] = {
 
 #: Trial 0 of :func:`tune`: the shipped settings (README, "The envelope suite and honest
 #: tuning"; the twelfth search's trial 39, rounded as shipped; that search's trial 0 was
-#: the eleventh's trial 87), so that the search starts
-#: from them and can only improve on them, whatever the defaults are now.
+#: the eleventh's trial 87), so that the search starts from them and can only improve
+#: on them, whatever the defaults are now.
 START: dict[str, Any] = {
     "inner.beta_weight_scale": 1.0, "inner.qbar_exponent": 0.012,
     "inner.roll_rate_limit_dps": 59.0, "grbf.learning_rate": 0.016,

@@ -48,7 +48,8 @@ scales as sqrt(q_bar).  The metrics still compare mu_dot with the pilot's comman
 limited roll rate counts as tracking error; the network's input stays the pilot's
 command.
 
-Options of the NFC (issue 10, :class:`~nfc.control.settings.GrbfSettings`; off by default):
+Options of the NFC (issue 10, :class:`~nfc.control.settings.GrbfSettings`, whose values
+are the constructor's defaults):
 
 * ``qbar_exponent`` m: the learning direction s = k^m B_0^T P e with
   k(t) = q_bar(t) / q_bar_design, the control effectiveness relative to the
