@@ -28,11 +28,16 @@ alpha error or a sideslip beyond :data:`EXCURSION_FACTOR` times the metrics'
 departure bound, 10 deg, at any frame: ``unstable`` judges the final seconds only,
 and a deep stall recovered from before them is still a departure; not mu_dot, whose
 error at the onset of a sharp 60 deg/s roll is the command itself; from the ninth
-search on), or commanded a surface beyond a stop, or faster
-than its rate limit, in more than :data:`MAX_CMD_LIMIT_FRAC` of its frames
-(issue 10 counts both as command saturation; before the eighth search only the
-stops counted, and the sixth search's network commanded the rate limit away in
-most runs); a failed sample's tracking term is its worst possible value,
+search on), or commanded a surface beyond a stop in more than
+:data:`MAX_CMD_LIMIT_FRAC` of its frames (issue 10's stability target), or faster
+than its rate limit in more than that fraction *and* in more frames than the
+baseline did (issue 10 counts both as command saturation; before the eighth search
+only the stops counted, and the sixth search's network commanded the rate limit away
+in most runs; until the twelfth search the rate fraction was judged like the stops',
+which failed the candidate where P's own steps ask for more: P does so in more than
+1 % of the frames of 70 of the 120 tuning doublets, and a command limiter that keeps
+the network out of that lags the actuator into departures, README "Doublets"); a
+failed sample's tracking term is its worst possible value,
 ln(:data:`CAP`).  The last term prices the network's size: n is a run's hidden
 units at the end (``neurons_final``), above :data:`MAX_UNITS`, issue 10's bound on
 the paper's roll, in units of that bound (a minimal network is MRAN's aim: Lu,
@@ -59,8 +64,8 @@ from .metrics import DEPARTURE_FACTOR, ERROR_THRESHOLDS
 from ..resources import scenario_path
 from .sweep import Plan, Run, born_ignoring_sigint, fly, prepare
 
-#: Fraction of frames commanded beyond a stop, or faster than a rate limit, above which a
-#: run fails (issue 10).
+#: Fraction of frames commanded beyond a stop, or faster than a rate limit (and than
+#: the baseline), above which a run fails (issue 10).
 MAX_CMD_LIMIT_FRAC = 0.01
 #: Compared metrics and the floor of each [deg, deg/s, deg].
 FLOORS = {"alpha_rms_err_deg": 0.05, "mu_dot_rms_err_dps": 0.2, "beta_max_abs_deg": 0.05}
@@ -110,14 +115,14 @@ class Range:
 #: values so that each worker designs each inner loop once; and the inner loop's
 #: roll-rate limit (from the tenth search on); from the twelfth search on, for the
 #: doublets (README, "Doublets"), the freeze of growth against a limit and the inner
-#: loop's q_bar exponent.
+#: loop's q_bar exponent; from the thirteenth on, the ``actuator`` saturation mode.
 DEFAULT_SPACE: dict[str, Range] = {
     "inner.beta_weight_scale": Range(choices=(1.0, 1.5, 2.0, 3.0, 4.0)),
     "inner.qbar_exponent": Range(0.0, 1.0),
     "inner.roll_rate_limit_dps": Range(30.0, 100.0),
     "grbf.learning_rate": Range(0.005, 0.2, log=True),
     "grbf.normalization": Range(0.0, 6.0),
-    "grbf.saturation": Range(choices=("freeze", "clip", "limit", "rate")),
+    "grbf.saturation": Range(choices=("freeze", "clip", "limit", "rate", "actuator")),
     "grbf.leakage": Range(0.0, 0.1),
     "grbf.leakage_onset": Range(0.0, 0.9),
     "grbf.dead_zone_p": Range(0.0, 2.5),
@@ -160,8 +165,18 @@ def failed(row: Mapping, baseline: Mapping) -> bool:
     if any(float(row.get(m, 0.0)) > bound >= float(baseline.get(m, 0.0))
            for m, bound in EXCURSIONS.items()):
         return True
-    return any((row.get(f"{s}_cmd_{kind}_limit_frac") or 0.0) > MAX_CMD_LIMIT_FRAC
-               for s in SURFACES for kind in ("position", "rate"))
+    return any(_beyond(row, s, "position", 0.0)
+               or _beyond(row, s, "rate", _frac(baseline, s, "rate")) for s in SURFACES)
+
+
+def _frac(row: Mapping, surface: str, kind: str) -> float:
+    return float(row.get(f"{surface}_cmd_{kind}_limit_frac") or 0.0)
+
+
+def _beyond(row: Mapping, surface: str, kind: str, allowed: float) -> bool:
+    """``row`` commands ``surface`` beyond its ``kind`` limit in more frames than
+    :data:`MAX_CMD_LIMIT_FRAC` and than the fraction ``allowed``."""
+    return _frac(row, surface, kind) > max(MAX_CMD_LIMIT_FRAC, allowed)
 
 
 def size_term(row: Mapping) -> float:

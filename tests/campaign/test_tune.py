@@ -46,6 +46,16 @@ def test_issue10_a_failure_is_unstable_incomplete_or_beyond_a_stop_where_the_bas
     assert not failed(row(aileron_cmd_rate_limit_frac=0.01, elevator_rate_limit_frac=0.5), base)
 
 
+def test_issue10_rate_saturation_fails_only_beyond_the_baselines_own():
+    """Where P's steps themselves ask for more than the rate limit (sharp doublets),
+    the candidate may too, up to P's fraction; beyond a stop stays absolute."""
+    base = row(elevator_cmd_rate_limit_frac=0.05, rudder_cmd_position_limit_frac=0.05)
+    assert not failed(row(elevator_cmd_rate_limit_frac=0.05), base)
+    assert failed(row(elevator_cmd_rate_limit_frac=0.0501), base)
+    assert failed(row(aileron_cmd_rate_limit_frac=0.0101), base)  # not P's surface
+    assert failed(row(rudder_cmd_position_limit_frac=0.0101), base)
+
+
 def test_issue10_a_departure_recovered_from_is_a_failure_where_the_baseline_did_not_depart():
     """Twice the metrics' departure bound (5 x 1 deg) on alpha and beta at any frame;
     not mu_dot: a fast roll's onset error (held-out sample 17: 30.9 deg/s against P's

@@ -338,8 +338,9 @@ def test_issue10_a_split_sweep_needs_a_half_and_an_unsplit_one_has_none(tmp_path
 
 
 def test_issue10_fresh_and_unseen_rolls_are_new_draws_over_the_envelope_ranges():
-    """envelope_fresh.yaml and envelope_unseen{,2,...,7}.yaml and envelope_tuning2.yaml: the envelope suite's ranges
-    and base, other seeds, no split, no sample of the suite or of each other."""
+    """envelope_fresh.yaml, envelope_unseen{,2,...,8}.yaml and envelope_tuning2.yaml: the
+    envelope suite's ranges and base, other seeds, no split, no sample of the suite or of
+    each other."""
     from ruamel.yaml import YAML
 
     read = YAML(typ="safe").load
@@ -351,7 +352,7 @@ def test_issue10_fresh_and_unseen_rolls_are_new_draws_over_the_envelope_ranges()
                        ("envelope_unseen2.yaml", 80), ("envelope_unseen3.yaml", 120),
                        ("envelope_unseen4.yaml", 120), ("envelope_unseen5.yaml", 120),
                        ("envelope_tuning2.yaml", 240), ("envelope_unseen6.yaml", 120),
-                       ("envelope_unseen7.yaml", 120)):
+                       ("envelope_unseen7.yaml", 120), ("envelope_unseen8.yaml", 120)):
         fresh = read((SUITES / name).read_text())
         assert fresh["parameters"] == env["parameters"] and fresh["base"] == env["base"]
         assert fresh["controllers"] == env["controllers"] and "split" not in fresh
@@ -363,21 +364,24 @@ def test_issue10_fresh_and_unseen_rolls_are_new_draws_over_the_envelope_ranges()
 
 
 def test_issue10_doublet_suites_share_ranges_not_seeds_or_samples():
-    """doublets_tuning.yaml and doublets_unseen.yaml: the same ranges and base, a seed
-    no other suite uses, no common sample; each draw reaches the doublet it flies."""
+    """doublets_tuning.yaml, doublets_unseen.yaml and doublets_unseen2.yaml: the same
+    ranges and base, seeds no other suite uses, no common sample; each draw reaches the
+    doublet it flies."""
     from ruamel.yaml import YAML
 
     read = YAML(typ="safe").load
-    tuning, unseen = (read((SUITES / f"doublets_{n}.yaml").read_text())
-                      for n in ("tuning", "unseen"))
-    assert tuning["parameters"] == unseen["parameters"] and tuning["base"] == unseen["base"]
+    names = ("tuning", "unseen", "unseen2")
+    files = [read((SUITES / f"doublets_{n}.yaml").read_text()) for n in names]
+    assert all(f["parameters"] == files[0]["parameters"] and f["base"] == files[0]["base"]
+               for f in files)
     others = {read(path.read_text()).get("sampling", {}).get("random", {}).get("seed")
               for path in SUITES.glob("*.yaml") if not path.name.startswith("doublets_")}
-    seeds = {f["sampling"]["random"]["seed"] for f in (tuning, unseen)}
-    assert len(seeds) == 2 and not seeds & others
-    drawn = [load_sweep(SUITES / f"doublets_{n}.yaml").samples for n in ("tuning", "unseen")]
+    seeds = {f["sampling"]["random"]["seed"] for f in files}
+    assert len(seeds) == len(names) and not seeds & others
+    drawn = [load_sweep(SUITES / f"doublets_{n}.yaml").samples for n in names]
     values = [{tuple(s.values.values()) for s in samples} for samples in drawn]
-    assert len(values[0]) == len(values[1]) == 120 and not values[0] & values[1]
+    assert [len(v) for v in values] == [120] * len(names)
+    assert len(set().union(*values)) == 120 * len(names)
     for sample in drawn[0][:20]:
         m, v = sample.scenario.maneuver, sample.values
         assert (m.type, m.alpha_high_deg, m.ramp_s, m.throttle) == (
