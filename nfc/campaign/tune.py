@@ -142,18 +142,18 @@ DEFAULT_SPACE: dict[str, Range] = {
 }
 
 #: Trial 0 of :func:`tune`: the shipped settings (README, "The envelope suite and honest
-#: tuning"; the twelfth search's trial 39, rounded as shipped; that search's trial 0 was
-#: the eleventh's trial 87), so that the search starts from them and can only improve
+#: tuning"; the thirteenth search's trial 30, rounded as shipped; that search's trial 0
+#: was the twelfth's trial 39), so that the search starts from them and can only improve
 #: on them, whatever the defaults are now.
 START: dict[str, Any] = {
-    "inner.beta_weight_scale": 1.0, "inner.qbar_exponent": 0.012,
-    "inner.roll_rate_limit_dps": 59.0, "grbf.learning_rate": 0.016,
-    "grbf.normalization": 2.4, "grbf.saturation": "rate", "grbf.leakage": 0.09,
-    "grbf.leakage_onset": 0.21, "grbf.dead_zone_p": 0.61, "grbf.center_gain": 0.0013,
-    "grbf.width_gain": 0.0011, "grbf.growth_gain": 0.47, "grbf.error_threshold": 0.37,
-    "grbf.distance_threshold": 0.19, "grbf.weight_bound": 9.3, "grbf.e_modification": 0.049,
-    "grbf.trim_anchor": False, "grbf.growth_freeze": True, "grbf.qbar_exponent": 0.88,
-    "grbf.elevator_gain": 2.7, "grbf.aileron_gain": 0.99, "grbf.rudder_gain": 0.34}
+    "inner.beta_weight_scale": 1.0, "inner.qbar_exponent": 0.037,
+    "inner.roll_rate_limit_dps": 41.0, "grbf.learning_rate": 0.027,
+    "grbf.normalization": 1.9, "grbf.saturation": "rate", "grbf.leakage": 0.081,
+    "grbf.leakage_onset": 0.013, "grbf.dead_zone_p": 0.85, "grbf.center_gain": 0.0043,
+    "grbf.width_gain": 0.0016, "grbf.growth_gain": 0.64, "grbf.error_threshold": 0.49,
+    "grbf.distance_threshold": 0.35, "grbf.weight_bound": 7.2, "grbf.e_modification": 0.025,
+    "grbf.trim_anchor": False, "grbf.growth_freeze": True, "grbf.qbar_exponent": 0.39,
+    "grbf.elevator_gain": 2.2, "grbf.aileron_gain": 0.81, "grbf.rudder_gain": 0.46}
 
 
 def failed(row: Mapping, baseline: Mapping) -> bool:

@@ -94,7 +94,7 @@ class GrbfSettings(_Settings):
     limiting and the growth freeze on, the output not anchored at trim) were chosen
     by ``nfc tune`` on the tuning halves of the envelope suite, the extra tuning
     rolls of ``suites/envelope_tuning2.yaml`` and the tuning doublets of
-    ``suites/doublets_tuning.yaml`` (README, "The envelope suite"; the twelfth
+    ``suites/doublets_tuning.yaml`` (README, "The envelope suite"; the thirteenth
     search, on the inner loop of :class:`InnerLoopSettings` with its roll-rate limit,
     command-rate saturation and departures failures), rounded to two digits;
     ``weight_bound_mode`` ``project`` (W scaled back onto the bound after
@@ -130,40 +130,40 @@ class GrbfSettings(_Settings):
     :mod:`nfc.control.rbf` and :mod:`nfc.control.controller`.
     """
 
-    learning_rate: Positive = 0.016
-    center_gain: NonNegative = 0.0013
-    width_gain: NonNegative = 0.0011
+    learning_rate: Positive = 0.027
+    center_gain: NonNegative = 0.0043
+    width_gain: NonNegative = 0.0016
     dead_zone: NonNegative = 0.2
-    weight_bound: Positive = 9.3
-    error_threshold: NonNegative = 0.37
-    distance_threshold: NonNegative = 0.19
+    weight_bound: Positive = 7.2
+    error_threshold: NonNegative = 0.49
+    distance_threshold: NonNegative = 0.35
     rms_threshold: NonNegative = 1.0
     window: integer(ge=1, le=MAX_WINDOW) = 50
     overlap: Positive = 0.8
     initial_width: Width = 0.5
     min_width: Width = 0.05
     max_neurons: integer(ge=1, le=MAX_NEURONS) = 50
-    growth_gain: Finite = 0.47
+    growth_gain: Finite = 0.64
     weight_bound_mode: Literal["project", "freeze"] = "project"
-    normalization: NonNegative = 2.4
-    leakage: NonNegative = 0.09
-    e_modification: NonNegative = 0.049
-    leakage_onset: number(ge=0, lt=1) = 0.21
+    normalization: NonNegative = 1.9
+    leakage: NonNegative = 0.081
+    e_modification: NonNegative = 0.025
+    leakage_onset: number(ge=0, lt=1) = 0.013
     center_bound: NonNegative = 0.0
     max_width: NonNegative = 0.0
-    dead_zone_p: NonNegative = 0.61
+    dead_zone_p: NonNegative = 0.85
     distance_decay: number(gt=0, le=1) = 1.0
     distance_min: NonNegative = 0.0
     prune_threshold: number(ge=0, lt=1) = 0.0
     prune_window: integer(ge=1, le=MAX_WINDOW) = 50
     trim_anchor: bool = False
-    qbar_exponent: number(ge=-2, le=2) = 0.88
+    qbar_exponent: number(ge=-2, le=2) = 0.39
     output_filter_radps: NonNegative = 0.0
     saturation: Literal["ignore", "freeze", "clip", "limit", "rate", "actuator"] = "rate"
     growth_freeze: bool = True
-    elevator_gain: Positive = 2.7
-    aileron_gain: Positive = 0.99
-    rudder_gain: Positive = 0.34
+    elevator_gain: Positive = 2.2
+    aileron_gain: Positive = 0.81
+    rudder_gain: Positive = 0.46
 
     @model_validator(mode="after")
     def _width_floor(self) -> GrbfSettings:
@@ -270,14 +270,14 @@ class InnerLoopSettings(_Settings):
     long fast roll at trim throttle departs in pitch at its arrest; 55 deg/s was best
     of 0 and 30-100 deg/s), then searched with the network (30-100 deg/s) by the
     eleventh search on the same rolls, which chose 59 deg/s; the twelfth, with the
-    tuning doublets too, kept 59 deg/s and set the q_bar exponent to 0.012 (K_p all
-    but constant: 2.7 % lower at ten times q_bar_d)."""
+    tuning doublets too, kept 59 deg/s and set the q_bar exponent to 0.012; the
+    thirteenth chose 41 deg/s and 0.037 (K_p 8 % lower at ten times q_bar_d)."""
 
     speed_ratio: number(gt=0, le=2) = 0.86
     pitch_speed_ratio: number(ge=0, le=2) = 0.0
-    qbar_exponent: number(ge=0, le=2) = 0.012
+    qbar_exponent: number(ge=0, le=2) = 0.037
     beta_weight_scale: number(gt=0, le=100) = 1.0
-    roll_rate_limit_dps: number(ge=0, le=1000) = 59.0
+    roll_rate_limit_dps: number(ge=0, le=1000) = 41.0
 
     def weights(self, design: DesignSettings) -> tuple[float, ...]:
         """The LQR weights Q of the inner loop: ``design``'s, Q_beta scaled."""

@@ -1,17 +1,17 @@
 # Issue 10: the default GRBFN's stability over a wide band of learning rates, 0.3x to
-# 3x the default 0.016 (nfc/control/settings.py), on envelope rolls drawn like
+# 3x the default 0.027 (nfc/control/settings.py), on envelope rolls drawn like
 # envelope.yaml (a learning rate drawn per roll); split like the envelope, and the
 # held-out half is the one reported.
 name: learning-rate-band
 description: >-
-  The GRBFN with learning rates 0.0048, 0.008, 0.016, 0.032, 0.048 (0.3, 0.5, 1, 2
+  The GRBFN with learning rates 0.0081, 0.0135, 0.027, 0.054, 0.081 (0.3, 0.5, 1, 2
   and 3 times the default) on 100 envelope rolls.
 base: envelope_roll.yaml
 controllers: [grbf]
 sampling: {random: {samples: 100, seed: 2028}}
 split: {seed: 16}
 parameters:
-  grbf.learning_rate: {values: [0.0048, 0.008, 0.016, 0.032, 0.048]}
+  grbf.learning_rate: {values: [0.0081, 0.0135, 0.027, 0.054, 0.081]}
   initial.vt_mps: {range: [100, 200]}
   initial.alt_m: {range: [500, 6000]}
   maneuver.alpha_deg: {range: [10, 30]}

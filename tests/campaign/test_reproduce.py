@@ -53,9 +53,6 @@ def test_grbfn_beats_the_weights_only_rbfn_on_sideslip(summaries):
     assert g["beta_max_abs_deg"] < r["beta_max_abs_deg"]
 
 
-@pytest.mark.xfail(strict=True, reason="missed since the twelfth search's defaults (a tenth "
-                   "of the learning rate): 3.30 against the RBFN's 3.13 deg/s here, and "
-                   "worse on the full roll (README, Reproduction)")
 def test_grbfn_beats_the_weights_only_rbfn_on_roll_rate(summaries):
     """The paper's claim on the roll rate, on the shortened roll."""
     g, r = summaries["grbf"], summaries["rbf"]
