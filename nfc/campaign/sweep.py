@@ -233,10 +233,10 @@ def fly(run: Run, design: ProportionalDesign) -> dict:
     """Fly ``run`` with ``design`` (in a worker): its row, without ``success``."""
     scenario = run.sample.scenario
     row = {"sample": run.sample.index, "controller": run.controller, **run.sample.values}
-    try:
+    try:  # make_controller designs on fresh copies of sim, so the run's sim is unflown
+        sim = scenario_simulation(scenario)
         result = run_scenario(scenario, make_controller(run.controller, design,
-                                                        scenario.controller,
-                                                        sim=scenario_simulation(scenario)))
+                                                        scenario.controller, sim=sim), sim=sim)
     except Exception as exc:  # a failed run is a result of the sweep, not its end
         return {**row, "status": "error",
                 "error": one_line(f"{type(exc).__name__}: {exc}")}

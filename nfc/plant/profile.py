@@ -47,6 +47,8 @@ of one line ``file:line: ...`` naming the key.
 """
 from __future__ import annotations
 
+import functools
+import hashlib
 import itertools
 import math
 import re
@@ -320,6 +322,20 @@ def load_profile(name_or_path: str | Path, root: Path = AIRCRAFT_ROOT) -> Aircra
         if not path.is_file():
             raise ProfileError(f"unknown aircraft '{name_or_path}' (available: "
                                f"{', '.join(available_profiles(root)) or 'none'})")
+    try:
+        digest = hashlib.sha256(path.read_bytes()).hexdigest()
+    except OSError:  # let the loader name the problem
+        return parse_profile(yamlio.load_yaml(path, error=ProfileError), path)
+    return _parsed(path, path.resolve(), digest)
+
+
+@functools.lru_cache(maxsize=32)
+def _parsed(path: Path, resolved: Path, digest: str) -> AircraftProfile:
+    """The profile at ``path`` (``resolved``) with contents of SHA-256 ``digest``,
+    parsed once per process: a sweep loads a simulation per run, and parsing the YAML
+    with its line numbers took a fifth of a held-out envelope run's wall time.  A
+    profile is never mutated, so every caller can share it; an edited file is parsed
+    again."""
     return parse_profile(yamlio.load_yaml(path, error=ProfileError), path)
 
 

@@ -86,6 +86,16 @@ def test_load_profile_by_path(tmp_path):
     assert p.alpha_range_deg == (-90.0, 90.0)  # default envelope
 
 
+def test_a_profile_is_parsed_once_and_again_when_its_file_changes(tmp_path):
+    """A sweep loads a simulation per run: the parse is shared, an edit is seen."""
+    path = tmp_path / "custom.yaml"
+    path.write_text(base_profile())
+    first = load_profile(path)
+    assert load_profile(path) is first
+    path.write_text(base_profile().replace("name: custom", "name: edited"))  # same size
+    assert load_profile(path).name == "edited"
+
+
 # --------------------------------------------------------------------------
 # Unknown aircraft
 
