@@ -33,7 +33,7 @@ search on), or commanded a surface beyond a stop in more than
 than its rate limit in more than that fraction *and* in more frames than the
 baseline did (issue 10 counts both as command saturation; before the eighth search
 only the stops counted, and the sixth search's network commanded the rate limit away
-in most runs; until the twelfth search the rate fraction was judged like the stops',
+in most runs; through the twelfth search the rate fraction was judged like the stops',
 which failed the candidate where P's own steps ask for more: P does so in more than
 1 % of the frames of 70 of the 120 tuning doublets, and a command limiter that keeps
 the network out of that lags the actuator into departures, README "Doublets"); a
