@@ -14,7 +14,6 @@ commands:
   mu_dot_dps: {interp: smooth, points: [[2, 0], [3, 10], [4.5, 10], [5.5, 0], [10, 0], [11, -10], [12.5, -10], [13.5, 0]]}
 controller:
   design: {vt_mps: 50, alt_m: 1000}
-  # its design point's K_p: the stock model trims only at scattered speeds below 50 m/s
-  # (its elevator's hysteresis; none at 39-44 m/s) and flies no high-alpha maneuver
+  # its design point's K_p: it flies no high-alpha maneuver
   inner: {speed_ratio: 1}
-  schedule: {vt_mps: [45, 50, 55, 60], alt_m: 1000}   # p_sched: where the c172x trims (not at 52-53 m/s)
+  schedule: {vt_mps: [45, 50, 55, 60], alt_m: 1000}   # p_sched

@@ -63,8 +63,9 @@ _MAX_SCHEDULES = 16
 
 
 def _fresh(sim: Simulation) -> Simulation:
-    """A new copy of ``sim``'s aircraft: a model with history (the c172x's elevator
-    hysteresis) would otherwise trim from where the previous trim left it."""
+    """A new copy of ``sim``'s aircraft: JSBSim keeps its initial-condition object
+    between evaluations, and rounding in it (about 1e-13 ft/s of derived wind) would
+    make a design depend on what was designed before."""
     return Simulation(sim.profile, sim.dt_s, sim.substeps)
 
 

@@ -47,6 +47,8 @@ from ..units import DEG_PER_RAD, FT_M
 from .profile import MAX_SUBSTEPS, SURFACE_NAMES, AircraftProfile, load_profile
 
 DEFAULT_DT_S = 0.01
+#: Most extra ``run_ic`` calls that :meth:`Simulation._settle_rate_terms` makes.
+_MAX_SETTLE_RUNS = 8
 
 #: Outputs of :meth:`Simulation.read`, in order (the profile's read-outs follow).
 OUTPUT_NAMES = ("time_s", "vt_mps", "alt_m", "north_m", "east_m", "alpha_deg", "beta_deg",
@@ -270,11 +272,34 @@ class Simulation:
             if self.profile.engine_steady_state:
                 self.fdm.get_propulsion().get_steady_state()
                 self.fdm.run_ic()
+            self._settle_rate_terms()
         except jsbsim.BaseError as exc:  # e.g. a waypoint the profile's set: put beyond 90 deg
             raise ProfileError(f"{self.profile.source or self.profile.name}: JSBSim failed to "
                                f"initialise: {' '.join(str(exc).split())}") from None
         finally:
             self.fdm.set_trim_status(False)
+
+    def _settle_rate_terms(self) -> None:
+        """Repeat ``run_ic`` until the body accelerations repeat.
+
+        JSBSim's auxiliary model computes alpha-dot and beta-dot from the
+        accelerations of the *previous* model run (it runs before the forces),
+        so a model with alpha-dot terms (the c172x's CL_adot, Cm_adot) gives
+        derivatives that depend on what was evaluated before: up to 7e-6 rad/s^2
+        in q' after a 5 deg step, enough to spoil finite-difference Jacobians
+        (the c172x's trims took 400-2500 evaluations, and failed at some
+        speeds).  Each further run solves the implicit equation
+        x' = f(x, x') by one fixed-point step; the coupling is weak, so two or
+        three suffice.  A model without such terms repeats at once (one run).
+        """
+        accel = self._accel + self._ang_accel
+        last = [g() for g in accel]
+        for _ in range(_MAX_SETTLE_RUNS):
+            self.fdm.run_ic()
+            now = [g() for g in accel]
+            if all(abs(a - b) <= 1e-12 * (1.0 + abs(a)) for a, b in zip(now, last)):
+                return
+            last = now
 
     def held_frame(self) -> None:
         """Run the models once without advancing time or the state."""

@@ -10,8 +10,9 @@ controllers: [p, p_sched, p_inner, grbf, grbf_paper]
 sampling: {random: {samples: 16, seed: 172}}
 split: {seed: 13}
 parameters:
-  # start speeds the stock c172x trims at: its elevator's hysteresis makes the trim
-  # equations non-smooth, and the solver finds no trim at 46-48, 52.5-54 m/s
+  # eight start speeds, chosen when the trim failed at 46-48 and 52.5-54 m/s (JSBSim's
+  # alpha-dot lagged one evaluation: Simulation._settle_rate_terms); kept, so that the
+  # halves are the ones the settings were tuned on
   initial.vt_mps: {values: [45, 47, 49, 50, 51, 55, 57.5, 60]}
   commands.mu_dot_dps.scale: {range: [0.5, 2.0]}
 success: {unstable: false}

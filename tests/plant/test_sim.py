@@ -404,6 +404,27 @@ def test_c172x_positions_stay_within_the_profile_limits(c172, sign):
     assert np.sign(positions[-1, 1]) == sign
 
 
+def test_issue10_c172x_derivatives_do_not_depend_on_the_previous_evaluation(c172):
+    """JSBSim's alpha-dot comes from the previous run's accelerations; the c172x has
+    alpha-dot terms, so without settling a 5 deg step before changed q' by 7e-6 rad/s^2."""
+    controls = Controls(1.0, -0.8, 0.2, 0.6)
+    first = c172.derivatives(C172_STATE, controls)
+    c172.derivatives(C172_STATE.replace(alpha_deg=7.0), controls.replace(throttle=0.4))
+    again = c172.derivatives(C172_STATE, controls)
+    assert_allclose(again, first, rtol=0, atol=1e-10)
+    # and the alpha-dot JSBSim's aerodynamics used is the state's own
+    alpha_dot_dps = first[STATE_NAMES.index("alpha_deg")]
+    assert_allclose(math.degrees(c172.fdm["aero/alphadot-rad_sec"]), alpha_dot_dps, atol=1e-9)
+
+
+@pytest.mark.parametrize("vt_mps", [39.0, 42.0, 43.0, 47.0, 53.0])
+def test_issue10_c172x_trims_where_the_stale_alpha_dot_stopped_it(vt_mps):
+    """No trim was found at these speeds while alpha-dot lagged one evaluation."""
+    point = trim(Simulation("c172x"), vt_mps, 1000.0)
+    assert point.max_residual < 1e-6
+    assert 0.0 < point.state.alpha_deg < 10.0  # unstalled, nose up: slower is higher
+
+
 # --------------------------------------------------------------------------
 # Envelope
 
