@@ -10,7 +10,8 @@ Implemented subcommands (``nfc <command> --help`` for each)::
             [--substeps N] [--plots]
     nfc reproduce --out DIR [--scenario SCENARIO] [--substeps N] [--no-plots]
     nfc bench [--scenario SCENARIO] [--repeat N] [--substeps N] [--json]
-    nfc sweep SWEEP --out DIR [--workers N | --scheduler ADDRESS] [--no-plots] [--quiet]
+    nfc sweep SWEEP [SWEEP ...] --out DIR [--workers N | --scheduler ADDRESS] [--half HALF]
+              [--no-plots] [--quiet]
 
 Exit codes: 0 success; 2 an error of the user's input (an invalid argument,
 file, aircraft or flight condition) or of the system (a full disk, a
@@ -538,12 +539,16 @@ def add_sweep(commands) -> None:
                     "as one set, then prints per controller the runs, successes and median "
                     "metrics.  Runs that fail or stop early are rows of the table (status error "
                     "or incomplete), not errors of the command.",
-        epilog="example: nfc sweep scenarios/sweeps/elevator_effectiveness.yaml "
-               "--out out/sweeps/elevator_effectiveness")
-    p.add_argument("sweep", metavar="SWEEP",
+        epilog="examples: nfc sweep scenarios/sweeps/elevator_effectiveness.yaml "
+               "--out out/sweeps/elevator_effectiveness; nfc sweep suites/envelope "
+               "suites/faults --half held_out --out out/suite/held_out (writes "
+               "out/suite/held_out/envelope and .../faults)")
+    p.add_argument("sweep", metavar="SWEEP", nargs="+",
                    help="sweep file (see nfc/config/sweepfile.py), or a shipped one by name, "
-                        "e.g. sweeps/delta_b")
-    _add_out(p, "created if missing; one sweep per directory")
+                        "e.g. sweeps/delta_b; several are checked first, then flown one "
+                        "after another on the same workers")
+    _add_out(p, "created if missing; one sweep per directory: with several SWEEP files, "
+                "DIR/<file name without .yaml> for each")
     where = p.add_mutually_exclusive_group()
     where.add_argument("--workers", type=count(WORKERS_MAX), metavar="N",
                        help=f"local worker processes, 1 to {WORKERS_MAX} (default: the number "
@@ -560,21 +565,39 @@ def add_sweep(commands) -> None:
 
 
 def _sweep(args: argparse.Namespace) -> int:
-    from .campaign.sweep import format_summary, prepare, run_sweep
+    from .campaign.sweep import executor, format_summary, prepare, run_sweep
     from .config.sweepfile import load_sweep
     from .resources import scenario_path
 
-    plan = prepare(load_sweep(scenario_path(args.sweep), half=args.half))
-    outcome = run_sweep(plan, args.out, workers=args.workers, scheduler=args.scheduler,
-                        plot=None if args.no_plots else _sweep_plot(), quiet=args.quiet)
-    for path in outcome.unreadable:
-        note(f"{path} was not a readable run record; its run was flown again")
-    for path in outcome.files:
-        print(f"wrote {path}")
-    print(f"{plan.sweep.name}: {len(plan.runs)} runs ({outcome.flown} flown now, "
-          f"{outcome.reused} already in {args.out})")
-    print(format_summary(outcome.table))
+    plans = [prepare(load_sweep(scenario_path(s), half=args.half)) for s in args.sweep]
+    outs = _sweep_dirs(Path(args.out), [Path(p.sweep.source) for p in plans])
+    plot = None if args.no_plots else _sweep_plot()
+    with executor(args.workers, args.scheduler,
+                  runs=sum(len(p.runs) for p in plans)) as pool:
+        for plan, out in zip(plans, outs):
+            outcome = run_sweep(plan, out, plot=plot, quiet=args.quiet, pool=pool)
+            for path in outcome.unreadable:
+                note(f"{path} was not a readable run record; its run was flown again")
+            for path in outcome.files:
+                print(f"wrote {path}")
+            print(f"{plan.sweep.name}: {len(plan.runs)} runs ({outcome.flown} flown now, "
+                  f"{outcome.reused} already in {out})")
+            print(format_summary(outcome.table))
     return EXIT_OK
+
+
+def _sweep_dirs(out: Path, sources: list[Path]) -> list[Path]:
+    """``out`` for one sweep file; ``out/<stem>`` for each of several (distinct stems)."""
+    if len(sources) == 1:
+        return [out]
+    seen: dict[str, Path] = {}
+    for source in sources:
+        if source.stem in seen:
+            raise ConfigError(f"two sweep files are named {source.stem!r} ({seen[source.stem]} "
+                              f"and {source}): with several, each writes {out}/<file name>; "
+                              "sweep them apart")
+        seen[source.stem] = source
+    return [out / source.stem for source in sources]
 
 
 def add_list(commands) -> None:
@@ -633,13 +656,13 @@ def add_tune(commands) -> None:
 
 
 def _tune(args: argparse.Namespace) -> int:
-    from .campaign.sweep import local_pool
+    from .campaign.sweep import executor
     from .campaign.tune import DEFAULT_SPACE, TUNING_LAYOUT, tune, tuning_plans, write_tuning
     from .io.output import OutputDirectory
 
     plans = tuning_plans(args.suites, args.more)
     records: list[dict] = []
-    with OutputDirectory(args.out, TUNING_LAYOUT) as out, local_pool(args.workers) as pool:
+    with OutputDirectory(args.out, TUNING_LAYOUT) as out, executor(args.workers) as pool:
         def progress(trial: int, record: dict) -> None:
             print(f"trial {trial}: objective {record['objective']:.4f} (failures "
                   f"{record['failures']}, tracking {record['tracking']:+.4f}, size "

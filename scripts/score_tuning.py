@@ -28,7 +28,7 @@ import sys
 
 import pandas as pd
 
-from nfc.campaign.sweep import local_pool
+from nfc.campaign.sweep import executor
 from nfc.campaign.tune import (DEFAULT_SPACE, cases_of, failed, fly_samples, fly_with, nest,
                                score, tuning_plans)
 from nfc.errors import NfcError
@@ -78,7 +78,7 @@ def main(argv=None) -> int:
     except NfcError as exc:  # e.g. a split file given to --more
         parser.exit(2, f"{parser.prog}: error: {exc}\n")
     cases = cases_of(plans)
-    with local_pool(args.workers) as pool:
+    with executor(args.workers) as pool:
         baselines = fly_samples(cases, "p", pool)
         for label, flat in todo:
             rows = fly_with(cases, nest(flat), "grbf", pool)

@@ -40,6 +40,10 @@ every run.  :func:`run_sweep` flies the runs that ``DIR`` does not hold yet:
 * ``DIR`` is held by this process for the whole sweep
   (:class:`~nfc.io.output.OutputDirectory`): a second nfc process is refused;
 * a progress bar on stderr (tqdm), unless ``quiet`` or stderr is not a terminal;
+* ``pool``: an executor of :func:`executor` to fly on instead of starting one,
+  so that several sweeps share one set of workers (``nfc sweep A B ...``): a
+  worker's start (Python, JSBSim, SciPy, numba's cache) costs seconds, more
+  than a small sweep's runs;
 * local workers are never more than the runs to fly; they ignore Ctrl-C from
   birth (this process stops the sweep), die with this process (Linux
   ``PR_SET_PDEATHSIG``) and are terminated when the sweep is interrupted.  A
@@ -374,10 +378,14 @@ def _executor(workers: int, scheduler: str | None) -> Iterator[concurrent.future
         yield client.get_executor(pure=False)
 
 
-def local_pool(workers: int | None) -> contextlib.AbstractContextManager:
-    """The sweep's local worker processes (``workers``, default :func:`os.cpu_count`),
-    for other campaigns that fly runs with :func:`fly` (e.g. :mod:`nfc.campaign.tune`)."""
-    return _executor(workers or os.cpu_count() or 1, None)
+def executor(workers: int | None, scheduler: str | None = None, *, runs: int | None = None
+             ) -> contextlib.AbstractContextManager:
+    """Local worker processes (``workers``, default :func:`os.cpu_count`, never more
+    than ``runs``) or the Dask cluster at ``scheduler``, to fly with :func:`fly` or
+    to share between :func:`run_sweep` calls."""
+    n = workers or os.cpu_count() or 1
+    return _executor(max(1, min(n, runs)) if runs is not None else n, scheduler)
+
 
 
 def _fly_all(plan: Plan, todo: Sequence[Run], out: Path, pool: concurrent.futures.Executor,
@@ -439,9 +447,11 @@ def _write_results(table: pd.DataFrame, sweep: Sweep, out: Path, plot: SweepPlot
 
 def run_sweep(plan: Plan, out_dir: str | os.PathLike[str], *, workers: int | None = None,
               scheduler: str | None = None, plot: SweepPlot | None = None,
-              quiet: bool = False) -> Outcome:
+              quiet: bool = False, pool: concurrent.futures.Executor | None = None
+              ) -> Outcome:
     """Fly the runs of ``plan`` not yet in ``out_dir`` and write the results (module
-    docstring); ``workers`` local processes, or the Dask cluster at ``scheduler``."""
+    docstring); ``workers`` local processes, or the Dask cluster at ``scheduler``, or
+    ``pool`` (:func:`executor`) if given."""
     with OutputDirectory(out_dir, SWEEP_LAYOUT) as held:
         out = held.path
         _check_claim(out, plan.sweep)
@@ -456,8 +466,8 @@ def run_sweep(plan: Plan, out_dir: str | os.PathLike[str], *, workers: int | Non
                     rows[run.run_id] = row
         todo = [run for run in plan.runs if run.run_id not in rows]
         # The workers or the cluster first: a scheduler that cannot be reached claims nothing.
-        with (_executor(min(workers or os.cpu_count() or 1, len(todo)), scheduler) if todo
-              else contextlib.nullcontext()) as pool:
+        with (executor(workers, scheduler, runs=len(todo)) if todo and pool is None
+              else contextlib.nullcontext(pool)) as pool:
             _claim(out, plan.sweep)
             if todo:
                 rows.update(_fly_all(plan, todo, out, pool, quiet))

@@ -251,6 +251,49 @@ def test_cli_sweep_errors_are_one_line_and_exit_2(tmp_path, capsys, args, fragme
     assert not out.exists()
 
 
+def test_issue10_several_sweep_files_fly_on_one_pool_into_a_directory_each(
+        serial, tmp_path, capsys, monkeypatch):
+    """A worker's start costs seconds: ``nfc sweep A B`` starts the workers once."""
+    import nfc.campaign.sweep as sweep_module
+
+    other = tmp_path / "files" / "tiny_again.yaml"
+    other.parent.mkdir()
+    other.write_text(copy_sweep(tmp_path).read_text(encoding="utf-8").replace(
+        "name: tiny", "name: tiny-again"), encoding="utf-8")
+    started, real = [], sweep_module.executor
+
+    def counted(*args, **kwargs):
+        started.append(kwargs.get("runs"))
+        return real(*args, **kwargs)
+
+    monkeypatch.setattr(sweep_module, "executor", counted)
+    out = tmp_path / "out"
+    code = main(["sweep", str(TINY), str(other), "--out", str(out), "--workers", "2",
+                 "--quiet", "--no-plots"])
+    stdout, stderr = capsys.readouterr()
+    assert code == 0, stderr
+    assert started == [16]  # one pool for both files' 8 runs each
+    assert f"tiny: 8 runs (8 flown now, 0 already in {out / 'tiny'})" in stdout
+    assert f"tiny-again: 8 runs (8 flown now, 0 already in {out / 'tiny_again'})" in stdout
+    for name in ("tiny", "tiny_again"):  # the same runs as one worker's, one sweep at a time
+        pd.testing.assert_frame_equal(computed(pd.read_csv(out / name / RESULTS_CSV)),
+                                      computed(pd.read_csv(serial[0] / RESULTS_CSV)))
+
+
+def test_issue10_two_sweep_files_of_one_name_are_refused_before_anything_flies(
+        tmp_path, capsys):
+    same = tmp_path / "elsewhere" / "tiny.yaml"
+    same.parent.mkdir()
+    same.write_text(copy_sweep(tmp_path).read_text(encoding="utf-8"), encoding="utf-8")
+    out = tmp_path / "out"
+    code = main(["sweep", str(TINY), str(same), "--out", str(out), "--quiet"])
+    stdout, stderr = capsys.readouterr()
+    assert code == 2 and stdout == ""
+    assert stderr.startswith("nfc: error: two sweep files are named 'tiny' (")
+    assert stderr.count("\n") == 1 and "sweep them apart" in stderr
+    assert not out.exists()
+
+
 # --------------------------------------------------------------------------
 # Issue 8: damaged run files, lost workers, directories in use, whole sets
 
