@@ -291,6 +291,9 @@ class Simulation:
         speeds).  Each further run solves the implicit equation
         x' = f(x, x') by one fixed-point step; the coupling is weak, so two or
         three suffice.  A model without such terms repeats at once (one run).
+        After :data:`_MAX_SETTLE_RUNS` the last run stands: a model whose
+        alpha-dot coupling does not contract has no well-defined derivative,
+        and its trim then fails on the residual.
         """
         accel = self._accel + self._ang_accel
         last = [g() for g in accel]
