@@ -363,6 +363,31 @@ def test_issue10_fresh_and_unseen_rolls_are_new_draws_over_the_envelope_ranges()
         seen |= new
 
 
+def test_issue10_disturbed_rolls_are_the_envelope_ranges_in_turbulence_and_a_gust():
+    """envelope_disturbed.yaml: the envelope's roll ranges and base, a seed no other suite
+    file uses, and every sample's scenario flies its drawn turbulence and gust."""
+    from ruamel.yaml import YAML
+
+    read = YAML(typ="safe").load
+    env = read((SUITES / "envelope.yaml").read_text())
+    new = read((SUITES / "envelope_disturbed.yaml").read_text())
+    assert {k: v for k, v in new["parameters"].items() if not k.startswith("faults")} == \
+        env["parameters"]
+    assert new["base"] == env["base"] and "split" not in new
+    others = {read(path.read_text()).get("sampling", {}).get("random", {}).get("seed")
+              for path in SUITES.glob("*.yaml") if path.name != "envelope_disturbed.yaml"}
+    assert new["sampling"]["random"]["seed"] not in others
+    samples = load_sweep(SUITES / "envelope_disturbed.yaml").samples
+    assert len(samples) == 60
+    for sample in samples[:10]:
+        turbulence, gust = sample.scenario.faults
+        v = sample.values
+        assert (turbulence.type, turbulence.severity, turbulence.wind_20ft_mps) == (
+            "turbulence", v["faults[0].severity"], v["faults[0].wind_20ft_mps"])
+        assert (gust.type, gust.magnitude_mps, gust.time_s) == (
+            "gust", v["faults[1].magnitude_mps"], v["faults[1].time_s"])
+
+
 def test_issue10_doublet_suites_share_ranges_not_seeds_or_samples():
     """doublets_tuning.yaml, doublets_unseen.yaml and doublets_unseen2.yaml: the same
     ranges and base, seeds no other suite uses, no common sample; each draw reaches the
