@@ -8,12 +8,13 @@ faster than its rate limit, in more than 1 % of their frames, the medians of
 alpha RMS, mu_dot RMS, max |beta| and of the hidden units at the end, and how
 often the GRBFN beats P and p_sched on all three metrics;
 then each target of the issue with the measured figure, the failures by ``nfc tune``'s
-criterion and how many runs the roll-rate limiter acted in.  The README's suite
-tables come from::
+criterion, those where P completes without being flagged unstable itself (in
+turbulence no error settles, so P is flagged too) and how many runs the
+roll-rate limiter acted in.  The README's suite tables come from
+``bash scripts/suite.sh held_out`` (and ``tuning``), that is::
 
-    for s in envelope faults delta_b c172x; do
-      .venv/bin/nfc sweep suites/$s --half held_out --out out/suite/held_out/$s
-    done
+    .venv/bin/nfc sweep suites/envelope suites/paper_roll suites/faults suites/delta_b \
+      suites/c172x --half held_out --out out/suite/held_out
     .venv/bin/python scripts/suite_table.py out/suite/held_out/*
 """
 from __future__ import annotations
@@ -94,6 +95,11 @@ def targets(t: pd.DataFrame, candidate: str = "grbf") -> str:
         g.reset_index().to_dict("records"), p.reindex(g.index).reset_index().to_dict("records")))
     rows.append(("(not a target) fails by nfc tune's criterion, departures during the run "
                  "included", f"{tuned} of {len(g)} cases"))
+    # in turbulence P is flagged too (no error settles): a failure is then one P has not
+    calm = p_ok & (p["unstable"] != True)  # noqa: E712
+    worse = calm & ((g["status"] != "ok") | (g["unstable"] == True))  # noqa: E712
+    rows.append(("(not a target) unstable or stopped early where P completes unflagged",
+                 f"{int(worse.sum())} of {int(calm.sum())} cases"))
     if "roll_rate_limited_frac" in g:
         rows.append(("(not a target) runs whose roll-rate command the limiter cut",
                      f"{int((g['roll_rate_limited_frac'] > 0).sum())} of {len(g)}"))
