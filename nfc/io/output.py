@@ -218,6 +218,15 @@ class Layout:
 RUN_LAYOUT = Layout(frozenset({TIMESERIES_CSV, SUMMARY_JSON, PLOT_PNG}))
 
 
+def _make_directory(path: Path, given: str) -> None:
+    """``path`` and its parents, or an :class:`OutputError` naming the file in the way."""
+    file = next((p for p in (path, *path.parents) if p.exists() and not p.is_dir()), None)
+    if file is not None:
+        raise OutputError(f"{given}: {file} is a file, not a directory: give a directory "
+                          "(new or nfc's) for the outputs")
+    path.mkdir(parents=True, exist_ok=True)
+
+
 class OutputDirectory:
     """An output directory held exclusively, whose outputs are replaced whole
     (module docstring): ``with OutputDirectory(path, layout) as out:`` ...
@@ -235,7 +244,7 @@ class OutputDirectory:
 
     def __enter__(self) -> OutputDirectory:
         self._created = not self.path.exists()
-        self.path.mkdir(parents=True, exist_ok=True)
+        _make_directory(self.path, self.given)
         try:
             self._fd = _lock(self.path / LOCK_FILE, self.given)
             foreign = self.layout.foreign(self.path)

@@ -190,6 +190,16 @@ def test_issue8_second_holder_of_an_output_directory_is_refused(tmp_path):
         pass
 
 
+@pytest.mark.parametrize("below", ["", "out"])
+def test_an_output_path_at_or_below_a_file_names_the_file(tmp_path, below):
+    (tmp_path / "a_file").write_text("mine\n")
+    given = tmp_path / "a_file" / below if below else tmp_path / "a_file"
+    with pytest.raises(output.OutputError, match=rf"^{given}: {tmp_path / 'a_file'} is a file, "
+                                                 "not a directory: give a directory"):
+        output.OutputDirectory(given, output.RUN_LAYOUT).__enter__()
+    assert (tmp_path / "a_file").read_text() == "mine\n"
+
+
 def test_issue8_a_directory_nothing_was_written_to_is_not_left_behind(tmp_path):
     with output.OutputDirectory(tmp_path / "deep" / "out", output.RUN_LAYOUT) as out:
         assert (out.path / output.LOCK_FILE).read_text() == f"{os.getpid()}\n"
