@@ -387,7 +387,6 @@ def executor(workers: int | None, scheduler: str | None = None, *, runs: int | N
     return _executor(max(1, min(n, runs)) if runs is not None else n, scheduler)
 
 
-
 def _fly_all(plan: Plan, todo: Sequence[Run], out: Path, pool: concurrent.futures.Executor,
              quiet: bool) -> dict[str, dict]:
     """Fly ``todo`` on ``pool``, writing each row as it comes: the rows by run id (as
