@@ -587,9 +587,16 @@ def _sweep(args: argparse.Namespace) -> int:
 
 
 def _sweep_dirs(out: Path, sources: list[Path]) -> list[Path]:
-    """``out`` for one sweep file; ``out/<stem>`` for each of several (distinct stems)."""
+    """``out`` for one sweep file; ``out/<stem>`` for each of several (distinct stems,
+    ``out`` not itself one sweep's directory)."""
+    from .campaign.sweep import SWEEP_JSON
+
     if len(sources) == 1:
         return [out]
+    if (out / SWEEP_JSON).is_file():
+        raise ConfigError(f"{out} holds the results of one sweep ({out / SWEEP_JSON}); "
+                          "several sweep files write a directory each inside --out: give "
+                          "another directory")
     seen: dict[str, Path] = {}
     for source in sources:
         if source.stem in seen:

@@ -294,6 +294,19 @@ def test_issue10_two_sweep_files_of_one_name_are_refused_before_anything_flies(
     assert not out.exists()
 
 
+def test_issue10_several_sweep_files_do_not_write_into_one_sweeps_directory(
+        serial, tmp_path, capsys):
+    out = copy_of(serial, tmp_path)
+    before = sorted(p.name for p in out.iterdir())
+    code = main(["sweep", str(TINY), str(DATA / "grid.yaml"), "--out", str(out), "--quiet"])
+    stdout, stderr = capsys.readouterr()
+    assert code == 2 and stdout == ""
+    assert stderr == (f"nfc: error: {out} holds the results of one sweep ({out / SWEEP_JSON}); "
+                      "several sweep files write a directory each inside --out: give another "
+                      "directory\n")
+    assert sorted(p.name for p in out.iterdir()) == before
+
+
 # --------------------------------------------------------------------------
 # Issue 8: damaged run files, lost workers, directories in use, whole sets
 
