@@ -364,21 +364,22 @@ def test_issue10_fresh_and_unseen_rolls_are_new_draws_over_the_envelope_ranges()
         seen |= new
 
 
-def test_issue10_disturbed_rolls_are_the_envelope_ranges_in_turbulence_and_a_gust():
-    """envelope_disturbed.yaml: the envelope's roll ranges and base, a seed no other suite
-    file uses, and every sample's scenario flies its drawn turbulence and gust."""
+@pytest.mark.parametrize("name", ["envelope_disturbed.yaml", "envelope_disturbed_tuning.yaml"])
+def test_issue10_disturbed_rolls_are_the_envelope_ranges_in_turbulence_and_a_gust(name):
+    """envelope_disturbed{,_tuning}.yaml: the envelope's roll ranges and base, a seed no
+    other suite file uses, and every sample's scenario flies its drawn turbulence and gust."""
     from ruamel.yaml import YAML
 
     read = YAML(typ="safe").load
     env = read((SUITES / "envelope.yaml").read_text())
-    new = read((SUITES / "envelope_disturbed.yaml").read_text())
+    new = read((SUITES / name).read_text())
     assert {k: v for k, v in new["parameters"].items() if not k.startswith("faults")} == \
         env["parameters"]
     assert new["base"] == env["base"] and "split" not in new
     others = {read(path.read_text()).get("sampling", {}).get("random", {}).get("seed")
-              for path in SUITES.glob("*.yaml") if path.name != "envelope_disturbed.yaml"}
+              for path in SUITES.glob("*.yaml") if path.name != name}
     assert new["sampling"]["random"]["seed"] not in others
-    samples = load_sweep(SUITES / "envelope_disturbed.yaml").samples
+    samples = load_sweep(SUITES / name).samples
     assert len(samples) == 60
     for sample in samples[:10]:
         turbulence, gust = sample.scenario.faults
@@ -387,6 +388,15 @@ def test_issue10_disturbed_rolls_are_the_envelope_ranges_in_turbulence_and_a_gus
             "turbulence", v["faults[0].severity"], v["faults[0].wind_20ft_mps"])
         assert (gust.type, gust.magnitude_mps, gust.time_s) == (
             "gust", v["faults[1].magnitude_mps"], v["faults[1].time_s"])
+
+
+def test_issue10_the_disturbed_tuning_rolls_fly_other_turbulence_than_the_report_only():
+    from ruamel.yaml import YAML
+
+    read = YAML(typ="safe").load
+    seeds = [set(read((SUITES / f"envelope_disturbed{s}.yaml").read_text())["parameters"][
+        "faults[0].seed"]["values"]) for s in ("", "_tuning")]
+    assert not seeds[0] & seeds[1]
 
 
 def test_issue10_doublet_suites_share_ranges_not_seeds_or_samples():
