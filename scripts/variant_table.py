@@ -35,9 +35,12 @@ VARIANTS = {
     "dead_zone_p 2.5": {"dead_zone_p": 2.5},
     "learning_rate / 2": {"learning_rate": 0.0135},
     "saturation limit": {"saturation": "limit"},
+    "saturation actuator": {"saturation": "actuator"},
     "network off, saturation rate": {"learning_rate": 1e-4, "error_threshold": 100.0},
     "network off, saturation limit": {"learning_rate": 1e-4, "error_threshold": 100.0,
                                       "saturation": "limit"},
+    "network off, saturation actuator": {"learning_rate": 1e-4, "error_threshold": 100.0,
+                                         "saturation": "actuator"},
 }
 
 
