@@ -52,7 +52,9 @@ def write_variants(sweep: Path, variants: dict, where: Path) -> list[Path]:
     where.mkdir(parents=True, exist_ok=True)
     files = []
     for k, (name, grbf) in enumerate(variants.items()):
-        scenario = dict(base, controller={**base.get("controller", {}), "grbf": grbf})
+        controller = base.get("controller", {})
+        scenario = dict(base, controller={**controller, "grbf": {**controller.get("grbf", {}),
+                                                                 **grbf}})
         (where / f"base{k}.yaml").write_text(json.dumps(scenario), encoding="utf-8")
         variant = dict(spec, name=f"{spec['name']}-v{k}", base=f"base{k}.yaml",
                        controllers=["p", "p_inner", "grbf"] if k == 0 else ["grbf"])
