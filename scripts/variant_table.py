@@ -6,8 +6,8 @@ variant is instead a copy of the file whose base scenario carries the variant's
 ``controller: {grbf: ...}`` block; P and ``p_inner`` fly once, beside the default.  Prints,
 per variant, how often it beats P and ``p_inner`` on alpha RMS, mu_dot RMS and max |beta|,
 the runs unstable or stopped early where P completes without being flagged itself, the
-runs commanding faster than a rate limit in more than 1 % of their frames, and the
-medians.  The README's table of the disturbed tuning rolls comes from::
+runs commanding faster than a rate limit, and those with a surface moving at its rate
+limit, in more than 1 % of their frames, and the medians.  The README's table of the disturbed tuning rolls comes from::
 
     .venv/bin/python scripts/variant_table.py suites/envelope_disturbed_tuning out/variants
 
@@ -63,15 +63,19 @@ def write_variants(sweep: Path, variants: dict, where: Path) -> list[Path]:
     return files
 
 
+def rate_limited(g: pd.DataFrame, key: str) -> str:
+    """Runs of ``g`` whose ``<surface><key>`` fraction of frames exceeds 1 % on a surface."""
+    return str(int((g[[f"{s}{key}" for s in SURFACES]].max(axis=1) > MAX_CMD_LIMIT_FRAC).sum()))
+
+
 def row(g: pd.DataFrame, p: pd.DataFrame, pi: pd.DataFrame) -> list[str]:
     ok = (g["status"] == "ok") & (p["status"] == "ok")
     calm = (p["status"] == "ok") & (p["unstable"] != True)  # noqa: E712
     worse = calm & ((g["status"] != "ok") | (g["unstable"] == True))  # noqa: E712
-    rate = g[[f"{s}_cmd_rate_limit_frac" for s in SURFACES]].max(axis=1) > MAX_CMD_LIMIT_FRAC
     return [f"{(g.loc[ok, METRICS] < p.loc[ok, METRICS]).all(axis=1).mean():.0%}",
             f"{(g.loc[ok, METRICS] < pi.loc[ok, METRICS]).all(axis=1).mean():.0%}",
-            f"{int(worse.sum())} of {int(calm.sum())}", str(int(rate.sum()))] + [
-        f"{g[m].median():.3g}" for m in METRICS]
+            f"{int(worse.sum())} of {int(calm.sum())}", rate_limited(g, "_cmd_rate_limit_frac"),
+            rate_limited(g, "_rate_limit_frac")] + [f"{g[m].median():.3g}" for m in METRICS]
 
 
 def main(argv=None) -> int:
@@ -90,15 +94,17 @@ def main(argv=None) -> int:
     tables = [pd.read_csv(args.out / "runs" / f.stem / "results.csv") for f in files]
     by = {c: g.set_index("sample") for c, g in tables[0].groupby("controller")}  # p, p_inner
     print("| GRBFN variant | beats P on all three | beats p_inner | unstable where P "
-          "completes unflagged | commands beyond the rate limit > 1 % | median alpha RMS "
-          "[deg] | median mu_dot RMS [deg/s] | median max abs beta [deg] |")
-    print("|---|---|---|---|---|---|---|---|")
+          "completes unflagged | commands beyond the rate limit > 1 % | surfaces at the rate "
+          "limit > 1 % | median alpha RMS [deg] | median mu_dot RMS [deg/s] | median max abs "
+          "beta [deg] |")
+    print("|---|---|---|---|---|---|---|---|---|")
     for name, t in zip(variants, tables):
         g = t[t["controller"] == "grbf"].set_index("sample")
         print(f"| {name} | " + " | ".join(row(g, by["p"], by["p_inner"])) + " |")
     for base in ("p", "p_inner"):
-        print(f"| ({base}) | | | | | " + " | ".join(
-            f"{by[base][m].median():.3g}" for m in METRICS) + " |")
+        print(f"| ({base}) | | | | {rate_limited(by[base], '_cmd_rate_limit_frac')} | "
+              f"{rate_limited(by[base], '_rate_limit_frac')} | " + " | ".join(
+                  f"{by[base][m].median():.3g}" for m in METRICS) + " |")
     return 0
 
 
