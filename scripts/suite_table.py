@@ -51,10 +51,23 @@ def wide(t: pd.DataFrame, name: str) -> pd.DataFrame:
     return t[t["controller"] == name].set_index(["suite", "sample"])
 
 
-def beats(t: pd.DataFrame, a: str, b: str) -> float:
-    x, y = wide(t, a), wide(t, b)
+def wins(x: pd.DataFrame, y: pd.DataFrame) -> float:
+    """Of the cases both ``x`` and ``y`` (rows indexed alike) completed, the fraction where
+    ``x`` is lower on every one of :data:`METRICS`."""
     both = (x["status"] == "ok") & (y["status"] == "ok")
     return float(((x.loc[both, list(METRICS)] < y.loc[both, list(METRICS)]).all(axis=1)).mean())
+
+
+def beats(t: pd.DataFrame, a: str, b: str) -> float:
+    return wins(wide(t, a), wide(t, b))
+
+
+def fails_where_p_calm(g: pd.DataFrame, p: pd.DataFrame) -> tuple[int, int]:
+    """Cases ``g`` is unstable or stops early in where P completes without being flagged
+    unstable itself (in turbulence no error settles, so P is flagged too), and those cases."""
+    calm = (p["status"] == "ok") & (p["unstable"] != True)  # noqa: E712
+    worse = calm & ((g["status"] != "ok") | (g["unstable"] == True))  # noqa: E712
+    return int(worse.sum()), int(calm.sum())
 
 
 def table(t: pd.DataFrame) -> str:
@@ -95,11 +108,9 @@ def targets(t: pd.DataFrame, candidate: str = "grbf") -> str:
         g.reset_index().to_dict("records"), p.reindex(g.index).reset_index().to_dict("records")))
     rows.append(("(not a target) fails by nfc tune's criterion, departures during the run "
                  "included", f"{tuned} of {len(g)} cases"))
-    # in turbulence P is flagged too (no error settles): a failure is then one P has not
-    calm = p_ok & (p["unstable"] != True)  # noqa: E712
-    worse = calm & ((g["status"] != "ok") | (g["unstable"] == True))  # noqa: E712
+    worse, calm = fails_where_p_calm(g, p)
     rows.append(("(not a target) unstable or stopped early where P completes unflagged",
-                 f"{int(worse.sum())} of {int(calm.sum())} cases"))
+                 f"{worse} of {calm} cases"))
     if "roll_rate_limited_frac" in g:
         rows.append(("(not a target) runs whose roll-rate command the limiter cut",
                      f"{int((g['roll_rate_limited_frac'] > 0).sum())} of {len(g)}"))

@@ -27,8 +27,8 @@ from ruamel.yaml import YAML
 
 from nfc.campaign.tune import MAX_CMD_LIMIT_FRAC, SURFACES
 from nfc.resources import scenario_path
+from suite_table import METRICS, fails_where_p_calm, wins  # scripts/, on the path when run
 
-METRICS = ["alpha_rms_err_deg", "mu_dot_rms_err_dps", "beta_max_abs_deg"]
 VARIANTS = {
     "default": {},
     "dead_zone_p 1.5": {"dead_zone_p": 1.5},
@@ -69,12 +69,9 @@ def rate_limited(g: pd.DataFrame, key: str) -> str:
 
 
 def row(g: pd.DataFrame, p: pd.DataFrame, pi: pd.DataFrame) -> list[str]:
-    ok = (g["status"] == "ok") & (p["status"] == "ok")
-    calm = (p["status"] == "ok") & (p["unstable"] != True)  # noqa: E712
-    worse = calm & ((g["status"] != "ok") | (g["unstable"] == True))  # noqa: E712
-    return [f"{(g.loc[ok, METRICS] < p.loc[ok, METRICS]).all(axis=1).mean():.0%}",
-            f"{(g.loc[ok, METRICS] < pi.loc[ok, METRICS]).all(axis=1).mean():.0%}",
-            f"{int(worse.sum())} of {int(calm.sum())}", rate_limited(g, "_cmd_rate_limit_frac"),
+    worse, calm = fails_where_p_calm(g, p)
+    return [f"{wins(g, p):.0%}", f"{wins(g, pi):.0%}", f"{worse} of {calm}",
+            rate_limited(g, "_cmd_rate_limit_frac"),
             rate_limited(g, "_rate_limit_frac")] + [f"{g[m].median():.3g}" for m in METRICS]
 
 
