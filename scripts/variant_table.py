@@ -11,8 +11,8 @@ limit, in more than 1 % of their frames, and the medians.  The README's table of
 
     .venv/bin/python scripts/variant_table.py suites/envelope_disturbed_tuning out/variants
 
-Variants are ``name=JSON`` (the ``grbf`` settings to override); the default set is the
-README's.
+Variants are ``name=JSON`` (the ``grbf`` settings to override), flown after the
+defaults; without any, the README's set.
 """
 from __future__ import annotations
 
@@ -80,10 +80,10 @@ def main(argv=None) -> int:
     parser.add_argument("sweep", help="an unsplit sweep file, or a shipped one by name")
     parser.add_argument("out", type=Path, help="directory for the variant files and sweeps")
     parser.add_argument("--variant", action="append", metavar="NAME=JSON",
-                        help="instead of the default set (repeatable)")
+                        help="instead of the default set, after the defaults (repeatable)")
     args = parser.parse_args(argv)
-    variants = dict((v.split("=", 1)[0], json.loads(v.split("=", 1)[1]))
-                    for v in args.variant) if args.variant else VARIANTS
+    variants = {"default": {}, **dict((v.split("=", 1)[0], json.loads(v.split("=", 1)[1]))
+                                      for v in args.variant)} if args.variant else VARIANTS
     files = write_variants(scenario_path(args.sweep), variants, args.out / "files")
     nfc = Path(sys.executable).with_name("nfc")
     subprocess.run([str(nfc), "sweep", *map(str, files), "--out", str(args.out / "runs"),

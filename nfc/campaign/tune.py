@@ -115,7 +115,8 @@ class Range:
 #: values so that each worker designs each inner loop once; and the inner loop's
 #: roll-rate limit (from the tenth search on); from the twelfth search on, for the
 #: doublets (README, "Doublets"), the freeze of growth against a limit and the inner
-#: loop's q_bar exponent; from the thirteenth on, the ``actuator`` saturation mode.
+#: loop's q_bar exponent; from the thirteenth on, the ``actuator`` saturation mode; from
+#: the fifteenth on, the leakage inside the dead zone.
 DEFAULT_SPACE: dict[str, Range] = {
     "inner.beta_weight_scale": Range(choices=(1.0, 1.5, 2.0, 3.0, 4.0)),
     "inner.qbar_exponent": Range(0.0, 1.0),
@@ -139,6 +140,7 @@ DEFAULT_SPACE: dict[str, Range] = {
     "grbf.elevator_gain": Range(0.3, 3.0, log=True),
     "grbf.aileron_gain": Range(0.3, 3.0, log=True),
     "grbf.rudder_gain": Range(0.3, 3.0, log=True),
+    "grbf.dead_zone_leakage": Range(0.0, 5.0),
 }
 
 #: Trial 0 of :func:`tune`: the shipped settings (README, "The envelope suite and honest
@@ -153,7 +155,12 @@ START: dict[str, Any] = {
     "grbf.width_gain": 0.0016, "grbf.growth_gain": 0.64, "grbf.error_threshold": 0.49,
     "grbf.distance_threshold": 0.35, "grbf.weight_bound": 7.2, "grbf.e_modification": 0.025,
     "grbf.trim_anchor": False, "grbf.growth_freeze": True, "grbf.qbar_exponent": 0.39,
-    "grbf.elevator_gain": 2.2, "grbf.aileron_gain": 0.81, "grbf.rudder_gain": 0.46}
+    "grbf.elevator_gain": 2.2, "grbf.aileron_gain": 0.81, "grbf.rudder_gain": 0.46,
+    "grbf.dead_zone_leakage": 0.0}
+#: Trial 1 of :func:`tune` from the fifteenth search on: the shipped settings with the
+#: leakage inside the dead zone at the value best of 0, 0.3, 1, 3 and 10 on the tuning
+#: data with them (README, "The envelope suite and honest tuning").
+START_DZ_LEAK: dict[str, Any] = {**START, "grbf.dead_zone_leakage": 1.0}
 
 
 def failed(row: Mapping, baseline: Mapping) -> bool:
@@ -296,7 +303,8 @@ def tune(plans: Sequence[Plan], space: Mapping[str, Range], *, trials: int, seed
 
     study = optuna.create_study(direction="minimize",
                                 sampler=optuna.samplers.TPESampler(seed=seed))
-    study.enqueue_trial({path: value for path, value in START.items() if path in space})
+    for start in (START, START_DZ_LEAK):
+        study.enqueue_trial({path: value for path, value in start.items() if path in space})
     study.optimize(objective, n_trials=trials)
     return records
 

@@ -69,8 +69,8 @@ CONTROLLER_OPTIONS = frozenset({"growth_gain", "qbar_exponent", "output_filter_r
 
 # Layout of the float hyper-parameter vector handed to the kernel.
 (_ETA, _ETA_C, _ETA_S, _E0, _BOUND, _E1, _E2, _E3, _KAPPA, _W0, _WMIN, _NORM, _LEAK, _EMOD,
- _CBOX, _WMAX, _E0P, _E2_DECAY, _E2_MIN, _PRUNE, _ANCHOR, _LEAK_ON) = range(22)
-_N_HP = 22
+ _CBOX, _WMAX, _E0P, _E2_DECAY, _E2_MIN, _PRUNE, _ANCHOR, _LEAK_ON, _LEAK_DZ) = range(23)
+_N_HP = 23
 # Layout of the integer state vector.
 _N, _GROW, _TUNE_ALL, _WIN_POS, _WIN_LEN, _MAX, _FRAME, _FREEZE, _PRUNE_M = range(9)
 
@@ -157,7 +157,8 @@ def _forward(zeta, c, sig, w, work, hp, st, out):  # pragma: no cover
 @njit(cache=True, fastmath=False)
 def _learn(zeta, s_dir, err_norm, err_p, new_w, dmin, c, sig, w, work, window, idle, hp,
            st):  # pragma: no cover
-    """Grow (MRAN, section 2.7) or tune (Eq. 32-34), bound W, prune; after :func:`_forward`."""
+    """Grow (MRAN, section 2.7) or tune (Eq. 32-34), or inside the dead zone leak
+    (:func:`_decay`), bound W, prune; after :func:`_forward`."""
     n = st[_N]
     d = zeta.shape[0]
     p = w.shape[1]
@@ -185,9 +186,12 @@ def _learn(zeta, s_dir, err_norm, err_p, new_w, dmin, c, sig, w, work, window, i
             st[_N] = n + 1
             grew = 1
     bound = math.sqrt(n) * hp[_BOUND]
-    if (grew == 0 and n > 0 and err_norm >= hp[_E0] and err_p >= hp[_E0P]
+    outside = err_norm >= hp[_E0] and err_p >= hp[_E0P]
+    if (grew == 0 and n > 0 and outside
             and (st[_FREEZE] == 0 or _weight_norm2(w, n) <= bound * bound)):
         _tune(zeta, s_dir, c, sig, w, work, hp, st)
+    elif grew == 0 and n > 0 and not outside and hp[_LEAK_DZ] > 0.0:
+        _decay(w, n, 1.0 - hp[_ETA] * hp[_LEAK_DZ])
     n = st[_N]
     if st[_FREEZE] == 0:  # ||W|| <= sqrt(h) N after any step, tuning or growth
         wnorm2 = _weight_norm2(w, n)
@@ -200,6 +204,19 @@ def _learn(zeta, s_dir, err_norm, err_p, new_w, dmin, c, sig, w, work, window, i
     if hp[_PRUNE] > 0.0:
         _prune(n - grew, c, sig, w, work, idle, hp, st)
     return grew
+
+
+@njit(cache=True, fastmath=False)
+def _decay(w, n, factor):  # pragma: no cover
+    """W(n+1) = (1 - eta sigma_0) W(n) inside the dead zone: the sigma-modification's
+    leakage (Ioannou & Kokotovic 1983) without the gradient the dead zone stops, so that
+    what a unit learned in a transient (MRAN's starting weight K_p e among it) does not
+    stay in the command as an offset the feedback must hold off with an error below the
+    dead zone; the leakage alone keeps ||W|| bounded, and once the error leaves the dead
+    zone the gradient resumes."""
+    for k in range(n):
+        for j in range(w.shape[1]):
+            w[k, j] *= factor
 
 
 @njit(cache=True, fastmath=False)
@@ -444,6 +461,9 @@ class GrowingRBFN(RBFNetwork):
         M_0 / (sqrt(h) N) in [0, 1) of the switching sigma-modification (Ioannou &
         Sun 1996, section 8.5.3): the leakage is off while ||W|| <= M_0 and rises
         linearly to its full value at the weight bound; 0: always on.
+    dead_zone_leakage
+        sigma_0 of W(n+1) = (1 - eta sigma_0) W(n) in the frames the dead zones
+        (``dead_zone``, ``dead_zone_p``) stop the tuning step; 0: W held there.
     center_bound, max_width
         Projection of every centre coordinate onto [-b, b] (the compact set of the
         scaled inputs, section 2.3) and of the widths onto [min_width, max_width]
@@ -483,7 +503,8 @@ class GrowingRBFN(RBFNetwork):
                  distance_min: float = _G.distance_min,
                  prune_threshold: float = _G.prune_threshold,
                  prune_window: int = _G.prune_window, trim_anchor: bool = _G.trim_anchor,
-                 leakage_onset: float = _G.leakage_onset):
+                 leakage_onset: float = _G.leakage_onset,
+                 dead_zone_leakage: float = _G.dead_zone_leakage):
         super().__init__(learning_rate=learning_rate, dead_zone=dead_zone,
                          weight_bound=weight_bound)
         self.center_gain = center_gain
@@ -509,6 +530,7 @@ class GrowingRBFN(RBFNetwork):
         self.prune_window = prune_window
         self.trim_anchor = trim_anchor
         self.leakage_onset = leakage_onset
+        self.dead_zone_leakage = dead_zone_leakage
 
     def start(self, n_inputs: int, n_outputs: int) -> "GrowingRBFN":
         """Validate the hyper-parameters and begin with no units."""
@@ -526,6 +548,7 @@ class GrowingRBFN(RBFNetwork):
         self._st[_PRUNE_M] = int(self.prune_window)
         self._hp[_ANCHOR] = float(self.trim_anchor)
         self._hp[_LEAK_ON] = self.leakage_onset
+        self._hp[_LEAK_DZ] = self.dead_zone_leakage
         return self
 
 

@@ -103,7 +103,9 @@ class GrbfSettings(_Settings):
     eta / (1 + gamma ||alpha||^2); ``leakage`` sigma and ``e_modification`` nu
     of -eta (sigma + nu ||B^T P e||) W on the weights, ``leakage_onset`` M_0 of the
     switching sigma-modification (that leakage off while ||W|| <= M_0 sqrt(h) N,
-    full at the bound; 0: always on); ``center_bound``
+    full at the bound; 0: always on), ``dead_zone_leakage`` sigma_0 of the leakage
+    W <- (1 - eta sigma_0) W in the frames a dead zone stops the step (0: W held);
+    ``center_bound``
     (the box |mu_i| <= b of the scaled inputs) and ``max_width`` projections
     (0: none); ``dead_zone_p`` e_0 on ||e||_P = sqrt(e^T P e); MRAN's decaying
     distance threshold E_2(n) = max(E_2 ``distance_decay``^n, ``distance_min``)
@@ -149,6 +151,7 @@ class GrbfSettings(_Settings):
     leakage: NonNegative = 0.081
     e_modification: NonNegative = 0.025
     leakage_onset: number(ge=0, lt=1) = 0.013
+    dead_zone_leakage: NonNegative = 0.0
     center_bound: NonNegative = 0.0
     max_width: NonNegative = 0.0
     dead_zone_p: NonNegative = 0.85
