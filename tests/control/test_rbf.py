@@ -769,6 +769,40 @@ def test_issue10_dead_zone_on_the_p_norm():
     assert not np.array_equal(pack(*snapshot(net)), before)
 
 
+@pytest.mark.parametrize("zone", ["dead_zone", "dead_zone_p"])
+def test_issue10_leakage_inside_the_dead_zone(zone):
+    """Inside either dead zone W(n+1) = (1 - eta sigma_0) W(n), centres and widths held;
+    outside it the ordinary step (sigma_0 plays no part)."""
+    rng = np.random.default_rng(35)
+    eta, sigma0, e0 = 0.05, 2.0, 0.7
+    net = tuning_net(2, 2, 3, rng, learning_rate=eta, dead_zone_leakage=sigma0, **{zone: e0})
+    plain = tuning_net(2, 2, 3, np.random.default_rng(35), learning_rate=eta, **{zone: e0})
+    c, s, w = snapshot(net)
+    inside = {"err_norm": 0.5, "err_p": 5.0} if zone == "dead_zone" else {"err_norm": 5.0,
+                                                                        "err_p": 0.5}
+    net.step(np.zeros(2), np.ones(2), inside["err_norm"], err_p=inside["err_p"])
+    assert_allclose(net.weights_, (1.0 - eta * sigma0) * w, rtol=1e-15)
+    assert np.array_equal(net.centers_, c) and np.array_equal(net.widths_, s)
+    plain._w[:] = net._w
+    for n in (net, plain):
+        n.step(np.zeros(2), np.ones(2), 5.0, err_p=5.0)  # outside both
+    assert np.array_equal(pack(*snapshot(net)), pack(*snapshot(plain)))
+
+
+def test_issue10_without_dead_zone_leakage_the_weights_are_held_in_the_dead_zone():
+    rng = np.random.default_rng(36)
+    net = tuning_net(2, 2, 3, rng, dead_zone_p=0.7, dead_zone_leakage=0.0)
+    before = pack(*snapshot(net))
+    for _ in range(50):
+        net.step(np.zeros(2), np.ones(2), 5.0, err_p=0.1)
+    assert np.array_equal(pack(*snapshot(net)), before)
+
+
+def test_issue10_dead_zone_leakage_must_not_be_negative():
+    with pytest.raises(HyperParameterError, match="dead_zone_leakage"):
+        GrowingRBFN(dead_zone_leakage=-0.1).start(2, 1)
+
+
 def test_issue10_freeze_at_the_weight_bound_is_eq34_as_written():
     """weight_bound_mode freeze: no step while ||W|| > sqrt(h) N, and W is not projected."""
     rng = np.random.default_rng(35)
