@@ -6,7 +6,7 @@ from __future__ import annotations
 from nfc.control.rbf import GrowingRBFN as _GrowingRBFN
 
 PLAIN = {"normalization": 0.0, "leakage": 0.0, "e_modification": 0.0, "leakage_onset": 0.0,
-         "dead_zone_p": 0.0,
+         "dead_zone_p": 0.0, "dead_zone_leakage": 0.0,
          "trim_anchor": False}
 
 

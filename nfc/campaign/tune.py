@@ -144,23 +144,20 @@ DEFAULT_SPACE: dict[str, Range] = {
 }
 
 #: Trial 0 of :func:`tune`: the shipped settings (README, "The envelope suite and honest
-#: tuning"; the thirteenth search's trial 30, rounded as shipped; that search's trial 0
-#: was the twelfth's trial 39), so that the search starts from them and can only improve
-#: on them, whatever the defaults are now.
+#: tuning"; the fifteenth search's trial 46, rounded as shipped; that search's trial 0
+#: was the thirteenth's trial 30 and its trial 1 the same with ``dead_zone_leakage`` 1,
+#: at commit 24e1278), so that the search starts from them and can only improve on them,
+#: whatever the defaults are now.
 START: dict[str, Any] = {
-    "inner.beta_weight_scale": 1.0, "inner.qbar_exponent": 0.037,
-    "inner.roll_rate_limit_dps": 41.0, "grbf.learning_rate": 0.027,
-    "grbf.normalization": 1.9, "grbf.saturation": "rate", "grbf.leakage": 0.081,
-    "grbf.leakage_onset": 0.013, "grbf.dead_zone_p": 0.85, "grbf.center_gain": 0.0043,
-    "grbf.width_gain": 0.0016, "grbf.growth_gain": 0.64, "grbf.error_threshold": 0.49,
-    "grbf.distance_threshold": 0.35, "grbf.weight_bound": 7.2, "grbf.e_modification": 0.025,
-    "grbf.trim_anchor": False, "grbf.growth_freeze": True, "grbf.qbar_exponent": 0.39,
-    "grbf.elevator_gain": 2.2, "grbf.aileron_gain": 0.81, "grbf.rudder_gain": 0.46,
-    "grbf.dead_zone_leakage": 0.0}
-#: Trial 1 of :func:`tune` from the fifteenth search on: the shipped settings with the
-#: leakage inside the dead zone at the value best of 0, 0.3, 1, 3 and 10 on the tuning
-#: data with them (README, "The envelope suite and honest tuning").
-START_DZ_LEAK: dict[str, Any] = {**START, "grbf.dead_zone_leakage": 1.0}
+    "inner.beta_weight_scale": 1.0, "inner.qbar_exponent": 0.014,
+    "inner.roll_rate_limit_dps": 40.0, "grbf.learning_rate": 0.093,
+    "grbf.normalization": 3.1, "grbf.saturation": "rate", "grbf.leakage": 0.079,
+    "grbf.leakage_onset": 0.17, "grbf.dead_zone_p": 0.76, "grbf.center_gain": 0.004,
+    "grbf.width_gain": 0.0031, "grbf.growth_gain": 0.72, "grbf.error_threshold": 0.44,
+    "grbf.distance_threshold": 0.39, "grbf.weight_bound": 3.1, "grbf.e_modification": 0.018,
+    "grbf.trim_anchor": False, "grbf.growth_freeze": True, "grbf.qbar_exponent": 0.17,
+    "grbf.elevator_gain": 2.1, "grbf.aileron_gain": 1.0, "grbf.rudder_gain": 0.5,
+    "grbf.dead_zone_leakage": 0.21}
 
 
 def failed(row: Mapping, baseline: Mapping) -> bool:
@@ -303,8 +300,7 @@ def tune(plans: Sequence[Plan], space: Mapping[str, Range], *, trials: int, seed
 
     study = optuna.create_study(direction="minimize",
                                 sampler=optuna.samplers.TPESampler(seed=seed))
-    for start in (START, START_DZ_LEAK):
-        study.enqueue_trial({path: value for path, value in start.items() if path in space})
+    study.enqueue_trial({path: value for path, value in START.items() if path in space})
     study.optimize(objective, n_trials=trials)
     return records
 

@@ -90,11 +90,12 @@ class GrbfSettings(_Settings):
 
     Robust adaptation (issue 10): the defaults (learning rate, the gains, the
     growth thresholds, the weight bound, and normalisation, leakage,
-    e-modification, the dead zone on ||e||_P, the q_bar-scaled direction, command
-    limiting and the growth freeze on, the output not anchored at trim) were chosen
+    e-modification, the dead zone on ||e||_P and the leakage inside it, the
+    q_bar-scaled direction, command limiting and the growth freeze on, the output
+    not anchored at trim) were chosen
     by ``nfc tune`` on the tuning halves of the envelope suite, the extra tuning
     rolls of ``suites/envelope_tuning2.yaml`` and the tuning doublets of
-    ``suites/doublets_tuning.yaml`` (README, "The envelope suite"; the thirteenth
+    ``suites/doublets_tuning.yaml`` (README, "The envelope suite"; the fifteenth
     search, on the inner loop of :class:`InnerLoopSettings` with its roll-rate limit,
     command-rate saturation and departures failures), rounded to two digits;
     ``weight_bound_mode`` ``project`` (W scaled back onto the bound after
@@ -132,41 +133,41 @@ class GrbfSettings(_Settings):
     :mod:`nfc.control.rbf` and :mod:`nfc.control.controller`.
     """
 
-    learning_rate: Positive = 0.027
-    center_gain: NonNegative = 0.0043
-    width_gain: NonNegative = 0.0016
+    learning_rate: Positive = 0.093
+    center_gain: NonNegative = 0.004
+    width_gain: NonNegative = 0.0031
     dead_zone: NonNegative = 0.2
-    weight_bound: Positive = 7.2
-    error_threshold: NonNegative = 0.49
-    distance_threshold: NonNegative = 0.35
+    weight_bound: Positive = 3.1
+    error_threshold: NonNegative = 0.44
+    distance_threshold: NonNegative = 0.39
     rms_threshold: NonNegative = 1.0
     window: integer(ge=1, le=MAX_WINDOW) = 50
     overlap: Positive = 0.8
     initial_width: Width = 0.5
     min_width: Width = 0.05
     max_neurons: integer(ge=1, le=MAX_NEURONS) = 50
-    growth_gain: Finite = 0.64
+    growth_gain: Finite = 0.72
     weight_bound_mode: Literal["project", "freeze"] = "project"
-    normalization: NonNegative = 1.9
-    leakage: NonNegative = 0.081
-    e_modification: NonNegative = 0.025
-    leakage_onset: number(ge=0, lt=1) = 0.013
-    dead_zone_leakage: NonNegative = 0.0
+    normalization: NonNegative = 3.1
+    leakage: NonNegative = 0.079
+    e_modification: NonNegative = 0.018
+    leakage_onset: number(ge=0, lt=1) = 0.17
+    dead_zone_leakage: NonNegative = 0.21
     center_bound: NonNegative = 0.0
     max_width: NonNegative = 0.0
-    dead_zone_p: NonNegative = 0.85
+    dead_zone_p: NonNegative = 0.76
     distance_decay: number(gt=0, le=1) = 1.0
     distance_min: NonNegative = 0.0
     prune_threshold: number(ge=0, lt=1) = 0.0
     prune_window: integer(ge=1, le=MAX_WINDOW) = 50
     trim_anchor: bool = False
-    qbar_exponent: number(ge=-2, le=2) = 0.39
+    qbar_exponent: number(ge=-2, le=2) = 0.17
     output_filter_radps: NonNegative = 0.0
     saturation: Literal["ignore", "freeze", "clip", "limit", "rate", "actuator"] = "rate"
     growth_freeze: bool = True
-    elevator_gain: Positive = 2.2
-    aileron_gain: Positive = 0.81
-    rudder_gain: Positive = 0.46
+    elevator_gain: Positive = 2.1
+    aileron_gain: Positive = 1.0
+    rudder_gain: Positive = 0.5
 
     @model_validator(mode="after")
     def _width_floor(self) -> GrbfSettings:
@@ -193,7 +194,7 @@ class GrbfSettings(_Settings):
 #: growth gain 0.4, E_1 2.0, E_2 0.3, N 10).
 PAPER_RULE: dict[str, Any] = {
     "normalization": 0.0, "leakage": 0.0, "e_modification": 0.0, "leakage_onset": 0.0,
-    "center_bound": 0.0,
+    "dead_zone_leakage": 0.0, "center_bound": 0.0,
     "max_width": 0.0, "dead_zone_p": 0.0, "distance_decay": 1.0, "distance_min": 0.0,
     "prune_threshold": 0.0, "qbar_exponent": 0.0, "output_filter_radps": 0.0,
     "saturation": "ignore", "weight_bound_mode": "freeze", "learning_rate": 0.015,
@@ -274,13 +275,14 @@ class InnerLoopSettings(_Settings):
     of 0 and 30-100 deg/s), then searched with the network (30-100 deg/s) by the
     eleventh search on the same rolls, which chose 59 deg/s; the twelfth, with the
     tuning doublets too, kept 59 deg/s and set the q_bar exponent to 0.012; the
-    thirteenth chose 41 deg/s and 0.037 (K_p 8 % lower at ten times q_bar_d)."""
+    thirteenth chose 41 deg/s and 0.037 (K_p 8 % lower at ten times q_bar_d), the
+    fifteenth 40 deg/s and 0.014."""
 
     speed_ratio: number(gt=0, le=2) = 0.86
     pitch_speed_ratio: number(ge=0, le=2) = 0.0
-    qbar_exponent: number(ge=0, le=2) = 0.037
+    qbar_exponent: number(ge=0, le=2) = 0.014
     beta_weight_scale: number(gt=0, le=100) = 1.0
-    roll_rate_limit_dps: number(ge=0, le=1000) = 41.0
+    roll_rate_limit_dps: number(ge=0, le=1000) = 40.0
 
     def weights(self, design: DesignSettings) -> tuple[float, ...]:
         """The LQR weights Q of the inner loop: ``design``'s, Q_beta scaled."""

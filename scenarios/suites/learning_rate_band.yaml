@@ -4,14 +4,14 @@
 # held-out half is the one reported.
 name: learning-rate-band
 description: >-
-  The GRBFN with learning rates 0.0081, 0.0135, 0.027, 0.054, 0.081 (0.3, 0.5, 1, 2
+  The GRBFN with learning rates 0.028, 0.047, 0.093, 0.19, 0.28 (0.3, 0.5, 1, 2
   and 3 times the default) on 100 envelope rolls.
 base: envelope_roll.yaml
 controllers: [grbf]
 sampling: {random: {samples: 100, seed: 2028}}
 split: {seed: 16}
 parameters:
-  grbf.learning_rate: {values: [0.0081, 0.0135, 0.027, 0.054, 0.081]}
+  grbf.learning_rate: {values: [0.0279, 0.0465, 0.093, 0.186, 0.279]}
   initial.vt_mps: {range: [100, 200]}
   initial.alt_m: {range: [500, 6000]}
   maneuver.alpha_deg: {range: [10, 30]}

@@ -10,7 +10,7 @@ import pandas as pd
 import pytest
 
 from nfc.campaign.tune import (CAP, DEFAULT_SPACE, EXCURSIONS, FAILURE_WEIGHT, FLOORS,
-                               MAX_UNITS, START, START_DZ_LEAK, UNIT_WEIGHT, failed, nest, score, size_term,
+                               MAX_UNITS, START, UNIT_WEIGHT, failed, nest, score, size_term,
                                tracking_term)
 from nfc.cli import main
 from nfc.control.settings import settings_with
@@ -94,12 +94,11 @@ def test_issue10_score_prices_hidden_units_above_the_paper_rolls_bound():
     assert parts["objective"] - small["objective"] == pytest.approx(0.1 * 1.0)
 
 
-@pytest.mark.parametrize("start", [START, START_DZ_LEAK])
-def test_issue10_the_search_starts_from_valid_settings_in_its_space(start):
-    assert set(start) == set(DEFAULT_SPACE)
-    settings_with(nest(start))  # valid settings
+def test_issue10_the_search_starts_from_the_shipped_settings_in_its_space():
+    assert set(START) == set(DEFAULT_SPACE)
+    assert settings_with(nest(START)) == settings_with({})  # the defaults
     for path, rng in DEFAULT_SPACE.items():
-        value = start[path]
+        value = START[path]
         assert value in rng.choices if rng.choices else rng.low <= value <= rng.high, path
 
 
@@ -113,7 +112,6 @@ def test_issue10_nfc_tune_searches_the_tuning_half_and_writes_the_best(tmp_path,
     assert list(trials["trial"]) == [0, 1]
     assert trials.loc[0, "grbf.learning_rate"] == START["grbf.learning_rate"]  # trial 0
     assert trials.loc[0, "grbf.dead_zone_leakage"] == START["grbf.dead_zone_leakage"]
-    assert trials.loc[1, "grbf.dead_zone_leakage"] == START_DZ_LEAK["grbf.dead_zone_leakage"]
     assert best["samples"] == 3  # the tuning half of 6
     assert best["objective"] == pytest.approx(trials["objective"].min())
     assert {f"{part}.{key}" for part, keys in best["settings"].items()

@@ -681,6 +681,19 @@ def test_issue10_paper_preset_is_the_rule_as_written_with_its_own_settings():
     assert all(getattr(paper, k) == v for k, v in PAPER_RULE.items())
     assert GrbfSettings.model_validate(paper.model_dump()) == paper
 
+
+def test_issue10_paper_preset_switches_off_every_robust_option_even_one_added_later():
+    """The rule as written has no modification: the options of issue 10 that change the
+    step, listed here by hand, are all off in the preset (dead_zone_leakage, added after
+    PAPER_RULE, was first inherited from the defaults)."""
+    from nfc.control.settings import GrbfSettings
+    paper = GrbfSettings().paper()
+    robust = ("normalization", "leakage", "e_modification", "leakage_onset", "dead_zone_p",
+              "dead_zone_leakage", "center_bound", "max_width", "prune_threshold",
+              "qbar_exponent", "output_filter_radps", "distance_min")
+    assert {k: getattr(paper, k) for k in robust} == dict.fromkeys(robust, 0.0)
+    assert (paper.distance_decay, paper.trim_anchor) == (1.0, False)
+
 def test_issue10_a_qbar_scaled_direction_without_a_design_point_is_a_named_error():
     rows, tracked, rates, tracked0 = synthetic_run(1, 27)
     ctrl = _NeuroFlightController(synthetic_design(27), frozen_fixed_net(), "rbf", SCALE,
