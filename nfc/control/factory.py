@@ -161,7 +161,8 @@ def make_controller(name: str, design: ProportionalDesign,
                                       **inner)
     if name in ("grbf", "grbf_paper", "grbf_sched"):
         g = settings.grbf.paper() if name == "grbf_paper" else settings.grbf
-        net = GrowingRBFN(**g.model_dump(exclude=CONTROLLER_OPTIONS))
+        net = GrowingRBFN(**{**g.model_dump(exclude=CONTROLLER_OPTIONS),
+                             "learning_rate": g.learning_rate * g.learning_rate_scale})
         return NeuroFlightController(design, net, name, settings.input_scale, g.growth_gain,
                                      schedule=schedule, **inner,
                                      qbar_exponent=g.qbar_exponent,

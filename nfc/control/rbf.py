@@ -62,10 +62,11 @@ from .settings import DEFAULTS, GrbfSettings, RbfSettings, validation_message
 
 _G, _R = DEFAULTS.grbf, DEFAULTS.rbf
 #: Settings of :class:`~nfc.control.settings.GrbfSettings` that the controller, not the
-#: network, applies (:class:`~nfc.control.controller.NeuroFlightController`).
+#: network, applies (:class:`~nfc.control.controller.NeuroFlightController`; the
+#: learning-rate scale by :func:`~nfc.control.factory.make_controller`, into eta).
 CONTROLLER_OPTIONS = frozenset({"growth_gain", "qbar_exponent", "output_filter_radps",
                                 "saturation", "growth_freeze", "elevator_gain", "aileron_gain",
-                                "rudder_gain"})
+                                "rudder_gain", "learning_rate_scale"})
 
 # Layout of the float hyper-parameter vector handed to the kernel.
 (_ETA, _ETA_C, _ETA_S, _E0, _BOUND, _E1, _E2, _E3, _KAPPA, _W0, _WMIN, _NORM, _LEAK, _EMOD,

@@ -127,6 +127,9 @@ class GrbfSettings(_Settings):
     mode) zeroes a new unit's starting weight on a surface whose command it would
     push further against a limit, as the learning step is (measured on the doublets
     of ``suites/doublets_tuning.yaml`` and on the tuning rolls: README, "Doublets");
+    ``learning_rate_scale`` multiplies ``learning_rate`` (eta = learning_rate x scale, the
+    centre and width steps with it): a band of steps relative to whatever eta is, as
+    ``suites/learning_rate_band.yaml`` flies (1: eta as set);
     ``elevator_gain``,
     ``aileron_gain`` and ``rudder_gain`` a diagonal adaptation gain on the learning direction (1: the
     paper's scalar eta).  The equations and references are in
@@ -134,6 +137,7 @@ class GrbfSettings(_Settings):
     """
 
     learning_rate: Positive = 0.093
+    learning_rate_scale: Positive = 1.0
     center_gain: NonNegative = 0.004
     width_gain: NonNegative = 0.0031
     dead_zone: NonNegative = 0.2

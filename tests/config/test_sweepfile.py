@@ -198,7 +198,7 @@ INVALID_CASES = {
     "design_list_field.yaml": "parameter 'design.Q': expected design.<field>, field one of the "
     "numbers of DesignSettings: vt_mps, alt_m",
     "unknown_grbf_field.yaml": "parameter 'grbf.learning_rates': expected grbf.<field>, field "
-    "one of the numbers of GrbfSettings: learning_rate, center_gain",
+    "one of the numbers of GrbfSettings: learning_rate, learning_rate_scale, center_gain",
     "input_scale_index.yaml": "parameter 'input_scale[6]': expected input_scale[<i>] with i < 6",
     "input_scale_zero.yaml": f"sample 1: input_scale[0] = 0: {BASE_SEEN}:3: "
     "'controller.input_scale[0]' must be > 0, got 0.0",
@@ -456,12 +456,11 @@ def test_issue10_maneuver_and_text_parameters_reach_the_scenario():
 @pytest.mark.parametrize("name,half", [("learning_rate_band.yaml", "all"),
                                        ("learning_rate_band_paper_roll.yaml", None)])
 def test_issue10_learning_rate_bands_are_0_3_to_3_times_the_default(name, half):
-    """The committed band sweeps fly 0.3, 0.5, 1, 2 and 3 times the default learning
-    rate (nfc/control/settings.py): they cannot drift from the default they test."""
+    """The committed band sweeps fly 0.3, 0.5, 1, 2 and 3 times the learning rate, as a
+    scale of whatever it is set to: they cannot drift from the default they test."""
     from nfc.control.settings import DEFAULTS
 
     sweep = load_sweep(SUITES / name, half=half)
-    rates = sorted({s.scenario.controller.grbf.learning_rate for s in sweep.samples})
-    default = DEFAULTS.grbf.learning_rate
-    np.testing.assert_allclose(rates, [k * default for k in (0.3, 0.5, 1.0, 2.0, 3.0)],
-                               rtol=5e-3)
+    grbf = [s.scenario.controller.grbf for s in sweep.samples]
+    assert {g.learning_rate for g in grbf} == {DEFAULTS.grbf.learning_rate}
+    assert sorted({g.learning_rate_scale for g in grbf}) == [0.3, 0.5, 1.0, 2.0, 3.0]

@@ -55,3 +55,23 @@ def test_issue10_the_fixed_rbfn_takes_none_of_the_grbfns_options():
     assert (rbf.qbar_exponent, rbf.output_filter_radps, rbf.saturation) == (0.0, 0.0, "ignore")
     grbf = make_controller("grbf", design, sim=Simulation("f16_tp1538"))
     assert grbf.qbar_exponent == DEFAULTS.grbf.qbar_exponent
+
+
+def test_issue10_the_learning_rate_scale_multiplies_the_step_it_is_given():
+    """eta = learning_rate x learning_rate_scale, whatever learning_rate is (the band of
+    suites/learning_rate_band.yaml over a candidate's eta in nfc tune); a scale <= 0 is
+    refused."""
+    import pytest
+
+    from nfc.control.settings import settings_with
+    from nfc.errors import HyperParameterError
+
+    sim = Simulation("f16_tp1538")
+    design = design_for(sim, DEFAULTS.design)
+    settings = settings_with({"grbf": {"learning_rate": 0.04, "learning_rate_scale": 2.5}})
+    built = make_controller("grbf", design, settings, sim=sim)
+    assert built.network.learning_rate == 0.04 * 2.5
+    assert make_controller("grbf", design, sim=sim).network.learning_rate == \
+        DEFAULTS.grbf.learning_rate
+    with pytest.raises(HyperParameterError, match="learning_rate_scale"):
+        settings_with({"grbf": {"learning_rate_scale": 0.0}})
