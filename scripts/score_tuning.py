@@ -12,7 +12,9 @@ Two uses, both on the tuning halves of the suites ``nfc tune`` searches:
   ``'{"inner.speed_ratio": 1.0, "inner.beta_weight_scale": 3.0}'``.
 
 ``--more SUITE`` (repeatable) also flies an unsplit file of extra tuning rolls whole, as
-``nfc tune --more`` does (``suites/envelope_tuning2``).
+``nfc tune --more`` does (``suites/envelope_tuning2``); ``--suite SUITE`` (repeatable) the
+tuning half of another split file, as a further ``nfc tune`` argument does (the sixteenth
+search's ``suites/learning_rate_band``).
 
 Prints one line per candidate: the search's objective (trials only), the objective
 measured here, failures and the failed samples, the fraction that beats P, and the
@@ -71,10 +73,13 @@ def main(argv=None) -> int:
     parser.add_argument("--workers", type=int, default=2)
     parser.add_argument("--more", action="append", default=[], metavar="SUITE",
                         help="an unsplit file of extra tuning rolls, flown whole")
+    parser.add_argument("--suite", action="append", default=[], metavar="SUITE",
+                        help="a split file whose tuning half is flown too, after the "
+                             "default ones (e.g. suites/learning_rate_band)")
     args = parser.parse_args(argv)
     todo = candidates(args)
     try:
-        plans = tuning_plans(SUITES, args.more)
+        plans = tuning_plans(SUITES + tuple(args.suite), args.more)
     except NfcError as exc:  # e.g. a split file given to --more
         parser.exit(2, f"{parser.prog}: error: {exc}\n")
     cases = cases_of(plans)

@@ -144,20 +144,19 @@ DEFAULT_SPACE: dict[str, Range] = {
 }
 
 #: Trial 0 of :func:`tune`: the shipped settings (README, "The envelope suite and honest
-#: tuning"; the fifteenth search's trial 46, rounded as shipped; that search's trial 0
-#: was the thirteenth's trial 30 and its trial 1 the same with ``dead_zone_leakage`` 1,
-#: at commit 24e1278), so that the search starts from them and can only improve on them,
-#: whatever the defaults are now.
+#: tuning"; the sixteenth search's trial 39, rounded as shipped; that search's trial 0
+#: was the fifteenth's trial 46), so that the search starts from them and can only
+#: improve on them, whatever the defaults are now.
 START: dict[str, Any] = {
-    "inner.beta_weight_scale": 1.0, "inner.qbar_exponent": 0.014,
-    "inner.roll_rate_limit_dps": 40.0, "grbf.learning_rate": 0.093,
-    "grbf.normalization": 3.1, "grbf.saturation": "rate", "grbf.leakage": 0.079,
-    "grbf.leakage_onset": 0.17, "grbf.dead_zone_p": 0.76, "grbf.center_gain": 0.004,
-    "grbf.width_gain": 0.0031, "grbf.growth_gain": 0.72, "grbf.error_threshold": 0.44,
-    "grbf.distance_threshold": 0.39, "grbf.weight_bound": 3.1, "grbf.e_modification": 0.018,
-    "grbf.trim_anchor": False, "grbf.growth_freeze": True, "grbf.qbar_exponent": 0.17,
-    "grbf.elevator_gain": 2.1, "grbf.aileron_gain": 1.0, "grbf.rudder_gain": 0.5,
-    "grbf.dead_zone_leakage": 0.21}
+    "inner.beta_weight_scale": 1.0, "inner.qbar_exponent": 0.046,
+    "inner.roll_rate_limit_dps": 51.0, "grbf.learning_rate": 0.016,
+    "grbf.normalization": 2.1, "grbf.saturation": "rate", "grbf.leakage": 0.097,
+    "grbf.leakage_onset": 0.26, "grbf.dead_zone_p": 2.1, "grbf.center_gain": 0.007,
+    "grbf.width_gain": 0.0047, "grbf.growth_gain": 1.3, "grbf.error_threshold": 3.7,
+    "grbf.distance_threshold": 0.48, "grbf.weight_bound": 2.5,
+    "grbf.e_modification": 0.031, "grbf.trim_anchor": False, "grbf.growth_freeze": True,
+    "grbf.qbar_exponent": 0.88, "grbf.elevator_gain": 1.5, "grbf.aileron_gain": 1.2,
+    "grbf.rudder_gain": 0.6, "grbf.dead_zone_leakage": 0.69}
 
 
 def failed(row: Mapping, baseline: Mapping) -> bool:

@@ -95,8 +95,8 @@ class GrbfSettings(_Settings):
     not anchored at trim) were chosen
     by ``nfc tune`` on the tuning halves of the envelope suite, the extra tuning
     rolls of ``suites/envelope_tuning2.yaml`` and the tuning doublets of
-    ``suites/doublets_tuning.yaml`` (README, "The envelope suite"; the fifteenth
-    search, on the inner loop of :class:`InnerLoopSettings` with its roll-rate limit,
+    ``suites/doublets_tuning.yaml`` (README, "The envelope suite"; the sixteenth
+    search, with the tuning half of ``suites/learning_rate_band.yaml`` too, on the inner loop of :class:`InnerLoopSettings` with its roll-rate limit,
     command-rate saturation and departures failures), rounded to two digits;
     ``weight_bound_mode`` ``project`` (W scaled back onto the bound after
     every step) or ``freeze`` (Eq. 34 as written: no tuning step while
@@ -136,42 +136,42 @@ class GrbfSettings(_Settings):
     :mod:`nfc.control.rbf` and :mod:`nfc.control.controller`.
     """
 
-    learning_rate: Positive = 0.093
+    learning_rate: Positive = 0.016
     learning_rate_scale: Positive = 1.0
-    center_gain: NonNegative = 0.004
-    width_gain: NonNegative = 0.0031
+    center_gain: NonNegative = 0.007
+    width_gain: NonNegative = 0.0047
     dead_zone: NonNegative = 0.2
-    weight_bound: Positive = 3.1
-    error_threshold: NonNegative = 0.44
-    distance_threshold: NonNegative = 0.39
+    weight_bound: Positive = 2.5
+    error_threshold: NonNegative = 3.7
+    distance_threshold: NonNegative = 0.48
     rms_threshold: NonNegative = 1.0
     window: integer(ge=1, le=MAX_WINDOW) = 50
     overlap: Positive = 0.8
     initial_width: Width = 0.5
     min_width: Width = 0.05
     max_neurons: integer(ge=1, le=MAX_NEURONS) = 50
-    growth_gain: Finite = 0.72
+    growth_gain: Finite = 1.3
     weight_bound_mode: Literal["project", "freeze"] = "project"
-    normalization: NonNegative = 3.1
-    leakage: NonNegative = 0.079
-    e_modification: NonNegative = 0.018
-    leakage_onset: number(ge=0, lt=1) = 0.17
-    dead_zone_leakage: NonNegative = 0.21
+    normalization: NonNegative = 2.1
+    leakage: NonNegative = 0.097
+    e_modification: NonNegative = 0.031
+    leakage_onset: number(ge=0, lt=1) = 0.26
+    dead_zone_leakage: NonNegative = 0.69
     center_bound: NonNegative = 0.0
     max_width: NonNegative = 0.0
-    dead_zone_p: NonNegative = 0.76
+    dead_zone_p: NonNegative = 2.1
     distance_decay: number(gt=0, le=1) = 1.0
     distance_min: NonNegative = 0.0
     prune_threshold: number(ge=0, lt=1) = 0.0
     prune_window: integer(ge=1, le=MAX_WINDOW) = 50
     trim_anchor: bool = False
-    qbar_exponent: number(ge=-2, le=2) = 0.17
+    qbar_exponent: number(ge=-2, le=2) = 0.88
     output_filter_radps: NonNegative = 0.0
     saturation: Literal["ignore", "freeze", "clip", "limit", "rate", "actuator"] = "rate"
     growth_freeze: bool = True
-    elevator_gain: Positive = 2.1
-    aileron_gain: Positive = 1.0
-    rudder_gain: Positive = 0.5
+    elevator_gain: Positive = 1.5
+    aileron_gain: Positive = 1.2
+    rudder_gain: Positive = 0.6
 
     @model_validator(mode="after")
     def _width_floor(self) -> GrbfSettings:
@@ -280,13 +280,13 @@ class InnerLoopSettings(_Settings):
     eleventh search on the same rolls, which chose 59 deg/s; the twelfth, with the
     tuning doublets too, kept 59 deg/s and set the q_bar exponent to 0.012; the
     thirteenth chose 41 deg/s and 0.037 (K_p 8 % lower at ten times q_bar_d), the
-    fifteenth 40 deg/s and 0.014."""
+    fifteenth 40 deg/s and 0.014, the sixteenth 51 deg/s and 0.046."""
 
     speed_ratio: number(gt=0, le=2) = 0.86
     pitch_speed_ratio: number(ge=0, le=2) = 0.0
-    qbar_exponent: number(ge=0, le=2) = 0.014
+    qbar_exponent: number(ge=0, le=2) = 0.046
     beta_weight_scale: number(gt=0, le=100) = 1.0
-    roll_rate_limit_dps: number(ge=0, le=1000) = 40.0
+    roll_rate_limit_dps: number(ge=0, le=1000) = 51.0
 
     def weights(self, design: DesignSettings) -> tuple[float, ...]:
         """The LQR weights Q of the inner loop: ``design``'s, Q_beta scaled."""
