@@ -96,8 +96,9 @@ class GrbfSettings(_Settings):
     by ``nfc tune`` on the tuning halves of the envelope suite, the extra tuning
     rolls of ``suites/envelope_tuning2.yaml`` and the tuning doublets of
     ``suites/doublets_tuning.yaml`` (README, "The envelope suite"; the sixteenth
-    search, with the tuning half of ``suites/learning_rate_band.yaml`` too, on the inner loop of :class:`InnerLoopSettings` with its roll-rate limit,
-    command-rate saturation and departures failures), rounded to two digits;
+    search, with the tuning half of ``suites/learning_rate_band.yaml`` too, on the
+    inner loop of :class:`InnerLoopSettings` with its roll-rate limit, command-rate
+    saturation and departures failures), rounded to two digits;
     ``weight_bound_mode`` ``project`` (W scaled back onto the bound after
     every step) or ``freeze`` (Eq. 34 as written: no tuning step while
     ||W|| > sqrt(h) N); ``normalization`` gamma of the normalised step
@@ -181,6 +182,10 @@ class GrbfSettings(_Settings):
         if self.max_width and self.max_width < self.initial_width:
             raise ValueError(f"max_width ({self.max_width:g}) must be 0 (no bound) or at least "
                              f"initial_width ({self.initial_width:g})")
+        eta = self.learning_rate * self.learning_rate_scale
+        if eta * self.dead_zone_leakage > 1.0:  # the factor 1 - eta sigma_0 would flip W
+            raise ValueError(f"dead_zone_leakage ({self.dead_zone_leakage:g}) times the "
+                             f"learning rate ({eta:g}) must not exceed 1")
         if self.distance_min > self.distance_threshold:
             raise ValueError(f"distance_min ({self.distance_min:g}) must not exceed "
                              f"distance_threshold ({self.distance_threshold:g})")

@@ -801,6 +801,9 @@ def test_issue10_without_dead_zone_leakage_the_weights_are_held_in_the_dead_zone
 def test_issue10_dead_zone_leakage_must_not_be_negative():
     with pytest.raises(HyperParameterError, match="dead_zone_leakage"):
         GrowingRBFN(dead_zone_leakage=-0.1).start(2, 1)
+    with pytest.raises(HyperParameterError, match="must not exceed 1"):
+        GrowingRBFN(learning_rate=0.2, dead_zone_leakage=5.5).start(2, 1)  # 1 - 1.1 < 0
+    GrowingRBFN(learning_rate=0.2, dead_zone_leakage=5.0).start(2, 1)  # W -> 0: allowed
 
 
 def test_issue10_freeze_at_the_weight_bound_is_eq34_as_written():
