@@ -33,7 +33,7 @@ VARIANTS = {
     "default": {},
     "dead_zone_p 1.5": {"dead_zone_p": 1.5},
     "dead_zone_p 2.5": {"dead_zone_p": 2.5},
-    "learning_rate / 2": {"learning_rate": 0.008},
+    "learning_rate / 2": {"learning_rate_scale": 0.5},
     "saturation limit": {"saturation": "limit"},
     "saturation actuator": {"saturation": "actuator"},
     "network off, saturation rate": {"learning_rate": 1e-4, "error_threshold": 100.0},

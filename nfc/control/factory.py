@@ -162,7 +162,7 @@ def make_controller(name: str, design: ProportionalDesign,
     if name in ("grbf", "grbf_paper", "grbf_sched"):
         g = settings.grbf.paper() if name == "grbf_paper" else settings.grbf
         net = GrowingRBFN(**{**g.model_dump(exclude=CONTROLLER_OPTIONS),
-                             "learning_rate": g.learning_rate * g.learning_rate_scale})
+                             "learning_rate": g.eta})
         return NeuroFlightController(design, net, name, settings.input_scale, g.growth_gain,
                                      schedule=schedule, **inner,
                                      qbar_exponent=g.qbar_exponent,

@@ -182,14 +182,18 @@ class GrbfSettings(_Settings):
         if self.max_width and self.max_width < self.initial_width:
             raise ValueError(f"max_width ({self.max_width:g}) must be 0 (no bound) or at least "
                              f"initial_width ({self.initial_width:g})")
-        eta = self.learning_rate * self.learning_rate_scale
-        if eta * self.dead_zone_leakage > 1.0:  # the factor 1 - eta sigma_0 would flip W
+        if self.eta * self.dead_zone_leakage > 1.0:  # 1 - eta sigma_0 would flip W
             raise ValueError(f"dead_zone_leakage ({self.dead_zone_leakage:g}) times the "
-                             f"learning rate ({eta:g}) must not exceed 1")
+                             f"learning rate ({self.eta:g}) must not exceed 1")
         if self.distance_min > self.distance_threshold:
             raise ValueError(f"distance_min ({self.distance_min:g}) must not exceed "
                              f"distance_threshold ({self.distance_threshold:g})")
         return self
+
+    @property
+    def eta(self) -> float:
+        """The step the network takes: ``learning_rate`` x ``learning_rate_scale``."""
+        return self.learning_rate * self.learning_rate_scale
 
     def paper(self) -> GrbfSettings:
         """These settings with the paper's rule as written (``grbf_paper``)."""

@@ -3,6 +3,7 @@ from __future__ import annotations
 
 import json
 
+import pytest
 from numpy.testing import assert_allclose
 
 from nfc.cli import main
@@ -10,7 +11,8 @@ from nfc.control.controller import DEFAULT_INPUT_SCALE, NeuroFlightController
 from nfc.control.design import design_proportional
 from nfc.control.factory import design_for, make_controller
 from nfc.control.rbf import FixedRBFN, GrowingRBFN
-from nfc.control.settings import DEFAULTS, ControllerSettings
+from nfc.control.settings import DEFAULTS, ControllerSettings, settings_with
+from nfc.errors import HyperParameterError
 from nfc.plant.linearize import linearize
 from nfc.plant.sim import Simulation
 from nfc.plant.trim import trim
@@ -61,11 +63,6 @@ def test_issue10_the_learning_rate_scale_multiplies_the_step_it_is_given():
     """eta = learning_rate x learning_rate_scale, whatever learning_rate is (the band of
     suites/learning_rate_band.yaml over a candidate's eta in nfc tune); a scale <= 0 is
     refused."""
-    import pytest
-
-    from nfc.control.settings import settings_with
-    from nfc.errors import HyperParameterError
-
     sim = Simulation("f16_tp1538")
     design = design_for(sim, DEFAULTS.design)
     settings = settings_with({"grbf": {"learning_rate": 0.04, "learning_rate_scale": 2.5}})
