@@ -17,8 +17,8 @@ tuning half of another split file, as a further ``nfc tune`` argument does (the 
 search's ``suites/learning_rate_band``).
 
 Prints one line per candidate: the search's objective (trials only), the objective
-measured here, failures and the failed samples, the fraction that beats P, and the
-settings as JSON::
+measured here, failures and the failed samples, the fraction that beats P (over all,
+then per suite file), and the settings as JSON::
 
     .venv/bin/python scripts/score_tuning.py --trials out/tune/trials.csv --top 6
 """
@@ -64,6 +64,16 @@ def candidates(args) -> list[tuple[str, dict]]:
     return [("variant", json.loads(v)) for v in args.variant]
 
 
+def by_suite(cases, rows, baselines) -> str:
+    """The fraction that beats P in each suite file, e.g. ``envelope-tuning 75%``: the
+    rolls and the doublets apart, which the objective sums."""
+    parts = {}
+    for (plan, _), row, base in zip(cases, rows, baselines):
+        parts.setdefault(plan.sweep.name, []).append((row, base))
+    return ", ".join(f"{name} {score(*zip(*pairs))['beats_baseline_frac']:.0%}"
+                     for name, pairs in parts.items())
+
+
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     group = parser.add_mutually_exclusive_group(required=True)
@@ -91,8 +101,8 @@ def main(argv=None) -> int:
             lost = [f"{plan.sweep.name}:{sample.index}" for (plan, sample), row, base
                     in zip(cases, rows, baselines) if failed(row, base)]
             print(f"{label}, measured {parts['objective']:.4f}, failures {parts['failures']} "
-                  f"{lost}, beats P {parts['beats_baseline_frac']:.1%}: {json.dumps(flat)}",
-                  flush=True)
+                  f"{lost}, beats P {parts['beats_baseline_frac']:.1%} "
+                  f"({by_suite(cases, rows, baselines)}): {json.dumps(flat)}", flush=True)
     return 0
 
 

@@ -116,7 +116,8 @@ class Range:
 #: roll-rate limit (from the tenth search on); from the twelfth search on, for the
 #: doublets (README, "Doublets"), the freeze of growth against a limit and the inner
 #: loop's q_bar exponent; from the thirteenth on, the ``actuator`` saturation mode; from
-#: the fifteenth on, the leakage inside the dead zone.
+#: the fifteenth on, the leakage inside the dead zone; from the seventeenth on, the
+#: elevator's own dead zone.
 DEFAULT_SPACE: dict[str, Range] = {
     "inner.beta_weight_scale": Range(choices=(1.0, 1.5, 2.0, 3.0, 4.0)),
     "inner.qbar_exponent": Range(0.0, 1.0),
@@ -141,6 +142,7 @@ DEFAULT_SPACE: dict[str, Range] = {
     "grbf.aileron_gain": Range(0.3, 3.0, log=True),
     "grbf.rudder_gain": Range(0.3, 3.0, log=True),
     "grbf.dead_zone_leakage": Range(0.0, 5.0),
+    "grbf.dead_zone_pitch": Range(0.0, 2.0),
 }
 
 #: Trial 0 of :func:`tune`: the shipped settings (README, "The envelope suite and honest
@@ -156,7 +158,11 @@ START: dict[str, Any] = {
     "grbf.distance_threshold": 0.48, "grbf.weight_bound": 2.5,
     "grbf.e_modification": 0.031, "grbf.trim_anchor": False, "grbf.growth_freeze": True,
     "grbf.qbar_exponent": 0.88, "grbf.elevator_gain": 1.5, "grbf.aileron_gain": 1.2,
-    "grbf.rudder_gain": 0.6, "grbf.dead_zone_leakage": 0.69}
+    "grbf.rudder_gain": 0.6, "grbf.dead_zone_leakage": 0.69, "grbf.dead_zone_pitch": 0.0}
+#: Trial 1 of :func:`tune` from the seventeenth search on: the shipped settings with the
+#: elevator's own dead zone at the value best of 0.2, 0.5 and 1 on the tuning data with
+#: them (README, "The envelope suite and honest tuning").
+START_PITCH_DEAD_ZONE: dict[str, Any] = {**START, "grbf.dead_zone_pitch": 0.5}
 
 
 def failed(row: Mapping, baseline: Mapping) -> bool:
@@ -299,7 +305,8 @@ def tune(plans: Sequence[Plan], space: Mapping[str, Range], *, trials: int, seed
 
     study = optuna.create_study(direction="minimize",
                                 sampler=optuna.samplers.TPESampler(seed=seed))
-    study.enqueue_trial({path: value for path, value in START.items() if path in space})
+    for start in (START, START_PITCH_DEAD_ZONE):
+        study.enqueue_trial({path: value for path, value in start.items() if path in space})
     study.optimize(objective, n_trials=trials)
     return records
 

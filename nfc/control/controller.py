@@ -83,7 +83,18 @@ are the constructor's defaults):
   reversal (the doublets of ``suites/doublets_tuning.yaml``: README);
 * ``growth_freeze`` (with a saturation mode): a new unit's starting weight is zeroed
   on a surface whose command it would push further against a limit, as s_i is (MRAN's
-  growth is learning too; README, "Doublets").
+  growth is learning too; README, "Doublets");
+* ``dead_zone_pitch`` e_0,theta: a dead zone of its own for the elevator's share of
+  the step, on the pitch channel's error ||(e_alpha, e_alpha')||_P_theta =
+  sqrt(e_theta^T P_theta e_theta), P_theta the (alpha, alpha') block of P: the
+  elevator learns while that norm is at least e_0,theta, the aileron and rudder while
+  ||e||_P is at least ``dead_zone_p`` (the network's dead zone, Eq. 34 with the norm
+  of section 2.4); the network's step is taken while either learns.  ||e||_P weighs
+  beta thirty times alpha (Q_P of :class:`~nfc.control.settings.DesignSettings`), so
+  one dead zone sized for the lateral errors' floor holds alpha errors of up to
+  e_0 / sqrt(P_alpha,alpha) (1.9 deg at e_0 = 2.1 on the inner loop) outside learning;
+  a per-channel dead zone sizes each from its own channel (the dead zone of robust
+  adaptive control, Ioannou & Sun 1996, section 8.5.4, applied per output).  0: none.
 """
 from __future__ import annotations
 
@@ -107,11 +118,11 @@ _qbar_pa = njit(cache=True)(dynamic_pressure_pa)
 #: 4 rate, 5 actuator), growth gain, schedule variable (0 q_bar, 1 V_t, 2 alpha), lower and upper
 #: stops [deg], channel gains, largest change of each command in one frame [deg] (rate
 #: limit x dt), the actuator model's step coefficient 1 - exp(-omega dt) and the reach of
-#: the command beyond the modelled position, r / omega + r dt [deg] (``actuator``), and
-#: 1 to freeze growth against a limit.
-_QEXP, _QDES, _FILT, _SAT, _GROWTH, _VAR, _LO, _HI, _GAIN, _STEP, _ACTK, _REACH, _GFRZ = (
-    0, 1, 2, 3, 4, 5, 6, 9, 12, 15, 18, 21, 24)
-_N_OPT = 25
+#: the command beyond the modelled position, r / omega + r dt [deg] (``actuator``),
+#: 1 to freeze growth against a limit, and the pitch channel's dead zone (0: none).
+(_QEXP, _QDES, _FILT, _SAT, _GROWTH, _VAR, _LO, _HI, _GAIN, _STEP, _ACTK, _REACH, _GFRZ,
+ _E0PITCH) = (0, 1, 2, 3, 4, 5, 6, 9, 12, 15, 18, 21, 24, 25)
+_N_OPT = 26
 SATURATION_MODES = ("ignore", "freeze", "clip", "limit", "rate", "actuator")
 #: What a gain schedule interpolates on, by its index in the kernels.
 SCHEDULE_VARIABLES = ("qbar_pa", "vt_mps", "alpha_deg")
@@ -252,7 +263,8 @@ class NeuroFlightController(Controller):
                  qbar_exponent: float = _G.qbar_exponent,
                  output_filter_radps: float = _G.output_filter_radps,
                  saturation: str = _G.saturation, growth_freeze: bool = _G.growth_freeze,
-                 channel_gains=(_G.elevator_gain, _G.aileron_gain, _G.rudder_gain)):
+                 channel_gains=(_G.elevator_gain, _G.aileron_gain, _G.rudder_gain),
+                 dead_zone_pitch: float = _G.dead_zone_pitch):
         super().__init__(design, input_scale, schedule, gain_qbar_exponent=gain_qbar_exponent,
                          roll_rate_limit_dps=roll_rate_limit_dps)
         self.network = network
@@ -263,6 +275,7 @@ class NeuroFlightController(Controller):
         self.saturation = saturation
         self.growth_freeze = bool(growth_freeze)
         self.channel_gains = tuple(float(k) for k in channel_gains)
+        self.dead_zone_pitch = float(dead_zone_pitch)
 
     def start(self, reference: Reference, u0, columns) -> None:
         super().start(reference, u0, columns)
@@ -277,6 +290,7 @@ class NeuroFlightController(Controller):
             self.qbar_exponent, 1.0 - math.exp(-self.output_filter_radps * reference.dt_s),
             SATURATION_MODES.index(self.saturation), self.growth_gain, self._var]
         self._opt[_GFRZ] = float(self.growth_freeze)
+        self._opt[_E0PITCH] = self.dead_zone_pitch
         if self.qbar_exponent:
             self._opt[_QDES] = self._design_qbar_pa("qbar_exponent")
         self._opt[_LO:_LO + 3], self._opt[_HI:_HI + 3] = self._limits[:, 0], self._limits[:, 1]
@@ -391,11 +405,13 @@ def _nfc_frame(y, idx, xd, xd_dot, lim, prev, dt, zeta, K, S, P, u0, opt, e, u, 
         s[i] = opt[_GAIN + i] * acc_s  # Gamma B^T P e, Gamma = diag(channel gains)
         new_w[i] = opt[_GROWTH] * acc_fb
     err_p = 0.0
-    if hp[_E0P] > 0.0:  # dead zone on ||e||_P = sqrt(e^T P e)
+    if hp[_E0P] > 0.0 or opt[_E0PITCH] > 0.0:  # dead zone on ||e||_P = sqrt(e^T P e)
         for i in range(5):
             for j in range(5):
                 err_p += e[i] * P[i, j] * e[j]
         err_p = math.sqrt(max(err_p, 0.0))
+    if opt[_E0PITCH] > 0.0:
+        err_p = _channel_dead_zones(e, P, err_p, hp[_E0P], opt[_E0PITCH], s)
     if opt[_QEXP] != 0.0:  # B(t) = k(t) B_0, k = q_bar / q_bar_design (section 2.5, Case 1)
         k = (_qbar_pa(y[idx[3]], y[idx[4]]) / opt[_QDES]) ** opt[_QEXP]
         for i in range(3):
@@ -408,6 +424,27 @@ def _nfc_frame(y, idx, xd, xd_dot, lim, prev, dt, zeta, K, S, P, u0, opt, e, u, 
         extra[3 + i] = unn[i]
     extra[6] = st[0]
     return cut
+
+
+@njit(cache=True)
+def _channel_dead_zones(e, P, err_p, e0, e0_pitch, s):  # pragma: no cover - compiled
+    """Per-channel dead zones (``dead_zone_pitch``): s_elevator zeroed while
+    ||(e_alpha, e_alpha')||_P_theta < e0_pitch, s_aileron and s_rudder while
+    ||e||_P < e0; returns the ||e||_P the network's own dead zone then sees: at least
+    e0 (outside) while either channel learns, else ||e||_P (inside: the dead-zone
+    leakage acts)."""
+    pitch = math.sqrt(max(P[0, 0] * e[0] * e[0] + 2.0 * P[0, 3] * e[0] * e[3]
+                          + P[3, 3] * e[3] * e[3], 0.0))
+    lateral_learns = err_p >= e0
+    pitch_learns = lateral_learns or pitch >= e0_pitch
+    if not pitch_learns:
+        s[0] = 0.0
+    if not lateral_learns:
+        s[1] = 0.0
+        s[2] = 0.0
+    if pitch_learns or lateral_learns:
+        return max(err_p, e0)
+    return err_p
 
 
 @njit(cache=True)

@@ -169,7 +169,8 @@ def make_controller(name: str, design: ProportionalDesign,
                                      output_filter_radps=g.output_filter_radps,
                                      saturation=g.saturation, growth_freeze=g.growth_freeze,
                                      channel_gains=(g.elevator_gain, g.aileron_gain,
-                                                    g.rudder_gain))
+                                                    g.rudder_gain),
+                                     dead_zone_pitch=g.dead_zone_pitch)
     else:
         r = settings.rbf
         centers = grid_centers({0: r.alpha_levels, 2: r.mu_dot_levels}, len(settings.input_scale))

@@ -249,6 +249,65 @@ def test_nfc_learning_direction_is_BT_P_e(gains):
         assert np.array_equal(net.centers_, zetas[:2])
 
 
+def _pitch_norm(P, e):
+    """||(e_alpha, e_alpha')|| on the (alpha, alpha') block of P, from the definition."""
+    block = P[np.ix_([0, 3], [0, 3])]
+    return math.sqrt(e[[0, 3]] @ block @ e[[0, 3]])
+
+
+@pytest.mark.parametrize("e0,e0_pitch,learns", [
+    (1e9, 1e-6, (True, False, False)),   # the lateral dead zone holds: the elevator alone
+    (1e-6, 1e9, (True, True, True)),     # ||e||_P outside: all three, the elevator too
+    (1e9, 1e9, (False, False, False))],  # both inside: no step
+    ids=["pitch-only", "all", "none"])
+def test_issue10_dead_zone_pitch_gives_the_elevator_a_dead_zone_of_its_own(e0, e0_pitch,
+                                                                            learns):
+    """``dead_zone_pitch``: after one unit (max_neurons 1), each frame steps the weights
+    along s = B^T P e with s_elevator kept while ||e||_P >= dead_zone_p or the pitch
+    channel's norm >= dead_zone_pitch, s_aileron and s_rudder while ||e||_P >=
+    dead_zone_p, and no step while neither learns."""
+    n, eta = 12, 1e-3
+    design = synthetic_design(14)
+    rows, tracked, rates, tracked0 = synthetic_run(n, 15)
+    net = GrowingRBFN(learning_rate=eta, center_gain=0.0, width_gain=0.0, dead_zone=0.0,
+                      weight_bound=1e9, error_threshold=0.0, distance_threshold=0.0,
+                      rms_threshold=0.0, initial_width=50.0, max_neurons=1,
+                      dead_zone_p=e0)
+    ctrl = NeuroFlightController(design, net, "grbf", SCALE, growth_gain=0.1,
+                                 dead_zone_pitch=e0_pitch)
+    ctrl.start(build_reference(tracked, rates, tracked0, DT), np.zeros(4), COLUMNS)
+    E = expected_errors(rows, tracked, rates)
+    zetas = np.hstack([tracked - tracked0, rates]) / np.array(SCALE)
+    S = design.B.T @ design.P
+    ctrl.command(0, rows[0])  # grows the unit
+    for k in range(1, n):
+        assert (math.sqrt(E[k] @ design.P @ E[k]) < e0) == (not learns[1])
+        assert (_pitch_norm(design.P, E[k]) >= e0_pitch) == learns[0] or learns[1]
+        w = net.weights_.copy()
+        phi = math.exp(-float(np.sum((zetas[k] - net.centers_[0]) ** 2)) / 50.0 ** 2)
+        ctrl.command(k, rows[k])
+        step = -eta * phi * (S @ E[k]) * np.array(learns)
+        assert_allclose(net.weights_[0], w[0] + step, rtol=1e-10, atol=1e-14)
+
+
+@pytest.mark.parametrize("e_alpha,e_alpha_rate,e_beta", [(0.3, 0.0, 0.0), (0.1, 2.0, 0.5),
+                                                          (-0.4, 1.0, 3.0), (0.0, 0.0, 0.0)])
+def test_issue10_channel_dead_zones_mask_by_channel_and_report_the_norm_the_network_sees(
+        e_alpha, e_alpha_rate, e_beta):
+    """The kernel of ``dead_zone_pitch``, against its definition on a symmetric P."""
+    from nfc.control.controller import _channel_dead_zones
+    P = synthetic_design(16).P
+    e = np.array([e_alpha, e_beta, 0.7, e_alpha_rate, -0.2])
+    err_p = math.sqrt(e @ P @ e)
+    e0, e0_pitch = 1.5, 0.8
+    s = np.array([1.0, 2.0, 3.0])
+    seen = _channel_dead_zones(e, P, err_p, e0, e0_pitch, s)
+    lateral = err_p >= e0
+    pitch = lateral or _pitch_norm(P, e) >= e0_pitch
+    assert_allclose(s, [1.0 * pitch, 2.0 * lateral, 3.0 * lateral])
+    assert seen == (max(err_p, e0) if pitch else err_p)
+
+
 @pytest.mark.parametrize("gains", [(1.0, 1.0, 1.0), (2.0, 0.5, 1.3)])
 def test_nfc_with_fixed_network_tunes_weights_along_BT_P_e(gains):
     """Eq. (28) along s = Gamma B^T P e; Gamma = diag(channel gains), the identity by
@@ -689,7 +748,7 @@ def test_issue10_paper_preset_switches_off_every_robust_option_even_one_added_la
     from nfc.control.settings import GrbfSettings
     paper = GrbfSettings().paper()
     robust = ("normalization", "leakage", "e_modification", "leakage_onset", "dead_zone_p",
-              "dead_zone_leakage", "center_bound", "max_width", "prune_threshold",
+              "dead_zone_leakage", "dead_zone_pitch", "center_bound", "max_width", "prune_threshold",
               "qbar_exponent", "output_filter_radps", "distance_min")
     assert {k: getattr(paper, k) for k in robust} == dict.fromkeys(robust, 0.0)
     assert (paper.distance_decay, paper.trim_anchor) == (1.0, False)
