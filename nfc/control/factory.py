@@ -180,4 +180,4 @@ def make_controller(name: str, design: ProportionalDesign,
     # GRBFN's options (its defaults are the NFC constructor's).
     return NeuroFlightController(design, net, name, settings.input_scale, saturation="ignore",
                                  qbar_exponent=0.0, output_filter_radps=0.0,
-                                 channel_gains=(1.0, 1.0, 1.0))
+                                 channel_gains=(1.0, 1.0, 1.0), dead_zone_pitch=0.0)

@@ -49,14 +49,19 @@ def test_issue7_constructors_default_to_the_settings():
 
 
 def test_issue10_the_fixed_rbfn_takes_none_of_the_grbfns_options():
-    """The weights-only baseline is the paper's: the GRBFN's q_bar-scaled direction and
-    output lag (defaults of the NFC constructor) must not reach it."""
+    """The weights-only baseline is the paper's: the GRBFN's q_bar-scaled direction,
+    output lag and the elevator's dead zone (defaults of the NFC constructor) must not
+    reach it."""
     design = design_for(Simulation("f16_tp1538"), DEFAULTS.design)
     assert DEFAULTS.grbf.qbar_exponent != 0.0  # else this test checks nothing
     rbf = make_controller("rbf", design)
     assert (rbf.qbar_exponent, rbf.output_filter_radps, rbf.saturation) == (0.0, 0.0, "ignore")
     grbf = make_controller("grbf", design, sim=Simulation("f16_tp1538"))
     assert grbf.qbar_exponent == DEFAULTS.grbf.qbar_exponent
+    pitch = settings_with({"grbf": {"dead_zone_pitch": 0.4}})
+    assert make_controller("rbf", design, pitch).dead_zone_pitch == 0.0
+    assert make_controller("grbf", design, pitch, sim=Simulation("f16_tp1538")
+                           ).dead_zone_pitch == 0.4
 
 
 def test_issue10_the_learning_rate_scale_multiplies_the_step_it_is_given():
