@@ -146,9 +146,9 @@ DEFAULT_SPACE: dict[str, Range] = {
 }
 
 #: Trial 0 of :func:`tune`: the shipped settings (README, "The envelope suite and honest
-#: tuning"; the sixteenth search's trial 39, rounded as shipped; that search's trial 0
-#: was the fifteenth's trial 46), so that the search starts from them and can only
-#: improve on them, whatever the defaults are now.
+#: tuning"; the seventeenth search's trial 1, the sixteenth's trial 39 with the elevator's
+#: own dead zone at 0.5; that search's trial 0 was the sixteenth's), so that the search
+#: starts from them and can only improve on them, whatever the defaults are now.
 START: dict[str, Any] = {
     "inner.beta_weight_scale": 1.0, "inner.qbar_exponent": 0.046,
     "inner.roll_rate_limit_dps": 51.0, "grbf.learning_rate": 0.016,
@@ -158,11 +158,7 @@ START: dict[str, Any] = {
     "grbf.distance_threshold": 0.48, "grbf.weight_bound": 2.5,
     "grbf.e_modification": 0.031, "grbf.trim_anchor": False, "grbf.growth_freeze": True,
     "grbf.qbar_exponent": 0.88, "grbf.elevator_gain": 1.5, "grbf.aileron_gain": 1.2,
-    "grbf.rudder_gain": 0.6, "grbf.dead_zone_leakage": 0.69, "grbf.dead_zone_pitch": 0.0}
-#: Trial 1 of :func:`tune` from the seventeenth search on: the shipped settings with the
-#: elevator's own dead zone at the value best of 0.2, 0.5 and 1 on the tuning data with
-#: them (README, "The envelope suite and honest tuning").
-START_PITCH_DEAD_ZONE: dict[str, Any] = {**START, "grbf.dead_zone_pitch": 0.5}
+    "grbf.rudder_gain": 0.6, "grbf.dead_zone_leakage": 0.69, "grbf.dead_zone_pitch": 0.5}
 
 
 def failed(row: Mapping, baseline: Mapping) -> bool:
@@ -305,8 +301,7 @@ def tune(plans: Sequence[Plan], space: Mapping[str, Range], *, trials: int, seed
 
     study = optuna.create_study(direction="minimize",
                                 sampler=optuna.samplers.TPESampler(seed=seed))
-    for start in (START, START_PITCH_DEAD_ZONE):
-        study.enqueue_trial({path: value for path, value in start.items() if path in space})
+    study.enqueue_trial({path: value for path, value in START.items() if path in space})
     study.optimize(objective, n_trials=trials)
     return records
 

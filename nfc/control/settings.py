@@ -98,7 +98,9 @@ class GrbfSettings(_Settings):
     ``suites/doublets_tuning.yaml`` (README, "The envelope suite"; the sixteenth
     search, with the tuning half of ``suites/learning_rate_band.yaml`` too, on the
     inner loop of :class:`InnerLoopSettings` with its roll-rate limit, command-rate
-    saturation and departures failures), rounded to two digits;
+    saturation and departures failures), rounded to two digits, and the elevator's own
+    dead zone by the seventeenth (on the same data: its trial 1, the sixteenth's settings
+    with 0.5, which none of the other trials beat);
     ``weight_bound_mode`` ``project`` (W scaled back onto the bound after
     every step) or ``freeze`` (Eq. 34 as written: no tuning step while
     ||W|| > sqrt(h) N); ``normalization`` gamma of the normalised step
@@ -129,8 +131,8 @@ class GrbfSettings(_Settings):
     push further against a limit, as the learning step is (measured on the doublets
     of ``suites/doublets_tuning.yaml`` and on the tuning rolls: README, "Doublets");
     ``dead_zone_pitch`` e_0 of a dead zone of the elevator's own, on the (alpha, alpha')
-    block of ||e||_P (the aileron and rudder then keep ``dead_zone_p``; 0: one dead zone
-    for all three); ``learning_rate_scale`` multiplies ``learning_rate`` (eta = learning_rate x scale, the
+    block of ||e||_P: the elevator's step is also taken while that norm is at least
+    e_0, though ||e||_P is inside ``dead_zone_p`` (0: one dead zone for all three); ``learning_rate_scale`` multiplies ``learning_rate`` (eta = learning_rate x scale, the
     centre and width steps with it): a band of steps relative to whatever eta is, as
     ``suites/learning_rate_band.yaml`` flies (1: eta as set);
     ``elevator_gain``,
@@ -175,7 +177,7 @@ class GrbfSettings(_Settings):
     elevator_gain: Positive = 1.5
     aileron_gain: Positive = 1.2
     rudder_gain: Positive = 0.6
-    dead_zone_pitch: NonNegative = 0.0
+    dead_zone_pitch: NonNegative = 0.5
 
     @model_validator(mode="after")
     def _width_floor(self) -> GrbfSettings:

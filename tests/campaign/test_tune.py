@@ -10,8 +10,8 @@ import pandas as pd
 import pytest
 
 from nfc.campaign.tune import (CAP, DEFAULT_SPACE, EXCURSIONS, FAILURE_WEIGHT, FLOORS,
-                               MAX_UNITS, START, START_PITCH_DEAD_ZONE, UNIT_WEIGHT, failed,
-                               nest, score, size_term, tracking_term)
+                               MAX_UNITS, START, UNIT_WEIGHT, failed, nest, score, size_term,
+                               tracking_term)
 from nfc.cli import main
 from nfc.control.settings import settings_with
 
@@ -112,8 +112,7 @@ def test_issue10_nfc_tune_searches_the_tuning_half_and_writes_the_best(tmp_path,
     assert list(trials["trial"]) == [0, 1]
     assert trials.loc[0, "grbf.learning_rate"] == START["grbf.learning_rate"]  # trial 0
     assert trials.loc[0, "grbf.dead_zone_leakage"] == START["grbf.dead_zone_leakage"]
-    assert trials.loc[0, "grbf.dead_zone_pitch"] == 0.0  # trial 1: the elevator's dead zone
-    assert trials.loc[1, "grbf.dead_zone_pitch"] == START_PITCH_DEAD_ZONE["grbf.dead_zone_pitch"]
+    assert trials.loc[0, "grbf.dead_zone_pitch"] == START["grbf.dead_zone_pitch"]
     assert best["samples"] == 3  # the tuning half of 6
     assert best["objective"] == pytest.approx(trials["objective"].min())
     assert {f"{part}.{key}" for part, keys in best["settings"].items()
