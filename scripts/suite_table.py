@@ -137,7 +137,12 @@ def main(argv=None) -> int:
         parser.exit(2, f"{parser.prog}: error: no results.csv in {', '.join(missing)} "
                        "(give output directories of nfc sweep)\n")
     t = load(args.dirs)
-    print(table(t) + "\n\n" + targets(t, args.candidate))
+    flown = set(t["controller"])
+    if {args.candidate, "p"} <= flown:
+        print(table(t) + "\n\n" + targets(t, args.candidate))
+    else:  # e.g. the learning-rate band, which flies the GRBFN alone: no comparison
+        print(table(t) + f"\n\n(no targets: they compare {args.candidate} with p, "
+              f"and these sweeps flew {', '.join(sorted(flown))})")
     return 0
 
 
