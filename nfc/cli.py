@@ -382,9 +382,16 @@ def add_run(commands) -> None:
                     "stderr.",
         epilog="examples: nfc run scenarios/doublet.yaml --out out/doublet --plots; "
                "nfc run scenarios/pid_doublet.yaml --out out/pid "
-               "--controller examples.pid_controller:PidController")
+               "--controller examples.pid_controller:PidController; "
+               "nfc run suites/envelope --sample 119 --controller grbf --out out/s119 "
+               "(one run of a sweep, with its time series)")
     p.add_argument("scenario", metavar="SCENARIO",
-                   help="scenario file, or the name of a shipped scenario (see 'nfc list')")
+                   help="scenario file, or the name of a shipped scenario (see 'nfc list'); "
+                        "with --sample, a sweep file")
+    p.add_argument("--sample", type=int, metavar="N",
+                   help="fly sample N of the sweep file SCENARIO (its drawn parameters, "
+                        "faults and settings, as 'nfc sweep' flies it; N as in the sweep's "
+                        "results.csv, of either half of a split sweep)")
     _add_out(p, "created if missing, its outputs replaced whole")
     p.add_argument("--controller", type=controller_spec, default="none", metavar="CONTROLLER",
                    help="none: open loop (default); p: the proportional controller; rbf: with "
@@ -411,14 +418,32 @@ def _flight_notes(scenario, controller: str) -> None:
              f"ignored: the {controller} controller flies the surfaces")
 
 
-def _run(args: argparse.Namespace) -> int:
-    from .campaign.runner import run_scenario, scenario_simulation
+def _run_scenario_of(args: argparse.Namespace):
+    """The scenario ``nfc run`` flies: the file, or with ``--sample`` that sample of the
+    sweep file (a sample the sweep does not have is a one-line error)."""
     from .config.scenario import load_scenario
-    from .control.factory import design_for, make_controller
-    from .io.output import RUN_LAYOUT, OutputDirectory, run_files, write_run
+    from .config.sweepfile import load_sweep
     from .resources import scenario_path
 
-    scenario = _with_substeps(load_scenario(scenario_path(args.scenario)), args)
+    path = scenario_path(args.scenario)
+    if args.sample is None:
+        return load_scenario(path)
+    try:
+        samples = {s.index: s for s in load_sweep(path, half="all").samples}
+    except ConfigError as exc:  # e.g. a scenario file given with --sample
+        raise ConfigError(f"--sample {args.sample} needs a sweep file: {exc}") from None
+    if args.sample not in samples:
+        raise ConfigError(f"{path}: no sample {args.sample} (its samples are numbered "
+                          f"{min(samples)} to {max(samples)})")
+    return samples[args.sample].scenario
+
+
+def _run(args: argparse.Namespace) -> int:
+    from .campaign.runner import run_scenario, scenario_simulation
+    from .control.factory import design_for, make_controller
+    from .io.output import RUN_LAYOUT, OutputDirectory, run_files, write_run
+
+    scenario = _with_substeps(_run_scenario_of(args), args)
     sim = scenario_simulation(scenario)  # an unknown aircraft fails here, before any design
     controller, settings = None, None
     if args.controller != "none":

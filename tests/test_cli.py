@@ -295,6 +295,35 @@ def test_run_output_directory_that_is_a_file(nfc, tmp_path):
     assert blocker.read_text() == "not a directory"
 
 
+def test_issue10_run_flies_one_sample_of_a_sweep_as_the_sweep_does(nfc, tmp_path):
+    """``nfc run SWEEP --sample N``: the sample's scenario (its drawn values and faults),
+    with the time series a sweep does not write; its metrics are the sweep's row."""
+    tiny = ROOT / "tests" / "data" / "sweeps" / "tiny.yaml"
+    code, _, err = nfc("sweep", tiny, "--out", tmp_path / "sweep", "--workers", 1,
+                       "--no-plots", "--quiet")
+    assert code == 0, err
+    rows = pd.read_csv(tmp_path / "sweep" / "results.csv")
+    row = rows[(rows["sample"] == 0) & (rows["controller"] == "grbf")].iloc[0]
+    code, _, err = nfc("run", tiny, "--sample", 0, "--controller", "grbf",
+                       "--out", tmp_path / "one")
+    assert code == 0, err
+    summary = json.loads((tmp_path / "one" / "summary.json").read_text())
+    for key in ("alpha_rms_err_deg", "mu_dot_rms_err_dps", "beta_max_abs_deg", "frames"):
+        assert summary[key] == row[key], key
+    frame = pd.read_csv(tmp_path / "one" / "timeseries.csv")
+    assert len(frame) == summary["frames"]
+    assert frame["vt_mps"].iloc[0] == pytest.approx(row["initial.vt_mps"])
+
+
+def test_issue10_run_sample_errors_are_one_line(nfc, tmp_path):
+    tiny = ROOT / "tests" / "data" / "sweeps" / "tiny.yaml"
+    assert_one_line_error(*nfc("run", tiny, "--sample", 4, "--out", tmp_path / "x"),
+                          f"{tiny}: no sample 4 (its samples are numbered 0 to 3)")
+    assert_one_line_error(*nfc("run", DOUBLET, "--sample", 0, "--out", tmp_path / "x"),
+                          "--sample 0 needs a sweep file: ", str(DOUBLET))
+    assert not (tmp_path / "x").exists()
+
+
 # ------------------------------------------------------------- issue 8
 def test_issue8_run_of_a_device_is_refused_without_reading_it(nfc, tmp_path):
     """``nfc run /dev/zero`` read until memory ran out."""

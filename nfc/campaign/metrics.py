@@ -45,7 +45,7 @@ alpha_final_err_swings, ...     per channel: swings of the error in the final
                                 window (:func:`count_swings`) of at least twice
                                 its threshold
 <s>_final_cmd_ptp_deg           peak-to-peak of the command of s over the final
-                                window [deg]
+                                window, its finite values [deg]
 <s>_final_cmd_swings            swings of the command of s in the final window of
                                 at least :data:`SURFACE_SWING_FRACTION` of its
                                 travel
@@ -325,11 +325,12 @@ def settling_and_stability(time_s: np.ndarray, errors: Mapping[str, np.ndarray],
         travel = (lim[1] - lim[0]) if lim else math.inf
         amplitude = SURFACE_SWING_FRACTION * travel
         swings = count_swings(c[window], amplitude) if math.isfinite(travel) else 0
-        out[f"{s}_final_cmd_ptp_deg"] = float(np.ptp(c[window]))
+        ptp = _finite_ptp(c[window])
+        out[f"{s}_final_cmd_ptp_deg"] = ptp
         out[f"{s}_final_cmd_swings"] = swings
         if swings >= MIN_SWINGS:
             reasons.append(f"{s} command oscillates ({swings} swings of at least "
-                           f"{amplitude:g} deg, peak-to-peak {np.ptp(c[window]):.1f} deg, "
+                           f"{amplitude:g} deg, peak-to-peak {ptp:.1f} deg, "
                            f"in the final {FINAL_WINDOW_S:g} s)")
         if lim and math.isfinite(travel) and _on_stop(c[-1], lim):
             reasons.append(f"{s} command at {c[-1]:.1f} deg in the last frame, on or beyond "
@@ -338,6 +339,13 @@ def settling_and_stability(time_s: np.ndarray, errors: Mapping[str, np.ndarray],
     out["unstable"] = bool(reasons)
     out["unstable_reason"] = "; ".join(reasons) if reasons else None
     return out
+
+
+def _finite_ptp(values: np.ndarray) -> float:
+    """Peak-to-peak of the finite values (0 if none), as :func:`count_swings` skips the
+    others: a run stopped early has no command in its last frame."""
+    finite = values[np.isfinite(values)]
+    return float(np.ptp(finite)) if len(finite) else 0.0
 
 
 def settling_keys() -> tuple[str, ...]:

@@ -352,3 +352,18 @@ def test_issue10_nfc_run_prints_why_the_run_is_unstable(tmp_path, capsys):
     assert "\n  unstable: " in out and "aileron command oscillates" in out
     assert main(["run", str(ISSUE10), "--out", str(tmp_path / "p"), "--controller", "p"]) == 0
     assert "unstable" not in capsys.readouterr().out
+
+
+def test_issue10_a_run_stopped_early_reports_a_finite_command_peak_to_peak():
+    """A run that leaves the data has no command in its last frame (NaN): the final
+    window's peak-to-peak is that of the commands it has, not NaN (tuning doublet 35
+    of the seventeenth search's defaults read "peak-to-peak nan deg" and wrote null)."""
+    t = times(20.0)
+    elevator = np.where(np.sin(2 * np.pi * 1.5 * t) > 0, 8.0, -8.0)
+    elevator[-1] = np.nan
+    out = judge(t, surfaces={"elevator": elevator})
+    assert out["elevator_final_cmd_ptp_deg"] == 16.0
+    assert out["unstable"] is True
+    assert "peak-to-peak 16.0 deg" in out["unstable_reason"]
+    assert judge(t, surfaces={"elevator": np.full_like(t, np.nan)}
+                 )["elevator_final_cmd_ptp_deg"] == 0.0
