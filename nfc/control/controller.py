@@ -87,9 +87,9 @@ are the constructor's defaults):
 * ``dead_zone_pitch`` e_0,theta: a dead zone of its own for the elevator's share of
   the step, on the pitch channel's error ||(e_alpha, e_alpha')||_P_theta =
   sqrt(e_theta^T P_theta e_theta), P_theta the (alpha, alpha') block of P: the
-  elevator learns while that norm is at least e_0,theta, the aileron and rudder while
-  ||e||_P is at least ``dead_zone_p`` (the network's dead zone, Eq. 34 with the norm
-  of section 2.4); the network's step is taken while either learns.  ||e||_P weighs
+  elevator learns while ||e||_P is at least ``dead_zone_p`` (the network's dead zone,
+  Eq. 34 with the norm of section 2.4) or that norm is at least e_0,theta, the aileron
+  and rudder only while ||e||_P is; the network's step is taken while either learns.  ||e||_P weighs
   beta thirty times alpha (Q_P of :class:`~nfc.control.settings.DesignSettings`), so
   one dead zone sized for the lateral errors' floor holds alpha errors of up to
   e_0 / sqrt(P_alpha,alpha) (1.9 deg at e_0 = 2.1 on the inner loop) outside learning;
@@ -428,9 +428,9 @@ def _nfc_frame(y, idx, xd, xd_dot, lim, prev, dt, zeta, K, S, P, u0, opt, e, u, 
 
 @njit(cache=True)
 def _channel_dead_zones(e, P, err_p, e0, e0_pitch, s):  # pragma: no cover - compiled
-    """Per-channel dead zones (``dead_zone_pitch``): s_elevator zeroed while
-    ||(e_alpha, e_alpha')||_P_theta < e0_pitch, s_aileron and s_rudder while
-    ||e||_P < e0; returns the ||e||_P the network's own dead zone then sees: at least
+    """Per-channel dead zones (``dead_zone_pitch``): s_elevator zeroed while both
+    ||(e_alpha, e_alpha')||_P_theta < e0_pitch and ||e||_P < e0, s_aileron and s_rudder
+    while ||e||_P < e0; returns the ||e||_P the network's own dead zone then sees: at least
     e0 (outside) while either channel learns, else ||e||_P (inside: the dead-zone
     leakage acts)."""
     pitch = math.sqrt(max(P[0, 0] * e[0] * e[0] + 2.0 * P[0, 3] * e[0] * e[3]
