@@ -431,7 +431,7 @@ def _run_scenario_of(args: argparse.Namespace):
     try:
         samples = {s.index: s for s in load_sweep(path, half="all").samples}
     except ConfigError as exc:  # e.g. a scenario file given with --sample
-        raise ConfigError(f"--sample {args.sample} needs a sweep file: {exc}") from None
+        raise ConfigError(f"--sample {args.sample} reads a sweep file: {exc}") from None
     if args.sample not in samples:
         raise ConfigError(f"{path}: no sample {args.sample} (its samples are numbered "
                           f"{min(samples)} to {max(samples)})")

@@ -320,7 +320,8 @@ def test_issue10_run_sample_errors_are_one_line(nfc, tmp_path):
     assert_one_line_error(*nfc("run", tiny, "--sample", 4, "--out", tmp_path / "x"),
                           f"{tiny}: no sample 4 (its samples are numbered 0 to 3)")
     assert_one_line_error(*nfc("run", DOUBLET, "--sample", 0, "--out", tmp_path / "x"),
-                          "--sample 0 needs a sweep file: ", str(DOUBLET))
+                          "--sample 0 reads a sweep file: ", str(DOUBLET),
+                          "unknown key 'aircraft' in sweep")
     assert not (tmp_path / "x").exists()
 
 
