@@ -433,10 +433,8 @@ def _channel_dead_zones(e, P, err_p, e0, e0_pitch, s):  # pragma: no cover - com
     while ||e||_P < e0; returns the ||e||_P the network's own dead zone then sees: at least
     e0 (outside) while either channel learns, else ||e||_P (inside: the dead-zone
     leakage acts)."""
-    pitch = math.sqrt(max(P[0, 0] * e[0] * e[0] + 2.0 * P[0, 3] * e[0] * e[3]
-                          + P[3, 3] * e[3] * e[3], 0.0))
     lateral_learns = err_p >= e0
-    pitch_learns = lateral_learns or pitch >= e0_pitch
+    pitch_learns = lateral_learns or _pitch_norm(e, P) >= e0_pitch
     if not pitch_learns:
         s[0] = 0.0
     if not lateral_learns:
@@ -445,6 +443,13 @@ def _channel_dead_zones(e, P, err_p, e0, e0_pitch, s):  # pragma: no cover - com
     if pitch_learns or lateral_learns:
         return max(err_p, e0)
     return err_p
+
+
+@njit(cache=True)
+def _pitch_norm(e, P):  # pragma: no cover - compiled
+    """||(e_alpha, e_alpha')|| on the (alpha, alpha') block of P."""
+    return math.sqrt(max(P[0, 0] * e[0] * e[0] + 2.0 * P[0, 3] * e[0] * e[3]
+                         + P[3, 3] * e[3] * e[3], 0.0))
 
 
 @njit(cache=True)
