@@ -89,12 +89,13 @@ are the constructor's defaults):
   sqrt(e_theta^T P_theta e_theta), P_theta the (alpha, alpha') block of P: the
   elevator learns while ||e||_P is at least ``dead_zone_p`` (the network's dead zone,
   Eq. 34 with the norm of section 2.4) or that norm is at least e_0,theta, the aileron
-  and rudder only while ||e||_P is; the network's step is taken while either learns.  ||e||_P weighs
-  beta thirty times alpha (Q_P of :class:`~nfc.control.settings.DesignSettings`), so
-  one dead zone sized for the lateral errors' floor holds alpha errors of up to
-  e_0 / sqrt(P_alpha,alpha) (1.9 deg at e_0 = 2.1 on the inner loop) outside learning;
-  a per-channel dead zone sizes each from its own channel (the dead zone of robust
-  adaptive control, Ioannou & Sun 1996, section 8.5.4, applied per output).  0: none.
+  and rudder only while ||e||_P is; the network's step is taken while the elevator
+  learns.  ||e||_P weighs beta thirty times alpha (Q_P of
+  :class:`~nfc.control.settings.DesignSettings`), so one dead zone sized for the
+  lateral errors' floor holds alpha errors of up to e_0 / sqrt(P_alpha,alpha) (1.9 deg
+  at e_0 = 2.1 on the inner loop) outside learning; a per-channel dead zone sizes each
+  from its own channel (the dead zone of robust adaptive control, Ioannou & Sun 1996,
+  section 8.5.4, applied per output).  0: none.
 """
 from __future__ import annotations
 
@@ -431,8 +432,8 @@ def _channel_dead_zones(e, P, err_p, e0, e0_pitch, s):  # pragma: no cover - com
     """Per-channel dead zones (``dead_zone_pitch``): s_elevator zeroed while both
     ||(e_alpha, e_alpha')||_P_theta < e0_pitch and ||e||_P < e0, s_aileron and s_rudder
     while ||e||_P < e0; returns the ||e||_P the network's own dead zone then sees: at least
-    e0 (outside) while either channel learns, else ||e||_P (inside: the dead-zone
-    leakage acts)."""
+    e0 (outside) while the elevator learns (always, when the others do), else ||e||_P
+    (inside: the dead-zone leakage acts)."""
     lateral_learns = err_p >= e0
     pitch_learns = lateral_learns or _pitch_norm(e, P) >= e0_pitch
     if not pitch_learns:
@@ -440,9 +441,7 @@ def _channel_dead_zones(e, P, err_p, e0, e0_pitch, s):  # pragma: no cover - com
     if not lateral_learns:
         s[1] = 0.0
         s[2] = 0.0
-    if pitch_learns or lateral_learns:
-        return max(err_p, e0)
-    return err_p
+    return max(err_p, e0) if pitch_learns else err_p
 
 
 @njit(cache=True)

@@ -748,10 +748,11 @@ def test_issue10_paper_preset_switches_off_every_robust_option_even_one_added_la
     from nfc.control.settings import GrbfSettings
     paper = GrbfSettings().paper()
     robust = ("normalization", "leakage", "e_modification", "leakage_onset", "dead_zone_p",
-              "dead_zone_leakage", "dead_zone_pitch", "center_bound", "max_width", "prune_threshold",
-              "qbar_exponent", "output_filter_radps", "distance_min")
+              "dead_zone_leakage", "dead_zone_pitch", "center_bound", "max_width",
+              "prune_threshold", "qbar_exponent", "output_filter_radps", "distance_min")
     assert {k: getattr(paper, k) for k in robust} == dict.fromkeys(robust, 0.0)
     assert (paper.distance_decay, paper.trim_anchor) == (1.0, False)
+
 
 def test_issue10_a_qbar_scaled_direction_without_a_design_point_is_a_named_error():
     rows, tracked, rates, tracked0 = synthetic_run(1, 27)
