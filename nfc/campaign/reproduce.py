@@ -243,8 +243,10 @@ def _inner_text(summaries: dict[str, dict], settings: dict) -> str:
              if pitch else "")
     return (f"The GRBFN and p_inner fly K_p, B_0 and P designed at {where} "
             f"(`inner.speed_ratio` = {inner.get('speed_ratio')} of the design speed, same "
-            f"altitude and weights{apart}), scaled by min(1, (q_bar_d / q_bar)^m), m = "
-            f"`inner.qbar_exponent` = {inner.get('qbar_exponent')}, and track a roll-rate "
+            f"altitude and weights{apart}), each surface's row scaled by min(1, (q_bar_d / "
+            f"q_bar)^m), m = `inner.qbar_exponent` = {inner.get('qbar_exponent')} for the "
+            f"aileron and rudder and `inner.elevator_qbar_exponent` = "
+            f"{inner.get('elevator_qbar_exponent')} for the elevator, and track a roll-rate "
             f"command limited to L sqrt(q_bar / q_bar_d), L = `inner.roll_rate_limit_dps` = "
             f"{inner.get('roll_rate_limit_dps')} deg/s (0: none); P, the RBFN and the "
             "paper's rule fly the design point's, on the pilot's command.")

@@ -117,10 +117,12 @@ class Range:
 #: doublets (README, "Doublets"), the freeze of growth against a limit and the inner
 #: loop's q_bar exponent; from the thirteenth on, the ``actuator`` saturation mode; from
 #: the fifteenth on, the leakage inside the dead zone; from the seventeenth on, the
-#: elevator's own dead zone.
+#: elevator's own dead zone; from the eighteenth on, the q_bar exponent of the inner
+#: loop's elevator row.
 DEFAULT_SPACE: dict[str, Range] = {
     "inner.beta_weight_scale": Range(choices=(1.0, 1.5, 2.0, 3.0, 4.0)),
     "inner.qbar_exponent": Range(0.0, 1.0),
+    "inner.elevator_qbar_exponent": Range(0.0, 1.0),
     "inner.roll_rate_limit_dps": Range(30.0, 100.0),
     "grbf.learning_rate": Range(0.005, 0.2, log=True),
     "grbf.normalization": Range(0.0, 6.0),
@@ -147,10 +149,13 @@ DEFAULT_SPACE: dict[str, Range] = {
 
 #: Trial 0 of :func:`tune`: the shipped settings (README, "The envelope suite and honest
 #: tuning"; the seventeenth search's trial 1, the sixteenth's trial 39 with the elevator's
-#: own dead zone at 0.5; that search's trial 0 was the sixteenth's), so that the search
-#: starts from them and can only improve on them, whatever the defaults are now.
+#: own dead zone at 0.5; that search's trial 0 was the sixteenth's; with the inner
+#: loop's elevator row not scaled on q_bar, chosen on the same tuning samples after it),
+#: so that the search starts from them and can only improve on them, whatever the
+#: defaults are now.
 START: dict[str, Any] = {
     "inner.beta_weight_scale": 1.0, "inner.qbar_exponent": 0.046,
+    "inner.elevator_qbar_exponent": 0.0,
     "inner.roll_rate_limit_dps": 51.0, "grbf.learning_rate": 0.016,
     "grbf.normalization": 2.1, "grbf.saturation": "rate", "grbf.leakage": 0.097,
     "grbf.leakage_onset": 0.26, "grbf.dead_zone_p": 2.1, "grbf.center_gain": 0.007,

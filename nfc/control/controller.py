@@ -30,9 +30,13 @@ K_p(t) and P(t) of Eq. (10)-(13) -- and held at the end points outside them.
 
 The inner loop of ``grbf`` and ``p_inner`` (:class:`~nfc.control.settings.InnerLoopSettings`)
 may be designed at a slower, higher-alpha trim than the design point, and its gain
-scaled on the dynamic pressure, K_p(t) = K_p min(1, (q_bar_d / q_bar)^m): the
-control effectiveness is proportional to q_bar, so the loop gain of the
-high-alpha design stays that of its trim where the aircraft flies faster.  That inner
+scaled on the dynamic pressure, each surface's row K_p,i(t) = K_p,i min(1, (q_bar_d /
+q_bar)^m_i): the control effectiveness is proportional to q_bar, so the loop gain of the
+high-alpha design stays that of its trim where the aircraft flies faster.  The aileron's
+and rudder's rows take m (``inner.qbar_exponent``), the elevator's its own m_e
+(``inner.elevator_qbar_exponent``): lowering the elevator's gains with q_bar as the
+lateral ones costs alpha tracking where the aircraft flies fast (README, "The NFC's
+inner loop").  That inner
 loop may also limit the roll-rate command it tracks at low dynamic pressure
 (``inner.roll_rate_limit_dps`` L),
 
@@ -154,13 +158,17 @@ class Controller:
 
     def __init__(self, design: ProportionalDesign, input_scale=DEFAULT_INPUT_SCALE,
                  schedule: GainSchedule | None = None, *, gain_qbar_exponent: float = 0.0,
+                 elevator_qbar_exponent: float | None = None,
                  roll_rate_limit_dps: float = 0.0):
         self.design = design
         self.input_scale = tuple(float(s) for s in input_scale)
         self.schedule = schedule
         self.gain_qbar_exponent = float(gain_qbar_exponent)
+        #: m_e of the elevator's row (None: ``gain_qbar_exponent``, as the others).
+        self.elevator_qbar_exponent = (self.gain_qbar_exponent if elevator_qbar_exponent is None
+                                       else float(elevator_qbar_exponent))
         self.roll_rate_limit_dps = float(roll_rate_limit_dps)
-        if self.gain_qbar_exponent and schedule is not None:
+        if self._scales_gain and schedule is not None:
             raise HyperParameterError("a gain schedule interpolates K_p itself: "
                                       "inner.qbar_exponent needs a controller without one")
 
@@ -182,14 +190,20 @@ class Controller:
         self._Ss = sch.S if sch else np.ascontiguousarray(d.B.T @ d.P)[None]
         self._Ps = sch.P if sch else d.P[None]
         self._K, self._S, self._P = self._Ks[0].copy(), self._Ss[0].copy(), self._Ps[0].copy()
-        self._gain_q = np.zeros(2)  # m and q_bar_d of K_p(t) = K_p min(1, (q_bar_d/q_bar)^m)
-        if self.gain_qbar_exponent:
-            self._gain_q[:] = self.gain_qbar_exponent, self._design_qbar_pa("inner.qbar_exponent")
+        # m, q_bar_d and m_e of K_p,i(t) = K_p,i min(1, (q_bar_d/q_bar)^m_i)
+        self._gain_q = np.zeros(3)
+        if self._scales_gain:
+            self._gain_q[:] = (self.gain_qbar_exponent, self._design_qbar_pa("inner.qbar_exponent"),
+                               self.elevator_qbar_exponent)
         self._limited = 0  # frames whose roll-rate command was limited
         self._roll_lim = np.zeros(2)  # L and q_bar_d of |mu_dot_d| <= L sqrt(q_bar / q_bar_d)
         if self.roll_rate_limit_dps:
             self._roll_lim[:] = (self.roll_rate_limit_dps,
                                  self._design_qbar_pa("inner.roll_rate_limit_dps"))
+
+    @property
+    def _scales_gain(self) -> bool:
+        return bool(self.gain_qbar_exponent or self.elevator_qbar_exponent)
 
     def _design_qbar_pa(self, setting: str) -> float:
         """q_bar [Pa] at the design point, for a setting scaled by q_bar / q_bar_d."""
@@ -203,7 +217,7 @@ class Controller:
     def _gains(self, y) -> None:
         """K_p(t) of this frame: scheduled, and scaled on q_bar (both optional)."""
         _schedule(y, self._idx, self._var, self._knots, self._Ks, self._K)
-        if self._gain_q[0]:
+        if self._gain_q[0] or self._gain_q[2]:
             _scale_gain(y, self._idx, self._gain_q, self._Ks[0], self._K)
 
     def command(self, k: int, y) -> np.ndarray:
@@ -241,8 +255,10 @@ class ProportionalController(Controller):
 
     def __init__(self, design: ProportionalDesign, input_scale=DEFAULT_INPUT_SCALE,
                  schedule: GainSchedule | None = None, *, name: str | None = None,
-                 gain_qbar_exponent: float = 0.0, roll_rate_limit_dps: float = 0.0):
+                 gain_qbar_exponent: float = 0.0, elevator_qbar_exponent: float | None = None,
+                 roll_rate_limit_dps: float = 0.0):
         super().__init__(design, input_scale, schedule, gain_qbar_exponent=gain_qbar_exponent,
+                         elevator_qbar_exponent=elevator_qbar_exponent,
                          roll_rate_limit_dps=roll_rate_limit_dps)
         self.name = name or ("p_sched" if schedule else "p")
 
@@ -260,13 +276,14 @@ class NeuroFlightController(Controller):
     def __init__(self, design: ProportionalDesign, network: RBFNetwork, name: str,
                  input_scale=DEFAULT_INPUT_SCALE, growth_gain: float = _G.growth_gain, *,
                  schedule: GainSchedule | None = None, gain_qbar_exponent: float = 0.0,
-                 roll_rate_limit_dps: float = 0.0,
+                 elevator_qbar_exponent: float | None = None, roll_rate_limit_dps: float = 0.0,
                  qbar_exponent: float = _G.qbar_exponent,
                  output_filter_radps: float = _G.output_filter_radps,
                  saturation: str = _G.saturation, growth_freeze: bool = _G.growth_freeze,
                  channel_gains=(_G.elevator_gain, _G.aileron_gain, _G.rudder_gain),
                  dead_zone_pitch: float = _G.dead_zone_pitch):
         super().__init__(design, input_scale, schedule, gain_qbar_exponent=gain_qbar_exponent,
+                         elevator_qbar_exponent=elevator_qbar_exponent,
                          roll_rate_limit_dps=roll_rate_limit_dps)
         self.network = network
         self.name = name
@@ -381,9 +398,14 @@ def _schedule(y, idx, var, knots, stack, out):  # pragma: no cover - compiled
 
 @njit(cache=True)
 def _scale_gain(y, idx, gain_q, K0, K):  # pragma: no cover - compiled
-    """K = K0 min(1, (q_bar_d / q_bar)^m), gain_q = [m, q_bar_d] (``inner.qbar_exponent``)."""
-    f = min(1.0, (gain_q[1] / _qbar_pa(y[idx[3]], y[idx[4]])) ** gain_q[0])
+    """K_i = K0_i min(1, (q_bar_d / q_bar)^m_i) row by row, gain_q = [m, q_bar_d, m_e]:
+    m_e on the elevator's row (``inner.elevator_qbar_exponent``), m on the others
+    (``inner.qbar_exponent``)."""
+    ratio = gain_q[1] / _qbar_pa(y[idx[3]], y[idx[4]])
+    f_lat = min(1.0, ratio ** gain_q[0])
+    f_elev = min(1.0, ratio ** gain_q[2])
     for a in range(K.shape[0]):
+        f = f_elev if a == 0 else f_lat
         for b in range(K.shape[1]):
             K[a, b] = f * K0[a, b]
 

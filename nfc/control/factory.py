@@ -155,6 +155,7 @@ def make_controller(name: str, design: ProportionalDesign,
     if name in ("grbf", "p_inner"):
         design = inner_design_for(design, settings, sim)
         inner = {"gain_qbar_exponent": settings.inner.qbar_exponent,
+                 "elevator_qbar_exponent": settings.inner.elevator_qbar_exponent,
                  "roll_rate_limit_dps": settings.inner.roll_rate_limit_dps}
     if name in ("p", "p_sched", "p_inner"):
         return ProportionalController(design, settings.input_scale, schedule, name=name,

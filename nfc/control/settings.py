@@ -262,11 +262,17 @@ class InnerLoopSettings(_Settings):
     designed (with :class:`DesignSettings`' weights, at its altitude) at a trim
     ``speed_ratio`` times the design point's speed -- a slower trim sits at a higher
     alpha, where the LQR coordinates a roll about the velocity vector with the rudder
-    (README, "What sets max |beta|") -- and K_p(t) = K_p min(1, (q_bar_d / q_bar)^m)
-    with m = ``qbar_exponent``: the gains scaled down as the dynamic pressure, to
-    which the control effectiveness is proportional, rises above the inner loop's
-    design q_bar_d (scheduling on dynamic pressure; Rugh & Shamma 2000, Automatica
-    36(10)), so that the loop gain of a high-alpha design stays that of its trim.
+    (README, "What sets max |beta|") -- and each surface's row of K_p scaled,
+    K_p,i(t) = K_p,i min(1, (q_bar_d / q_bar)^m_i), with m_i = ``qbar_exponent`` on the
+    aileron's and rudder's rows and ``elevator_qbar_exponent`` on the elevator's: the
+    gains scaled down as the dynamic pressure, to which the control effectiveness is
+    proportional, rises above the inner loop's design q_bar_d (scheduling on dynamic
+    pressure; Rugh & Shamma 2000, Automatica 36(10)), so that the loop gain of a
+    high-alpha design stays that of its trim.  The elevator's exponent is 0 (its row
+    not scaled): through the seventeenth search one exponent scaled all three rows, and
+    the elevator's row lowered with the others cost alpha tracking at high q_bar
+    (README, "The NFC's inner loop").  Set it equal to ``qbar_exponent`` for one
+    exponent on all rows.
     ``beta_weight_scale`` multiplies the LQR weight on beta (Q[1] of
     :class:`DesignSettings`) in that design alone: the price of sideslip against the
     other errors and the surfaces, of which max |beta| is the target the inner loop
@@ -277,8 +283,8 @@ class InnerLoopSettings(_Settings):
     elevator from alpha and alpha') at that ratio times the design speed and the
     lateral-directional loop at ``speed_ratio``, decoupled
     (:func:`~nfc.control.design.decoupled_model`): the coordination of a high-alpha
-    trim without its pitch gains at high q_bar.  ``speed_ratio`` 1, ``qbar_exponent`` 0, ``beta_weight_scale`` 1 and
-    ``roll_rate_limit_dps`` 0: the
+    trim without its pitch gains at high q_bar.  ``speed_ratio`` 1, both exponents 0,
+    ``beta_weight_scale`` 1 and ``roll_rate_limit_dps`` 0: the
     design point's constant K_p, the paper's experiment (``p``, ``rbf`` and
     ``grbf_paper`` always fly that; ``p_sched`` and ``grbf_sched`` their schedule).
 
@@ -299,6 +305,7 @@ class InnerLoopSettings(_Settings):
     speed_ratio: number(gt=0, le=2) = 0.86
     pitch_speed_ratio: number(ge=0, le=2) = 0.0
     qbar_exponent: number(ge=0, le=2) = 0.046
+    elevator_qbar_exponent: number(ge=0, le=2) = 0.0
     beta_weight_scale: number(gt=0, le=100) = 1.0
     roll_rate_limit_dps: number(ge=0, le=1000) = 51.0
 

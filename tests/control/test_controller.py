@@ -409,7 +409,8 @@ def test_closed_loop_run(scenario, default_design, name, settings):
     point = ctrl.design.design_point
     ratio = (dynamic_pressure_pa(point["vt_mps"], point["alt_m"])
              / dynamic_pressure_pa(r1.column("vt_mps")[0], r1.column("alt_m")[0]))
-    K = ctrl.design.K * min(1.0, ratio ** ctrl.gain_qbar_exponent)
+    exponents = np.array([ctrl.elevator_qbar_exponent] + 2 * [ctrl.gain_qbar_exponent])
+    K = ctrl.design.K * np.minimum(1.0, ratio ** exponents)[:, None]
     assert_allclose(cmd[0] - nn[0], u0 + K @ _frame0_error(r1), atol=1e-9)
     if name == "p":
         assert np.all(nn == 0)
@@ -713,9 +714,12 @@ def test_issue10_grbf_paper_freezes_at_the_bound_and_grbf_sched_schedules(defaul
      "controller setting inner.speed_ratio: Input should be greater than 0"),
     ({"inner": {"qbar_exponent": -0.5}},
      "controller setting inner.qbar_exponent: Input should be greater than or equal to 0"),
+    ({"inner": {"elevator_qbar_exponent": 2.5}},
+     "controller setting inner.elevator_qbar_exponent: Input should be less than or equal to 2"),
     ({"inner": {"speed": 0.8}}, "controller setting inner.speed: unknown key (expected one "
-                                "of: beta_weight_scale, pitch_speed_ratio, qbar_exponent, "
-                                "roll_rate_limit_dps, speed_ratio)"),
+                                "of: beta_weight_scale, elevator_qbar_exponent, "
+                                "pitch_speed_ratio, qbar_exponent, roll_rate_limit_dps, "
+                                "speed_ratio)"),
     ({"inner": {"pitch_speed_ratio": -1}},
      "controller setting inner.pitch_speed_ratio: Input should be greater than or equal to 0"),
     ({"inner": {"roll_rate_limit_dps": -5}},
@@ -782,6 +786,27 @@ def test_issue10_inner_gain_is_scaled_down_by_the_qbar_ratio_above_its_design(vt
     assert ctrl.name == "p_inner" and ctrl.summary()["design_vt_mps"] == 70.0
 
 
+@pytest.mark.parametrize("m,m_e", [(0.7, 0.0), (0.0, 0.4), (0.3, 1.2)])
+@pytest.mark.parametrize("vt_mps,alt_m", [(50.0, 1000.0), (140.0, 1000.0), (200.0, 3000.0)])
+def test_elevator_row_takes_its_own_qbar_exponent(vt_mps, alt_m, m, m_e):
+    """K_p,i(t) = K_p,i min(1, (q_bar_d / q_bar)^m_i): m_e on the elevator's row
+    (``inner.elevator_qbar_exponent``), m on the aileron's and rudder's."""
+    from nfc.plant.atmosphere import dynamic_pressure_pa
+
+    design = dataclasses.replace(synthetic_design(35), design_point={"vt_mps": 70.0,
+                                                                      "alt_m": 1000.0})
+    ctrl = ProportionalController(design, SCALE, gain_qbar_exponent=m,
+                                  elevator_qbar_exponent=m_e)
+    rows, tracked, rates, tracked0 = rows_at(3, vt_mps, alt_m, seed=36)
+    ctrl.start(build_reference(tracked, rates, tracked0, DT), np.zeros(4), COLUMNS)
+    ratio = dynamic_pressure_pa(70.0, 1000.0) / dynamic_pressure_pa(vt_mps, alt_m)
+    rows_scale = np.array([min(1.0, ratio**m_e), min(1.0, ratio**m), min(1.0, ratio**m)])
+    E = expected_errors(rows, tracked, rates)
+    for n in range(3):
+        assert_allclose(ctrl.command(n, rows[n]), rows_scale * (design.K @ E[n]),
+                        rtol=1e-12, atol=1e-12)
+
+
 @pytest.mark.parametrize("vt_mps,alt_m", [(30.0, 1000.0), (70.0, 1000.0), (140.0, 4000.0)])
 def test_issue10_roll_rate_limit_bounds_the_tracked_roll_rate_by_sqrt_qbar(vt_mps, alt_m):
     """|mu_dot_d| <= L sqrt(q_bar / q_bar_d): the error fed to K_p is against the limited
@@ -829,7 +854,8 @@ def test_issue10_grbf_and_p_inner_fly_the_inner_loop_designed_at_the_speed_ratio
 
     monkeypatch.setattr(factory, "_INNER", {})
     sim = Simulation("f16_tp1538")
-    settings = settings_with({"inner": {"speed_ratio": 0.8, "qbar_exponent": 0.25}})
+    settings = settings_with({"inner": {"speed_ratio": 0.8, "qbar_exponent": 0.25,
+                                        "elevator_qbar_exponent": 0.1}})
     design = design_for(sim, settings.design)
     slow = design_for(Simulation("f16_tp1538"), settings.design.model_copy(
         update={"vt_mps": 56.0}))
@@ -840,12 +866,14 @@ def test_issue10_grbf_and_p_inner_fly_the_inner_loop_designed_at_the_speed_ratio
     assert_allclose(grbf.design.K, slow.K, rtol=1e-9)
     assert_allclose(grbf.design.P, slow.P, rtol=1e-9)
     assert grbf.gain_qbar_exponent == p_inner.gain_qbar_exponent == 0.25
+    assert grbf.elevator_qbar_exponent == p_inner.elevator_qbar_exponent == 0.1
     limited = settings_with({"inner": {"roll_rate_limit_dps": 35.0}}, base=settings)
     assert (make_controller("grbf", design, limited, sim=sim).roll_rate_limit_dps
             == make_controller("p_inner", design, limited, sim=sim).roll_rate_limit_dps == 35.0)
     for name in ("p", "grbf_paper", "rbf"):
         built = make_controller(name, design, limited, sim=sim)
         assert built.design is design and built.gain_qbar_exponent == 0.0
+        assert built.elevator_qbar_exponent == 0.0
         assert built.roll_rate_limit_dps == 0.0
     assert len(factory._INNER) == 1
     with pytest.raises(ConfigError, match=r"inner: \{speed_ratio: 0.8, beta_weight_scale: 1\} "
