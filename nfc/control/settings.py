@@ -300,7 +300,8 @@ class InnerLoopSettings(_Settings):
     eleventh search on the same rolls, which chose 59 deg/s; the twelfth, with the
     tuning doublets too, kept 59 deg/s and set the q_bar exponent to 0.012; the
     thirteenth chose 41 deg/s and 0.037 (K_p 8 % lower at ten times q_bar_d), the
-    fifteenth 40 deg/s and 0.014, the sixteenth 51 deg/s and 0.046."""
+    fifteenth 40 deg/s and 0.014, the sixteenth 51 deg/s and 0.046, which the
+    eighteenth kept, with the elevator's exponent 0."""
 
     speed_ratio: number(gt=0, le=2) = 0.86
     pitch_speed_ratio: number(ge=0, le=2) = 0.0
