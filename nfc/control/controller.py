@@ -100,6 +100,15 @@ are the constructor's defaults):
   at e_0 = 2.1 on the inner loop) outside learning; a per-channel dead zone sizes each
   from its own channel (the dead zone of robust adaptive control, Ioannou & Sun 1996,
   section 8.5.4, applied per output).  0: none.
+* ``qbar_input`` s_q: the network's input gains a seventh component, the measured
+  dynamic pressure relative to the run's first frame, zeta_7 = ln(q_bar / q_bar(0)) / s_q
+  (0 in trim, as the other inputs are): the commanded states alone cannot tell the
+  aircraft that started a roll from the one its roll has slowed, whose control
+  effectiveness (proportional to q_bar) and trim differ, so a unit grown at one speed
+  acted at every other; with q_bar in its input a unit is local in flight condition too,
+  as the scheduling variable of a gain-scheduled controller is (Rugh & Shamma 2000).
+  It leaves the paper's network a function of the commands alone no longer (Eq. 10
+  with zeta = [x_t,d, x_t,d', ln q_bar]).  0: none (the paper's input).
 """
 from __future__ import annotations
 
@@ -124,10 +133,11 @@ _qbar_pa = njit(cache=True)(dynamic_pressure_pa)
 #: stops [deg], channel gains, largest change of each command in one frame [deg] (rate
 #: limit x dt), the actuator model's step coefficient 1 - exp(-omega dt) and the reach of
 #: the command beyond the modelled position, r / omega + r dt [deg] (``actuator``),
-#: 1 to freeze growth against a limit, and the pitch channel's dead zone (0: none).
+#: 1 to freeze growth against a limit, the pitch channel's dead zone (0: none), and the
+#: q_bar input's scale s_q (0: none) and q_bar(0) [Pa] (0 until the first frame).
 (_QEXP, _QDES, _FILT, _SAT, _GROWTH, _VAR, _LO, _HI, _GAIN, _STEP, _ACTK, _REACH, _GFRZ,
- _E0PITCH) = (0, 1, 2, 3, 4, 5, 6, 9, 12, 15, 18, 21, 24, 25)
-_N_OPT = 26
+ _E0PITCH, _QIN, _Q0) = (0, 1, 2, 3, 4, 5, 6, 9, 12, 15, 18, 21, 24, 25, 26, 27)
+_N_OPT = 28
 SATURATION_MODES = ("ignore", "freeze", "clip", "limit", "rate", "actuator")
 #: What a gain schedule interpolates on, by its index in the kernels.
 SCHEDULE_VARIABLES = ("qbar_pa", "vt_mps", "alpha_deg")
@@ -281,7 +291,8 @@ class NeuroFlightController(Controller):
                  output_filter_radps: float = _G.output_filter_radps,
                  saturation: str = _G.saturation, growth_freeze: bool = _G.growth_freeze,
                  channel_gains=(_G.elevator_gain, _G.aileron_gain, _G.rudder_gain),
-                 dead_zone_pitch: float = _G.dead_zone_pitch):
+                 dead_zone_pitch: float = _G.dead_zone_pitch,
+                 qbar_input: float = _G.qbar_input):
         super().__init__(design, input_scale, schedule, gain_qbar_exponent=gain_qbar_exponent,
                          elevator_qbar_exponent=elevator_qbar_exponent,
                          roll_rate_limit_dps=roll_rate_limit_dps)
@@ -294,10 +305,13 @@ class NeuroFlightController(Controller):
         self.growth_freeze = bool(growth_freeze)
         self.channel_gains = tuple(float(k) for k in channel_gains)
         self.dead_zone_pitch = float(dead_zone_pitch)
+        self.qbar_input = float(qbar_input)
 
     def start(self, reference: Reference, u0, columns) -> None:
         super().start(reference, u0, columns)
         self._zeta = network_inputs(reference, self.input_scale)
+        if self.qbar_input:  # zeta_7 = ln(q_bar / q_bar(0)) / s_q, written each frame
+            self._zeta = np.hstack([self._zeta, np.zeros((len(self._zeta), 1))])
         self.network.start(self._zeta.shape[1], 3)
         self._fb = np.zeros(3)
         self._s = np.zeros(3)
@@ -309,6 +323,7 @@ class NeuroFlightController(Controller):
             SATURATION_MODES.index(self.saturation), self.growth_gain, self._var]
         self._opt[_GFRZ] = float(self.growth_freeze)
         self._opt[_E0PITCH] = self.dead_zone_pitch
+        self._opt[_QIN] = self.qbar_input
         if self.qbar_exponent:
             self._opt[_QDES] = self._design_qbar_pa("qbar_exponent")
         self._opt[_LO:_LO + 3], self._opt[_HI:_HI + 3] = self._limits[:, 0], self._limits[:, 1]
@@ -415,6 +430,8 @@ def _nfc_frame(y, idx, xd, xd_dot, lim, prev, dt, zeta, K, S, P, u0, opt, e, u, 
                new_w, act, unn, c, sig, w, work, window, idle, hp, st,
                out):  # pragma: no cover - compiled
     cut = _error(y, idx, xd, xd_dot, lim, prev, dt, e)
+    if opt[_QIN] > 0.0:
+        _qbar_input(y, idx, opt, zeta)
     norm2 = 0.0
     for j in range(5):
         norm2 += e[j] * e[j]
@@ -447,6 +464,16 @@ def _nfc_frame(y, idx, xd, xd_dot, lim, prev, dt, zeta, K, S, P, u0, opt, e, u, 
         extra[3 + i] = unn[i]
     extra[6] = st[0]
     return cut
+
+
+@njit(cache=True)
+def _qbar_input(y, idx, opt, zeta):  # pragma: no cover - compiled
+    """zeta's last input = ln(q_bar / q_bar(0)) / s_q (``qbar_input``); q_bar(0) is taken
+    in the first frame."""
+    q = _qbar_pa(y[idx[3]], y[idx[4]])
+    if opt[_Q0] == 0.0:
+        opt[_Q0] = q
+    zeta[zeta.shape[0] - 1] = math.log(q / opt[_Q0]) / opt[_QIN]
 
 
 @njit(cache=True)

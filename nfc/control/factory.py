@@ -171,7 +171,8 @@ def make_controller(name: str, design: ProportionalDesign,
                                      saturation=g.saturation, growth_freeze=g.growth_freeze,
                                      channel_gains=(g.elevator_gain, g.aileron_gain,
                                                     g.rudder_gain),
-                                     dead_zone_pitch=g.dead_zone_pitch)
+                                     dead_zone_pitch=g.dead_zone_pitch,
+                                     qbar_input=g.qbar_input)
     else:
         r = settings.rbf
         centers = grid_centers({0: r.alpha_levels, 2: r.mu_dot_levels}, len(settings.input_scale))
@@ -181,4 +182,5 @@ def make_controller(name: str, design: ProportionalDesign,
     # GRBFN's options (its defaults are the NFC constructor's).
     return NeuroFlightController(design, net, name, settings.input_scale, saturation="ignore",
                                  qbar_exponent=0.0, output_filter_radps=0.0,
-                                 channel_gains=(1.0, 1.0, 1.0), dead_zone_pitch=0.0)
+                                 channel_gains=(1.0, 1.0, 1.0), dead_zone_pitch=0.0,
+                                 qbar_input=0.0)

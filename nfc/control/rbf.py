@@ -66,7 +66,8 @@ _G, _R = DEFAULTS.grbf, DEFAULTS.rbf
 #: learning-rate scale by :func:`~nfc.control.factory.make_controller`, into eta).
 CONTROLLER_OPTIONS = frozenset({"growth_gain", "qbar_exponent", "output_filter_radps",
                                 "saturation", "growth_freeze", "elevator_gain", "aileron_gain",
-                                "rudder_gain", "learning_rate_scale", "dead_zone_pitch"})
+                                "rudder_gain", "learning_rate_scale", "dead_zone_pitch",
+                                "qbar_input"})
 
 # Layout of the float hyper-parameter vector handed to the kernel.
 (_ETA, _ETA_C, _ETA_S, _E0, _BOUND, _E1, _E2, _E3, _KAPPA, _W0, _WMIN, _NORM, _LEAK, _EMOD,

@@ -455,6 +455,29 @@ def rows_at(n, vt_mps, alt_m, seed=20):
     return rows, tracked, rates, tracked0
 
 
+@pytest.mark.parametrize("s_q", [0.5, 2.0])
+def test_qbar_input_adds_the_measured_dynamic_pressure_to_the_networks_input(s_q):
+    """``qbar_input`` s_q: zeta = [x_t,d - x_t,0, x_t,d', ln(q_bar / q_bar(0)) / s_q]; a
+    GRBFN growing a unit at every frame (thresholds 0) centres each on that frame's
+    input, the last coordinate the measured q_bar's."""
+    n = 4
+    rows, tracked, rates, tracked0 = rows_at(n, 100.0, 1000.0, seed=37)
+    vt_mps = np.array([100.0, 120.0, 80.0, 150.0])
+    rows[:, IDX5[3]] = vt_mps
+    net = GrowingRBFN(learning_rate=1e-3, dead_zone=0.0, weight_bound=1e9,
+                      error_threshold=0.0, distance_threshold=0.0, rms_threshold=0.0,
+                      max_neurons=n)
+    ctrl = NeuroFlightController(synthetic_design(37), net, "grbf", SCALE, qbar_input=s_q)
+    ctrl.start(build_reference(tracked, rates, tracked0, DT), np.zeros(4), COLUMNS)
+    for k in range(n):
+        ctrl.command(k, rows[k])
+    assert net.centers_.shape == (n, 7)
+    zetas = np.hstack([tracked - tracked0, rates]) / np.array(SCALE)
+    assert_allclose(net.centers_[:, :6], zetas, rtol=1e-12)
+    q = dynamic_pressure_pa(vt_mps, 1000.0)
+    assert_allclose(net.centers_[:, 6], np.log(q / q[0]) / s_q, rtol=1e-12, atol=1e-15)
+
+
 @pytest.mark.parametrize("m", [1.0, -1.0])
 def test_issue10_qbar_scales_the_learning_direction(m):
     """Case 1 of section 2.5: s = (q_bar / q_bar_design)^m B_0^T P e, q_bar = rho V^2 / 2."""
@@ -714,6 +737,8 @@ def test_issue10_grbf_paper_freezes_at_the_bound_and_grbf_sched_schedules(defaul
      "controller setting inner.speed_ratio: Input should be greater than 0"),
     ({"inner": {"qbar_exponent": -0.5}},
      "controller setting inner.qbar_exponent: Input should be greater than or equal to 0"),
+    ({"grbf": {"qbar_input": -1}},
+     "controller setting grbf.qbar_input: Input should be greater than or equal to 0"),
     ({"inner": {"elevator_qbar_exponent": 2.5}},
      "controller setting inner.elevator_qbar_exponent: Input should be less than or equal to 2"),
     ({"inner": {"speed": 0.8}}, "controller setting inner.speed: unknown key (expected one "
@@ -752,7 +777,8 @@ def test_issue10_paper_preset_switches_off_every_robust_option_even_one_added_la
     from nfc.control.settings import GrbfSettings
     paper = GrbfSettings().paper()
     robust = ("normalization", "leakage", "e_modification", "leakage_onset", "dead_zone_p",
-              "dead_zone_leakage", "dead_zone_pitch", "center_bound", "max_width",
+              "dead_zone_leakage", "dead_zone_pitch", "qbar_input", "center_bound",
+              "max_width",
               "prune_threshold", "qbar_exponent", "output_filter_radps", "distance_min")
     assert {k: getattr(paper, k) for k in robust} == dict.fromkeys(robust, 0.0)
     assert (paper.distance_decay, paper.trim_anchor) == (1.0, False)

@@ -62,6 +62,9 @@ def test_issue10_the_fixed_rbfn_takes_none_of_the_grbfns_options():
     assert make_controller("rbf", design, pitch).dead_zone_pitch == 0.0
     assert make_controller("grbf", design, pitch, sim=Simulation("f16_tp1538")
                            ).dead_zone_pitch == 0.4
+    qbar = settings_with({"grbf": {"qbar_input": 1.5}})
+    assert make_controller("rbf", design, qbar).qbar_input == 0.0
+    assert make_controller("grbf", design, qbar, sim=Simulation("f16_tp1538")).qbar_input == 1.5
 
 
 def test_issue10_the_learning_rate_scale_multiplies_the_step_it_is_given():
