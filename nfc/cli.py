@@ -796,10 +796,31 @@ def _main(argv: Sequence[str] | None) -> int:
     except OSError as exc:  # a path the user gave, a full disk, a read-only file system, ...
         return _fail(_os_error(exc))
     except KeyboardInterrupt:
-        print("nfc: interrupted", file=sys.stderr)
-        return EXIT_INTERRUPTED
+        return _interrupted()
+    except ImportError as exc:
+        if _caused_by_interrupt(exc):  # Ctrl-C inside an extension's initialisation
+            return _interrupted()
+        raise
     finally:
         _forget_nested_interrupt()
+
+
+def _interrupted() -> int:
+    print("nfc: interrupted", file=sys.stderr)
+    return EXIT_INTERRUPTED
+
+
+def _caused_by_interrupt(exc: BaseException) -> bool:
+    """True if a KeyboardInterrupt is in ``exc``'s chain of causes: a C extension whose
+    initialisation is interrupted (SciPy's HiGHS wrapper, while ``nfc`` loads) raises
+    ``ImportError: initialization failed`` from it, not the interrupt itself."""
+    seen = set()
+    while exc is not None and id(exc) not in seen:
+        if isinstance(exc, KeyboardInterrupt):
+            return True
+        seen.add(id(exc))
+        exc = exc.__cause__ or exc.__context__
+    return False
 
 
 def _forget_nested_interrupt() -> None:

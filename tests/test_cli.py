@@ -490,6 +490,30 @@ def test_issue8_sigterm_interrupts_like_ctrl_c(nfc, monkeypatch, tmp_path):
     assert os.listdir(tmp_path) == []
 
 
+def test_issue8_an_interrupted_extension_import_is_an_interrupt(nfc, monkeypatch, tmp_path):
+    """Ctrl-C while a C extension initialises surfaces as ``ImportError: initialization
+    failed`` raised from the KeyboardInterrupt (seen once in CI, SciPy's HiGHS wrapper):
+    still one line and exit 130; an import error of another cause stays an error."""
+    import nfc.campaign.runner as runner
+
+    def interrupted_import(*args, **kwargs):
+        try:
+            raise KeyboardInterrupt
+        except KeyboardInterrupt as exc:
+            raise ImportError("initialization failed") from exc
+
+    monkeypatch.setattr(runner, "run_scenario", interrupted_import)
+    code, out, err = nfc("run", DOUBLET, "--out", tmp_path / "x")
+    assert (code, err) == (130, "nfc: interrupted\n")
+
+    def broken_import(*args, **kwargs):
+        raise ImportError("no module named nowhere")
+
+    monkeypatch.setattr(runner, "run_scenario", broken_import)
+    with pytest.raises(ImportError, match="nowhere"):
+        nfc("run", DOUBLET, "--out", tmp_path / "y")
+
+
 def test_issue8_interrupt_while_the_library_loads_is_one_line():
     # Ctrl-C (SIGINT) soon: the process is still importing nfc's library (pandas, SciPy).
     proc = subprocess.Popen([sys.executable, "-m", "nfc.cli", "trim", *F16, "--vt-mps", "70",
