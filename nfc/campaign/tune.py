@@ -118,7 +118,7 @@ class Range:
 #: loop's q_bar exponent; from the thirteenth on, the ``actuator`` saturation mode; from
 #: the fifteenth on, the leakage inside the dead zone; from the seventeenth on, the
 #: elevator's own dead zone; from the eighteenth on, the q_bar exponent of the inner
-#: loop's elevator row.
+#: loop's elevator row and the network's q_bar input.
 DEFAULT_SPACE: dict[str, Range] = {
     "inner.beta_weight_scale": Range(choices=(1.0, 1.5, 2.0, 3.0, 4.0)),
     "inner.qbar_exponent": Range(0.0, 1.0),
@@ -145,12 +145,14 @@ DEFAULT_SPACE: dict[str, Range] = {
     "grbf.rudder_gain": Range(0.3, 3.0, log=True),
     "grbf.dead_zone_leakage": Range(0.0, 5.0),
     "grbf.dead_zone_pitch": Range(0.0, 2.0),
+    "grbf.qbar_input": Range(0.0, 2.0),
 }
 
 #: Trial 0 of :func:`tune`: the shipped settings (README, "The envelope suite and honest
 #: tuning"; the seventeenth search's trial 1, the sixteenth's trial 39 with the elevator's
 #: own dead zone at 0.5; that search's trial 0 was the sixteenth's; with the inner
-#: loop's elevator row not scaled on q_bar, chosen on the same tuning samples after it),
+#: loop's elevator row not scaled on q_bar, chosen on the same tuning samples before the
+#: eighteenth, which kept it; and the network's q_bar input at 0.25, chosen on them after it),
 #: so that the search starts from them and can only improve on them, whatever the
 #: defaults are now.
 START: dict[str, Any] = {
@@ -163,7 +165,8 @@ START: dict[str, Any] = {
     "grbf.distance_threshold": 0.48, "grbf.weight_bound": 2.5,
     "grbf.e_modification": 0.031, "grbf.trim_anchor": False, "grbf.growth_freeze": True,
     "grbf.qbar_exponent": 0.88, "grbf.elevator_gain": 1.5, "grbf.aileron_gain": 1.2,
-    "grbf.rudder_gain": 0.6, "grbf.dead_zone_leakage": 0.69, "grbf.dead_zone_pitch": 0.5}
+    "grbf.rudder_gain": 0.6, "grbf.dead_zone_leakage": 0.69, "grbf.dead_zone_pitch": 0.5,
+    "grbf.qbar_input": 0.25}
 
 
 def failed(row: Mapping, baseline: Mapping) -> bool:

@@ -468,12 +468,14 @@ def _nfc_frame(y, idx, xd, xd_dot, lim, prev, dt, zeta, K, S, P, u0, opt, e, u, 
 
 @njit(cache=True)
 def _qbar_input(y, idx, opt, zeta):  # pragma: no cover - compiled
-    """zeta's last input = ln(q_bar / q_bar(0)) / s_q (``qbar_input``); q_bar(0) is taken
-    in the first frame."""
+    """zeta's last input = ln(q_bar / q_bar(0)) / s_q (``qbar_input``); q_bar(0) is the
+    first positive q_bar measured, and the input 0 until then (an aircraft at rest has
+    no dynamic pressure to compare)."""
     q = _qbar_pa(y[idx[3]], y[idx[4]])
     if opt[_Q0] == 0.0:
         opt[_Q0] = q
-    zeta[zeta.shape[0] - 1] = math.log(q / opt[_Q0]) / opt[_QIN]
+    ok = q > 0.0 and opt[_Q0] > 0.0
+    zeta[zeta.shape[0] - 1] = math.log(q / opt[_Q0]) / opt[_QIN] if ok else 0.0
 
 
 @njit(cache=True)

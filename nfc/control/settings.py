@@ -100,7 +100,9 @@ class GrbfSettings(_Settings):
     inner loop of :class:`InnerLoopSettings` with its roll-rate limit, command-rate
     saturation and departures failures), rounded to two digits, and the elevator's own
     dead zone by the seventeenth (on the same data: its trial 1, the sixteenth's settings
-    with 0.5, which none of the other trials beat);
+    with 0.5, which none of the other trials beat); the q_bar input's scale 0.25 after
+    the eighteenth, on the same data (of 0.1, 0.25, 0.5, 1 and 2 over its settings, the
+    lowest objective; README, "The envelope suite and honest tuning");
     ``weight_bound_mode`` ``project`` (W scaled back onto the bound after
     every step) or ``freeze`` (Eq. 34 as written: no tuning step while
     ||W|| > sqrt(h) N); ``normalization`` gamma of the normalised step
@@ -181,7 +183,7 @@ class GrbfSettings(_Settings):
     aileron_gain: Positive = 1.2
     rudder_gain: Positive = 0.6
     dead_zone_pitch: NonNegative = 0.5
-    qbar_input: NonNegative = 0.0
+    qbar_input: NonNegative = 0.25
 
     @model_validator(mode="after")
     def _width_floor(self) -> GrbfSettings:

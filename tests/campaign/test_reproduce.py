@@ -55,8 +55,8 @@ def test_grbfn_beats_the_weights_only_rbfn_on_sideslip(summaries):
 
 @pytest.mark.xfail(strict=True, reason=(
     "issue 10, a known miss: the sixteenth to eighteenth searches' defaults (a sixth of "
-    "the fifteenth's step, growth only on large errors) lose mu_dot to the RBFN here, 3.34 "
-    "against 3.13 "
+    "the fifteenth's step, growth only on large errors; now with the q_bar input) lose "
+    "mu_dot to the RBFN here, 3.65 against 3.13 "
     "deg/s RMS, as on the full roll (README, 'Reproduction'); strict, so a fix shows"))
 def test_grbfn_beats_the_weights_only_rbfn_on_roll_rate(summaries):
     """The paper's claim on the roll rate, on the shortened roll."""

@@ -37,8 +37,9 @@ from plain_rule import GrowingRBFN
 
 def NeuroFlightController(*args, **kwargs) -> _NeuroFlightController:  # noqa: N802
     """The NFC with the q_bar-scaled direction off (the synthetic designs have no design
-    point) and the scalar eta of Eq. 32 (no per-surface gains), unless a test sets them."""
-    return _NeuroFlightController(*args, **{"qbar_exponent": 0.0,
+    point), the scalar eta of Eq. 32 (no per-surface gains) and the paper's input (no
+    q_bar input), unless a test sets them."""
+    return _NeuroFlightController(*args, **{"qbar_exponent": 0.0, "qbar_input": 0.0,
                                             "channel_gains": (1.0, 1.0, 1.0), **kwargs})
 
 
@@ -476,6 +477,11 @@ def test_qbar_input_adds_the_measured_dynamic_pressure_to_the_networks_input(s_q
     assert_allclose(net.centers_[:, :6], zetas, rtol=1e-12)
     q = dynamic_pressure_pa(vt_mps, 1000.0)
     assert_allclose(net.centers_[:, 6], np.log(q / q[0]) / s_q, rtol=1e-12, atol=1e-15)
+    rows[0, IDX5[3]] = 0.0  # no dynamic pressure in the first frame: q_bar(0) is the next
+    ctrl.start(build_reference(tracked, rates, tracked0, DT), np.zeros(4), COLUMNS)
+    for k in range(n):
+        ctrl.command(k, rows[k])
+    assert_allclose(net.centers_[:, 6], np.r_[0.0, np.log(q[1:] / q[1]) / s_q], atol=1e-15)
 
 
 @pytest.mark.parametrize("m", [1.0, -1.0])
@@ -787,7 +793,7 @@ def test_issue10_paper_preset_switches_off_every_robust_option_even_one_added_la
 def test_issue10_a_qbar_scaled_direction_without_a_design_point_is_a_named_error():
     rows, tracked, rates, tracked0 = synthetic_run(1, 27)
     ctrl = _NeuroFlightController(synthetic_design(27), frozen_fixed_net(), "rbf", SCALE,
-                                  qbar_exponent=0.5)
+                                  qbar_exponent=0.5, qbar_input=0.0)
     with pytest.raises(HyperParameterError, match="qbar_exponent needs the design point"):
         ctrl.start(build_reference(tracked, rates, tracked0, DT), np.zeros(4), COLUMNS)
 
