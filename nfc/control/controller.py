@@ -134,7 +134,7 @@ _qbar_pa = njit(cache=True)(dynamic_pressure_pa)
 #: limit x dt), the actuator model's step coefficient 1 - exp(-omega dt) and the reach of
 #: the command beyond the modelled position, r / omega + r dt [deg] (``actuator``),
 #: 1 to freeze growth against a limit, the pitch channel's dead zone (0: none), and the
-#: q_bar input's scale s_q (0: none) and q_bar(0) [Pa] (0 until the first frame).
+#: q_bar input's scale s_q (0: none) and q_bar(0) [Pa] (0 until the first positive q_bar).
 (_QEXP, _QDES, _FILT, _SAT, _GROWTH, _VAR, _LO, _HI, _GAIN, _STEP, _ACTK, _REACH, _GFRZ,
  _E0PITCH, _QIN, _Q0) = (0, 1, 2, 3, 4, 5, 6, 9, 12, 15, 18, 21, 24, 25, 26, 27)
 _N_OPT = 28
@@ -180,7 +180,8 @@ class Controller:
         self.roll_rate_limit_dps = float(roll_rate_limit_dps)
         if self._scales_gain and schedule is not None:
             raise HyperParameterError("a gain schedule interpolates K_p itself: "
-                                      "inner.qbar_exponent needs a controller without one")
+                                      "inner.qbar_exponent and inner.elevator_qbar_exponent "
+                                      "need a controller without one")
 
     def start(self, reference: Reference, u0, columns) -> None:
         """Prepare a run; ``columns`` names the plant's output row (:data:`MEASURED`

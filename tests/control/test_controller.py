@@ -872,6 +872,8 @@ def test_issue10_inner_gain_scaling_and_a_schedule_are_refused_together():
     design = synthetic_design(31)  # no design point: q_bar_d is unknown
     with pytest.raises(HyperParameterError, match="interpolates K_p itself"):
         ProportionalController(design, SCALE, object(), gain_qbar_exponent=0.5)
+    with pytest.raises(HyperParameterError, match="inner.elevator_qbar_exponent need"):
+        ProportionalController(design, SCALE, object(), elevator_qbar_exponent=0.5)
     ctrl = ProportionalController(design, SCALE, gain_qbar_exponent=0.5)
     rows, tracked, rates, tracked0 = synthetic_run(1, 32)
     with pytest.raises(HyperParameterError, match="inner.qbar_exponent needs the design point"):
