@@ -118,7 +118,7 @@ class Range:
 #: loop's q_bar exponent; from the thirteenth on, the ``actuator`` saturation mode; from
 #: the fifteenth on, the leakage inside the dead zone; from the seventeenth on, the
 #: elevator's own dead zone; from the eighteenth on, the q_bar exponent of the inner
-#: loop's elevator row and the network's q_bar input.
+#: loop's elevator row; from the nineteenth on, the network's q_bar input.
 DEFAULT_SPACE: dict[str, Range] = {
     "inner.beta_weight_scale": Range(choices=(1.0, 1.5, 2.0, 3.0, 4.0)),
     "inner.qbar_exponent": Range(0.0, 1.0),
