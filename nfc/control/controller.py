@@ -203,7 +203,8 @@ class Controller:
         self._K, self._S, self._P = self._Ks[0].copy(), self._Ss[0].copy(), self._Ps[0].copy()
         # m, q_bar_d and m_e of K_p,i(t) = K_p,i min(1, (q_bar_d/q_bar)^m_i)
         self._gain_q = np.zeros(3)
-        if self._scales_gain:
+        self._scaled = self._scales_gain  # read once: _gains runs every frame
+        if self._scaled:
             self._gain_q[:] = (self.gain_qbar_exponent, self._design_qbar_pa("inner.qbar_exponent"),
                                self.elevator_qbar_exponent)
         self._limited = 0  # frames whose roll-rate command was limited
@@ -228,7 +229,7 @@ class Controller:
     def _gains(self, y) -> None:
         """K_p(t) of this frame: scheduled, and scaled on q_bar (both optional)."""
         _schedule(y, self._idx, self._var, self._knots, self._Ks, self._K)
-        if self._gain_q[0] or self._gain_q[2]:
+        if self._scaled:
             _scale_gain(y, self._idx, self._gain_q, self._Ks[0], self._K)
 
     def command(self, k: int, y) -> np.ndarray:
