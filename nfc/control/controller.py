@@ -169,8 +169,11 @@ class Controller:
     def __init__(self, design: ProportionalDesign, input_scale=DEFAULT_INPUT_SCALE,
                  schedule: GainSchedule | None = None, *, gain_qbar_exponent: float = 0.0,
                  elevator_qbar_exponent: float | None = None,
-                 roll_rate_limit_dps: float = 0.0):
+                 roll_rate_limit_dps: float = 0.0, coordination: float = 0.0,
+                 coordination_max_deg: float = 30.0):
         self.design = design
+        self.coordination = float(coordination)
+        self.coordination_max_deg = float(coordination_max_deg)
         self.input_scale = tuple(float(s) for s in input_scale)
         self.schedule = schedule
         self.gain_qbar_exponent = float(gain_qbar_exponent)
@@ -182,6 +185,22 @@ class Controller:
             raise HyperParameterError("a gain schedule interpolates K_p itself: "
                                       "inner.qbar_exponent and inner.elevator_qbar_exponent "
                                       "need a controller without one")
+        if self.coordination:
+            self._check_coordination()
+
+    def _check_coordination(self) -> None:
+        """Refuse ``inner.coordination`` where its design data are missing."""
+        d = self.design
+        why = ("a gain schedule interpolates K_p itself" if self.schedule is not None
+               else "the design has no trim alpha" if "alpha_deg" not in d.design_point
+               else "the design has no lateral_B (a design without its linear model)"
+               if d.lateral_B is None
+               else "the design's lateral_B is singular"
+               if abs(np.linalg.det(d.lateral_B)) < 1e-12 else "")
+        if why:
+            raise HyperParameterError(f"inner.coordination {self.coordination:g} needs the "
+                                      f"design's trim alpha and a regular lateral_B: {why}; "
+                                      f"set it 0")
 
     def start(self, reference: Reference, u0, columns) -> None:
         """Prepare a run; ``columns`` names the plant's output row (:data:`MEASURED`
@@ -212,6 +231,13 @@ class Controller:
         if self.roll_rate_limit_dps:
             self._roll_lim[:] = (self.roll_rate_limit_dps,
                                  self._design_qbar_pa("inner.roll_rate_limit_dps"))
+        # c, alpha_d, the largest angle [rad], B and B^-1 of the coordination on alpha
+        self._coord = np.zeros(11)
+        if self.coordination:
+            self._coord[:3] = (self.coordination, math.radians(d.design_point["alpha_deg"]),
+                               math.radians(self.coordination_max_deg))
+            self._coord[3:7] = d.lateral_B.ravel()
+            self._coord[7:11] = np.linalg.inv(d.lateral_B).ravel()
 
     @property
     def _scales_gain(self) -> bool:
@@ -231,6 +257,9 @@ class Controller:
         _schedule(y, self._idx, self._var, self._knots, self._Ks, self._K)
         if self._scaled:
             _scale_gain(y, self._idx, self._gain_q, self._Ks[0], self._K)
+        if self.coordination:  # from K_p itself, or from this frame's scaled K_p
+            _coordinate(y, self._idx, self._coord, self._K if self._scaled else self._Ks[0],
+                        self._K)
 
     def command(self, k: int, y) -> np.ndarray:
         """Surface commands [deg] at frame ``k`` from the output row ``y``."""
@@ -268,10 +297,12 @@ class ProportionalController(Controller):
     def __init__(self, design: ProportionalDesign, input_scale=DEFAULT_INPUT_SCALE,
                  schedule: GainSchedule | None = None, *, name: str | None = None,
                  gain_qbar_exponent: float = 0.0, elevator_qbar_exponent: float | None = None,
-                 roll_rate_limit_dps: float = 0.0):
+                 roll_rate_limit_dps: float = 0.0, coordination: float = 0.0,
+                 coordination_max_deg: float = 30.0):
         super().__init__(design, input_scale, schedule, gain_qbar_exponent=gain_qbar_exponent,
                          elevator_qbar_exponent=elevator_qbar_exponent,
-                         roll_rate_limit_dps=roll_rate_limit_dps)
+                         roll_rate_limit_dps=roll_rate_limit_dps, coordination=coordination,
+                         coordination_max_deg=coordination_max_deg)
         self.name = name or ("p_sched" if schedule else "p")
 
     def _frame(self, k: int, y) -> None:
@@ -294,10 +325,12 @@ class NeuroFlightController(Controller):
                  saturation: str = _G.saturation, growth_freeze: bool = _G.growth_freeze,
                  channel_gains=(_G.elevator_gain, _G.aileron_gain, _G.rudder_gain),
                  dead_zone_pitch: float = _G.dead_zone_pitch,
-                 qbar_input: float = _G.qbar_input):
+                 qbar_input: float = _G.qbar_input, coordination: float = 0.0,
+                 coordination_max_deg: float = 30.0):
         super().__init__(design, input_scale, schedule, gain_qbar_exponent=gain_qbar_exponent,
                          elevator_qbar_exponent=elevator_qbar_exponent,
-                         roll_rate_limit_dps=roll_rate_limit_dps)
+                         roll_rate_limit_dps=roll_rate_limit_dps, coordination=coordination,
+                         coordination_max_deg=coordination_max_deg)
         self.network = network
         self.name = name
         self.growth_gain = float(growth_gain)
@@ -425,6 +458,36 @@ def _scale_gain(y, idx, gain_q, K0, K):  # pragma: no cover - compiled
         f = f_elev if a == 0 else f_lat
         for b in range(K.shape[1]):
             K[a, b] = f * K0[a, b]
+
+
+@njit(cache=True)
+def _coordinate(y, idx, co, src, K):  # pragma: no cover - compiled
+    """K's aileron and rudder rows = M src's, M = B^-1 R(a) B (``inner.coordination``).
+
+    R(x) = [[cos x, sin x], [-sin x, cos x]] takes body (p, r) to stability axes at
+    alpha x (mu_dot = p cos x + r sin x, Eq. 43).  K_p asks for the stability-axis
+    accelerations R(alpha_d) B u of its design trim; at the measured alpha the same
+    accelerations need u' = B^-1 R(alpha)^-1 R(alpha_d) B u = B^-1 R(alpha_d - alpha) B u,
+    with B the body-axis [p', r'] per [aileron, rudder] of the design.  a =
+    c (alpha_d - alpha), taken only above the design alpha and no larger than the
+    cap: co = [c, alpha_d, cap [rad], B (row-major), B^-1 (row-major)].
+    """
+    a = co[0] * (co[1] - math.radians(y[idx[0]]))
+    a = min(max(a, -co[2]), 0.0)
+    ca, sa = math.cos(a), math.sin(a)
+    r00 = ca * co[3] + sa * co[5]  # R(a) B
+    r00 = ca * co[3] + sa * co[5]
+    r01 = ca * co[4] + sa * co[6]
+    r10 = -sa * co[3] + ca * co[5]
+    r11 = -sa * co[4] + ca * co[6]
+    m00 = co[7] * r00 + co[8] * r10
+    m01 = co[7] * r01 + co[8] * r11
+    m10 = co[9] * r00 + co[10] * r10
+    m11 = co[9] * r01 + co[10] * r11
+    for b in range(K.shape[1]):
+        x1, x2 = src[1, b], src[2, b]
+        K[1, b] = m00 * x1 + m01 * x2
+        K[2, b] = m10 * x1 + m11 * x2
 
 
 @njit(cache=True)

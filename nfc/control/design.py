@@ -86,6 +86,9 @@ class ProportionalDesign:
     R: tuple[float, ...]
     Q_lyapunov: tuple[float, ...]
     design_point: dict = field(default_factory=dict)
+    #: Body-axis [p', r'] per [aileron, rudder] at the design point [(deg/s^2)/deg], for
+    #: the inner loop's coordination on alpha (None: a design without a linear model).
+    lateral_B: np.ndarray | None = None
 
     @property
     def J(self) -> np.ndarray:
@@ -103,6 +106,7 @@ class ProportionalDesign:
             "Q": list(self.Q), "R": list(self.R), "Q_lyapunov": list(self.Q_lyapunov),
             "K_p": self.K.tolist(), "P": self.P.tolist(),
             "A": self.A.tolist(), "B": self.B.tolist(),
+            "lateral_B": None if self.lateral_B is None else self.lateral_B.tolist(),
             "closed_loop_eigenvalues": [[float(z.real), float(z.imag)] for z in eig],
             "design_point": self.design_point,
         }
@@ -143,12 +147,19 @@ def design_proportional(lm: LinearModel, Q=_DEFAULT.Q, R=_DEFAULT.R,
                         Q_lyapunov=_DEFAULT.Q_lyapunov,
                         design_point: dict | None = None) -> ProportionalDesign:
     """LQR proportional gain and Lyapunov P on the reduced model of ``lm``."""
-    return design_on(*tracking_model(lm), Q, R, Q_lyapunov, design_point)
+    return design_on(*tracking_model(lm), Q, R, Q_lyapunov, design_point,
+                     lateral_B=lateral_body_B(lm))
+
+
+def lateral_body_B(lm: LinearModel) -> np.ndarray:
+    """[p', r'] per [aileron, rudder] of ``lm`` [(deg/s^2)/deg]."""
+    return lm.submatrix(("p_dps", "r_dps"), INPUTS[1:])[1].copy()
 
 
 def design_on(A: np.ndarray, B: np.ndarray, Q=_DEFAULT.Q, R=_DEFAULT.R,
               Q_lyapunov=_DEFAULT.Q_lyapunov,
-              design_point: dict | None = None) -> ProportionalDesign:
+              design_point: dict | None = None, *,
+              lateral_B: np.ndarray | None = None) -> ProportionalDesign:
     """LQR proportional gain and Lyapunov P on the tracking model A, B
     (:func:`tracking_model` or :func:`decoupled_model`)."""
     import control
@@ -169,7 +180,8 @@ def design_on(A: np.ndarray, B: np.ndarray, Q=_DEFAULT.Q, R=_DEFAULT.R,
         raise DesignError("the LQR gain does not stabilise the design model")
     P = np.asarray(control.lyap(J.T, np.diag(Q_lyapunov)))
     P = 0.5 * (P + P.T)
-    return ProportionalDesign(A, B, K, P, Q, R, Q_lyapunov, dict(design_point or {}))
+    return ProportionalDesign(A, B, K, P, Q, R, Q_lyapunov, dict(design_point or {}),
+                              lateral_B)
 
 
 @dataclass(frozen=True)

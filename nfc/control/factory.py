@@ -16,7 +16,7 @@ from __future__ import annotations
 
 from .controller import NeuroFlightController, ProportionalController
 from .design import (GainSchedule, ProportionalDesign, decoupled_model, design_on,
-                     design_proportional)
+                     design_proportional, lateral_body_B)
 from ..errors import ConfigError, DesignError, TrimError
 from ..plant.linearize import LinearModel, linearize
 from .rbf import FixedRBFN, GrowingRBFN, grid_centers
@@ -52,7 +52,8 @@ def decoupled_design_for(sim: Simulation, settings: DesignSettings,
     lateral, point = _linear_model(_fresh(sim), settings.vt_mps, settings.alt_m)
     pitch, _ = _linear_model(_fresh(sim), pitch_vt_mps, settings.alt_m)
     return design_on(*decoupled_model(pitch, lateral), settings.Q, settings.R,
-                     settings.Q_lyapunov, design_point={**point, "pitch_vt_mps": pitch_vt_mps})
+                     settings.Q_lyapunov, design_point={**point, "pitch_vt_mps": pitch_vt_mps},
+                     lateral_B=lateral_body_B(lateral))
 
 
 #: Schedules and inner loops designed in this process, by aircraft, integration and
@@ -156,7 +157,9 @@ def make_controller(name: str, design: ProportionalDesign,
         design = inner_design_for(design, settings, sim)
         inner = {"gain_qbar_exponent": settings.inner.qbar_exponent,
                  "elevator_qbar_exponent": settings.inner.elevator_qbar_exponent,
-                 "roll_rate_limit_dps": settings.inner.roll_rate_limit_dps}
+                 "roll_rate_limit_dps": settings.inner.roll_rate_limit_dps,
+                 "coordination": settings.inner.coordination,
+                 "coordination_max_deg": settings.inner.coordination_max_deg}
     if name in ("p", "p_sched", "p_inner"):
         return ProportionalController(design, settings.input_scale, schedule, name=name,
                                       **inner)

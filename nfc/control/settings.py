@@ -289,7 +289,17 @@ class InnerLoopSettings(_Settings):
     elevator from alpha and alpha') at that ratio times the design speed and the
     lateral-directional loop at ``speed_ratio``, decoupled
     (:func:`~nfc.control.design.decoupled_model`): the coordination of a high-alpha
-    trim without its pitch gains at high q_bar.  ``speed_ratio`` 1, both exponents 0,
+    trim without its pitch gains at high q_bar.  ``coordination`` c rotates the
+    aileron's and rudder's rows of K_p with the measured alpha above the design trim's,
+    K_lat(t) = B^-1 R(a) B K_lat with a = c (alpha_d - alpha) for alpha > alpha_d, |a| at
+    most ``coordination_max_deg`` (B the design's body-axis [p', r'] per [aileron,
+    rudder], R the rotation of (p, r) into stability axes): at c = 1 the loop asks at
+    alpha for the stability-axis accelerations it was designed to ask for at alpha_d,
+    so that a roll about the velocity vector gets the yaw rate r = mu_dot sin(alpha) it
+    needs (Stevens, Lewis & Johnson 2016, the stability axes; README, "What sets max
+    |beta|"); 0: none.  Below alpha_d the design's own coordination is kept: rotated
+    both ways, it raised the GRBFN's median max |beta| on the tuning rolls from 1.05
+    to 1.22 deg.  ``speed_ratio`` 1, both exponents 0, ``coordination`` 0,
     ``beta_weight_scale`` 1 and ``roll_rate_limit_dps`` 0: the
     design point's constant K_p, the paper's experiment (``p``, ``rbf`` and
     ``grbf_paper`` always fly that; ``p_sched`` and ``grbf_sched`` their schedule).
@@ -315,6 +325,8 @@ class InnerLoopSettings(_Settings):
     elevator_qbar_exponent: number(ge=0, le=2) = 0.0
     beta_weight_scale: number(gt=0, le=100) = 1.0
     roll_rate_limit_dps: number(ge=0, le=1000) = 51.0
+    coordination: number(ge=0, le=10) = 0.0
+    coordination_max_deg: number(gt=0, le=90) = 30.0
 
     def weights(self, design: DesignSettings) -> tuple[float, ...]:
         """The LQR weights Q of the inner loop: ``design``'s, Q_beta scaled."""

@@ -748,9 +748,14 @@ def test_issue10_grbf_paper_freezes_at_the_bound_and_grbf_sched_schedules(defaul
     ({"inner": {"elevator_qbar_exponent": 2.5}},
      "controller setting inner.elevator_qbar_exponent: Input should be less than or equal to 2"),
     ({"inner": {"speed": 0.8}}, "controller setting inner.speed: unknown key (expected one "
-                                "of: beta_weight_scale, elevator_qbar_exponent, "
+                                "of: beta_weight_scale, coordination, "
+                                "coordination_max_deg, elevator_qbar_exponent, "
                                 "pitch_speed_ratio, qbar_exponent, roll_rate_limit_dps, "
                                 "speed_ratio)"),
+    ({"inner": {"coordination": -0.5}},
+     "controller setting inner.coordination: Input should be greater than or equal to 0"),
+    ({"inner": {"coordination_max_deg": 0}},
+     "controller setting inner.coordination_max_deg: Input should be greater than 0"),
     ({"inner": {"pitch_speed_ratio": -1}},
      "controller setting inner.pitch_speed_ratio: Input should be greater than or equal to 0"),
     ({"inner": {"roll_rate_limit_dps": -5}},
