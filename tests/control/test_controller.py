@@ -885,6 +885,82 @@ def test_issue10_inner_gain_scaling_and_a_schedule_are_refused_together():
         ctrl.start(build_reference(tracked, rates, tracked0, DT), np.zeros(4), COLUMNS)
 
 
+def stability_rotation(alpha_deg):
+    """(p, r) -> (mu_dot, r_stab) at alpha (Eq. 43 and its yaw companion)."""
+    a = math.radians(alpha_deg)
+    return np.array([[math.cos(a), math.sin(a)], [-math.sin(a), math.cos(a)]])
+
+
+@pytest.mark.parametrize("c,alpha_deg,cap_deg,alpha_eff_deg", [
+    (1.0, 27.0, 30.0, 27.0),   # at c 1 the loop asks at alpha what it asked at alpha_d
+    (2.0, 27.0, 30.0, 32.0),   # c 2: as if alpha were alpha_d + 2 (alpha - alpha_d)
+    (1.0, 60.0, 8.0, 30.0),    # the angle capped
+    (1.0, 15.0, 30.0, 22.0),   # below alpha_d: K_p as designed
+])
+def test_coordination_keeps_the_stability_axis_accelerations_of_the_design(
+        c, alpha_deg, cap_deg, alpha_eff_deg):
+    """``inner.coordination`` c: the aileron's and rudder's commands u' of a frame at alpha
+    ask for the stability-axis accelerations R(alpha) B u' that K_p asks for at its trim,
+    R(alpha_d) B u, with alpha the effective c (alpha - alpha_d) + alpha_d above the trim
+    alpha (at most the cap) and alpha_d below it; the elevator's command is K_p's."""
+    alpha_d = 22.0
+    rng = np.random.default_rng(38)
+    lateral_B = rng.normal(size=(2, 2)) + 3.0 * np.eye(2)
+    design = dataclasses.replace(synthetic_design(39), design_point={"alpha_deg": alpha_d},
+                                 lateral_B=lateral_B)
+    ctrl = ProportionalController(design, SCALE, coordination=c, coordination_max_deg=cap_deg)
+    rows, tracked, rates, tracked0 = synthetic_run(3, 40)
+    rows[:, IDX[0]] = alpha_deg
+    ctrl.start(build_reference(tracked, rates, tracked0, DT), np.zeros(4), COLUMNS)
+    E = expected_errors(rows, tracked, rates)
+    for n in range(3):
+        u, u_design = ctrl.command(n, rows[n]).copy(), design.K @ E[n]
+        assert_allclose(u[0], u_design[0], rtol=1e-12)
+        assert_allclose(stability_rotation(alpha_eff_deg) @ lateral_B @ u[1:],
+                        stability_rotation(alpha_d) @ lateral_B @ u_design[1:],
+                        rtol=1e-10, atol=1e-10)
+
+
+def test_coordination_rotates_the_qbar_scaled_gains():
+    """With the rows scaled on q_bar too, the rotation acts on this frame's scaled K_p."""
+    design = dataclasses.replace(synthetic_design(41), lateral_B=np.diag([4.0, 1.0]),
+                                 design_point={"alpha_deg": 20.0, "vt_mps": 70.0,
+                                               "alt_m": 1000.0})
+    ctrl = ProportionalController(design, SCALE, gain_qbar_exponent=0.5, coordination=1.0)
+    rows, tracked, rates, tracked0 = rows_at(2, 140.0, 1000.0, seed=42)
+    rows[:, IDX[0]] = 30.0
+    ctrl.start(build_reference(tracked, rates, tracked0, DT), np.zeros(4), COLUMNS)
+    f = math.sqrt(dynamic_pressure_pa(70.0, 1000.0) / dynamic_pressure_pa(140.0, 1000.0))
+    E = expected_errors(rows, tracked, rates)
+    for n in range(2):
+        u = ctrl.command(n, rows[n])
+        assert_allclose(stability_rotation(30.0) @ design.lateral_B @ u[1:],
+                        stability_rotation(20.0) @ design.lateral_B @ (f * design.K[1:] @ E[n]),
+                        rtol=1e-10, atol=1e-10)
+
+
+@pytest.mark.parametrize("change,schedule,message", [
+    ({}, object(), "a gain schedule interpolates K_p itself"),
+    ({"design_point": {}}, None, "the design has no trim alpha"),
+    ({"lateral_B": None}, None, "the design has no lateral_B"),
+    ({"lateral_B": np.ones((2, 2))}, None, "the design's lateral_B is singular"),
+])
+def test_coordination_without_its_design_data_is_refused(change, schedule, message):
+    design = dataclasses.replace(synthetic_design(43), **{
+        "design_point": {"alpha_deg": 22.0}, "lateral_B": np.eye(2), **change})
+    with pytest.raises(HyperParameterError, match=f"inner.coordination 1 needs .*: {message}"):
+        ProportionalController(design, SCALE, schedule, coordination=1.0)
+
+
+def test_design_records_the_body_axis_lateral_effectiveness(default_design):
+    """lateral_B = [p', r'] per [aileron, rudder]: the trim's mu_dot' row of the design
+    model is cos(alpha_0) p' + sin(alpha_0) r' (design model in stability axes)."""
+    B, a0 = default_design.lateral_B, math.radians(default_design.design_point["alpha_deg"])
+    assert_allclose(default_design.B[2, 1:], math.cos(a0) * B[0] + math.sin(a0) * B[1],
+                    rtol=1e-12)
+    assert abs(B[0, 0]) > abs(B[1, 0])  # the aileron rolls more than it yaws
+
+
 def test_issue10_grbf_and_p_inner_fly_the_inner_loop_designed_at_the_speed_ratio(monkeypatch):
     """``inner.speed_ratio`` r: grbf and p_inner share K_p, B_0 and P designed at r times
     the design speed (at its altitude, with its weights), designed once per process; p and
@@ -906,14 +982,17 @@ def test_issue10_grbf_and_p_inner_fly_the_inner_loop_designed_at_the_speed_ratio
     assert_allclose(grbf.design.P, slow.P, rtol=1e-9)
     assert grbf.gain_qbar_exponent == p_inner.gain_qbar_exponent == 0.25
     assert grbf.elevator_qbar_exponent == p_inner.elevator_qbar_exponent == 0.1
-    limited = settings_with({"inner": {"roll_rate_limit_dps": 35.0}}, base=settings)
-    assert (make_controller("grbf", design, limited, sim=sim).roll_rate_limit_dps
-            == make_controller("p_inner", design, limited, sim=sim).roll_rate_limit_dps == 35.0)
+    limited = settings_with({"inner": {"roll_rate_limit_dps": 35.0, "coordination": 1.5,
+                                       "coordination_max_deg": 12.0}}, base=settings)
+    for name in ("grbf", "p_inner"):
+        built = make_controller(name, design, limited, sim=sim)
+        assert built.roll_rate_limit_dps == 35.0
+        assert (built.coordination, built.coordination_max_deg) == (1.5, 12.0)
     for name in ("p", "grbf_paper", "rbf"):
         built = make_controller(name, design, limited, sim=sim)
         assert built.design is design and built.gain_qbar_exponent == 0.0
         assert built.elevator_qbar_exponent == 0.0
-        assert built.roll_rate_limit_dps == 0.0
+        assert built.roll_rate_limit_dps == 0.0 and built.coordination == 0.0
     assert len(factory._INNER) == 1
     with pytest.raises(ConfigError, match=r"inner: \{speed_ratio: 0.8, beta_weight_scale: 1\} "
                                           "designs the inner loop on the aircraft"):
