@@ -119,7 +119,8 @@ class Range:
 #: the fifteenth on, the leakage inside the dead zone; from the seventeenth on, the
 #: elevator's own dead zone; from the eighteenth on, the q_bar exponent of the inner
 #: loop's elevator row; from the nineteenth on, the network's q_bar input and the inner
-#: loop's coordination on alpha (its angle and cap).
+#: loop's coordination on alpha (its angle and cap); from the twentieth on, the q_bar
+#: input's low-pass time constant.
 DEFAULT_SPACE: dict[str, Range] = {
     "inner.beta_weight_scale": Range(choices=(1.0, 1.5, 2.0, 3.0, 4.0)),
     "inner.qbar_exponent": Range(0.0, 1.0),
@@ -149,6 +150,7 @@ DEFAULT_SPACE: dict[str, Range] = {
     "grbf.qbar_input": Range(0.0, 2.0),
     "inner.coordination": Range(0.0, 3.0),
     "inner.coordination_max_deg": Range(2.0, 30.0),
+    "grbf.qbar_input_tau_s": Range(0.0, 4.0),
 }
 
 #: Trial 0 of :func:`tune`: the shipped settings (README, "The envelope suite and honest
@@ -169,7 +171,8 @@ START: dict[str, Any] = {
     "grbf.e_modification": 0.031, "grbf.trim_anchor": False, "grbf.growth_freeze": True,
     "grbf.qbar_exponent": 0.88, "grbf.elevator_gain": 1.5, "grbf.aileron_gain": 1.2,
     "grbf.rudder_gain": 0.6, "grbf.dead_zone_leakage": 0.69, "grbf.dead_zone_pitch": 0.5,
-    "grbf.qbar_input": 0.25, "inner.coordination": 0.0, "inner.coordination_max_deg": 30.0}
+    "grbf.qbar_input": 0.25, "inner.coordination": 0.0, "inner.coordination_max_deg": 30.0,
+    "grbf.qbar_input_tau_s": 0.0}
 
 
 def failed(row: Mapping, baseline: Mapping) -> bool:

@@ -134,10 +134,12 @@ _qbar_pa = njit(cache=True)(dynamic_pressure_pa)
 #: limit x dt), the actuator model's step coefficient 1 - exp(-omega dt) and the reach of
 #: the command beyond the modelled position, r / omega + r dt [deg] (``actuator``),
 #: 1 to freeze growth against a limit, the pitch channel's dead zone (0: none), and the
-#: q_bar input's scale s_q (0: none) and q_bar(0) [Pa] (0 until the first positive q_bar).
+#: q_bar input's scale s_q (0: none), q_bar(0) [Pa] (0 until the first positive q_bar),
+#: its low-pass step coefficient 1 - exp(-dt / tau) (0: unfiltered) and filtered value.
 (_QEXP, _QDES, _FILT, _SAT, _GROWTH, _VAR, _LO, _HI, _GAIN, _STEP, _ACTK, _REACH, _GFRZ,
- _E0PITCH, _QIN, _Q0) = (0, 1, 2, 3, 4, 5, 6, 9, 12, 15, 18, 21, 24, 25, 26, 27)
-_N_OPT = 28
+ _E0PITCH, _QIN, _Q0, _QK, _QZ) = (0, 1, 2, 3, 4, 5, 6, 9, 12, 15, 18, 21, 24, 25, 26, 27, 28,
+                                   29)
+_N_OPT = 30
 SATURATION_MODES = ("ignore", "freeze", "clip", "limit", "rate", "actuator")
 #: What a gain schedule interpolates on, by its index in the kernels.
 SCHEDULE_VARIABLES = ("qbar_pa", "vt_mps", "alpha_deg")
@@ -325,7 +327,8 @@ class NeuroFlightController(Controller):
                  saturation: str = _G.saturation, growth_freeze: bool = _G.growth_freeze,
                  channel_gains=(_G.elevator_gain, _G.aileron_gain, _G.rudder_gain),
                  dead_zone_pitch: float = _G.dead_zone_pitch,
-                 qbar_input: float = _G.qbar_input, coordination: float = 0.0,
+                 qbar_input: float = _G.qbar_input,
+                 qbar_input_tau_s: float = _G.qbar_input_tau_s, coordination: float = 0.0,
                  coordination_max_deg: float = 30.0):
         super().__init__(design, input_scale, schedule, gain_qbar_exponent=gain_qbar_exponent,
                          elevator_qbar_exponent=elevator_qbar_exponent,
@@ -341,6 +344,7 @@ class NeuroFlightController(Controller):
         self.channel_gains = tuple(float(k) for k in channel_gains)
         self.dead_zone_pitch = float(dead_zone_pitch)
         self.qbar_input = float(qbar_input)
+        self.qbar_input_tau_s = float(qbar_input_tau_s)
 
     def start(self, reference: Reference, u0, columns) -> None:
         super().start(reference, u0, columns)
@@ -359,6 +363,8 @@ class NeuroFlightController(Controller):
         self._opt[_GFRZ] = float(self.growth_freeze)
         self._opt[_E0PITCH] = self.dead_zone_pitch
         self._opt[_QIN] = self.qbar_input
+        if self.qbar_input_tau_s:
+            self._opt[_QK] = -math.expm1(-reference.dt_s / self.qbar_input_tau_s)
         if self.qbar_exponent:
             self._opt[_QDES] = self._design_qbar_pa("qbar_exponent")
         self._opt[_LO:_LO + 3], self._opt[_HI:_HI + 3] = self._limits[:, 0], self._limits[:, 1]
@@ -533,14 +539,21 @@ def _nfc_frame(y, idx, xd, xd_dot, lim, prev, dt, zeta, K, S, P, u0, opt, e, u, 
 
 @njit(cache=True)
 def _qbar_input(y, idx, opt, zeta):  # pragma: no cover - compiled
-    """zeta's last input = ln(q_bar / q_bar(0)) / s_q (``qbar_input``); q_bar(0) is the
+    """zeta's last input = ln(q_bar / q_bar(0)) / s_q (``qbar_input``), low-passed with
+    time constant tau if ``qbar_input_tau_s`` is set (x_k = x_k-1 + (1 - exp(-dt / tau))
+    (ln(q_bar / q_bar(0)) - x_k-1), from 0: the flight condition the input is for
+    changes over seconds, a gust's airspeed in a fraction of one); q_bar(0) is the
     first positive q_bar measured, and the input 0 until then (an aircraft at rest has
     no dynamic pressure to compare)."""
     q = _qbar_pa(y[idx[3]], y[idx[4]])
     if opt[_Q0] == 0.0:
         opt[_Q0] = q
     ok = q > 0.0 and opt[_Q0] > 0.0
-    zeta[zeta.shape[0] - 1] = math.log(q / opt[_Q0]) / opt[_QIN] if ok else 0.0
+    x = math.log(q / opt[_Q0]) if ok else 0.0
+    if opt[_QK] > 0.0:
+        opt[_QZ] += opt[_QK] * (x - opt[_QZ])
+        x = opt[_QZ]
+    zeta[zeta.shape[0] - 1] = x / opt[_QIN]
 
 
 @njit(cache=True)

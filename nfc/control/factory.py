@@ -175,7 +175,8 @@ def make_controller(name: str, design: ProportionalDesign,
                                      channel_gains=(g.elevator_gain, g.aileron_gain,
                                                     g.rudder_gain),
                                      dead_zone_pitch=g.dead_zone_pitch,
-                                     qbar_input=g.qbar_input)
+                                     qbar_input=g.qbar_input,
+                                     qbar_input_tau_s=g.qbar_input_tau_s)
     else:
         r = settings.rbf
         centers = grid_centers({0: r.alpha_levels, 2: r.mu_dot_levels}, len(settings.input_scale))
@@ -186,4 +187,4 @@ def make_controller(name: str, design: ProportionalDesign,
     return NeuroFlightController(design, net, name, settings.input_scale, saturation="ignore",
                                  qbar_exponent=0.0, output_filter_radps=0.0,
                                  channel_gains=(1.0, 1.0, 1.0), dead_zone_pitch=0.0,
-                                 qbar_input=0.0)
+                                 qbar_input=0.0, qbar_input_tau_s=0.0)

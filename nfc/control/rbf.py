@@ -67,7 +67,7 @@ _G, _R = DEFAULTS.grbf, DEFAULTS.rbf
 CONTROLLER_OPTIONS = frozenset({"growth_gain", "qbar_exponent", "output_filter_radps",
                                 "saturation", "growth_freeze", "elevator_gain", "aileron_gain",
                                 "rudder_gain", "learning_rate_scale", "dead_zone_pitch",
-                                "qbar_input"})
+                                "qbar_input", "qbar_input_tau_s"})
 
 # Layout of the float hyper-parameter vector handed to the kernel.
 (_ETA, _ETA_C, _ETA_S, _E0, _BOUND, _E1, _E2, _E3, _KAPPA, _W0, _WMIN, _NORM, _LEAK, _EMOD,

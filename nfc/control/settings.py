@@ -136,7 +136,8 @@ class GrbfSettings(_Settings):
     block of ||e||_P: the elevator's step is also taken while that norm is at least
     e_0, though ||e||_P is inside ``dead_zone_p`` (0: one dead zone for all three);
     ``qbar_input`` s_q adds the measured dynamic pressure to the network's input,
-    ln(q_bar / q_bar(0)) / s_q (0: none, the paper's input of the commands alone);
+    ln(q_bar / q_bar(0)) / s_q (0: none, the paper's input of the commands alone),
+    low-passed with time constant ``qbar_input_tau_s`` [s] (0: unfiltered);
     ``learning_rate_scale`` multiplies ``learning_rate`` (eta = learning_rate x scale, the
     centre and width steps with it): a band of steps relative to whatever eta is, as
     ``suites/learning_rate_band.yaml`` flies (1: eta as set);
@@ -184,6 +185,7 @@ class GrbfSettings(_Settings):
     rudder_gain: Positive = 0.6
     dead_zone_pitch: NonNegative = 0.5
     qbar_input: NonNegative = 0.25
+    qbar_input_tau_s: number(ge=0, le=100) = 0.0
 
     @model_validator(mode="after")
     def _width_floor(self) -> GrbfSettings:
@@ -218,7 +220,8 @@ class GrbfSettings(_Settings):
 #: growth gain 0.4, E_1 2.0, E_2 0.3, N 10).
 PAPER_RULE: dict[str, Any] = {
     "normalization": 0.0, "leakage": 0.0, "e_modification": 0.0, "leakage_onset": 0.0,
-    "dead_zone_leakage": 0.0, "dead_zone_pitch": 0.0, "qbar_input": 0.0, "center_bound": 0.0,
+    "dead_zone_leakage": 0.0, "dead_zone_pitch": 0.0, "qbar_input": 0.0,
+    "qbar_input_tau_s": 0.0, "center_bound": 0.0,
     "max_width": 0.0, "dead_zone_p": 0.0, "distance_decay": 1.0, "distance_min": 0.0,
     "prune_threshold": 0.0, "qbar_exponent": 0.0, "output_filter_radps": 0.0,
     "saturation": "ignore", "weight_bound_mode": "freeze", "learning_rate": 0.015,

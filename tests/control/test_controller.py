@@ -484,6 +484,30 @@ def test_qbar_input_adds_the_measured_dynamic_pressure_to_the_networks_input(s_q
     assert_allclose(net.centers_[:, 6], np.r_[0.0, np.log(q[1:] / q[1]) / s_q], atol=1e-15)
 
 
+@pytest.mark.parametrize("tau_s", [0.02, 0.5])
+def test_qbar_input_low_pass_follows_its_first_order_recursion(tau_s):
+    """``qbar_input_tau_s`` tau: the q_bar input is x_k / s_q with x_0 = 0 and
+    x_k = x_k-1 + (1 - exp(-dt / tau)) (ln(q_bar_k / q_bar(0)) - x_k-1), the exact
+    discretisation of tau x' = ln(q_bar / q_bar(0)) - x for a held input."""
+    n, s_q = 5, 0.5
+    rows, tracked, rates, tracked0 = rows_at(n, 100.0, 1000.0, seed=44)
+    vt_mps = np.array([100.0, 130.0, 130.0, 90.0, 160.0])
+    rows[:, IDX5[3]] = vt_mps
+    net = GrowingRBFN(learning_rate=1e-3, dead_zone=0.0, weight_bound=1e9,
+                      error_threshold=0.0, distance_threshold=0.0, rms_threshold=0.0,
+                      max_neurons=n)
+    ctrl = NeuroFlightController(synthetic_design(44), net, "grbf", SCALE, qbar_input=s_q,
+                                 qbar_input_tau_s=tau_s)
+    ctrl.start(build_reference(tracked, rates, tracked0, DT), np.zeros(4), COLUMNS)
+    for k in range(n):
+        ctrl.command(k, rows[k])
+    q = dynamic_pressure_pa(vt_mps, 1000.0)
+    x, a = [0.0], 1.0 - math.exp(-DT / tau_s)
+    for k in range(1, n):
+        x.append(x[-1] + a * (math.log(q[k] / q[0]) - x[-1]))
+    assert_allclose(net.centers_[:, 6], np.array(x) / s_q, rtol=1e-12, atol=1e-15)
+
+
 @pytest.mark.parametrize("m", [1.0, -1.0])
 def test_issue10_qbar_scales_the_learning_direction(m):
     """Case 1 of section 2.5: s = (q_bar / q_bar_design)^m B_0^T P e, q_bar = rho V^2 / 2."""
@@ -745,6 +769,8 @@ def test_issue10_grbf_paper_freezes_at_the_bound_and_grbf_sched_schedules(defaul
      "controller setting inner.qbar_exponent: Input should be greater than or equal to 0"),
     ({"grbf": {"qbar_input": -1}},
      "controller setting grbf.qbar_input: Input should be greater than or equal to 0"),
+    ({"grbf": {"qbar_input_tau_s": -0.1}},
+     "controller setting grbf.qbar_input_tau_s: Input should be greater than or equal to 0"),
     ({"inner": {"elevator_qbar_exponent": 2.5}},
      "controller setting inner.elevator_qbar_exponent: Input should be less than or equal to 2"),
     ({"inner": {"speed": 0.8}}, "controller setting inner.speed: unknown key (expected one "
