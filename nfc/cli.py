@@ -684,14 +684,18 @@ def add_tune(commands) -> None:
     _add_out(p, "created if missing, its outputs replaced whole")
     p.add_argument("--workers", type=count(WORKERS_MAX), metavar="N",
                    help="local worker processes (default: the number of CPUs)")
+    p.add_argument("--only", action="append", default=[], metavar="SETTING",
+                   help="search only this setting of the space (repeatable, e.g. "
+                        "inner.coordination); the others fly at their defaults")
     p.set_defaults(handler=_tune)
 
 
 def _tune(args: argparse.Namespace) -> int:
     from .campaign.sweep import executor
-    from .campaign.tune import DEFAULT_SPACE, TUNING_LAYOUT, tune, tuning_plans, write_tuning
+    from .campaign.tune import TUNING_LAYOUT, subspace, tune, tuning_plans, write_tuning
     from .io.output import OutputDirectory
 
+    space = subspace(args.only)
     plans = tuning_plans(args.suites, args.more)
     records: list[dict] = []
     with OutputDirectory(args.out, TUNING_LAYOUT) as out, executor(args.workers) as pool:
@@ -702,11 +706,11 @@ def _tune(args: argparse.Namespace) -> int:
 
         def write() -> dict:
             with out.replace() as stage:
-                return write_tuning(records, DEFAULT_SPACE, [p.sweep.source for p in plans],
+                return write_tuning(records, space, [p.sweep.source for p in plans],
                                     args.seed, stage)
 
         try:
-            tune(plans, DEFAULT_SPACE, trials=args.trials, seed=args.seed, pool=pool,
+            tune(plans, space, trials=args.trials, seed=args.seed, pool=pool,
                  progress=progress, records=records)
         except KeyboardInterrupt:  # keep the trials that ended: a search takes hours
             if not any(math.isfinite(r["objective"]) for r in records):

@@ -48,9 +48,9 @@ def rounded(value):
 
 def trial_settings(trial: pd.Series) -> dict:
     flat = {path: rounded(trial[path].item() if hasattr(trial[path], "item") else trial[path])
-            for path in DEFAULT_SPACE}
+            for path in DEFAULT_SPACE if path in trial}  # a search --only some settings
     for path, searched in DEFAULT_SPACE.items():  # a choice of booleans read back as text
-        if isinstance(flat[path], str) and any(c is True for c in searched.choices):
+        if isinstance(flat.get(path), str) and any(c is True for c in searched.choices):
             flat[path] = flat[path] == "True"
     return flat
 

@@ -175,6 +175,18 @@ START: dict[str, Any] = {
     "grbf.qbar_input_tau_s": 0.0}
 
 
+def subspace(paths: Sequence[str], space: Mapping[str, Range] = DEFAULT_SPACE
+             ) -> dict[str, Range]:
+    """The settings ``paths`` of ``space`` (all of it if none): a search of a few settings,
+    the others flown at their defaults.  A path not in ``space`` is a
+    :class:`~nfc.errors.ConfigError` naming it."""
+    unknown = [p for p in paths if p not in space]
+    if unknown:
+        raise ConfigError(f"setting {unknown[0]!r} is not in the search space (expected one "
+                          f"of: {', '.join(space)})")
+    return {p: space[p] for p in paths} if paths else dict(space)
+
+
 def failed(row: Mapping, baseline: Mapping) -> bool:
     """True if ``row`` fails where ``baseline`` completed (module docstring)."""
     if baseline.get("status") != "ok":

@@ -174,3 +174,28 @@ def test_issue10_nfc_tune_flies_extra_tuning_rolls_whole_and_refuses_a_split_fil
     err = capsys.readouterr().err.strip()
     assert "is split into a tuning and a held-out half" in err and "\n" not in err
     assert not (tmp_path / "no").exists()
+
+
+def test_nfc_tune_only_searches_the_named_settings_and_refuses_others(tmp_path, capsys):
+    """``--only``: the trials vary those settings alone (trial 0 their START value), the
+    best's settings and space name only them; a setting outside the space is a one-line
+    error and writes nothing."""
+    out = tmp_path / "tune"
+    assert main(["tune", str(SUITE), "--only", "inner.coordination", "--only",
+                 "grbf.qbar_input_tau_s", "--trials", "2", "--seed", "3", "--workers", "2",
+                 "--out", str(out)]) == 0
+    trials = pd.read_csv(out / "trials.csv")
+    best = json.loads((out / "best.json").read_text())
+    searched = {"inner.coordination", "grbf.qbar_input_tau_s"}
+    assert set(best["space"]) == searched
+    assert {f"{part}.{key}" for part, keys in best["settings"].items()
+            for key in keys} == searched
+    assert "grbf.learning_rate" not in trials.columns
+    assert trials.loc[0, "inner.coordination"] == START["inner.coordination"]
+    capsys.readouterr()
+    assert main(["tune", str(SUITE), "--only", "grbf.eta", "--trials", "1",
+                 "--out", str(tmp_path / "no")]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err.startswith("nfc: error: setting 'grbf.eta' is not in the search space "
+                          "(expected one of: inner.beta_weight_scale, ") and "\n" not in err
+    assert not (tmp_path / "no").exists()
