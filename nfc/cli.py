@@ -42,12 +42,14 @@ current directory on the import path) or ``path/to/file.py:Class``, following
 """
 from __future__ import annotations
 
+import _thread
 import argparse
 import contextlib
 import math
 import os
 import signal
 import sys
+import threading
 import warnings
 from collections.abc import Callable, Iterator, Sequence
 from pathlib import Path
@@ -760,16 +762,41 @@ def _interrupt(signum, frame):
 @contextlib.contextmanager
 def _stop_signals_interrupt() -> Iterator[None]:
     """While the block runs, :data:`STOP_SIGNALS` raise KeyboardInterrupt as Ctrl-C does
-    (handlers can be set only in the main thread; elsewhere nothing changes)."""
+    (handlers can be set only in the main thread; elsewhere nothing changes), and an
+    interrupt that a finalizer swallowed is delivered again (:func:`_redeliver`)."""
     try:
         previous = {signum: signal.signal(signum, _interrupt) for signum in STOP_SIGNALS}
     except ValueError:  # not the main thread
         previous = {}
+    hook, sys.unraisablehook = sys.unraisablehook, _redeliver(sys.unraisablehook)
     try:
         yield
     finally:
+        sys.unraisablehook = hook
         for signum, handler in previous.items():
             signal.signal(signum, handler)
+
+
+#: Delay [s] before an interrupt a finalizer swallowed is raised again (:func:`_redeliver`).
+REDELIVER_DELAY_S = 0.01
+
+
+def _redeliver(hook: Callable) -> Callable:
+    """An unraisable-exception hook that raises a KeyboardInterrupt again in the main
+    thread instead of printing it.  A signal whose handler runs inside a ``__del__`` or
+    a weakref callback raises there, where Python only prints ``Exception ignored in``
+    and goes on: the stop was lost (seen once in CI: SIGTERM to a finishing sweep, exit
+    0 and a traceback).  The interrupt is raised from a timer thread once the hook has
+    returned (raised in the hook itself, it would be swallowed again).  Other
+    unraisable exceptions go to ``hook``."""
+    def handle(unraisable) -> None:
+        if isinstance(unraisable.exc_value, KeyboardInterrupt):
+            timer = threading.Timer(REDELIVER_DELAY_S, _thread.interrupt_main)
+            timer.daemon = True
+            timer.start()
+        else:
+            hook(unraisable)
+    return handle
 
 
 def main(argv: Sequence[str] | None = None) -> int:

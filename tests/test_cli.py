@@ -579,3 +579,42 @@ def test_issue9_run_substeps_precedence_cli_over_scenario_over_profile(nfc, tmp_
         run_ok(nfc, tmp_path / f"out{i}", *extra, scenario=scenario)
         summary = json.loads((tmp_path / f"out{i}" / "summary.json").read_text())
         assert summary["substeps"] == flown, (aircraft, in_scenario, on_cli)
+
+
+def test_issue8_an_interrupt_a_finalizer_swallows_still_stops_the_command(nfc, monkeypatch):
+    """A KeyboardInterrupt raised inside a ``__del__`` (a stop signal handled while a
+    finalizer runs) is only printed by Python, as ``Exception ignored in``; nfc delivers
+    it again: one line, exit 130, the command stopped; other unraisable exceptions are
+    still reported; the hook is restored after main."""
+    import time
+
+    import nfc.cli as cli
+
+    class Swallows:
+        def __del__(self):
+            raise KeyboardInterrupt
+
+    def handler(args):
+        Swallows()  # collected at once: its __del__'s interrupt is unraisable
+        for _ in range(500):  # the interrupt ends this loop, not its end
+            time.sleep(0.002)
+        return 0
+
+    hook = sys.unraisablehook
+    monkeypatch.setattr(cli, "_list", handler)
+    assert nfc("list")[::2] == (130, "nfc: interrupted\n")
+    assert sys.unraisablehook is hook
+    seen = []
+    monkeypatch.setattr(sys, "unraisablehook", seen.append)
+
+    class Fails:
+        def __del__(self):
+            raise ValueError("not an interrupt")
+
+    def other(args):
+        Fails()
+        return 0
+
+    monkeypatch.setattr(cli, "_list", other)
+    assert nfc("list")[::2] == (0, "")
+    assert [type(u.exc_value) for u in seen] == [ValueError]
