@@ -482,7 +482,6 @@ def _coordinate(y, idx, co, src, K):  # pragma: no cover - compiled
     a = min(max(a, -co[2]), 0.0)
     ca, sa = math.cos(a), math.sin(a)
     r00 = ca * co[3] + sa * co[5]  # R(a) B
-    r00 = ca * co[3] + sa * co[5]
     r01 = ca * co[4] + sa * co[6]
     r10 = -sa * co[3] + ca * co[5]
     r11 = -sa * co[4] + ca * co[6]
