@@ -120,7 +120,8 @@ class Range:
 #: elevator's own dead zone; from the eighteenth on, the q_bar exponent of the inner
 #: loop's elevator row; from the nineteenth on, the network's q_bar input and the inner
 #: loop's coordination on alpha (its angle and cap); from the twentieth on, the q_bar
-#: input's low-pass time constant.
+#: input's low-pass time constant; from the twenty-first on, the inner loop's LQR weight
+#: on the elevator.
 DEFAULT_SPACE: dict[str, Range] = {
     "inner.beta_weight_scale": Range(choices=(1.0, 1.5, 2.0, 3.0, 4.0)),
     "inner.qbar_exponent": Range(0.0, 1.0),
@@ -151,6 +152,7 @@ DEFAULT_SPACE: dict[str, Range] = {
     "inner.coordination": Range(0.0, 3.0),
     "inner.coordination_max_deg": Range(2.0, 30.0),
     "grbf.qbar_input_tau_s": Range(0.0, 4.0),
+    "inner.elevator_weight_scale": Range(1.0, 5.0, log=True),
 }
 
 #: Trial 0 of :func:`tune`: the shipped settings (README, "The envelope suite and honest
@@ -172,7 +174,7 @@ START: dict[str, Any] = {
     "grbf.qbar_exponent": 0.88, "grbf.elevator_gain": 1.5, "grbf.aileron_gain": 1.2,
     "grbf.rudder_gain": 0.6, "grbf.dead_zone_leakage": 0.69, "grbf.dead_zone_pitch": 0.5,
     "grbf.qbar_input": 0.25, "inner.coordination": 0.0, "inner.coordination_max_deg": 30.0,
-    "grbf.qbar_input_tau_s": 0.0}
+    "grbf.qbar_input_tau_s": 0.0, "inner.elevator_weight_scale": 1.0}
 
 
 def subspace(paths: Sequence[str], space: Mapping[str, Range] = DEFAULT_SPACE

@@ -99,21 +99,24 @@ def schedule_for(sim: Simulation, settings: ControllerSettings) -> GainSchedule:
 def inner_design_for(design: ProportionalDesign, settings: ControllerSettings,
                      sim: Simulation | None) -> ProportionalDesign:
     """The inner loop of ``grbf`` and ``p_inner`` (:class:`~nfc.control.settings.
-    InnerLoopSettings`): ``design`` itself at ``speed_ratio`` 1 and ``beta_weight_scale``
+    InnerLoopSettings`): ``design`` itself at ``speed_ratio`` 1 and both weight scales
     1, else K_p, B_0 and P designed at ``speed_ratio`` times the design speed, with the
     inner loop's weights, on a fresh copy of ``sim``'s aircraft (memoised per process,
     as :func:`schedule_for`)."""
     inner = settings.inner
     ratio, pitch = inner.speed_ratio, inner.pitch_speed_ratio
-    if ratio == 1.0 and inner.beta_weight_scale == 1.0 and not pitch:
+    elevator = inner.elevator_weight_scale
+    if ratio == 1.0 and inner.beta_weight_scale == 1.0 and not pitch and elevator == 1.0:
         return design
     pitch_text = f"pitch_speed_ratio: {pitch:g}, " if pitch else ""
+    elevator_text = f", elevator_weight_scale: {elevator:g}" if elevator != 1.0 else ""
     if sim is None:
         raise ConfigError(f"inner: {{speed_ratio: {ratio:g}, {pitch_text}beta_weight_scale: "
-                          f"{inner.beta_weight_scale:g}}} designs the inner loop on the "
-                          "aircraft: make_controller needs sim")
+                          f"{inner.beta_weight_scale:g}{elevator_text}}} designs the inner "
+                          "loop on the aircraft: make_controller needs sim")
     point = settings.design.model_copy(update={"vt_mps": ratio * settings.design.vt_mps,
-                                               "Q": inner.weights(settings.design)})
+                                               "Q": inner.weights(settings.design),
+                                               "R": inner.input_weights(settings.design)})
     pitch_vt_mps = pitch * settings.design.vt_mps
 
     def build() -> ProportionalDesign:

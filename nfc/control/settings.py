@@ -285,7 +285,11 @@ class InnerLoopSettings(_Settings):
     ``beta_weight_scale`` multiplies the LQR weight on beta (Q[1] of
     :class:`DesignSettings`) in that design alone: the price of sideslip against the
     other errors and the surfaces, of which max |beta| is the target the inner loop
-    missed.  ``roll_rate_limit_dps`` L limits the roll-rate command the loop tracks to
+    missed.  ``elevator_weight_scale`` multiplies the LQR weight on the elevator (R[0])
+    in that design alone: a dearer elevator lowers the pitch gains, so that a fast alpha
+    command drives the elevator into its rate limit less, where the rate-limited loop
+    overshoots (the doublets of ``suites/doublets_tuning.yaml``: README, "Doublets");
+    P keeps the design's R.  ``roll_rate_limit_dps`` L limits the roll-rate command the loop tracks to
     |mu_dot_d| <= L sqrt(q_bar / q_bar_d) (an envelope limiter against the inertia
     coupling of a fast roll at low dynamic pressure, :mod:`nfc.control.controller`;
     0: none).  ``pitch_speed_ratio``, if not 0, designs the longitudinal loop (the
@@ -303,7 +307,7 @@ class InnerLoopSettings(_Settings):
     |beta|"); 0: none.  Below alpha_d the design's own coordination is kept: rotated
     both ways, it raised the GRBFN's median max |beta| on the tuning rolls from 1.05
     to 1.22 deg.  ``speed_ratio`` 1, both exponents 0, ``coordination`` 0,
-    ``beta_weight_scale`` 1 and ``roll_rate_limit_dps`` 0: the
+    both weight scales 1 and ``roll_rate_limit_dps`` 0: the
     design point's constant K_p, the paper's experiment (``p``, ``rbf`` and
     ``grbf_paper`` always fly that; ``p_sched`` and ``grbf_sched`` their schedule).
 
@@ -330,12 +334,19 @@ class InnerLoopSettings(_Settings):
     roll_rate_limit_dps: number(ge=0, le=1000) = 51.0
     coordination: number(ge=0, le=10) = 0.0
     coordination_max_deg: number(gt=0, le=90) = 30.0
+    elevator_weight_scale: number(gt=0, le=1000) = 1.0
 
     def weights(self, design: DesignSettings) -> tuple[float, ...]:
         """The LQR weights Q of the inner loop: ``design``'s, Q_beta scaled."""
         Q = list(design.Q)
         Q[1] *= self.beta_weight_scale
         return tuple(Q)
+
+    def input_weights(self, design: DesignSettings) -> tuple[float, ...]:
+        """The LQR weights R of the inner loop: ``design``'s, the elevator's scaled."""
+        R = list(design.R)
+        R[0] *= self.elevator_weight_scale
+        return tuple(R)
 
 
 class ControllerSettings(_Settings):

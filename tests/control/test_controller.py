@@ -776,8 +776,8 @@ def test_issue10_grbf_paper_freezes_at_the_bound_and_grbf_sched_schedules(defaul
     ({"inner": {"speed": 0.8}}, "controller setting inner.speed: unknown key (expected one "
                                 "of: beta_weight_scale, coordination, "
                                 "coordination_max_deg, elevator_qbar_exponent, "
-                                "pitch_speed_ratio, qbar_exponent, roll_rate_limit_dps, "
-                                "speed_ratio)"),
+                                "elevator_weight_scale, pitch_speed_ratio, qbar_exponent, "
+                                "roll_rate_limit_dps, speed_ratio)"),
     ({"inner": {"coordination": -0.5}},
      "controller setting inner.coordination: Input should be greater than or equal to 0"),
     ({"inner": {"coordination_max_deg": 0}},
@@ -788,6 +788,8 @@ def test_issue10_grbf_paper_freezes_at_the_bound_and_grbf_sched_schedules(defaul
      "controller setting inner.roll_rate_limit_dps: Input should be greater than or equal to 0"),
     ({"inner": {"beta_weight_scale": 0}},
      "controller setting inner.beta_weight_scale: Input should be greater than 0"),
+    ({"inner": {"elevator_weight_scale": -2}},
+     "controller setting inner.elevator_weight_scale: Input should be greater than 0"),
 ])
 def test_issue10_invalid_options_are_one_line_errors(overrides, message):
     with pytest.raises(HyperParameterError) as info:
@@ -1044,6 +1046,28 @@ def test_issue10_the_inner_loop_prices_beta_at_its_own_weight(monkeypatch):
     assert_allclose(grbf.design.K, priced.K, rtol=1e-9)
     assert not np.allclose(grbf.design.K, design.K)
     assert make_controller("p", design, settings, sim=sim).design is design
+
+
+def test_issue10_the_inner_loop_prices_the_elevator_at_its_own_weight(monkeypatch):
+    """``inner.elevator_weight_scale`` s: the inner loop's LQR weighs the elevator s times
+    the design's R (the rest the design's), which lowers its pitch gains; P keeps R."""
+    from nfc.control import factory
+
+    monkeypatch.setattr(factory, "_INNER", {})
+    sim = Simulation("f16_tp1538")
+    settings = settings_with({"inner": {"speed_ratio": 1, "elevator_weight_scale": 3.0}})
+    design = design_for(sim, settings.design)
+    priced = design_for(Simulation("f16_tp1538"), settings.design.model_copy(
+        update={"R": (3.0, 1.0, 1.0)}))
+    grbf = make_controller("grbf", design, settings, sim=sim)
+    assert grbf.design.R == (3.0, 1.0, 1.0) and grbf.design.Q == design.Q
+    assert_allclose(grbf.design.K, priced.K, rtol=1e-9)
+    # a dearer input: the elevator's gains on alpha and alpha' fall
+    assert np.all(np.abs(grbf.design.K[0, [0, 3]]) < np.abs(design.K[0, [0, 3]]))
+    assert make_controller("p", design, settings, sim=sim).design is design
+    with pytest.raises(ConfigError, match=r"inner: \{speed_ratio: 1, beta_weight_scale: 1, "
+                                          r"elevator_weight_scale: 3\} designs the inner loop"):
+        make_controller("p_inner", design, settings)
 
 
 def test_issue10_pitch_speed_ratio_designs_pitch_and_lateral_loops_apart(monkeypatch):
