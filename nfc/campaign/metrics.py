@@ -64,7 +64,9 @@ wall_time_s                     wall-clock time of the run [s]
                                 speed K_p was designed at [m/s], and with
                                 ``inner.roll_rate_limit_dps`` set
                                 ``roll_rate_limited_frac``, the fraction of frames
-                                whose roll-rate command the limit cut)
+                                whose roll-rate command the limit cut, and with
+                                ``inner.alpha_rate_limit_dps`` set
+                                ``alpha_rate_limited_frac``, likewise for alpha)
 =============================== ================================================
 
 Tracking metrics are ``null`` for a run without commands.

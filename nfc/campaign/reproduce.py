@@ -248,7 +248,9 @@ def _inner_text(summaries: dict[str, dict], settings: dict) -> str:
             f"aileron and rudder and `inner.elevator_qbar_exponent` = "
             f"{inner.get('elevator_qbar_exponent')} for the elevator, and track a roll-rate "
             f"command limited to L sqrt(q_bar / q_bar_d), L = `inner.roll_rate_limit_dps` = "
-            f"{inner.get('roll_rate_limit_dps')} deg/s (0: none); P, the RBFN and the "
+            f"{inner.get('roll_rate_limit_dps')} deg/s (0: none), and an alpha command "
+            f"rate-limited to `inner.alpha_rate_limit_dps` = "
+            f"{inner.get('alpha_rate_limit_dps')} deg/s (0: none); P, the RBFN and the "
             "paper's rule fly the design point's, on the pilot's command.")
 
 

@@ -121,7 +121,7 @@ class Range:
 #: loop's elevator row; from the nineteenth on, the network's q_bar input and the inner
 #: loop's coordination on alpha (its angle and cap); from the twentieth on, the q_bar
 #: input's low-pass time constant; from the twenty-first on, the inner loop's LQR weight
-#: on the elevator.
+#: on the elevator, and from the twenty-second on its alpha-rate limit.
 DEFAULT_SPACE: dict[str, Range] = {
     "inner.beta_weight_scale": Range(choices=(1.0, 1.5, 2.0, 3.0, 4.0)),
     "inner.qbar_exponent": Range(0.0, 1.0),
@@ -153,13 +153,15 @@ DEFAULT_SPACE: dict[str, Range] = {
     "inner.coordination_max_deg": Range(2.0, 30.0),
     "grbf.qbar_input_tau_s": Range(0.0, 4.0),
     "inner.elevator_weight_scale": Range(1.0, 5.0, log=True),
+    "inner.alpha_rate_limit_dps": Range(0.0, 40.0),
 }
 
 #: Trial 0 of :func:`tune`: the shipped settings (README, "The envelope suite and honest
 #: tuning"; the seventeenth search's trial 1, the sixteenth's trial 39 with the elevator's
 #: own dead zone at 0.5; that search's trial 0 was the sixteenth's; with the inner
 #: loop's elevator row not scaled on q_bar, chosen on the same tuning samples before the
-#: eighteenth, which kept it; and the network's q_bar input at 0.25, chosen on them after it),
+#: eighteenth, which kept it; the network's q_bar input at 0.25, chosen on them after it;
+#: and the inner loop's alpha-rate limit at 13 deg/s, chosen on them after the twentieth),
 #: so that the search starts from them and can only improve on them, whatever the
 #: defaults are now.
 START: dict[str, Any] = {
@@ -174,7 +176,8 @@ START: dict[str, Any] = {
     "grbf.qbar_exponent": 0.88, "grbf.elevator_gain": 1.5, "grbf.aileron_gain": 1.2,
     "grbf.rudder_gain": 0.6, "grbf.dead_zone_leakage": 0.69, "grbf.dead_zone_pitch": 0.5,
     "grbf.qbar_input": 0.25, "inner.coordination": 0.0, "inner.coordination_max_deg": 30.0,
-    "grbf.qbar_input_tau_s": 0.0, "inner.elevator_weight_scale": 1.0}
+    "grbf.qbar_input_tau_s": 0.0, "inner.elevator_weight_scale": 1.0,
+    "inner.alpha_rate_limit_dps": 13.0}
 
 
 def subspace(paths: Sequence[str], space: Mapping[str, Range] = DEFAULT_SPACE

@@ -48,9 +48,15 @@ the velocity vector at alpha pitches the nose up by inertia coupling,
 rigid body's pitching-moment equation; Stevens, Lewis & Johnson 2016, Aircraft Control
 and Simulation, 3rd ed., ch. 1), while the elevator's nose-down authority is
 proportional to q_bar; the largest roll rate whose coupling the elevator can hold
-scales as sqrt(q_bar).  The metrics still compare mu_dot with the pilot's command, so a
-limited roll rate counts as tracking error; the network's input stays the pilot's
-command.
+scales as sqrt(q_bar).  Likewise the alpha command the loop tracks may be rate-limited
+(``inner.alpha_rate_limit_dps`` L_alpha, :func:`limited_alpha`), |alpha_d'| <= L_alpha:
+a command faster than the pitch loop can follow with the elevator inside its rate limit
+drives the elevator into that limit, and the rate-limited loop then overshoots (the
+mechanism of a category II pilot-induced oscillation, the rate limit's phase lag;
+McRuer et al. 1997, Aviation Safety and Pilot Control, National Academy Press, ch. 2),
+as the doublets of ``suites/doublets_tuning.yaml`` showed (README, "Doublets").  The metrics still compare mu_dot and alpha with the
+pilot's commands, so a limited command counts as tracking error; the network's input
+stays the pilot's command.
 
 Options of the NFC (issue 10, :class:`~nfc.control.settings.GrbfSettings`, whose values
 are the constructor's defaults):
@@ -151,6 +157,29 @@ EXTRA_COLUMNS = ("elevator_cmd_deg", "aileron_cmd_deg", "rudder_cmd_deg", "eleva
                  "aileron_nn_deg", "rudder_nn_deg", "neurons")
 
 
+def limited_alpha(reference: Reference, limit_dps: float
+                  ) -> tuple[np.ndarray, np.ndarray, int]:
+    """The commands and rates an inner loop tracks: ``reference``'s, with the alpha
+    command rate-limited to ``limit_dps`` L [deg/s] (0: not), and the number of frames
+    the limit cut it.
+
+    alpha_l(k) = alpha_l(k-1) + clip(alpha_d(k) - alpha_l(k-1), +-L dt), alpha_l(0) =
+    alpha_d(0); where the limit cuts the command its rate is +-L, elsewhere the pilot's
+    (``inner.alpha_rate_limit_dps``, module docstring).
+    """
+    if not limit_dps:
+        return reference.tracked, reference.rates, 0
+    tracked, rates = reference.tracked.copy(), reference.rates.copy()
+    step, cut = limit_dps * reference.dt_s, 0
+    for k in range(1, len(tracked)):
+        want = reference.tracked[k, 0] - tracked[k - 1, 0]
+        if abs(want) > step:
+            tracked[k, 0] = tracked[k - 1, 0] + math.copysign(step, want)
+            rates[k, 0] = math.copysign(limit_dps, want)
+            cut += 1
+    return tracked, rates, cut
+
+
 def network_inputs(reference: Reference, input_scale=DEFAULT_INPUT_SCALE) -> np.ndarray:
     """zeta = [x_t,d - x_t,0, x_t,d'] / input_scale for every frame, (n, 6)."""
     zeta = np.hstack([reference.tracked - reference.tracked0, reference.rates])
@@ -172,8 +201,9 @@ class Controller:
                  schedule: GainSchedule | None = None, *, gain_qbar_exponent: float = 0.0,
                  elevator_qbar_exponent: float | None = None,
                  roll_rate_limit_dps: float = 0.0, coordination: float = 0.0,
-                 coordination_max_deg: float = 30.0):
+                 coordination_max_deg: float = 30.0, alpha_rate_limit_dps: float = 0.0):
         self.design = design
+        self.alpha_rate_limit_dps = float(alpha_rate_limit_dps)
         self.coordination = float(coordination)
         self.coordination_max_deg = float(coordination_max_deg)
         self.input_scale = tuple(float(s) for s in input_scale)
@@ -208,6 +238,8 @@ class Controller:
         """Prepare a run; ``columns`` names the plant's output row (:data:`MEASURED`
         are read from it).  The plant starts in trim (rates zero)."""
         self.reference = reference
+        self._tracked, self._rates, self._alpha_cut = limited_alpha(reference,
+                                                                    self.alpha_rate_limit_dps)
         self.u0 = np.asarray(u0, float)[:3].copy()
         self._idx = np.array([list(columns).index(m) for m in MEASURED], dtype=np.int64)
         self._prev = np.zeros(2)  # alpha, beta of the previous frame
@@ -280,15 +312,19 @@ class Controller:
 
     def summary(self) -> dict:
         """``neurons_final``, ``design_vt_mps``: where K_p was designed (the design
-        point's speed, or the inner loop's), and with a roll-rate limit
-        ``roll_rate_limited_frac``, the fraction of frames it cut the command."""
+        point's speed, or the inner loop's), with a roll-rate limit
+        ``roll_rate_limited_frac``, the fraction of frames it cut the command, and with
+        an alpha-rate limit ``alpha_rate_limited_frac``, likewise."""
         return {"neurons_final": 0, **self._inner_keys()}
 
     def _inner_keys(self) -> dict:
         vt = self.design.design_point.get("vt_mps")
         out = {} if vt is None else {"design_vt_mps": float(vt)}
+        frames = max(len(self.reference.tracked), 1)
         if self.roll_rate_limit_dps:
-            out["roll_rate_limited_frac"] = self._limited / max(len(self.reference.tracked), 1)
+            out["roll_rate_limited_frac"] = self._limited / frames
+        if self.alpha_rate_limit_dps:
+            out["alpha_rate_limited_frac"] = self._alpha_cut / frames
         return out
 
 
@@ -300,17 +336,18 @@ class ProportionalController(Controller):
                  schedule: GainSchedule | None = None, *, name: str | None = None,
                  gain_qbar_exponent: float = 0.0, elevator_qbar_exponent: float | None = None,
                  roll_rate_limit_dps: float = 0.0, coordination: float = 0.0,
-                 coordination_max_deg: float = 30.0):
+                 coordination_max_deg: float = 30.0, alpha_rate_limit_dps: float = 0.0):
         super().__init__(design, input_scale, schedule, gain_qbar_exponent=gain_qbar_exponent,
                          elevator_qbar_exponent=elevator_qbar_exponent,
                          roll_rate_limit_dps=roll_rate_limit_dps, coordination=coordination,
-                         coordination_max_deg=coordination_max_deg)
+                         coordination_max_deg=coordination_max_deg,
+                         alpha_rate_limit_dps=alpha_rate_limit_dps)
         self.name = name or ("p_sched" if schedule else "p")
 
     def _frame(self, k: int, y) -> None:
         r = self.reference
         self._gains(y)
-        self._limited += _p_frame(y, self._idx, r.tracked[k], r.rates[k], self._roll_lim,
+        self._limited += _p_frame(y, self._idx, self._tracked[k], self._rates[k], self._roll_lim,
                                   self._prev, r.dt_s, self._K, self.u0, self._e, self._u,
                                   self._extra)
 
@@ -329,11 +366,12 @@ class NeuroFlightController(Controller):
                  dead_zone_pitch: float = _G.dead_zone_pitch,
                  qbar_input: float = _G.qbar_input,
                  qbar_input_tau_s: float = _G.qbar_input_tau_s, coordination: float = 0.0,
-                 coordination_max_deg: float = 30.0):
+                 coordination_max_deg: float = 30.0, alpha_rate_limit_dps: float = 0.0):
         super().__init__(design, input_scale, schedule, gain_qbar_exponent=gain_qbar_exponent,
                          elevator_qbar_exponent=elevator_qbar_exponent,
                          roll_rate_limit_dps=roll_rate_limit_dps, coordination=coordination,
-                         coordination_max_deg=coordination_max_deg)
+                         coordination_max_deg=coordination_max_deg,
+                         alpha_rate_limit_dps=alpha_rate_limit_dps)
         self.network = network
         self.name = name
         self.growth_gain = float(growth_gain)
@@ -384,7 +422,7 @@ class NeuroFlightController(Controller):
         _schedule(y, self._idx, self._var, self._knots, self._Ss, self._S)
         _schedule(y, self._idx, self._var, self._knots, self._Ps, self._P)
         self._limited += _nfc_frame(
-            y, self._idx, r.tracked[k], r.rates[k], self._roll_lim, self._prev, r.dt_s,
+            y, self._idx, self._tracked[k], self._rates[k], self._roll_lim, self._prev, r.dt_s,
             self._zeta[k], self._K, self._S, self._P, self.u0, self._opt, self._e, self._u,
             self._extra, self._fb, self._s, self._new_w, self._act, self._unn, n._c, n._s, n._w,
             n._work, n._window, n._idle, n._hp, n._st, n._out)

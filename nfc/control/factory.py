@@ -162,7 +162,8 @@ def make_controller(name: str, design: ProportionalDesign,
                  "elevator_qbar_exponent": settings.inner.elevator_qbar_exponent,
                  "roll_rate_limit_dps": settings.inner.roll_rate_limit_dps,
                  "coordination": settings.inner.coordination,
-                 "coordination_max_deg": settings.inner.coordination_max_deg}
+                 "coordination_max_deg": settings.inner.coordination_max_deg,
+                 "alpha_rate_limit_dps": settings.inner.alpha_rate_limit_dps}
     if name in ("p", "p_sched", "p_inner"):
         return ProportionalController(design, settings.input_scale, schedule, name=name,
                                       **inner)

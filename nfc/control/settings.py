@@ -289,7 +289,16 @@ class InnerLoopSettings(_Settings):
     in that design alone: a dearer elevator lowers the pitch gains, so that a fast alpha
     command drives the elevator into its rate limit less, where the rate-limited loop
     overshoots (the doublets of ``suites/doublets_tuning.yaml``: README, "Doublets");
-    P keeps the design's R.  ``roll_rate_limit_dps`` L limits the roll-rate command the loop tracks to
+    P keeps the design's R.  ``alpha_rate_limit_dps`` L_alpha limits the rate of the
+    alpha command the loop tracks, |alpha_d'| <= L_alpha (a command limiter ahead of the
+    pitch loop, :func:`~nfc.control.controller.limited_alpha`; 0: none): the other
+    remedy for that overshoot, which leaves the pitch gains alone.  Its default, 13 deg/s,
+    was chosen on the 512 tuning samples over the shipped settings (README, "The envelope
+    suite and honest tuning"): 12 deg/s scored a little lower, but cut the pull of the
+    paper's roll, the tuning maneuver (alpha from trim to 30 deg over 3 s, 13.3 deg/s at
+    most), and grew its network to 15 units, the issue's bound; a doublet's ramps are
+    limited at either.
+    ``roll_rate_limit_dps`` L limits the roll-rate command the loop tracks to
     |mu_dot_d| <= L sqrt(q_bar / q_bar_d) (an envelope limiter against the inertia
     coupling of a fast roll at low dynamic pressure, :mod:`nfc.control.controller`;
     0: none).  ``pitch_speed_ratio``, if not 0, designs the longitudinal loop (the
@@ -307,7 +316,7 @@ class InnerLoopSettings(_Settings):
     |beta|"); 0: none.  Below alpha_d the design's own coordination is kept: rotated
     both ways, it raised the GRBFN's median max |beta| on the tuning rolls from 1.05
     to 1.22 deg.  ``speed_ratio`` 1, both exponents 0, ``coordination`` 0,
-    both weight scales 1 and ``roll_rate_limit_dps`` 0: the
+    both weight scales 1 and both rate limits 0: the
     design point's constant K_p, the paper's experiment (``p``, ``rbf`` and
     ``grbf_paper`` always fly that; ``p_sched`` and ``grbf_sched`` their schedule).
 
@@ -335,6 +344,7 @@ class InnerLoopSettings(_Settings):
     coordination: number(ge=0, le=10) = 0.0
     coordination_max_deg: number(gt=0, le=90) = 30.0
     elevator_weight_scale: number(gt=0, le=1000) = 1.0
+    alpha_rate_limit_dps: number(ge=0, le=1000) = 13.0
 
     def weights(self, design: DesignSettings) -> tuple[float, ...]:
         """The LQR weights Q of the inner loop: ``design``'s, Q_beta scaled."""

@@ -774,10 +774,13 @@ def test_issue10_grbf_paper_freezes_at_the_bound_and_grbf_sched_schedules(defaul
     ({"inner": {"elevator_qbar_exponent": 2.5}},
      "controller setting inner.elevator_qbar_exponent: Input should be less than or equal to 2"),
     ({"inner": {"speed": 0.8}}, "controller setting inner.speed: unknown key (expected one "
-                                "of: beta_weight_scale, coordination, "
+                                "of: alpha_rate_limit_dps, beta_weight_scale, coordination, "
                                 "coordination_max_deg, elevator_qbar_exponent, "
                                 "elevator_weight_scale, pitch_speed_ratio, qbar_exponent, "
                                 "roll_rate_limit_dps, speed_ratio)"),
+    ({"inner": {"alpha_rate_limit_dps": -1}},
+     "controller setting inner.alpha_rate_limit_dps: Input should be greater than or equal "
+     "to 0"),
     ({"inner": {"coordination": -0.5}},
      "controller setting inner.coordination: Input should be greater than or equal to 0"),
     ({"inner": {"coordination_max_deg": 0}},
@@ -901,6 +904,56 @@ def test_issue10_roll_rate_limit_bounds_the_tracked_roll_rate_by_sqrt_qbar(vt_mp
         rows, tracked, rates)[0], rtol=1e-12)
 
 
+def test_issue10_alpha_rate_limit_ramps_a_step_at_the_limit_and_leaves_slow_commands():
+    """alpha_l(k) = alpha_l(k-1) + clip(alpha_d(k) - alpha_l(k-1), +-L dt): a 10.1 deg step
+    at L = 20 deg/s, dt 0.01 s becomes a ramp of 0.2 deg a frame for 50 frames at rate
+    20 deg/s; beta, mu_dot and a command slower than L pass untouched."""
+    from nfc.control.controller import limited_alpha
+
+    n = 80
+    tracked = np.zeros((n, 3))
+    tracked[5:, 0] = 10.1
+    tracked[:, 2] = np.linspace(0.0, 30.0, n)
+    rates = np.full((n, 3), 0.5)
+    ref = build_reference(tracked, rates, np.zeros(3), 0.01)
+    limited, limited_rates, cut = limited_alpha(ref, 20.0)
+    ramp = np.minimum(0.2 * np.arange(1, n - 4), 10.1)
+    assert_allclose(limited[5:, 0], ramp, rtol=0, atol=1e-12)
+    assert_allclose(limited[:5, 0], 0.0)
+    assert cut == 50
+    assert_allclose(limited_rates[5:55, 0], 20.0)
+    assert_allclose(limited_rates[55:, 0], 0.5)
+    assert_allclose(limited[:, 1:], tracked[:, 1:])
+    assert_allclose(limited_rates[:, 1:], 0.5)
+    assert ref.tracked[5, 0] == 10.1  # the pilot's reference is untouched
+    slow = build_reference(np.column_stack([np.linspace(0, 5, n), np.zeros((n, 2))]), rates,
+                           np.zeros(3), 0.01)
+    same, same_rates, none = limited_alpha(slow, 20.0)
+    assert none == 0
+    assert np.array_equal(same, slow.tracked) and np.array_equal(same_rates, slow.rates)
+    assert limited_alpha(ref, 0.0)[0] is ref.tracked
+
+
+def test_issue10_alpha_rate_limit_feeds_the_limited_alpha_to_k_p():
+    """With ``alpha_rate_limit_dps`` the error fed to K_p is against the limited alpha
+    command and its rate (e_alpha' against +-L); ``alpha_rate_limited_frac`` counts the
+    frames cut."""
+    from nfc.control.controller import limited_alpha
+
+    design = synthetic_design(37)
+    ctrl = ProportionalController(design, SCALE, name="p_inner", alpha_rate_limit_dps=30.0)
+    rows, tracked, rates, tracked0 = rows_at(4, 70.0, 1000.0, seed=38)
+    tracked[:, 0] = [2.0, 6.0, 6.0, 6.0]
+    ref = build_reference(tracked, rates, tracked0, DT)
+    ctrl.start(ref, np.zeros(4), COLUMNS)
+    limited, limited_rates, cut = limited_alpha(ref, 30.0)
+    assert cut > 0
+    E = expected_errors(rows, limited, limited_rates)
+    for n in range(4):
+        assert_allclose(ctrl.command(n, rows[n]), design.K @ E[n], rtol=1e-12, atol=1e-12)
+    assert ctrl.summary()["alpha_rate_limited_frac"] == cut / 4
+
+
 def test_issue10_inner_gain_scaling_and_a_schedule_are_refused_together():
     design = synthetic_design(31)  # no design point: q_bar_d is unknown
     with pytest.raises(HyperParameterError, match="interpolates K_p itself"):
@@ -1011,16 +1064,18 @@ def test_issue10_grbf_and_p_inner_fly_the_inner_loop_designed_at_the_speed_ratio
     assert grbf.gain_qbar_exponent == p_inner.gain_qbar_exponent == 0.25
     assert grbf.elevator_qbar_exponent == p_inner.elevator_qbar_exponent == 0.1
     limited = settings_with({"inner": {"roll_rate_limit_dps": 35.0, "coordination": 1.5,
-                                       "coordination_max_deg": 12.0}}, base=settings)
+                                       "coordination_max_deg": 12.0,
+                                       "alpha_rate_limit_dps": 12.0}}, base=settings)
     for name in ("grbf", "p_inner"):
         built = make_controller(name, design, limited, sim=sim)
-        assert built.roll_rate_limit_dps == 35.0
+        assert built.roll_rate_limit_dps == 35.0 and built.alpha_rate_limit_dps == 12.0
         assert (built.coordination, built.coordination_max_deg) == (1.5, 12.0)
     for name in ("p", "grbf_paper", "rbf"):
         built = make_controller(name, design, limited, sim=sim)
         assert built.design is design and built.gain_qbar_exponent == 0.0
         assert built.elevator_qbar_exponent == 0.0
         assert built.roll_rate_limit_dps == 0.0 and built.coordination == 0.0
+        assert built.alpha_rate_limit_dps == 0.0
     assert len(factory._INNER) == 1
     with pytest.raises(ConfigError, match=r"inner: \{speed_ratio: 0.8, beta_weight_scale: 1\} "
                                           "designs the inner loop on the aircraft"):
