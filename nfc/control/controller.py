@@ -230,9 +230,8 @@ class Controller:
                else "the design's lateral_B is singular"
                if abs(np.linalg.det(d.lateral_B)) < 1e-12 else "")
         if why:
-            raise HyperParameterError(f"inner.coordination {self.coordination:g} needs the "
-                                      f"design's trim alpha and a regular lateral_B: {why}; "
-                                      f"set it 0")
+            raise HyperParameterError(f"inner.coordination {self.coordination:g} cannot "
+                                      f"rotate K_p here: {why}; set it 0")
 
     def start(self, reference: Reference, u0, columns) -> None:
         """Prepare a run; ``columns`` names the plant's output row (:data:`MEASURED`

@@ -1029,8 +1029,10 @@ def test_coordination_rotates_the_qbar_scaled_gains():
 def test_coordination_without_its_design_data_is_refused(change, schedule, message):
     design = dataclasses.replace(synthetic_design(43), **{
         "design_point": {"alpha_deg": 22.0}, "lateral_B": np.eye(2), **change})
-    with pytest.raises(HyperParameterError, match=f"inner.coordination 1 needs .*: {message}"):
+    with pytest.raises(HyperParameterError) as info:
         ProportionalController(design, SCALE, schedule, coordination=1.0)
+    assert str(info.value).startswith(f"inner.coordination 1 cannot rotate K_p here: {message}")
+    assert str(info.value).endswith("; set it 0") and "\n" not in str(info.value)
 
 
 def test_design_records_the_body_axis_lateral_effectiveness(default_design):
