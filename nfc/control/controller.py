@@ -54,9 +54,9 @@ a command faster than the pitch loop can follow with the elevator inside its rat
 drives the elevator into that limit, and the rate-limited loop then overshoots (the
 mechanism of a category II pilot-induced oscillation, the rate limit's phase lag;
 McRuer et al. 1997, Aviation Safety and Pilot Control, National Academy Press, ch. 2),
-as the doublets of ``suites/doublets_tuning.yaml`` showed (README, "Doublets").  The metrics still compare mu_dot and alpha with the
-pilot's commands, so a limited command counts as tracking error; the network's input
-stays the pilot's command.
+as the doublets of ``suites/doublets_tuning.yaml`` showed (README, "Doublets").  The
+metrics still compare mu_dot and alpha with the pilot's commands, so a limited command
+counts as tracking error; the network's input stays the pilot's command.
 
 Options of the NFC (issue 10, :class:`~nfc.control.settings.GrbfSettings`, whose values
 are the constructor's defaults):
