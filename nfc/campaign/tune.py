@@ -121,7 +121,8 @@ class Range:
 #: loop's elevator row; from the nineteenth on, the network's q_bar input and the inner
 #: loop's coordination on alpha (its angle and cap); from the twentieth on, the q_bar
 #: input's low-pass time constant; from the twenty-first on, the inner loop's LQR weight
-#: on the elevator, and from the twenty-second on its alpha-rate limit.
+#: on the elevator, from the twenty-second on its alpha-rate limit, and from the
+#: twenty-third on its roll feedforward and that feedforward's rotation with alpha.
 DEFAULT_SPACE: dict[str, Range] = {
     "inner.beta_weight_scale": Range(choices=(1.0, 1.5, 2.0, 3.0, 4.0)),
     "inner.qbar_exponent": Range(0.0, 1.0),
@@ -154,6 +155,8 @@ DEFAULT_SPACE: dict[str, Range] = {
     "grbf.qbar_input_tau_s": Range(0.0, 4.0),
     "inner.elevator_weight_scale": Range(1.0, 5.0, log=True),
     "inner.alpha_rate_limit_dps": Range(0.0, 40.0),
+    "inner.roll_feedforward": Range(0.0, 1.5),
+    "inner.feedforward_rotation": Range(0.0, 3.0),
 }
 
 #: Trial 0 of :func:`tune`: the shipped settings (README, "The envelope suite and honest
@@ -177,7 +180,8 @@ START: dict[str, Any] = {
     "grbf.rudder_gain": 0.6, "grbf.dead_zone_leakage": 0.69, "grbf.dead_zone_pitch": 0.5,
     "grbf.qbar_input": 0.25, "inner.coordination": 0.0, "inner.coordination_max_deg": 30.0,
     "grbf.qbar_input_tau_s": 0.0, "inner.elevator_weight_scale": 1.0,
-    "inner.alpha_rate_limit_dps": 13.0}
+    "inner.alpha_rate_limit_dps": 13.0, "inner.roll_feedforward": 0.0,
+    "inner.feedforward_rotation": 1.0}
 
 
 def subspace(paths: Sequence[str], space: Mapping[str, Range] = DEFAULT_SPACE

@@ -56,7 +56,11 @@ mechanism of a category II pilot-induced oscillation, the rate limit's phase lag
 McRuer et al. 1997, Aviation Safety and Pilot Control, National Academy Press, ch. 2),
 as the doublets of ``suites/doublets_tuning.yaml`` showed (README, "Doublets").  The
 metrics still compare mu_dot and alpha with the pilot's commands, so a limited command
-counts as tracking error; the network's input stays the pilot's command.
+counts as tracking error; the network's input stays the pilot's command.  The loop may
+also feed the commanded roll acceleration forward (``inner.roll_feedforward``,
+:func:`_feedforward`): u = u_0 + u_ff + K_p e, u_ff the surfaces that start that roll
+acceleration without sideslip by the design model, rotated with alpha, as a
+two-degree-of-freedom controller's command feedforward; the NFC adds its network to it.
 
 Options of the NFC (issue 10, :class:`~nfc.control.settings.GrbfSettings`, whose values
 are the constructor's defaults):
@@ -201,8 +205,11 @@ class Controller:
                  schedule: GainSchedule | None = None, *, gain_qbar_exponent: float = 0.0,
                  elevator_qbar_exponent: float | None = None,
                  roll_rate_limit_dps: float = 0.0, coordination: float = 0.0,
-                 coordination_max_deg: float = 30.0, alpha_rate_limit_dps: float = 0.0):
+                 coordination_max_deg: float = 30.0, alpha_rate_limit_dps: float = 0.0,
+                 roll_feedforward: float = 0.0, feedforward_rotation: float = 1.0):
         self.design = design
+        self.roll_feedforward = float(roll_feedforward)
+        self.feedforward_rotation = float(feedforward_rotation)
         self.alpha_rate_limit_dps = float(alpha_rate_limit_dps)
         self.coordination = float(coordination)
         self.coordination_max_deg = float(coordination_max_deg)
@@ -218,20 +225,27 @@ class Controller:
                                       "inner.qbar_exponent and inner.elevator_qbar_exponent "
                                       "need a controller without one")
         if self.coordination:
-            self._check_coordination()
+            self._check_rotation("inner.coordination", self.coordination, "rotate K_p")
+        if self.roll_feedforward:
+            self._check_rotation("inner.roll_feedforward", self.roll_feedforward,
+                                 "feed the roll acceleration forward")
 
-    def _check_coordination(self) -> None:
-        """Refuse ``inner.coordination`` where its design data are missing."""
+    def _check_rotation(self, setting: str, value: float, what: str) -> None:
+        """Refuse ``setting`` where the design data of its rotation with alpha are
+        missing."""
         d = self.design
         why = ("a gain schedule interpolates K_p itself" if self.schedule is not None
                else "the design has no trim alpha" if "alpha_deg" not in d.design_point
                else "the design has no lateral_B (a design without its linear model)"
                if d.lateral_B is None
                else "the design's lateral_B is singular"
-               if abs(np.linalg.det(d.lateral_B)) < 1e-12 else "")
+               if abs(np.linalg.det(d.lateral_B)) < 1e-12
+               else "its B has no inverse on [mu_dot'', alpha'', beta'']"
+               if setting == "inner.roll_feedforward" and abs(np.linalg.det(d.B[2:5])) < 1e-12
+               else "")
         if why:
-            raise HyperParameterError(f"inner.coordination {self.coordination:g} cannot "
-                                      f"rotate K_p here: {why}; set it 0")
+            raise HyperParameterError(f"{setting} {value:g} cannot {what} here: {why}; "
+                                      f"set it 0")
 
     def start(self, reference: Reference, u0, columns) -> None:
         """Prepare a run; ``columns`` names the plant's output row (:data:`MEASURED`
@@ -271,6 +285,16 @@ class Controller:
                                math.radians(self.coordination_max_deg))
             self._coord[3:7] = d.lateral_B.ravel()
             self._coord[7:11] = np.linalg.inv(d.lateral_B).ravel()
+        self._ub = self.u0.copy()  # u_0 + u_ff (u_0 without the feedforward)
+        # f, c_ff, alpha_d [rad], q_bar_d [Pa], u_ff per unit mu_dot_d'' (3), B, B^-1
+        self._ff = np.zeros(15)
+        if self.roll_feedforward:
+            self._ff[:4] = (self.roll_feedforward, self.feedforward_rotation,
+                            math.radians(d.design_point["alpha_deg"]),
+                            self._design_qbar_pa("inner.roll_feedforward"))
+            self._ff[4:7] = np.linalg.solve(d.B[2:5], [1.0, 0.0, 0.0])
+            self._ff[7:11] = d.lateral_B.ravel()
+            self._ff[11:15] = np.linalg.inv(d.lateral_B).ravel()
 
     @property
     def _scales_gain(self) -> bool:
@@ -304,6 +328,12 @@ class Controller:
     def _frame(self, k: int, y) -> None:
         raise NotImplementedError
 
+    def _feedforward(self, k: int, y) -> None:
+        """u_0 + u_ff of this frame into ``_ub`` (``inner.roll_feedforward``)."""
+        if self.roll_feedforward:
+            _feedforward(y, self._idx, self._tracked[k], self._rates[k], self._roll_lim,
+                         self._ff, self.u0, self._ub)
+
     @property
     def extra(self) -> np.ndarray:
         """Per-frame log values, :data:`EXTRA_COLUMNS` (after :meth:`command`)."""
@@ -332,22 +362,17 @@ class ProportionalController(Controller):
     K_p(t) from a gain schedule (``p_sched``)."""
 
     def __init__(self, design: ProportionalDesign, input_scale=DEFAULT_INPUT_SCALE,
-                 schedule: GainSchedule | None = None, *, name: str | None = None,
-                 gain_qbar_exponent: float = 0.0, elevator_qbar_exponent: float | None = None,
-                 roll_rate_limit_dps: float = 0.0, coordination: float = 0.0,
-                 coordination_max_deg: float = 30.0, alpha_rate_limit_dps: float = 0.0):
-        super().__init__(design, input_scale, schedule, gain_qbar_exponent=gain_qbar_exponent,
-                         elevator_qbar_exponent=elevator_qbar_exponent,
-                         roll_rate_limit_dps=roll_rate_limit_dps, coordination=coordination,
-                         coordination_max_deg=coordination_max_deg,
-                         alpha_rate_limit_dps=alpha_rate_limit_dps)
+                 schedule: GainSchedule | None = None, *, name: str | None = None, **inner):
+        """``inner``: the inner loop's keywords of :class:`Controller`."""
+        super().__init__(design, input_scale, schedule, **inner)
         self.name = name or ("p_sched" if schedule else "p")
 
     def _frame(self, k: int, y) -> None:
         r = self.reference
         self._gains(y)
+        self._feedforward(k, y)
         self._limited += _p_frame(y, self._idx, self._tracked[k], self._rates[k], self._roll_lim,
-                                  self._prev, r.dt_s, self._K, self.u0, self._e, self._u,
+                                  self._prev, r.dt_s, self._K, self._ub, self._e, self._u,
                                   self._extra)
 
 
@@ -356,21 +381,15 @@ class NeuroFlightController(Controller):
 
     def __init__(self, design: ProportionalDesign, network: RBFNetwork, name: str,
                  input_scale=DEFAULT_INPUT_SCALE, growth_gain: float = _G.growth_gain, *,
-                 schedule: GainSchedule | None = None, gain_qbar_exponent: float = 0.0,
-                 elevator_qbar_exponent: float | None = None, roll_rate_limit_dps: float = 0.0,
-                 qbar_exponent: float = _G.qbar_exponent,
+                 schedule: GainSchedule | None = None, qbar_exponent: float = _G.qbar_exponent,
                  output_filter_radps: float = _G.output_filter_radps,
                  saturation: str = _G.saturation, growth_freeze: bool = _G.growth_freeze,
                  channel_gains=(_G.elevator_gain, _G.aileron_gain, _G.rudder_gain),
                  dead_zone_pitch: float = _G.dead_zone_pitch,
                  qbar_input: float = _G.qbar_input,
-                 qbar_input_tau_s: float = _G.qbar_input_tau_s, coordination: float = 0.0,
-                 coordination_max_deg: float = 30.0, alpha_rate_limit_dps: float = 0.0):
-        super().__init__(design, input_scale, schedule, gain_qbar_exponent=gain_qbar_exponent,
-                         elevator_qbar_exponent=elevator_qbar_exponent,
-                         roll_rate_limit_dps=roll_rate_limit_dps, coordination=coordination,
-                         coordination_max_deg=coordination_max_deg,
-                         alpha_rate_limit_dps=alpha_rate_limit_dps)
+                 qbar_input_tau_s: float = _G.qbar_input_tau_s, **inner):
+        """``inner``: the inner loop's keywords of :class:`Controller`."""
+        super().__init__(design, input_scale, schedule, **inner)
         self.network = network
         self.name = name
         self.growth_gain = float(growth_gain)
@@ -418,11 +437,12 @@ class NeuroFlightController(Controller):
     def _frame(self, k: int, y) -> None:
         n, r = self.network, self.reference
         self._gains(y)
+        self._feedforward(k, y)
         _schedule(y, self._idx, self._var, self._knots, self._Ss, self._S)
         _schedule(y, self._idx, self._var, self._knots, self._Ps, self._P)
         self._limited += _nfc_frame(
             y, self._idx, self._tracked[k], self._rates[k], self._roll_lim, self._prev, r.dt_s,
-            self._zeta[k], self._K, self._S, self._P, self.u0, self._opt, self._e, self._u,
+            self._zeta[k], self._K, self._S, self._P, self._ub, self._opt, self._e, self._u,
             self._extra, self._fb, self._s, self._new_w, self._act, self._unn, n._c, n._s, n._w,
             n._work, n._window, n._idle, n._hp, n._st, n._out)
 
@@ -530,6 +550,39 @@ def _coordinate(y, idx, co, src, K):  # pragma: no cover - compiled
         x1, x2 = src[1, b], src[2, b]
         K[1, b] = m00 * x1 + m01 * x2
         K[2, b] = m10 * x1 + m11 * x2
+
+
+@njit(cache=True)
+def _feedforward(y, idx, xd, xd_dot, lim, ff, u0, ub):  # pragma: no cover - compiled
+    """ub = u_0 + u_ff, the roll acceleration fed forward (``inner.roll_feedforward``).
+
+    u_ff = f min(1, q_bar_d / q_bar) B_3^-1 [mu_dot_d'', 0, 0] inverts the design's
+    tracking model z' = A z + B u on its accelerated rows (B_3 = B's mu_dot'', alpha'',
+    beta'' rows): the surfaces that start the commanded stability-axis roll acceleration
+    with no sideslip or alpha acceleration at the design trim, scaled as the control
+    effectiveness (proportional to q_bar) rises above it.  Its aileron and rudder are then
+    rotated with the measured alpha, u_ff,lat = B^-1 R(a) B u_ff,lat, a = c_ff (alpha_d -
+    alpha), as ``inner.coordination`` rotates K_p: at c_ff = 1 it asks at alpha for the
+    stability-axis accelerations it asks for at alpha_d (:func:`_coordinate`).  0 while the
+    roll-rate limit cuts mu_dot_d (the tracked command's rate is then not the pilot's).
+    ff = [f, c_ff, alpha_d [rad], q_bar_d [Pa], B_3^-1 e_1 (3), B (row-major), B^-1
+    (row-major)].
+    """
+    for i in range(3):
+        ub[i] = u0[i]
+    qbar = _qbar_pa(y[idx[3]], y[idx[4]])
+    if xd_dot[2] == 0.0 or (lim[0] > 0.0 and abs(xd[2]) > lim[0] * math.sqrt(qbar / lim[1])):
+        return
+    k = ff[0] * xd_dot[2] * min(1.0, ff[3] / qbar)
+    a = ff[1] * (ff[2] - math.radians(y[idx[0]]))
+    ca, sa = math.cos(a), math.sin(a)
+    pd = ff[7] * ff[5] + ff[8] * ff[6]  # B u_ff,lat per unit k: body [p', r']
+    rd = ff[9] * ff[5] + ff[10] * ff[6]
+    pr = ca * pd + sa * rd  # R(a)
+    rr = -sa * pd + ca * rd
+    ub[0] += k * ff[4]
+    ub[1] += k * (ff[11] * pr + ff[12] * rr)
+    ub[2] += k * (ff[13] * pr + ff[14] * rr)
 
 
 @njit(cache=True)

@@ -163,7 +163,9 @@ def make_controller(name: str, design: ProportionalDesign,
                  "roll_rate_limit_dps": settings.inner.roll_rate_limit_dps,
                  "coordination": settings.inner.coordination,
                  "coordination_max_deg": settings.inner.coordination_max_deg,
-                 "alpha_rate_limit_dps": settings.inner.alpha_rate_limit_dps}
+                 "alpha_rate_limit_dps": settings.inner.alpha_rate_limit_dps,
+                 "roll_feedforward": settings.inner.roll_feedforward,
+                 "feedforward_rotation": settings.inner.feedforward_rotation}
     if name in ("p", "p_sched", "p_inner"):
         return ProportionalController(design, settings.input_scale, schedule, name=name,
                                       **inner)

@@ -298,6 +298,17 @@ class InnerLoopSettings(_Settings):
     paper's roll, the tuning maneuver (alpha from trim to 30 deg over 3 s, 13.3 deg/s at
     most), and grew its network to 15 units, the issue's bound; a doublet's ramps are
     limited at either.
+    ``roll_feedforward`` f feeds the commanded roll acceleration forward, u = u_0 +
+    u_ff + K_p e with u_ff = f min(1, q_bar_d / q_bar) B_3^-1 [mu_dot_d'', 0, 0] (B_3 the
+    design model's rows of mu_dot'', alpha'' and beta'': the surfaces that start the
+    commanded roll about the velocity vector without sideslip at the design trim, a
+    two-degree-of-freedom controller's feedforward; Astrom & Murray, Feedback Systems),
+    its aileron and rudder rotated with the measured alpha by ``feedforward_rotation``
+    c_ff as ``coordination`` rotates K_p, a = c_ff (alpha_d - alpha) both ways
+    (:func:`~nfc.control.controller._feedforward`); 0: none.  A proportional loop
+    answers a roll command only once its error has grown, and the network starts every
+    run empty, so a roll's onset is flown on K_p's coordination alone, which is that of
+    the design trim's alpha (README, "The inner loop's roll feedforward").
     ``roll_rate_limit_dps`` L limits the roll-rate command the loop tracks to
     |mu_dot_d| <= L sqrt(q_bar / q_bar_d) (an envelope limiter against the inertia
     coupling of a fast roll at low dynamic pressure, :mod:`nfc.control.controller`;
@@ -316,7 +327,7 @@ class InnerLoopSettings(_Settings):
     |beta|"); 0: none.  Below alpha_d the design's own coordination is kept: rotated
     both ways, it raised the GRBFN's median max |beta| on the tuning rolls from 1.05
     to 1.22 deg.  ``speed_ratio`` 1, both exponents 0, ``coordination`` 0,
-    both weight scales 1 and both rate limits 0: the
+    ``roll_feedforward`` 0, both weight scales 1 and both rate limits 0: the
     design point's constant K_p, the paper's experiment (``p``, ``rbf`` and
     ``grbf_paper`` always fly that; ``p_sched`` and ``grbf_sched`` their schedule).
 
@@ -345,6 +356,8 @@ class InnerLoopSettings(_Settings):
     coordination_max_deg: number(gt=0, le=90) = 30.0
     elevator_weight_scale: number(gt=0, le=1000) = 1.0
     alpha_rate_limit_dps: number(ge=0, le=1000) = 13.0
+    roll_feedforward: number(ge=0, le=10) = 0.0
+    feedforward_rotation: number(ge=0, le=10) = 1.0
 
     def weights(self, design: DesignSettings) -> tuple[float, ...]:
         """The LQR weights Q of the inner loop: ``design``'s, Q_beta scaled."""

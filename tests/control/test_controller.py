@@ -31,6 +31,7 @@ from nfc.campaign.runner import run_scenario
 from nfc.config.scenario import load_scenario
 from nfc.plant.atmosphere import dynamic_pressure_pa
 from nfc.plant.sim import Simulation
+from nfc.resources import scenario_path
 from nfc.errors import ConfigError, HyperParameterError
 from plain_rule import GrowingRBFN
 
@@ -776,8 +777,14 @@ def test_issue10_grbf_paper_freezes_at_the_bound_and_grbf_sched_schedules(defaul
     ({"inner": {"speed": 0.8}}, "controller setting inner.speed: unknown key (expected one "
                                 "of: alpha_rate_limit_dps, beta_weight_scale, coordination, "
                                 "coordination_max_deg, elevator_qbar_exponent, "
-                                "elevator_weight_scale, pitch_speed_ratio, qbar_exponent, "
+                                "elevator_weight_scale, feedforward_rotation, "
+                                "pitch_speed_ratio, qbar_exponent, roll_feedforward, "
                                 "roll_rate_limit_dps, speed_ratio)"),
+    ({"inner": {"roll_feedforward": -0.5}},
+     "controller setting inner.roll_feedforward: Input should be greater than or equal to 0"),
+    ({"inner": {"feedforward_rotation": 11}},
+     "controller setting inner.feedforward_rotation: Input should be less than or equal to "
+     "10"),
     ({"inner": {"alpha_rate_limit_dps": -1}},
      "controller setting inner.alpha_rate_limit_dps: Input should be greater than or equal "
      "to 0"),
@@ -1035,6 +1042,131 @@ def test_coordination_without_its_design_data_is_refused(change, schedule, messa
     assert str(info.value).endswith("; set it 0") and "\n" not in str(info.value)
 
 
+def feedforward_design(seed):
+    """A synthetic design with what the roll feedforward needs: a trim alpha and q_bar
+    (22 deg, 70 m/s at 1000 m) and a body-axis lateral B."""
+    rng = np.random.default_rng(seed)
+    return dataclasses.replace(synthetic_design(seed), lateral_B=rng.normal(size=(2, 2))
+                               + 3.0 * np.eye(2), design_point={"alpha_deg": 22.0,
+                                                                "vt_mps": 70.0,
+                                                                "alt_m": 1000.0})
+
+
+def feedforward_of(design, rows, tracked, rates, tracked0, **inner):
+    """u_ff of each frame: the command with ``inner`` less the same loop's without."""
+    u, limit = [], {"roll_rate_limit_dps": inner.pop("roll_rate_limit_dps", 0.0)}
+    for ff in ({}, inner):
+        ctrl = ProportionalController(design, SCALE, **ff, **limit)
+        ctrl.start(build_reference(tracked, rates, tracked0, DT), np.zeros(4), COLUMNS)
+        u.append([ctrl.command(n, rows[n]).copy() for n in range(len(rows))])
+    return np.subtract(u[1], u[0])
+
+
+@pytest.mark.parametrize("c,alpha_deg,alpha_eff_deg", [
+    (1.0, 22.0, 22.0),   # at the trim alpha: the design model inverted
+    (1.0, 30.0, 30.0),   # at c_ff 1 the accelerations of the trim, asked for at alpha
+    (2.0, 30.0, 38.0),   # c_ff 2: as if alpha were alpha_d + 2 (alpha - alpha_d)
+    (1.0, 15.0, 15.0),   # rotated below the trim alpha too
+    (0.0, 30.0, 22.0),   # c_ff 0: the trim's surfaces at every alpha
+])
+def test_roll_feedforward_inverts_the_design_model_and_rotates_with_alpha(
+        c, alpha_deg, alpha_eff_deg):
+    """``inner.roll_feedforward`` f at q_bar_d: B_3 u_ff = [f mu_dot_d'', 0, 0] at the
+    design trim (B_3 the design model's mu_dot'', alpha'', beta'' rows), its aileron and
+    rudder rotated at alpha to ask for the stability-axis accelerations of the trim at the
+    effective alpha_d + c_ff (alpha - alpha_d); the elevator's share is the trim's."""
+    design, f = feedforward_design(45), 0.7
+    rows, tracked, rates, tracked0 = rows_at(3, 70.0, 1000.0, seed=46)
+    rows[:, IDX[0]] = alpha_deg
+    rates[:, 2] = [25.0, -10.0, 40.0]
+    u_ff = feedforward_of(design, rows, tracked, rates, tracked0, roll_feedforward=f,
+                          feedforward_rotation=c)
+    for n in range(3):
+        trim = np.linalg.solve(design.B[2:5], [f * rates[n, 2], 0.0, 0.0])
+        assert_allclose(u_ff[n, 0], trim[0], rtol=1e-10)
+        assert_allclose(stability_rotation(alpha_eff_deg) @ design.lateral_B @ u_ff[n, 1:],
+                        stability_rotation(22.0) @ design.lateral_B @ trim[1:],
+                        rtol=1e-9, atol=1e-12)
+    if alpha_deg == alpha_eff_deg == 22.0:
+        assert_allclose(design.B[2:5] @ u_ff.T, [f * rates[:, 2], [0] * 3, [0] * 3],
+                        atol=1e-12)
+
+
+@pytest.mark.parametrize("vt_mps,scale", [(140.0, 0.25), (70.0, 1.0), (35.0, 1.0)])
+def test_roll_feedforward_falls_as_qbar_rises_above_the_design_and_never_grows(vt_mps, scale):
+    """u_ff scales by min(1, q_bar_d / q_bar): the control effectiveness rises with q_bar,
+    and below the design's the feedforward is not amplified."""
+    design = feedforward_design(47)
+    rows, tracked, rates, tracked0 = rows_at(2, vt_mps, 1000.0, seed=48)
+    rows[:, IDX[0]] = 22.0
+    at = feedforward_of(design, rows, tracked, rates, tracked0, roll_feedforward=1.0)
+    rows[:, IDX5[3]] = 70.0
+    design_qbar = feedforward_of(design, rows, tracked, rates, tracked0, roll_feedforward=1.0)
+    assert np.abs(design_qbar).max() > 0.1
+    assert_allclose(at, scale * design_qbar, rtol=1e-10)
+
+
+def test_roll_feedforward_is_zero_where_the_roll_rate_limit_cuts_the_command():
+    """While the roll-rate limit holds mu_dot_d the tracked command's rate is not the
+    pilot's: no feedforward."""
+    design = feedforward_design(49)
+    rows, tracked, rates, tracked0 = rows_at(2, 70.0, 1000.0, seed=50)
+    tracked[:, 2] = [5.0, 50.0]  # the limit, 20 deg/s at q_bar_d, cuts the second frame
+    u_ff = feedforward_of(design, rows, tracked, rates, tracked0, roll_feedforward=1.0,
+                          roll_rate_limit_dps=20.0)
+    assert np.abs(u_ff[0]).max() > 0.1
+    assert_allclose(u_ff[1], 0.0, atol=1e-15)
+
+
+def test_roll_feedforward_adds_to_the_nfc_command():
+    """The NFC's command is u_0 + u_ff + u_nn + K_p e: with a frozen network, the same
+    feedforward as P's."""
+    design = feedforward_design(51)
+    rows, tracked, rates, tracked0 = rows_at(3, 90.0, 1000.0, seed=52)
+    u_p = feedforward_of(design, rows, tracked, rates, tracked0, roll_feedforward=0.8,
+                         feedforward_rotation=1.5)
+    u = []
+    for f in (0.0, 0.8):
+        ctrl = NeuroFlightController(design, frozen_fixed_net(dead_zone=1e9), "rbf", SCALE,
+                                     roll_feedforward=f, feedforward_rotation=1.5)
+        ctrl.start(build_reference(tracked, rates, tracked0, DT), np.zeros(4), COLUMNS)
+        u.append([ctrl.command(n, rows[n]).copy() for n in range(3)])
+    assert_allclose(np.subtract(u[1], u[0]), u_p, rtol=1e-10, atol=1e-12)
+
+
+@pytest.mark.parametrize("change,schedule,message", [
+    ({}, object(), "a gain schedule interpolates K_p itself"),
+    ({"design_point": {"vt_mps": 70.0, "alt_m": 1000.0}}, None, "the design has no trim alpha"),
+    ({"lateral_B": None}, None, "the design has no lateral_B (a design without its linear "
+                                "model)"),
+    ({"B": np.zeros((5, 3))}, None, "its B has no inverse on [mu_dot'', alpha'', beta'']"),
+])
+def test_roll_feedforward_without_its_design_data_is_refused(change, schedule, message):
+    design = dataclasses.replace(feedforward_design(53), **change)
+    with pytest.raises(HyperParameterError) as info:
+        ProportionalController(design, SCALE, schedule, roll_feedforward=0.5)
+    assert str(info.value) == (f"inner.roll_feedforward 0.5 cannot feed the roll "
+                               f"acceleration forward here: {message}; set it 0")
+
+
+def test_roll_feedforward_starts_the_papers_roll_with_less_error(default_design):
+    """On the paper's roll p_inner's mu_dot error over the roll's onset (5-7 s: the
+    command ramps to 30 deg/s over 5-6 s) and its largest sideslip there are smaller with
+    the roll acceleration fed forward than without."""
+    sim, design = Simulation("f16_tp1538"), default_design
+    scenario = load_scenario(scenario_path("stability_axis_roll"))
+    onset = {}
+    for f in (0.0, 0.5):
+        settings = settings_with({"inner": {"roll_feedforward": f}})
+        ctrl = make_controller("p_inner", design, settings, sim=sim)
+        df = run_scenario(scenario, ctrl, sim=sim).to_frame()
+        window = df[(df.time_s >= 5.0) & (df.time_s <= 7.0)]
+        onset[f] = (float(np.sqrt(np.mean((window.mu_dot_dps - window.mu_dot_cmd_dps) ** 2))),
+                    float(window.beta_deg.abs().max()))
+    assert onset[0.5][0] < 0.9 * onset[0.0][0]
+    assert onset[0.5][1] < onset[0.0][1]
+
+
 def test_design_records_the_body_axis_lateral_effectiveness(default_design):
     """lateral_B = [p', r'] per [aileron, rudder]: the trim's mu_dot' row of the design
     model is cos(alpha_0) p' + sin(alpha_0) r' (design model in stability axes)."""
@@ -1067,17 +1199,20 @@ def test_issue10_grbf_and_p_inner_fly_the_inner_loop_designed_at_the_speed_ratio
     assert grbf.elevator_qbar_exponent == p_inner.elevator_qbar_exponent == 0.1
     limited = settings_with({"inner": {"roll_rate_limit_dps": 35.0, "coordination": 1.5,
                                        "coordination_max_deg": 12.0,
-                                       "alpha_rate_limit_dps": 12.0}}, base=settings)
+                                       "alpha_rate_limit_dps": 12.0,
+                                       "roll_feedforward": 0.6,
+                                       "feedforward_rotation": 2.0}}, base=settings)
     for name in ("grbf", "p_inner"):
         built = make_controller(name, design, limited, sim=sim)
         assert built.roll_rate_limit_dps == 35.0 and built.alpha_rate_limit_dps == 12.0
         assert (built.coordination, built.coordination_max_deg) == (1.5, 12.0)
+        assert (built.roll_feedforward, built.feedforward_rotation) == (0.6, 2.0)
     for name in ("p", "grbf_paper", "rbf"):
         built = make_controller(name, design, limited, sim=sim)
         assert built.design is design and built.gain_qbar_exponent == 0.0
         assert built.elevator_qbar_exponent == 0.0
         assert built.roll_rate_limit_dps == 0.0 and built.coordination == 0.0
-        assert built.alpha_rate_limit_dps == 0.0
+        assert built.alpha_rate_limit_dps == 0.0 and built.roll_feedforward == 0.0
     assert len(factory._INNER) == 1
     with pytest.raises(ConfigError, match=r"inner: \{speed_ratio: 0.8, beta_weight_scale: 1\} "
                                           "designs the inner loop on the aircraft"):
