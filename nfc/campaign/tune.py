@@ -164,24 +164,26 @@ DEFAULT_SPACE: dict[str, Range] = {
 #: own dead zone at 0.5; that search's trial 0 was the sixteenth's; with the inner
 #: loop's elevator row not scaled on q_bar, chosen on the same tuning samples before the
 #: eighteenth, which kept it; the network's q_bar input at 0.25, chosen on them after it;
-#: and the inner loop's alpha-rate limit at 13 deg/s, chosen on them after the twentieth),
+#: the inner loop's alpha-rate limit at 13 deg/s, chosen on them after the twentieth; and
+#: the twenty-third's trial 37, rounded: the roll feedforward, the coordination, the step,
+#: the growth gain and thresholds and the lateral adaptation gains),
 #: so that the search starts from them and can only improve on them, whatever the
 #: defaults are now.
 START: dict[str, Any] = {
     "inner.beta_weight_scale": 1.0, "inner.qbar_exponent": 0.046,
     "inner.elevator_qbar_exponent": 0.0,
-    "inner.roll_rate_limit_dps": 51.0, "grbf.learning_rate": 0.016,
+    "inner.roll_rate_limit_dps": 51.0, "grbf.learning_rate": 0.018,
     "grbf.normalization": 2.1, "grbf.saturation": "rate", "grbf.leakage": 0.097,
     "grbf.leakage_onset": 0.26, "grbf.dead_zone_p": 2.1, "grbf.center_gain": 0.007,
-    "grbf.width_gain": 0.0047, "grbf.growth_gain": 1.3, "grbf.error_threshold": 3.7,
-    "grbf.distance_threshold": 0.48, "grbf.weight_bound": 2.5,
+    "grbf.width_gain": 0.0047, "grbf.growth_gain": 0.99, "grbf.error_threshold": 3.4,
+    "grbf.distance_threshold": 0.47, "grbf.weight_bound": 2.5,
     "grbf.e_modification": 0.031, "grbf.trim_anchor": False, "grbf.growth_freeze": True,
-    "grbf.qbar_exponent": 0.88, "grbf.elevator_gain": 1.5, "grbf.aileron_gain": 1.2,
-    "grbf.rudder_gain": 0.6, "grbf.dead_zone_leakage": 0.69, "grbf.dead_zone_pitch": 0.5,
-    "grbf.qbar_input": 0.25, "inner.coordination": 0.0, "inner.coordination_max_deg": 30.0,
+    "grbf.qbar_exponent": 0.88, "grbf.elevator_gain": 1.5, "grbf.aileron_gain": 0.85,
+    "grbf.rudder_gain": 0.91, "grbf.dead_zone_leakage": 0.69, "grbf.dead_zone_pitch": 0.5,
+    "grbf.qbar_input": 0.25, "inner.coordination": 0.15, "inner.coordination_max_deg": 28.0,
     "grbf.qbar_input_tau_s": 0.0, "inner.elevator_weight_scale": 1.0,
-    "inner.alpha_rate_limit_dps": 13.0, "inner.roll_feedforward": 0.0,
-    "inner.feedforward_rotation": 1.0}
+    "inner.alpha_rate_limit_dps": 13.0, "inner.roll_feedforward": 0.64,
+    "inner.feedforward_rotation": 1.2}
 
 
 def subspace(paths: Sequence[str], space: Mapping[str, Range] = DEFAULT_SPACE

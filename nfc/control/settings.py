@@ -102,7 +102,9 @@ class GrbfSettings(_Settings):
     dead zone by the seventeenth (on the same data: its trial 1, the sixteenth's settings
     with 0.5, which none of the other trials beat); the q_bar input's scale 0.25 after
     the eighteenth, on the same data (of 0.1, 0.25, 0.5, 1 and 2 over its settings, the
-    lowest objective; README, "The envelope suite and honest tuning");
+    lowest objective; README, "The envelope suite and honest tuning"); the step, the
+    growth gain and thresholds and the aileron's and rudder's gains by the twenty-third,
+    with the inner loop's roll feedforward (its trial 37, rounded);
     ``weight_bound_mode`` ``project`` (W scaled back onto the bound after
     every step) or ``freeze`` (Eq. 34 as written: no tuning step while
     ||W|| > sqrt(h) N); ``normalization`` gamma of the normalised step
@@ -147,21 +149,21 @@ class GrbfSettings(_Settings):
     :mod:`nfc.control.rbf` and :mod:`nfc.control.controller`.
     """
 
-    learning_rate: Positive = 0.016
+    learning_rate: Positive = 0.018
     learning_rate_scale: Positive = 1.0
     center_gain: NonNegative = 0.007
     width_gain: NonNegative = 0.0047
     dead_zone: NonNegative = 0.2
     weight_bound: Positive = 2.5
-    error_threshold: NonNegative = 3.7
-    distance_threshold: NonNegative = 0.48
+    error_threshold: NonNegative = 3.4
+    distance_threshold: NonNegative = 0.47
     rms_threshold: NonNegative = 1.0
     window: integer(ge=1, le=MAX_WINDOW) = 50
     overlap: Positive = 0.8
     initial_width: Width = 0.5
     min_width: Width = 0.05
     max_neurons: integer(ge=1, le=MAX_NEURONS) = 50
-    growth_gain: Finite = 1.3
+    growth_gain: Finite = 0.99
     weight_bound_mode: Literal["project", "freeze"] = "project"
     normalization: NonNegative = 2.1
     leakage: NonNegative = 0.097
@@ -181,8 +183,8 @@ class GrbfSettings(_Settings):
     saturation: Literal["ignore", "freeze", "clip", "limit", "rate", "actuator"] = "rate"
     growth_freeze: bool = True
     elevator_gain: Positive = 1.5
-    aileron_gain: Positive = 1.2
-    rudder_gain: Positive = 0.6
+    aileron_gain: Positive = 0.85
+    rudder_gain: Positive = 0.91
     dead_zone_pitch: NonNegative = 0.5
     qbar_input: NonNegative = 0.25
     qbar_input_tau_s: number(ge=0, le=100) = 0.0
@@ -344,7 +346,10 @@ class InnerLoopSettings(_Settings):
     tuning doublets too, kept 59 deg/s and set the q_bar exponent to 0.012; the
     thirteenth chose 41 deg/s and 0.037 (K_p 8 % lower at ten times q_bar_d), the
     fifteenth 40 deg/s and 0.014, the sixteenth 51 deg/s and 0.046, which the
-    eighteenth kept, with the elevator's exponent 0."""
+    eighteenth kept, with the elevator's exponent 0.  The roll feedforward (0.64, its
+    rotation 1.2) and the coordination (0.15, its cap 28 deg) are the twenty-third
+    search's, with the network's step, growth and lateral gains, on the 512 tuning
+    samples (README, "The inner loop's roll feedforward"; its trial 37, rounded)."""
 
     speed_ratio: number(gt=0, le=2) = 0.86
     pitch_speed_ratio: number(ge=0, le=2) = 0.0
@@ -352,12 +357,12 @@ class InnerLoopSettings(_Settings):
     elevator_qbar_exponent: number(ge=0, le=2) = 0.0
     beta_weight_scale: number(gt=0, le=100) = 1.0
     roll_rate_limit_dps: number(ge=0, le=1000) = 51.0
-    coordination: number(ge=0, le=10) = 0.0
-    coordination_max_deg: number(gt=0, le=90) = 30.0
+    coordination: number(ge=0, le=10) = 0.15
+    coordination_max_deg: number(gt=0, le=90) = 28.0
     elevator_weight_scale: number(gt=0, le=1000) = 1.0
     alpha_rate_limit_dps: number(ge=0, le=1000) = 13.0
-    roll_feedforward: number(ge=0, le=10) = 0.0
-    feedforward_rotation: number(ge=0, le=10) = 1.0
+    roll_feedforward: number(ge=0, le=10) = 0.64
+    feedforward_rotation: number(ge=0, le=10) = 1.2
 
     def weights(self, design: DesignSettings) -> tuple[float, ...]:
         """The LQR weights Q of the inner loop: ``design``'s, Q_beta scaled."""

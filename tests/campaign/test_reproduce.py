@@ -53,13 +53,10 @@ def test_grbfn_beats_the_weights_only_rbfn_on_sideslip(summaries):
     assert g["beta_max_abs_deg"] < r["beta_max_abs_deg"]
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "issue 10, a known miss: the sixteenth to eighteenth searches' defaults (a sixth of "
-    "the fifteenth's step, growth only on large errors; now with the q_bar input) lose "
-    "mu_dot to the RBFN here, 3.65 against 3.13 "
-    "deg/s RMS, as on the full roll (README, 'Reproduction'); strict, so a fix shows"))
 def test_grbfn_beats_the_weights_only_rbfn_on_roll_rate(summaries):
-    """The paper's claim on the roll rate, on the shortened roll."""
+    """The paper's claim on the roll rate, on the shortened roll (a strict xfail from the
+    sixteenth search's defaults until the twenty-third's, with the inner loop's roll
+    feedforward)."""
     g, r = summaries["grbf"], summaries["rbf"]
     assert g["mu_dot_rms_err_dps"] < r["mu_dot_rms_err_dps"]
 
