@@ -356,7 +356,8 @@ def test_issue10_fresh_and_unseen_rolls_are_new_draws_over_the_envelope_ranges()
                        ("envelope_unseen9.yaml", 120), ("envelope_unseen10.yaml", 120),
                        ("envelope_unseen11.yaml", 120), ("envelope_unseen12.yaml", 120),
                        ("envelope_unseen13.yaml", 120), ("envelope_unseen14.yaml", 120),
-                       ("envelope_unseen15.yaml", 120), ("envelope_unseen16.yaml", 120)):
+                       ("envelope_unseen15.yaml", 120), ("envelope_unseen16.yaml", 120),
+                       ("envelope_unseen17.yaml", 120)):
         fresh = read((SUITES / name).read_text())
         assert fresh["parameters"] == env["parameters"] and fresh["base"] == env["base"]
         assert fresh["controllers"] == env["controllers"] and "split" not in fresh
@@ -403,14 +404,14 @@ def test_issue10_the_disturbed_tuning_rolls_fly_other_turbulence_than_the_report
 
 
 def test_issue10_doublet_suites_share_ranges_not_seeds_or_samples():
-    """doublets_tuning.yaml and doublets_unseen{,2,...,10}.yaml: the same
+    """doublets_tuning.yaml and doublets_unseen{,2,...,11}.yaml: the same
     ranges and base, seeds no other suite uses, no common sample; each draw reaches the
     doublet it flies."""
     from ruamel.yaml import YAML
 
     read = YAML(typ="safe").load
     names = ("tuning", "unseen", "unseen2", "unseen3", "unseen4", "unseen5", "unseen6",
-             "unseen7", "unseen8", "unseen9", "unseen10")
+             "unseen7", "unseen8", "unseen9", "unseen10", "unseen11")
     files = [read((SUITES / f"doublets_{n}.yaml").read_text()) for n in names]
     assert all(f["parameters"] == files[0]["parameters"] and f["base"] == files[0]["base"]
                for f in files)
