@@ -206,10 +206,12 @@ class Controller:
                  elevator_qbar_exponent: float | None = None,
                  roll_rate_limit_dps: float = 0.0, coordination: float = 0.0,
                  coordination_max_deg: float = 30.0, alpha_rate_limit_dps: float = 0.0,
-                 roll_feedforward: float = 0.0, feedforward_rotation: float = 1.0):
+                 roll_feedforward: float = 0.0, feedforward_rotation: float = 1.0,
+                 feedforward_max_dps2: float = 0.0):
         self.design = design
         self.roll_feedforward = float(roll_feedforward)
         self.feedforward_rotation = float(feedforward_rotation)
+        self.feedforward_max_dps2 = float(feedforward_max_dps2)
         self.alpha_rate_limit_dps = float(alpha_rate_limit_dps)
         self.coordination = float(coordination)
         self.coordination_max_deg = float(coordination_max_deg)
@@ -286,8 +288,9 @@ class Controller:
             self._coord[3:7] = d.lateral_B.ravel()
             self._coord[7:11] = np.linalg.inv(d.lateral_B).ravel()
         self._ub = self.u0.copy()  # u_0 + u_ff (u_0 without the feedforward)
-        # f, c_ff, alpha_d [rad], q_bar_d [Pa], u_ff per unit mu_dot_d'' (3), B, B^-1
-        self._ff = np.zeros(15)
+        # f, c_ff, alpha_d [rad], q_bar_d [Pa], u_ff per unit mu_dot_d'' (3), B, B^-1,
+        # the largest |mu_dot_d''| fed forward [deg/s^2] (0: any)
+        self._ff = np.zeros(16)
         if self.roll_feedforward:
             self._ff[:4] = (self.roll_feedforward, self.feedforward_rotation,
                             math.radians(d.design_point["alpha_deg"]),
@@ -295,6 +298,7 @@ class Controller:
             self._ff[4:7] = np.linalg.solve(d.B[2:5], [1.0, 0.0, 0.0])
             self._ff[7:11] = d.lateral_B.ravel()
             self._ff[11:15] = np.linalg.inv(d.lateral_B).ravel()
+            self._ff[15] = self.feedforward_max_dps2
 
     @property
     def _scales_gain(self) -> bool:
@@ -565,15 +569,20 @@ def _feedforward(y, idx, xd, xd_dot, lim, ff, u0, ub):  # pragma: no cover - com
     alpha), as ``inner.coordination`` rotates K_p: at c_ff = 1 it asks at alpha for the
     stability-axis accelerations it asks for at alpha_d (:func:`_coordinate`).  0 while the
     roll-rate limit cuts mu_dot_d (the tracked command's rate is then not the pilot's).
+    mu_dot_d'' is clipped to +-A first (``inner.feedforward_max_dps2``; 0: not), the
+    acceleration of a fast roll-rate reversal being many times a roll's onset's.
     ff = [f, c_ff, alpha_d [rad], q_bar_d [Pa], B_3^-1 e_1 (3), B (row-major), B^-1
-    (row-major)].
+    (row-major), A [deg/s^2]].
     """
     for i in range(3):
         ub[i] = u0[i]
     qbar = _qbar_pa(y[idx[3]], y[idx[4]])
     if xd_dot[2] == 0.0 or (lim[0] > 0.0 and abs(xd[2]) > lim[0] * math.sqrt(qbar / lim[1])):
         return
-    k = ff[0] * xd_dot[2] * min(1.0, ff[3] / qbar)
+    mdd = xd_dot[2]
+    if ff[15] > 0.0:
+        mdd = min(max(mdd, -ff[15]), ff[15])
+    k = ff[0] * mdd * min(1.0, ff[3] / qbar)
     a = ff[1] * (ff[2] - math.radians(y[idx[0]]))
     ca, sa = math.cos(a), math.sin(a)
     pd = ff[7] * ff[5] + ff[8] * ff[6]  # B u_ff,lat per unit k: body [p', r']

@@ -311,6 +311,9 @@ class InnerLoopSettings(_Settings):
     answers a roll command only once its error has grown, and the network starts every
     run empty, so a roll's onset is flown on K_p's coordination alone, which is that of
     the design trim's alpha (README, "The inner loop's roll feedforward").
+    ``feedforward_max_dps2`` A clips the roll acceleration fed forward to |mu_dot_d''|
+    <= A (0: none): a doublet's roll-rate reversal commands up to 400 deg/s^2, ten
+    times a roll's onset.
     ``roll_rate_limit_dps`` L limits the roll-rate command the loop tracks to
     |mu_dot_d| <= L sqrt(q_bar / q_bar_d) (an envelope limiter against the inertia
     coupling of a fast roll at low dynamic pressure, :mod:`nfc.control.controller`;
@@ -363,6 +366,7 @@ class InnerLoopSettings(_Settings):
     alpha_rate_limit_dps: number(ge=0, le=1000) = 13.0
     roll_feedforward: number(ge=0, le=10) = 0.64
     feedforward_rotation: number(ge=0, le=10) = 1.2
+    feedforward_max_dps2: number(ge=0, le=10000) = 0.0
 
     def weights(self, design: DesignSettings) -> tuple[float, ...]:
         """The LQR weights Q of the inner loop: ``design``'s, Q_beta scaled."""

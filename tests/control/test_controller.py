@@ -777,9 +777,12 @@ def test_issue10_grbf_paper_freezes_at_the_bound_and_grbf_sched_schedules(defaul
     ({"inner": {"speed": 0.8}}, "controller setting inner.speed: unknown key (expected one "
                                 "of: alpha_rate_limit_dps, beta_weight_scale, coordination, "
                                 "coordination_max_deg, elevator_qbar_exponent, "
-                                "elevator_weight_scale, feedforward_rotation, "
-                                "pitch_speed_ratio, qbar_exponent, roll_feedforward, "
-                                "roll_rate_limit_dps, speed_ratio)"),
+                                "elevator_weight_scale, feedforward_max_dps2, "
+                                "feedforward_rotation, pitch_speed_ratio, qbar_exponent, "
+                                "roll_feedforward, roll_rate_limit_dps, speed_ratio)"),
+    ({"inner": {"feedforward_max_dps2": -1}},
+     "controller setting inner.feedforward_max_dps2: Input should be greater than or equal "
+     "to 0"),
     ({"inner": {"roll_feedforward": -0.5}},
      "controller setting inner.roll_feedforward: Input should be greater than or equal to 0"),
     ({"inner": {"feedforward_rotation": 11}},
@@ -1106,6 +1109,20 @@ def test_roll_feedforward_falls_as_qbar_rises_above_the_design_and_never_grows(v
     assert_allclose(at, scale * design_qbar, rtol=1e-10)
 
 
+def test_roll_feedforward_clips_the_roll_acceleration_it_feeds_forward():
+    """``inner.feedforward_max_dps2`` A: a commanded mu_dot_d'' beyond +-A is fed forward
+    as +-A, one within it as it is."""
+    design, limit = feedforward_design(55), 20.0
+    rows, tracked, rates, tracked0 = rows_at(3, 70.0, 1000.0, seed=56)
+    rows[:, IDX[0]] = 27.0
+    rates[:, 2] = [50.0, -80.0, 12.0]
+    clipped = feedforward_of(design, rows, tracked, rates, tracked0, roll_feedforward=0.7,
+                             feedforward_max_dps2=limit)
+    rates[:, 2] = [20.0, -20.0, 12.0]
+    assert_allclose(clipped, feedforward_of(design, rows, tracked, rates, tracked0,
+                                            roll_feedforward=0.7), rtol=1e-12)
+
+
 def test_roll_feedforward_is_zero_where_the_roll_rate_limit_cuts_the_command():
     """While the roll-rate limit holds mu_dot_d the tracked command's rate is not the
     pilot's: no feedforward."""
@@ -1201,12 +1218,14 @@ def test_issue10_grbf_and_p_inner_fly_the_inner_loop_designed_at_the_speed_ratio
                                        "coordination_max_deg": 12.0,
                                        "alpha_rate_limit_dps": 12.0,
                                        "roll_feedforward": 0.6,
-                                       "feedforward_rotation": 2.0}}, base=settings)
+                                       "feedforward_rotation": 2.0,
+                                       "feedforward_max_dps2": 90.0}}, base=settings)
     for name in ("grbf", "p_inner"):
         built = make_controller(name, design, limited, sim=sim)
         assert built.roll_rate_limit_dps == 35.0 and built.alpha_rate_limit_dps == 12.0
         assert (built.coordination, built.coordination_max_deg) == (1.5, 12.0)
         assert (built.roll_feedforward, built.feedforward_rotation) == (0.6, 2.0)
+        assert built.feedforward_max_dps2 == 90.0
     for name in ("p", "grbf_paper", "rbf"):
         built = make_controller(name, design, limited, sim=sim)
         assert built.design is design and built.gain_qbar_exponent == 0.0
