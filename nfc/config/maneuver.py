@@ -14,6 +14,7 @@ The roll (the paper's maneuver, section 3.4, generalised)::
       roll_deg: 180        # roll angle about the velocity vector [deg]
       shape: smooth        # smooth (C1 cubic ramps) or sharp (linear ramps)
       throttle: full       # full (to 1 in the first second) or trim (held)
+      direction: right     # right (mu_dot > 0) or left (the same roll mirrored)
 
 Timeline: alpha from trim to ``alpha_deg`` over ``pull_s`` (from t = 0);
 the roll starts ``hold_s`` later: mu_dot ramps to ``mu_dot_dps`` over
@@ -66,6 +67,7 @@ class StabilityAxisRoll(Model):
     roll_deg: number(gt=0, le=3600) = 180.0
     shape: Literal["smooth", "sharp"] = "smooth"
     throttle: Literal["full", "trim"] = "full"
+    direction: Literal["right", "left"] = "right"
     pull_s: Positive = 3.0
     hold_s: NonNegative = 2.0
     ramp_s: Positive = 1.0
@@ -99,7 +101,7 @@ class StabilityAxisRoll(Model):
         t = self.times_s()
         interp = SHAPES[self.shape]
         r0, r1 = t["roll_start"], t["roll_end"]
-        rate = self.mu_dot_dps
+        rate = self.mu_dot_dps if self.direction == "right" else -self.mu_dot_dps
         commands = {
             "alpha_deg": {"interp": interp, "points": [
                 [0.0, "trim"], [self.pull_s, self.alpha_deg], [t["recover"], self.alpha_deg],

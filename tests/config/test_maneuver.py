@@ -43,7 +43,24 @@ def test_timeline_of_the_papers_roll():
     assert StabilityAxisRoll(shape="sharp").expand()["commands"]["mu_dot_dps"]["interp"] == "linear"
 
 
+@pytest.mark.parametrize("shape", ["smooth", "sharp"])
+def test_a_left_roll_mirrors_the_right_one(shape):
+    """direction left: the same timeline with mu_dot negated, so the commanded roll angle
+    is -roll_deg; alpha, beta, the throttle and the duration are the right roll's."""
+    right, left = (StabilityAxisRoll(mu_dot_dps=40, roll_deg=270, shape=shape, direction=d)
+                   .expand() for d in ("right", "left"))
+    assert [[t, -v] for t, v in right["commands"]["mu_dot_dps"]["points"]] == \
+        left["commands"]["mu_dot_dps"]["points"]
+    for key in ("alpha_deg", "beta_deg"):
+        assert left["commands"][key] == right["commands"][key]
+    assert (left["throttle"], left["duration_s"]) == (right["throttle"], right["duration_s"])
+    t = np.linspace(0.0, left["duration_s"], 200_001)
+    mu_dot, _ = _profile(left["commands"]["mu_dot_dps"]).sample(t)
+    assert_allclose(np.trapezoid(mu_dot, t), -270.0, rtol=1e-6)
+
+
 @pytest.mark.parametrize("bad", [{"roll_deg": 30, "mu_dot_dps": 30}, {"mu_dot_dps": 0},
+                                 {"direction": "up"}, {"mu_dot_dps": -30},
                                  {"shape": "square"}, {"throttle": 0.5}, {"ramp_s": -1},
                                  {"alpha_deg": float("nan")}, {"extra": 1}])
 def test_invalid_maneuvers_are_refused(bad):
