@@ -469,3 +469,29 @@ def test_issue10_learning_rate_bands_are_0_3_to_3_times_the_default(name, half):
     grbf = [s.scenario.controller.grbf for s in sweep.samples]
     assert {g.learning_rate for g in grbf} == {DEFAULTS.grbf.learning_rate}
     assert sorted({g.learning_rate_scale for g in grbf}) == [0.3, 0.5, 1.0, 2.0, 3.0]
+
+
+def test_the_left_rolls_and_their_mirror_images_are_the_same_draws():
+    """envelope_left.yaml and envelope_left_mirrored.yaml: the envelope's ranges and base,
+    one seed no other suite uses, the same draws, rolled left and right."""
+    from ruamel.yaml import YAML
+
+    read = YAML(typ="safe").load
+    env = read((SUITES / "envelope.yaml").read_text())
+    left, right = (read((SUITES / f"envelope_left{s}.yaml").read_text())
+                   for s in ("", "_mirrored"))
+    for f, direction in ((left, "left"), (right, "right")):
+        assert f["parameters"] == {**env["parameters"],
+                                   "maneuver.direction": {"values": [direction]}}
+        assert f["base"] == env["base"] and "split" not in f
+    others = {read(path.read_text()).get("sampling", {}).get("random", {}).get("seed")
+              for path in SUITES.glob("*.yaml") if not path.name.startswith("envelope_left")}
+    assert left["sampling"] == right["sampling"]
+    assert left["sampling"]["random"]["seed"] not in others
+    draws = [[{k: v for k, v in s.values.items() if k != "maneuver.direction"}
+              for s in load_sweep(SUITES / f"envelope_left{n}.yaml").samples]
+             for n in ("", "_mirrored")]
+    assert len(draws[0]) == 120 and draws[0] == draws[1]
+    assert {s.scenario.maneuver.direction for s in load_sweep(SUITES / "envelope_left.yaml")
+            .samples} == {"left"}
+

@@ -1,0 +1,22 @@
+# The draws of envelope_left.yaml rolled to the right (issue 10): the same seed and ranges,
+# maneuver.direction right, so that each left roll has its mirror image to compare with.
+# Committed with envelope_left.yaml after the twenty-third search's
+# defaults shipped and flown once with them; flown only to report, no setting may be
+# chosen on it.
+name: envelope-left-mirrored
+description: >-
+  Start 100-200 m/s and 500-6000 m; alpha 10-30 deg; roll rate 20-60 deg/s to the
+  right (envelope_left.yaml's draws); roll angle 90-360 deg; full or trim throttle; smooth or sharp commands.
+base: envelope_roll.yaml
+controllers: [p, p_sched, p_inner, grbf, grbf_paper]
+sampling: {random: {samples: 120, seed: 35593}}
+parameters:
+  initial.vt_mps: {range: [100, 200]}
+  initial.alt_m: {range: [500, 6000]}
+  maneuver.alpha_deg: {range: [10, 30]}
+  maneuver.mu_dot_dps: {range: [20, 60]}
+  maneuver.roll_deg: {range: [90, 360]}
+  maneuver.throttle: {values: [full, trim]}
+  maneuver.shape: {values: [smooth, sharp]}
+  maneuver.direction: {values: [right]}
+success: {unstable: false, beta_max_abs_deg: 1.0}
