@@ -576,8 +576,10 @@ def _feedforward(y, idx, xd, xd_dot, lim, ff, u0, ub):  # pragma: no cover - com
     """
     for i in range(3):
         ub[i] = u0[i]
+    if xd_dot[2] == 0.0:  # most frames: no q_bar needed
+        return
     qbar = _qbar_pa(y[idx[3]], y[idx[4]])
-    if xd_dot[2] == 0.0 or (lim[0] > 0.0 and abs(xd[2]) > lim[0] * math.sqrt(qbar / lim[1])):
+    if lim[0] > 0.0 and abs(xd[2]) > lim[0] * math.sqrt(qbar / lim[1]):
         return
     mdd = xd_dot[2]
     if ff[15] > 0.0:
