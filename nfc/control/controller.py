@@ -229,8 +229,11 @@ class Controller:
         if self.coordination:
             self._check_rotation("inner.coordination", self.coordination, "rotate K_p")
         if self.roll_feedforward:
-            self._check_rotation("inner.roll_feedforward", self.roll_feedforward,
-                                 "feed the roll acceleration forward")
+            what = "feed the roll acceleration forward"
+            self._check_rotation("inner.roll_feedforward", self.roll_feedforward, what)
+            if abs(np.linalg.det(design.B[2:5])) < 1e-12:
+                self._refuse("inner.roll_feedforward", self.roll_feedforward, what,
+                             "its B has no inverse on [mu_dot'', alpha'', beta'']")
 
     def _check_rotation(self, setting: str, value: float, what: str) -> None:
         """Refuse ``setting`` where the design data of its rotation with alpha are
@@ -241,13 +244,13 @@ class Controller:
                else "the design has no lateral_B (a design without its linear model)"
                if d.lateral_B is None
                else "the design's lateral_B is singular"
-               if abs(np.linalg.det(d.lateral_B)) < 1e-12
-               else "its B has no inverse on [mu_dot'', alpha'', beta'']"
-               if setting == "inner.roll_feedforward" and abs(np.linalg.det(d.B[2:5])) < 1e-12
-               else "")
+               if abs(np.linalg.det(d.lateral_B)) < 1e-12 else "")
         if why:
-            raise HyperParameterError(f"{setting} {value:g} cannot {what} here: {why}; "
-                                      f"set it 0")
+            self._refuse(setting, value, what, why)
+
+    @staticmethod
+    def _refuse(setting: str, value: float, what: str, why: str) -> None:
+        raise HyperParameterError(f"{setting} {value:g} cannot {what} here: {why}; set it 0")
 
     def start(self, reference: Reference, u0, columns) -> None:
         """Prepare a run; ``columns`` names the plant's output row (:data:`MEASURED`
