@@ -123,7 +123,8 @@ class Range:
 #: input's low-pass time constant; from the twenty-first on, the inner loop's LQR weight
 #: on the elevator, from the twenty-second on its alpha-rate limit, and from the
 #: twenty-third on its roll feedforward and that feedforward's rotation with alpha, and
-#: after it the bound on the roll acceleration fed forward.
+#: after it the bound on the roll acceleration fed forward, and the roll rate fed
+#: forward.
 DEFAULT_SPACE: dict[str, Range] = {
     "inner.beta_weight_scale": Range(choices=(1.0, 1.5, 2.0, 3.0, 4.0)),
     "inner.qbar_exponent": Range(0.0, 1.0),
@@ -159,6 +160,7 @@ DEFAULT_SPACE: dict[str, Range] = {
     "inner.roll_feedforward": Range(0.0, 1.5),
     "inner.feedforward_rotation": Range(0.0, 3.0),
     "inner.feedforward_max_dps2": Range(0.0, 200.0),
+    "inner.roll_rate_feedforward": Range(0.0, 1.5),
 }
 
 #: Trial 0 of :func:`tune`: the shipped settings (README, "The envelope suite and honest
@@ -185,7 +187,8 @@ START: dict[str, Any] = {
     "grbf.qbar_input": 0.25, "inner.coordination": 0.15, "inner.coordination_max_deg": 28.0,
     "grbf.qbar_input_tau_s": 0.0, "inner.elevator_weight_scale": 1.0,
     "inner.alpha_rate_limit_dps": 13.0, "inner.roll_feedforward": 0.64,
-    "inner.feedforward_rotation": 1.2, "inner.feedforward_max_dps2": 0.0}
+    "inner.feedforward_rotation": 1.2, "inner.feedforward_max_dps2": 0.0,
+    "inner.roll_rate_feedforward": 0.0}
 
 
 def subspace(paths: Sequence[str], space: Mapping[str, Range] = DEFAULT_SPACE

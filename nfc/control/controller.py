@@ -207,9 +207,10 @@ class Controller:
                  roll_rate_limit_dps: float = 0.0, coordination: float = 0.0,
                  coordination_max_deg: float = 30.0, alpha_rate_limit_dps: float = 0.0,
                  roll_feedforward: float = 0.0, feedforward_rotation: float = 1.0,
-                 feedforward_max_dps2: float = 0.0):
+                 feedforward_max_dps2: float = 0.0, roll_rate_feedforward: float = 0.0):
         self.design = design
         self.roll_feedforward = float(roll_feedforward)
+        self.roll_rate_feedforward = float(roll_rate_feedforward)
         self.feedforward_rotation = float(feedforward_rotation)
         self.feedforward_max_dps2 = float(feedforward_max_dps2)
         self.alpha_rate_limit_dps = float(alpha_rate_limit_dps)
@@ -228,12 +229,16 @@ class Controller:
                                       "need a controller without one")
         if self.coordination:
             self._check_rotation("inner.coordination", self.coordination, "rotate K_p")
-        if self.roll_feedforward:
-            what = "feed the roll acceleration forward"
-            self._check_rotation("inner.roll_feedforward", self.roll_feedforward, what)
-            if abs(np.linalg.det(design.B[2:5])) < 1e-12:
-                self._refuse("inner.roll_feedforward", self.roll_feedforward, what,
-                             "its B has no inverse on [mu_dot'', alpha'', beta'']")
+        for setting, value, what in (
+                ("inner.roll_feedforward", self.roll_feedforward,
+                 "feed the roll acceleration forward"),
+                ("inner.roll_rate_feedforward", self.roll_rate_feedforward,
+                 "feed the roll rate forward")):
+            if value:
+                self._check_rotation(setting, value, what)
+                if abs(np.linalg.det(design.B[2:5])) < 1e-12:
+                    self._refuse(setting, value, what,
+                                 "its B has no inverse on [mu_dot'', alpha'', beta'']")
 
     def _check_rotation(self, setting: str, value: float, what: str) -> None:
         """Refuse ``setting`` where the design data of its rotation with alpha are
@@ -292,16 +297,25 @@ class Controller:
             self._coord[7:11] = np.linalg.inv(d.lateral_B).ravel()
         self._ub = self.u0.copy()  # u_0 + u_ff (u_0 without the feedforward)
         # f, c_ff, alpha_d [rad], q_bar_d [Pa], u_ff per unit mu_dot_d'' (3), B, B^-1,
-        # the largest |mu_dot_d''| fed forward [deg/s^2] (0: any)
-        self._ff = np.zeros(16)
-        if self.roll_feedforward:
+        # the largest |mu_dot_d''| fed forward [deg/s^2] (0: any), c_s, V_d [m/s] and
+        # the aileron and rudder of u_ss per unit mu_dot_d
+        self._ff = np.zeros(20)
+        if self._feeds_forward:
+            setting = "inner.roll_feedforward"
             self._ff[:4] = (self.roll_feedforward, self.feedforward_rotation,
                             math.radians(d.design_point["alpha_deg"]),
-                            self._design_qbar_pa("inner.roll_feedforward"))
+                            self._design_qbar_pa(setting))
             self._ff[4:7] = np.linalg.solve(d.B[2:5], [1.0, 0.0, 0.0])
             self._ff[7:11] = d.lateral_B.ravel()
             self._ff[11:15] = np.linalg.inv(d.lateral_B).ravel()
             self._ff[15] = self.feedforward_max_dps2
+            self._ff[16:18] = (self.roll_rate_feedforward, d.design_point["vt_mps"])
+            lat = np.ix_((2, 4), (1, 2))  # [mu_dot'', beta''] per [aileron, rudder]
+            self._ff[18:20] = -np.linalg.solve(d.B[lat], d.A[(2, 4), 2])
+
+    @property
+    def _feeds_forward(self) -> bool:
+        return bool(self.roll_feedforward or self.roll_rate_feedforward)
 
     @property
     def _scales_gain(self) -> bool:
@@ -336,8 +350,9 @@ class Controller:
         raise NotImplementedError
 
     def _feedforward(self, k: int, y) -> None:
-        """u_0 + u_ff of this frame into ``_ub`` (``inner.roll_feedforward``)."""
-        if self.roll_feedforward:
+        """u_0 + u_ff of this frame into ``_ub`` (``inner.roll_feedforward``,
+        ``inner.roll_rate_feedforward``)."""
+        if self._feeds_forward:
             _feedforward(y, self._idx, self._tracked[k], self._rates[k], self._roll_lim,
                          self._ff, self.u0, self._ub)
 
@@ -561,42 +576,59 @@ def _coordinate(y, idx, co, src, K):  # pragma: no cover - compiled
 
 @njit(cache=True)
 def _feedforward(y, idx, xd, xd_dot, lim, ff, u0, ub):  # pragma: no cover - compiled
-    """ub = u_0 + u_ff, the roll acceleration fed forward (``inner.roll_feedforward``).
+    """ub = u_0 + u_ff + u_ss, the roll acceleration and rate fed forward
+    (``inner.roll_feedforward``, ``inner.roll_rate_feedforward``).
 
     u_ff = f min(1, q_bar_d / q_bar) B_3^-1 [mu_dot_d'', 0, 0] inverts the design's
     tracking model z' = A z + B u on its accelerated rows (B_3 = B's mu_dot'', alpha'',
     beta'' rows): the surfaces that start the commanded stability-axis roll acceleration
     with no sideslip or alpha acceleration at the design trim, scaled as the control
-    effectiveness (proportional to q_bar) rises above it.  Its aileron and rudder are then
-    rotated with the measured alpha, u_ff,lat = B^-1 R(a) B u_ff,lat, a = c_ff (alpha_d -
-    alpha), as ``inner.coordination`` rotates K_p: at c_ff = 1 it asks at alpha for the
-    stability-axis accelerations it asks for at alpha_d (:func:`_coordinate`).  0 while the
-    roll-rate limit cuts mu_dot_d (the tracked command's rate is then not the pilot's).
+    effectiveness (proportional to q_bar) rises above it.  u_ss = -c_s (V_d / V)
+    B_lat^-1 A_lat[:, mu_dot] mu_dot_d holds the commanded roll rate: the aileron and
+    rudder that cancel the design model's mu_dot'' and beta'' of that rate (roll damping
+    and the yaw the roll needs; A_lat, B_lat the mu_dot'', beta'' rows, B_lat its aileron
+    and rudder columns), which a proportional loop otherwise supplies only from a
+    standing error; the rate derivatives' moments per surface moment scale as b / 2V
+    (Stevens, Lewis & Johnson 2016, ch. 2), hence V_d / V.  Both lateral parts are then
+    rotated with the measured alpha, u_lat = B^-1 R(a) B u_lat, a = c_ff (alpha_d -
+    alpha), as ``inner.coordination`` rotates K_p: at c_ff = 1 they ask at alpha for the
+    stability-axis accelerations they ask for at alpha_d (:func:`_coordinate`).  While
+    the roll-rate limit cuts mu_dot_d (the tracked command's rate is then not the
+    pilot's) u_ff is 0 and u_ss holds the limited rate.
     mu_dot_d'' is clipped to +-A first (``inner.feedforward_max_dps2``; 0: not), the
     acceleration of a fast roll-rate reversal being many times a roll's onset's.
     ff = [f, c_ff, alpha_d [rad], q_bar_d [Pa], B_3^-1 e_1 (3), B (row-major), B^-1
-    (row-major), A [deg/s^2]].
+    (row-major), A [deg/s^2], c_s, V_d [m/s], u_ss,lat per unit mu_dot_d (2)].
     """
     for i in range(3):
         ub[i] = u0[i]
-    if xd_dot[2] == 0.0:  # most frames: no q_bar needed
+    if xd_dot[2] == 0.0 and (ff[16] == 0.0 or xd[2] == 0.0):  # most frames: no q_bar needed
         return
     qbar = _qbar_pa(y[idx[3]], y[idx[4]])
-    if lim[0] > 0.0 and abs(xd[2]) > lim[0] * math.sqrt(qbar / lim[1]):
-        return
-    mdd = xd_dot[2]
-    if ff[15] > 0.0:
-        mdd = min(max(mdd, -ff[15]), ff[15])
-    k = ff[0] * mdd * min(1.0, ff[3] / qbar)
+    mu_dot_d = xd[2]
+    k = 0.0
+    if lim[0] > 0.0 and abs(mu_dot_d) > lim[0] * math.sqrt(qbar / lim[1]):
+        top = lim[0] * math.sqrt(qbar / lim[1])
+        mu_dot_d = min(max(mu_dot_d, -top), top)
+    else:
+        mdd = xd_dot[2]
+        if ff[15] > 0.0:
+            mdd = min(max(mdd, -ff[15]), ff[15])
+        k = ff[0] * mdd * min(1.0, ff[3] / qbar)
+    ks = ff[16] * mu_dot_d * ff[17] / y[idx[3]]
     a = ff[1] * (ff[2] - math.radians(y[idx[0]]))
     ca, sa = math.cos(a), math.sin(a)
     pd = ff[7] * ff[5] + ff[8] * ff[6]  # B u_ff,lat per unit k: body [p', r']
     rd = ff[9] * ff[5] + ff[10] * ff[6]
+    ps = ff[7] * ff[18] + ff[8] * ff[19]  # B u_ss,lat per unit ks
+    rs = ff[9] * ff[18] + ff[10] * ff[19]
     pr = ca * pd + sa * rd  # R(a)
     rr = -sa * pd + ca * rd
+    prs = ca * ps + sa * rs
+    rrs = -sa * ps + ca * rs
     ub[0] += k * ff[4]
-    ub[1] += k * (ff[11] * pr + ff[12] * rr)
-    ub[2] += k * (ff[13] * pr + ff[14] * rr)
+    ub[1] += k * (ff[11] * pr + ff[12] * rr) + ks * (ff[11] * prs + ff[12] * rrs)
+    ub[2] += k * (ff[13] * pr + ff[14] * rr) + ks * (ff[13] * prs + ff[14] * rrs)
 
 
 @njit(cache=True)

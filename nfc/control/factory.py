@@ -166,7 +166,8 @@ def make_controller(name: str, design: ProportionalDesign,
                  "alpha_rate_limit_dps": settings.inner.alpha_rate_limit_dps,
                  "roll_feedforward": settings.inner.roll_feedforward,
                  "feedforward_rotation": settings.inner.feedforward_rotation,
-                 "feedforward_max_dps2": settings.inner.feedforward_max_dps2}
+                 "feedforward_max_dps2": settings.inner.feedforward_max_dps2,
+                 "roll_rate_feedforward": settings.inner.roll_rate_feedforward}
     if name in ("p", "p_sched", "p_inner"):
         return ProportionalController(design, settings.input_scale, schedule, name=name,
                                       **inner)

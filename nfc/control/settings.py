@@ -314,6 +314,12 @@ class InnerLoopSettings(_Settings):
     ``feedforward_max_dps2`` A clips the roll acceleration fed forward to |mu_dot_d''|
     <= A (0: none): a doublet's roll-rate reversal commands up to 400 deg/s^2, ten
     times a roll's onset.
+    ``roll_rate_feedforward`` c_s feeds the commanded roll rate forward, u_ss = -c_s
+    (V_d / V) B_lat^-1 A_lat[:, mu_dot] mu_dot_d (the design model's mu_dot'' and beta''
+    rows, its aileron and rudder: the surfaces that hold the commanded rate against the
+    roll damping without sideslip, the rate derivatives scaled as 1 / V), rotated as u_ff
+    is; 0: none.  A proportional loop holds a roll rate only from a standing error: on
+    the paper's roll mu_dot stayed near 20 of the commanded 30 deg/s.
     ``roll_rate_limit_dps`` L limits the roll-rate command the loop tracks to
     |mu_dot_d| <= L sqrt(q_bar / q_bar_d) (an envelope limiter against the inertia
     coupling of a fast roll at low dynamic pressure, :mod:`nfc.control.controller`;
@@ -332,7 +338,7 @@ class InnerLoopSettings(_Settings):
     |beta|"); 0: none.  Below alpha_d the design's own coordination is kept: rotated
     both ways, it raised the GRBFN's median max |beta| on the tuning rolls from 1.05
     to 1.22 deg.  ``speed_ratio`` 1, both exponents 0, ``coordination`` 0,
-    ``roll_feedforward`` 0, both weight scales 1 and both rate limits 0: the
+    both feedforwards 0, both weight scales 1 and both rate limits 0: the
     design point's constant K_p, the paper's experiment (``p``, ``rbf`` and
     ``grbf_paper`` always fly that; ``p_sched`` and ``grbf_sched`` their schedule).
 
@@ -367,6 +373,7 @@ class InnerLoopSettings(_Settings):
     roll_feedforward: number(ge=0, le=10) = 0.64
     feedforward_rotation: number(ge=0, le=10) = 1.2
     feedforward_max_dps2: number(ge=0, le=10000) = 0.0
+    roll_rate_feedforward: number(ge=0, le=10) = 0.0
 
     def weights(self, design: DesignSettings) -> tuple[float, ...]:
         """The LQR weights Q of the inner loop: ``design``'s, Q_beta scaled."""

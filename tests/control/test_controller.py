@@ -779,7 +779,8 @@ def test_issue10_grbf_paper_freezes_at_the_bound_and_grbf_sched_schedules(defaul
                                 "coordination_max_deg, elevator_qbar_exponent, "
                                 "elevator_weight_scale, feedforward_max_dps2, "
                                 "feedforward_rotation, pitch_speed_ratio, qbar_exponent, "
-                                "roll_feedforward, roll_rate_limit_dps, speed_ratio)"),
+                                "roll_feedforward, roll_rate_feedforward, "
+                                "roll_rate_limit_dps, speed_ratio)"),
     ({"inner": {"feedforward_max_dps2": -1}},
      "controller setting inner.feedforward_max_dps2: Input should be greater than or equal "
      "to 0"),
@@ -1151,6 +1152,63 @@ def test_roll_feedforward_adds_to_the_nfc_command():
     assert_allclose(np.subtract(u[1], u[0]), u_p, rtol=1e-10, atol=1e-12)
 
 
+LATERAL = np.ix_((2, 4), (1, 2))  # the design model's [mu_dot'', beta''] per [aileron, rudder]
+
+
+@pytest.mark.parametrize("vt_mps,alpha_deg,c", [
+    (70.0, 22.0, 1.0),   # at the design trim: the design model's rate held
+    (35.0, 22.0, 0.6),   # half the design speed: twice the surfaces (V_d / V)
+    (70.0, 30.0, 1.0),   # rotated with alpha as u_ff is
+])
+def test_roll_rate_feedforward_holds_the_commanded_rate_on_the_design_model(
+        vt_mps, alpha_deg, c):
+    """``inner.roll_rate_feedforward`` c_s: with no commanded roll acceleration,
+    B_lat u_ss = -c_s (V_d / V) A_lat[:, mu_dot] mu_dot_d on the design model's mu_dot''
+    and beta'' rows, its aileron and rudder rotated at alpha as the acceleration's are
+    (c_ff 1); the elevator untouched."""
+    design = feedforward_design(57)
+    rows, tracked, rates, tracked0 = rows_at(3, vt_mps, 1000.0, seed=58)
+    rows[:, IDX[0]] = alpha_deg
+    rates[:, 2] = 0.0
+    tracked[:, 2] = [30.0, -12.0, 0.0]
+    u_ss = feedforward_of(design, rows, tracked, rates, tracked0, roll_rate_feedforward=c)
+    assert_allclose(u_ss[:, 0], 0.0, atol=1e-15)
+    for n in range(3):
+        trim = -c * (70.0 / vt_mps) * tracked[n, 2] * np.linalg.solve(
+            design.B[LATERAL], design.A[(2, 4), 2])
+        assert_allclose(stability_rotation(alpha_deg) @ design.lateral_B @ u_ss[n, 1:],
+                        stability_rotation(22.0) @ design.lateral_B @ trim,
+                        rtol=1e-9, atol=1e-12)
+    if alpha_deg == 22.0 and vt_mps == 70.0:
+        held = design.A[(2, 4), 2][:, None] * c * tracked[:, 2] + design.B[LATERAL] @ u_ss[:, 1:].T
+        assert_allclose(held, 0.0, atol=1e-10)
+
+
+def test_roll_rate_feedforward_holds_the_limited_rate_where_the_limit_cuts_the_command():
+    """While the roll-rate limit holds |mu_dot_d| <= L (at q_bar_d), u_ss is that of L,
+    not of the pilot's command, and the acceleration fed forward is 0."""
+    design = feedforward_design(59)
+    rows, tracked, rates, tracked0 = rows_at(2, 70.0, 1000.0, seed=60)
+    rows[:, IDX[0]] = 22.0
+    tracked[:, 2] = [50.0, -20.0]
+    limited = feedforward_of(design, rows, tracked, rates, tracked0, roll_feedforward=1.0,
+                             roll_rate_feedforward=1.0, roll_rate_limit_dps=20.0)
+    rates[:, 2] = [0.0, rates[1, 2]]
+    tracked[0, 2] = 20.0
+    assert_allclose(limited, feedforward_of(design, rows, tracked, rates, tracked0,
+                                            roll_feedforward=1.0, roll_rate_feedforward=1.0),
+                    rtol=1e-10, atol=1e-12)
+
+
+def test_roll_rate_feedforward_without_its_design_data_is_refused():
+    design = dataclasses.replace(feedforward_design(61), lateral_B=None)
+    with pytest.raises(HyperParameterError) as info:
+        ProportionalController(design, SCALE, roll_rate_feedforward=0.5)
+    assert str(info.value) == ("inner.roll_rate_feedforward 0.5 cannot feed the roll rate "
+                               "forward here: the design has no lateral_B (a design without "
+                               "its linear model); set it 0")
+
+
 @pytest.mark.parametrize("change,schedule,message", [
     ({}, object(), "a gain schedule interpolates K_p itself"),
     ({"design_point": {"vt_mps": 70.0, "alt_m": 1000.0}}, None, "the design has no trim alpha"),
@@ -1182,6 +1240,23 @@ def test_roll_feedforward_starts_the_papers_roll_with_less_error(default_design)
                     float(window.beta_deg.abs().max()))
     assert onset[0.5][0] < 0.9 * onset[0.0][0]
     assert onset[0.5][1] < onset[0.0][1]
+
+
+def test_roll_rate_feedforward_holds_the_papers_roll_closer_to_its_rate(default_design):
+    """On the paper's roll p_inner holds mu_dot through the held 30 deg/s (7-11 s) with a
+    much smaller error with the roll rate fed forward: without it a proportional loop
+    holds the rate only from a standing error."""
+    sim, design = Simulation("f16_tp1538"), default_design
+    scenario = load_scenario(scenario_path("stability_axis_roll"))
+    held = {}
+    for c in (0.0, 1.0):
+        settings = settings_with({"inner": {"roll_rate_feedforward": c}})
+        df = run_scenario(scenario, make_controller("p_inner", design, settings, sim=sim),
+                          sim=sim).to_frame()
+        window = df[(df.time_s >= 7.0) & (df.time_s <= 11.0)]
+        held[c] = float(np.mean(window.mu_dot_cmd_dps - window.mu_dot_dps))
+    assert held[0.0] > 5.0  # the standing error
+    assert abs(held[1.0]) < 0.5 * held[0.0]
 
 
 def test_design_records_the_body_axis_lateral_effectiveness(default_design):
