@@ -170,7 +170,8 @@ DEFAULT_SPACE: dict[str, Range] = {
 #: eighteenth, which kept it; the network's q_bar input at 0.25, chosen on them after it;
 #: the inner loop's alpha-rate limit at 13 deg/s, chosen on them after the twentieth; and
 #: the twenty-third's trial 37, rounded: the roll feedforward, the coordination, the step,
-#: the growth gain and thresholds and the lateral adaptation gains),
+#: the growth gain and thresholds and the lateral adaptation gains; the bound on the
+#: roll acceleration fed forward at 30 deg/s^2, chosen on them after it),
 #: so that the search starts from them and can only improve on them, whatever the
 #: defaults are now.
 START: dict[str, Any] = {
@@ -187,7 +188,7 @@ START: dict[str, Any] = {
     "grbf.qbar_input": 0.25, "inner.coordination": 0.15, "inner.coordination_max_deg": 28.0,
     "grbf.qbar_input_tau_s": 0.0, "inner.elevator_weight_scale": 1.0,
     "inner.alpha_rate_limit_dps": 13.0, "inner.roll_feedforward": 0.64,
-    "inner.feedforward_rotation": 1.2, "inner.feedforward_max_dps2": 0.0,
+    "inner.feedforward_rotation": 1.2, "inner.feedforward_max_dps2": 30.0,
     "inner.roll_rate_feedforward": 0.0}
 
 

@@ -313,7 +313,10 @@ class InnerLoopSettings(_Settings):
     the design trim's alpha (README, "The inner loop's roll feedforward").
     ``feedforward_max_dps2`` A clips the roll acceleration fed forward to |mu_dot_d''|
     <= A (0: none): a doublet's roll-rate reversal commands up to 400 deg/s^2, ten
-    times a roll's onset.
+    times a roll's onset.  Its default, 30 deg/s^2, was chosen by hand on the 512 tuning
+    samples over the twenty-third search's settings (of 0, 30, 45, 60 and 90 the lowest
+    objective, the only one without the band's departure: README, "The inner loop's
+    roll feedforward").
     ``roll_rate_feedforward`` c_s feeds the commanded roll rate forward, u_ss = -c_s
     (V_d / V) B_lat^-1 A_lat[:, mu_dot] mu_dot_d (the design model's mu_dot'' and beta''
     rows, its aileron and rudder: the surfaces that hold the commanded rate against the
@@ -372,7 +375,7 @@ class InnerLoopSettings(_Settings):
     alpha_rate_limit_dps: number(ge=0, le=1000) = 13.0
     roll_feedforward: number(ge=0, le=10) = 0.64
     feedforward_rotation: number(ge=0, le=10) = 1.2
-    feedforward_max_dps2: number(ge=0, le=10000) = 0.0
+    feedforward_max_dps2: number(ge=0, le=10000) = 30.0
     roll_rate_feedforward: number(ge=0, le=10) = 0.0
 
     def weights(self, design: DesignSettings) -> tuple[float, ...]:
