@@ -123,8 +123,8 @@ class Range:
 #: input's low-pass time constant; from the twenty-first on, the inner loop's LQR weight
 #: on the elevator, from the twenty-second on its alpha-rate limit, and from the
 #: twenty-third on its roll feedforward and that feedforward's rotation with alpha, and
-#: after it the bound on the roll acceleration fed forward, and the roll rate fed
-#: forward.
+#: after it the bound on the roll acceleration fed forward, the roll rate fed
+#: forward, and the integral on alpha.
 DEFAULT_SPACE: dict[str, Range] = {
     "inner.beta_weight_scale": Range(choices=(1.0, 1.5, 2.0, 3.0, 4.0)),
     "inner.qbar_exponent": Range(0.0, 1.0),
@@ -161,6 +161,7 @@ DEFAULT_SPACE: dict[str, Range] = {
     "inner.feedforward_rotation": Range(0.0, 3.0),
     "inner.feedforward_max_dps2": Range(0.0, 200.0),
     "inner.roll_rate_feedforward": Range(0.0, 1.5),
+    "inner.alpha_integral_radps": Range(0.0, 2.0),
 }
 
 #: Trial 0 of :func:`tune`: the shipped settings (README, "The envelope suite and honest
@@ -171,7 +172,8 @@ DEFAULT_SPACE: dict[str, Range] = {
 #: the inner loop's alpha-rate limit at 13 deg/s, chosen on them after the twentieth; and
 #: the twenty-third's trial 37, rounded: the roll feedforward, the coordination, the step,
 #: the growth gain and thresholds and the lateral adaptation gains; the bound on the
-#: roll acceleration fed forward at 30 deg/s^2, chosen on them after it),
+#: roll acceleration fed forward at 30 deg/s^2, chosen on them after it, and the
+#: integral on alpha at 0.1 rad/s, chosen on them after that),
 #: so that the search starts from them and can only improve on them, whatever the
 #: defaults are now.
 START: dict[str, Any] = {
@@ -189,7 +191,7 @@ START: dict[str, Any] = {
     "grbf.qbar_input_tau_s": 0.0, "inner.elevator_weight_scale": 1.0,
     "inner.alpha_rate_limit_dps": 13.0, "inner.roll_feedforward": 0.64,
     "inner.feedforward_rotation": 1.2, "inner.feedforward_max_dps2": 30.0,
-    "inner.roll_rate_feedforward": 0.0}
+    "inner.roll_rate_feedforward": 0.0, "inner.alpha_integral_radps": 0.1}
 
 
 def subspace(paths: Sequence[str], space: Mapping[str, Range] = DEFAULT_SPACE

@@ -207,8 +207,10 @@ class Controller:
                  roll_rate_limit_dps: float = 0.0, coordination: float = 0.0,
                  coordination_max_deg: float = 30.0, alpha_rate_limit_dps: float = 0.0,
                  roll_feedforward: float = 0.0, feedforward_rotation: float = 1.0,
-                 feedforward_max_dps2: float = 0.0, roll_rate_feedforward: float = 0.0):
+                 feedforward_max_dps2: float = 0.0, roll_rate_feedforward: float = 0.0,
+                 alpha_integral_radps: float = 0.0):
         self.design = design
+        self.alpha_integral_radps = float(alpha_integral_radps)
         self.roll_feedforward = float(roll_feedforward)
         self.roll_rate_feedforward = float(roll_rate_feedforward)
         self.feedforward_rotation = float(feedforward_rotation)
@@ -296,6 +298,8 @@ class Controller:
             self._coord[3:7] = d.lateral_B.ravel()
             self._coord[7:11] = np.linalg.inv(d.lateral_B).ravel()
         self._ub = self.u0.copy()  # u_0 + u_ff (u_0 without the feedforward)
+        # omega_I [rad/s], dt [s] and z_I, the integral of the alpha error [deg s]
+        self._ig = np.array([self.alpha_integral_radps, reference.dt_s, 0.0])
         # f, c_ff, alpha_d [rad], q_bar_d [Pa], u_ff per unit mu_dot_d'' (3), B, B^-1,
         # the largest |mu_dot_d''| fed forward [deg/s^2] (0: any), c_s, V_d [m/s] and
         # the aileron and rudder of u_ss per unit mu_dot_d
@@ -356,6 +360,13 @@ class Controller:
             _feedforward(y, self._idx, self._tracked[k], self._rates[k], self._roll_lim,
                          self._ff, self.u0, self._ub)
 
+    def _integral(self) -> None:
+        """Add this frame's integral action to ``_ub`` (``inner.alpha_integral_radps``)."""
+        if self.alpha_integral_radps:
+            if not self._feeds_forward:  # _feedforward wrote u_0 into _ub otherwise
+                self._ub[:] = self.u0
+            _integral(self._e, self._u, self._limits, self._K, self._ig, self._ub)
+
     @property
     def extra(self) -> np.ndarray:
         """Per-frame log values, :data:`EXTRA_COLUMNS` (after :meth:`command`)."""
@@ -393,6 +404,7 @@ class ProportionalController(Controller):
         r = self.reference
         self._gains(y)
         self._feedforward(k, y)
+        self._integral()
         self._limited += _p_frame(y, self._idx, self._tracked[k], self._rates[k], self._roll_lim,
                                   self._prev, r.dt_s, self._K, self._ub, self._e, self._u,
                                   self._extra)
@@ -460,6 +472,7 @@ class NeuroFlightController(Controller):
         n, r = self.network, self.reference
         self._gains(y)
         self._feedforward(k, y)
+        self._integral()
         _schedule(y, self._idx, self._var, self._knots, self._Ss, self._S)
         _schedule(y, self._idx, self._var, self._knots, self._Ps, self._P)
         self._limited += _nfc_frame(
@@ -629,6 +642,25 @@ def _feedforward(y, idx, xd, xd_dot, lim, ff, u0, ub):  # pragma: no cover - com
     ub[0] += k * ff[4]
     ub[1] += k * (ff[11] * pr + ff[12] * rr) + ks * (ff[11] * prs + ff[12] * rrs)
     ub[2] += k * (ff[13] * pr + ff[14] * rr) + ks * (ff[13] * prs + ff[14] * rrs)
+
+
+@njit(cache=True)
+def _integral(e, u, limits, K, ig, ub):  # pragma: no cover - compiled
+    """ub += omega_I K_p[:, alpha] z_I, z_I the integral of the last frames' alpha errors
+    (``inner.alpha_integral_radps``): the proportional loop made proportional-integral in
+    alpha, u = u_0 + K_p (e + omega_I [z_I, 0, 0, 0, 0]), whose integral removes the
+    standing alpha error a proportional loop holds as the trim changes (a bank that
+    descends and gains speed).  ``e`` and ``u`` are the previous frame's error and
+    command; z_I is held while that command is at or beyond a stop (conditional
+    integration, against windup: Astrom & Hagglund 2006, Advanced PID Control, sec. 3.5).
+    ig = [omega_I [rad/s], dt [s], z_I [deg s]]."""
+    held = False
+    for i in range(3):
+        held = held or u[i] <= limits[i, 0] or u[i] >= limits[i, 1]
+    if not held:
+        ig[2] += e[0] * ig[1]
+    for i in range(3):
+        ub[i] += ig[0] * K[i, 0] * ig[2]
 
 
 @njit(cache=True)

@@ -167,7 +167,8 @@ def make_controller(name: str, design: ProportionalDesign,
                  "roll_feedforward": settings.inner.roll_feedforward,
                  "feedforward_rotation": settings.inner.feedforward_rotation,
                  "feedforward_max_dps2": settings.inner.feedforward_max_dps2,
-                 "roll_rate_feedforward": settings.inner.roll_rate_feedforward}
+                 "roll_rate_feedforward": settings.inner.roll_rate_feedforward,
+                 "alpha_integral_radps": settings.inner.alpha_integral_radps}
     if name in ("p", "p_sched", "p_inner"):
         return ProportionalController(design, settings.input_scale, schedule, name=name,
                                       **inner)

@@ -323,6 +323,15 @@ class InnerLoopSettings(_Settings):
     roll damping without sideslip, the rate derivatives scaled as 1 / V), rotated as u_ff
     is; 0: none.  A proportional loop holds a roll rate only from a standing error: on
     the paper's roll mu_dot stayed near 20 of the commanded 30 deg/s.
+    ``alpha_integral_radps`` omega_I makes the loop proportional-integral in alpha, u =
+    u_0 + K_p (e + omega_I [z_I, 0, 0, 0, 0]) with z_I the integral of the alpha error,
+    held while the command is at a stop (:func:`~nfc.control.controller._integral`); 0:
+    none.  It removes the standing alpha error a proportional loop holds as the trim
+    changes, e.g. as the c172x banks, descends and gains speed.  On beta and mu_dot too
+    it wound up where the speed decays and the roll-rate limit cuts the command (a long
+    fast roll at trim throttle, README "The inner loop's integral on alpha").  Its
+    default, 0.1 rad/s, was chosen by hand on the 512 tuning samples over the shipped
+    settings (of 0, 0.05, 0.1, 0.2, 0.3, 0.5 and 1 the lowest objective).
     ``roll_rate_limit_dps`` L limits the roll-rate command the loop tracks to
     |mu_dot_d| <= L sqrt(q_bar / q_bar_d) (an envelope limiter against the inertia
     coupling of a fast roll at low dynamic pressure, :mod:`nfc.control.controller`;
@@ -341,7 +350,7 @@ class InnerLoopSettings(_Settings):
     |beta|"); 0: none.  Below alpha_d the design's own coordination is kept: rotated
     both ways, it raised the GRBFN's median max |beta| on the tuning rolls from 1.05
     to 1.22 deg.  ``speed_ratio`` 1, both exponents 0, ``coordination`` 0,
-    both feedforwards 0, both weight scales 1 and both rate limits 0: the
+    both feedforwards and the integral 0, both weight scales 1 and both rate limits 0: the
     design point's constant K_p, the paper's experiment (``p``, ``rbf`` and
     ``grbf_paper`` always fly that; ``p_sched`` and ``grbf_sched`` their schedule).
 
@@ -377,6 +386,7 @@ class InnerLoopSettings(_Settings):
     feedforward_rotation: number(ge=0, le=10) = 1.2
     feedforward_max_dps2: number(ge=0, le=10000) = 30.0
     roll_rate_feedforward: number(ge=0, le=10) = 0.0
+    alpha_integral_radps: number(ge=0, le=100) = 0.1
 
     def weights(self, design: DesignSettings) -> tuple[float, ...]:
         """The LQR weights Q of the inner loop: ``design``'s, Q_beta scaled."""

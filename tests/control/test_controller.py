@@ -775,12 +775,16 @@ def test_issue10_grbf_paper_freezes_at_the_bound_and_grbf_sched_schedules(defaul
     ({"inner": {"elevator_qbar_exponent": 2.5}},
      "controller setting inner.elevator_qbar_exponent: Input should be less than or equal to 2"),
     ({"inner": {"speed": 0.8}}, "controller setting inner.speed: unknown key (expected one "
-                                "of: alpha_rate_limit_dps, beta_weight_scale, coordination, "
+                                "of: alpha_integral_radps, alpha_rate_limit_dps, beta_weight_scale, "
+                                "coordination, "
                                 "coordination_max_deg, elevator_qbar_exponent, "
                                 "elevator_weight_scale, feedforward_max_dps2, "
                                 "feedforward_rotation, pitch_speed_ratio, qbar_exponent, "
                                 "roll_feedforward, roll_rate_feedforward, "
                                 "roll_rate_limit_dps, speed_ratio)"),
+    ({"inner": {"alpha_integral_radps": -0.5}},
+     "controller setting inner.alpha_integral_radps: Input should be greater than or equal "
+     "to 0"),
     ({"inner": {"feedforward_max_dps2": -1}},
      "controller setting inner.feedforward_max_dps2: Input should be greater than or equal "
      "to 0"),
@@ -1207,6 +1211,52 @@ def test_roll_rate_feedforward_without_its_design_data_is_refused():
     assert str(info.value) == ("inner.roll_rate_feedforward 0.5 cannot feed the roll rate "
                                "forward here: the design has no lateral_B (a design without "
                                "its linear model); set it 0")
+
+
+def integral_run(design, rows, tracked, rates, tracked0, limits=None, **inner):
+    """Each frame's command and error of P with ``inner``."""
+    ctrl = ProportionalController(design, SCALE, **inner)
+    ctrl.start(build_reference(tracked, rates, tracked0, DT, limits_deg=limits), np.zeros(4),
+               COLUMNS)
+    u, e = [], []
+    for n in range(len(rows)):
+        u.append(ctrl.command(n, rows[n]).copy())
+        e.append(ctrl._e.copy())
+    return np.array(u), np.array(e)
+
+
+@pytest.mark.parametrize("omega", [0.5, 2.0])
+def test_alpha_integral_makes_the_loop_proportional_integral_in_alpha(omega):
+    """``inner.alpha_integral_radps`` omega_I: u = u_0 + K_p (e + omega_I [z_I, 0, 0, 0,
+    0]), z_I the integral (a sum over the frames before, times dt) of the alpha error;
+    with no stop reached nothing is held."""
+    design = synthetic_design(63)
+    rows, tracked, rates, tracked0 = synthetic_run(6, seed=64)
+    u0, e = integral_run(design, rows, tracked, rates, tracked0)
+    u, _ = integral_run(design, rows, tracked, rates, tracked0, alpha_integral_radps=omega)
+    z = DT * np.concatenate([[0.0], np.cumsum(e[:-1, 0])])
+    assert np.abs(z).max() > 0.0
+    assert_allclose(u - u0, omega * np.outer(z, design.K[:, 0]), rtol=1e-10, atol=1e-14)
+
+
+def test_alpha_integral_is_held_while_the_command_is_at_a_stop():
+    """Conditional integration against windup: a frame whose previous command reached a
+    stop adds nothing to z_I (the aileron's stop here)."""
+    design = synthetic_design(65)
+    rows, tracked, rates, tracked0 = synthetic_run(5, seed=66)
+    free, e = integral_run(design, rows, tracked, rates, tracked0)
+    stop = float(np.sort(free[:, 1])[1])
+    limits = [(-np.inf, np.inf), (stop, np.inf), (-np.inf, np.inf)]
+    u, _ = integral_run(design, rows, tracked, rates, tracked0, limits,
+                        alpha_integral_radps=1.0)
+    reached = u[:, 1] <= stop  # P does not clip: its own command against the stop
+    z, zs = 0.0, []
+    for n in range(5):
+        if n and not reached[n - 1]:
+            z = z + DT * e[n - 1, 0]
+        zs.append(z)
+    assert reached[:-1].any() and not reached[:-1].all()
+    assert_allclose(u - free, np.outer(zs, design.K[:, 0]), rtol=1e-10, atol=1e-14)
 
 
 @pytest.mark.parametrize("change,schedule,message", [
