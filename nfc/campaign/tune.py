@@ -172,8 +172,8 @@ DEFAULT_SPACE: dict[str, Range] = {
 #: the inner loop's alpha-rate limit at 13 deg/s, chosen on them after the twentieth; and
 #: the twenty-third's trial 37, rounded: the roll feedforward, the coordination, the step,
 #: the growth gain and thresholds and the lateral adaptation gains; the bound on the
-#: roll acceleration fed forward at 30 deg/s^2, chosen on them after it, and the
-#: integral on alpha at 0.1 rad/s, chosen on them after that),
+#: roll acceleration fed forward at 30 deg/s^2, chosen on them after it; the integral
+#: on alpha off: its choice on them, 0.1 rad/s, limit-cycled with a weak elevator),
 #: so that the search starts from them and can only improve on them, whatever the
 #: defaults are now.
 START: dict[str, Any] = {
@@ -191,7 +191,7 @@ START: dict[str, Any] = {
     "grbf.qbar_input_tau_s": 0.0, "inner.elevator_weight_scale": 1.0,
     "inner.alpha_rate_limit_dps": 13.0, "inner.roll_feedforward": 0.64,
     "inner.feedforward_rotation": 1.2, "inner.feedforward_max_dps2": 30.0,
-    "inner.roll_rate_feedforward": 0.0, "inner.alpha_integral_radps": 0.1}
+    "inner.roll_rate_feedforward": 0.0, "inner.alpha_integral_radps": 0.0}
 
 
 def subspace(paths: Sequence[str], space: Mapping[str, Range] = DEFAULT_SPACE

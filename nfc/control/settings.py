@@ -329,9 +329,12 @@ class InnerLoopSettings(_Settings):
     none.  It removes the standing alpha error a proportional loop holds as the trim
     changes, e.g. as the c172x banks, descends and gains speed.  On beta and mu_dot too
     it wound up where the speed decays and the roll-rate limit cuts the command (a long
-    fast roll at trim throttle, README "The inner loop's integral on alpha").  Its
-    default, 0.1 rad/s, was chosen by hand on the 512 tuning samples over the shipped
-    settings (of 0, 0.05, 0.1, 0.2, 0.3, 0.5 and 1 the lowest objective).
+    fast roll at trim throttle, README "The inner loop's integral on alpha").  0.1
+    rad/s scored lowest on the 512 tuning samples (of 0.05-1) and was shipped and flown
+    once on every held-out set: tracking improved, but with the elevator at 30 % of its
+    effectiveness (``sweeps/elevator_effectiveness.yaml``) the GRBFN and ``p_inner``
+    limit-cycle in pitch in all three cases, where without it they do not; so the
+    default is 0 (off).
     ``roll_rate_limit_dps`` L limits the roll-rate command the loop tracks to
     |mu_dot_d| <= L sqrt(q_bar / q_bar_d) (an envelope limiter against the inertia
     coupling of a fast roll at low dynamic pressure, :mod:`nfc.control.controller`;
@@ -386,7 +389,7 @@ class InnerLoopSettings(_Settings):
     feedforward_rotation: number(ge=0, le=10) = 1.2
     feedforward_max_dps2: number(ge=0, le=10000) = 30.0
     roll_rate_feedforward: number(ge=0, le=10) = 0.0
-    alpha_integral_radps: number(ge=0, le=100) = 0.1
+    alpha_integral_radps: number(ge=0, le=100) = 0.0
 
     def weights(self, design: DesignSettings) -> tuple[float, ...]:
         """The LQR weights Q of the inner loop: ``design``'s, Q_beta scaled."""
