@@ -153,6 +153,9 @@ _N_OPT = 30
 SATURATION_MODES = ("ignore", "freeze", "clip", "limit", "rate", "actuator")
 #: What a gain schedule interpolates on, by its index in the kernels.
 SCHEDULE_VARIABLES = ("qbar_pa", "vt_mps", "alpha_deg")
+#: The design model's rows of mu_dot'', beta'' by the columns of aileron, rudder: the
+#: lateral block the roll-rate feedforward inverts.
+_LATERAL = np.ix_((2, 4), (1, 2))
 #: Network input scale [deg, deg, deg/s, deg/s, deg/s, deg/s^2] for
 #: [alpha_d, beta_d, mu_dot_d, alpha_d', beta_d', mu_dot_d'] (nfc.control.settings).
 DEFAULT_INPUT_SCALE = DEFAULTS.input_scale
@@ -241,6 +244,10 @@ class Controller:
                 if abs(np.linalg.det(design.B[2:5])) < 1e-12:
                     self._refuse(setting, value, what,
                                  "its B has no inverse on [mu_dot'', alpha'', beta'']")
+        if self.roll_rate_feedforward and abs(np.linalg.det(design.B[_LATERAL])) < 1e-12:
+            self._refuse("inner.roll_rate_feedforward", self.roll_rate_feedforward,
+                         "feed the roll rate forward",
+                         "its B has no inverse on [mu_dot'', beta''] by [aileron, rudder]")
 
     def _check_rotation(self, setting: str, value: float, what: str) -> None:
         """Refuse ``setting`` where the design data of its rotation with alpha are
@@ -305,7 +312,8 @@ class Controller:
         # the aileron and rudder of u_ss per unit mu_dot_d
         self._ff = np.zeros(20)
         if self._feeds_forward:
-            setting = "inner.roll_feedforward"
+            setting = ("inner.roll_feedforward" if self.roll_feedforward
+                       else "inner.roll_rate_feedforward")
             self._ff[:4] = (self.roll_feedforward, self.feedforward_rotation,
                             math.radians(d.design_point["alpha_deg"]),
                             self._design_qbar_pa(setting))
@@ -313,9 +321,9 @@ class Controller:
             self._ff[7:11] = d.lateral_B.ravel()
             self._ff[11:15] = np.linalg.inv(d.lateral_B).ravel()
             self._ff[15] = self.feedforward_max_dps2
+        if self.roll_rate_feedforward:
             self._ff[16:18] = (self.roll_rate_feedforward, d.design_point["vt_mps"])
-            lat = np.ix_((2, 4), (1, 2))  # [mu_dot'', beta''] per [aileron, rudder]
-            self._ff[18:20] = -np.linalg.solve(d.B[lat], d.A[(2, 4), 2])
+            self._ff[18:20] = -np.linalg.solve(d.B[_LATERAL], d.A[(2, 4), 2])
 
     @property
     def _feeds_forward(self) -> bool:
@@ -620,8 +628,8 @@ def _feedforward(y, idx, xd, xd_dot, lim, ff, u0, ub):  # pragma: no cover - com
     qbar = _qbar_pa(y[idx[3]], y[idx[4]])
     mu_dot_d = xd[2]
     k = 0.0
-    if lim[0] > 0.0 and abs(mu_dot_d) > lim[0] * math.sqrt(qbar / lim[1]):
-        top = lim[0] * math.sqrt(qbar / lim[1])
+    top = lim[0] * math.sqrt(qbar / lim[1]) if lim[0] > 0.0 else math.inf
+    if abs(mu_dot_d) > top:
         mu_dot_d = min(max(mu_dot_d, -top), top)
     else:
         mdd = xd_dot[2]

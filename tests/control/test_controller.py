@@ -1204,6 +1204,20 @@ def test_roll_rate_feedforward_holds_the_limited_rate_where_the_limit_cuts_the_c
                     rtol=1e-10, atol=1e-12)
 
 
+def test_roll_rate_feedforward_without_an_inverse_of_its_lateral_block_is_refused():
+    """B_3 invertible, but [mu_dot'', beta''] by [aileron, rudder] singular."""
+    B = np.zeros((5, 3))
+    B[2:5] = [[1.0, 1.0, 1.0], [0.0, 2.0, -1.0], [-1.0, 1.0, 1.0]]
+    design = dataclasses.replace(feedforward_design(62), B=B)
+    assert abs(np.linalg.det(B[2:5])) > 1.0
+    ProportionalController(design, SCALE, roll_feedforward=0.5)  # needs B_3 only
+    with pytest.raises(HyperParameterError) as info:
+        ProportionalController(design, SCALE, roll_rate_feedforward=0.5)
+    assert str(info.value) == ("inner.roll_rate_feedforward 0.5 cannot feed the roll rate "
+                               "forward here: its B has no inverse on [mu_dot'', beta''] by "
+                               "[aileron, rudder]; set it 0")
+
+
 def test_roll_rate_feedforward_without_its_design_data_is_refused():
     design = dataclasses.replace(feedforward_design(61), lateral_B=None)
     with pytest.raises(HyperParameterError) as info:
