@@ -305,13 +305,14 @@ class Controller:
             self._coord[3:7] = d.lateral_B.ravel()
             self._coord[7:11] = np.linalg.inv(d.lateral_B).ravel()
         self._ub = self.u0.copy()  # u_0 + u_ff (u_0 without the feedforward)
+        self._fed = self._feeds_forward  # read once: _feedforward runs every frame
         # omega_I [rad/s], dt [s] and z_I, the integral of the alpha error [deg s]
         self._ig = np.array([self.alpha_integral_radps, reference.dt_s, 0.0])
         # f, c_ff, alpha_d [rad], q_bar_d [Pa], u_ff per unit mu_dot_d'' (3), B, B^-1,
         # the largest |mu_dot_d''| fed forward [deg/s^2] (0: any), c_s, V_d [m/s] and
         # the aileron and rudder of u_ss per unit mu_dot_d
         self._ff = np.zeros(20)
-        if self._feeds_forward:
+        if self._fed:
             setting = ("inner.roll_feedforward" if self.roll_feedforward
                        else "inner.roll_rate_feedforward")
             self._ff[:4] = (self.roll_feedforward, self.feedforward_rotation,
@@ -364,14 +365,14 @@ class Controller:
     def _feedforward(self, k: int, y) -> None:
         """u_0 + u_ff of this frame into ``_ub`` (``inner.roll_feedforward``,
         ``inner.roll_rate_feedforward``)."""
-        if self._feeds_forward:
+        if self._fed:
             _feedforward(y, self._idx, self._tracked[k], self._rates[k], self._roll_lim,
                          self._ff, self.u0, self._ub)
 
     def _integral(self) -> None:
         """Add this frame's integral action to ``_ub`` (``inner.alpha_integral_radps``)."""
         if self.alpha_integral_radps:
-            if not self._feeds_forward:  # _feedforward wrote u_0 into _ub otherwise
+            if not self._fed:  # _feedforward wrote u_0 into _ub otherwise
                 self._ub[:] = self.u0
             _integral(self._e, self._u, self._limits, self._K, self._ig, self._ub)
 
@@ -502,8 +503,7 @@ def _error(y, idx, xd, xd_dot, lim, prev, dt, e):  # pragma: no cover - compiled
     alpha, beta = y[idx[0]], y[idx[1]]
     mu_dot_d = xd[2]
     if lim[0] > 0.0:
-        top = lim[0] * math.sqrt(_qbar_pa(y[idx[3]], y[idx[4]]) / lim[1])
-        mu_dot_d = min(max(mu_dot_d, -top), top)
+        mu_dot_d = _limited_roll_rate(mu_dot_d, lim, _qbar_pa(y[idx[3]], y[idx[4]]))
     e[0] = alpha - xd[0]
     e[1] = beta - xd[1]
     e[2] = y[idx[2]] - mu_dot_d
@@ -512,6 +512,14 @@ def _error(y, idx, xd, xd_dot, lim, prev, dt, e):  # pragma: no cover - compiled
     prev[0] = alpha
     prev[1] = beta
     return 1 if mu_dot_d != xd[2] else 0
+
+
+@njit(cache=True)
+def _limited_roll_rate(mu_dot_d, lim, qbar):  # pragma: no cover - compiled
+    """mu_dot_d clipped to +-L sqrt(q_bar / q_bar_d), lim = [L, q_bar_d]
+    (``inner.roll_rate_limit_dps``, L > 0)."""
+    top = lim[0] * math.sqrt(qbar / lim[1])
+    return min(max(mu_dot_d, -top), top)
 
 
 @njit(cache=True)
@@ -626,12 +634,9 @@ def _feedforward(y, idx, xd, xd_dot, lim, ff, u0, ub):  # pragma: no cover - com
     if xd_dot[2] == 0.0 and (ff[16] == 0.0 or xd[2] == 0.0):  # most frames: no q_bar needed
         return
     qbar = _qbar_pa(y[idx[3]], y[idx[4]])
-    mu_dot_d = xd[2]
+    mu_dot_d = _limited_roll_rate(xd[2], lim, qbar) if lim[0] > 0.0 else xd[2]
     k = 0.0
-    top = lim[0] * math.sqrt(qbar / lim[1]) if lim[0] > 0.0 else math.inf
-    if abs(mu_dot_d) > top:
-        mu_dot_d = min(max(mu_dot_d, -top), top)
-    else:
+    if mu_dot_d == xd[2]:  # the acceleration of a command the limit cuts is not fed
         mdd = xd_dot[2]
         if ff[15] > 0.0:
             mdd = min(max(mdd, -ff[15]), ff[15])
