@@ -161,7 +161,8 @@ DEFAULT_SPACE: dict[str, Range] = {
     "inner.feedforward_rotation": Range(0.0, 3.0),
     "inner.feedforward_max_dps2": Range(0.0, 200.0),
     "inner.roll_rate_feedforward": Range(0.0, 1.5),
-    "inner.alpha_integral_radps": Range(0.0, 2.0),
+    "inner.alpha_integral_radps": Range(0.0, 5.0),
+    "inner.alpha_integral_max_deg": Range(0.0, 10.0),
 }
 
 #: Trial 0 of :func:`tune`: the shipped settings (README, "The envelope suite and honest
@@ -173,7 +174,8 @@ DEFAULT_SPACE: dict[str, Range] = {
 #: the twenty-third's trial 37, rounded: the roll feedforward, the coordination, the step,
 #: the growth gain and thresholds and the lateral adaptation gains; the bound on the
 #: roll acceleration fed forward at 30 deg/s^2, chosen on them after it; the integral
-#: on alpha off: its choice on them, 0.1 rad/s, limit-cycled with a weak elevator),
+#: on alpha at 2 rad/s clamped at 0.15 deg, chosen on them after that: unclamped, its
+#: choice, 0.1 rad/s, wound up with a weak elevator),
 #: so that the search starts from them and can only improve on them, whatever the
 #: defaults are now.
 START: dict[str, Any] = {
@@ -191,7 +193,8 @@ START: dict[str, Any] = {
     "grbf.qbar_input_tau_s": 0.0, "inner.elevator_weight_scale": 1.0,
     "inner.alpha_rate_limit_dps": 13.0, "inner.roll_feedforward": 0.64,
     "inner.feedforward_rotation": 1.2, "inner.feedforward_max_dps2": 30.0,
-    "inner.roll_rate_feedforward": 0.0, "inner.alpha_integral_radps": 0.0}
+    "inner.roll_rate_feedforward": 0.0, "inner.alpha_integral_radps": 2.0,
+    "inner.alpha_integral_max_deg": 0.15}
 
 
 def subspace(paths: Sequence[str], space: Mapping[str, Range] = DEFAULT_SPACE

@@ -211,9 +211,10 @@ class Controller:
                  coordination_max_deg: float = 30.0, alpha_rate_limit_dps: float = 0.0,
                  roll_feedforward: float = 0.0, feedforward_rotation: float = 1.0,
                  feedforward_max_dps2: float = 0.0, roll_rate_feedforward: float = 0.0,
-                 alpha_integral_radps: float = 0.0):
+                 alpha_integral_radps: float = 0.0, alpha_integral_max_deg: float = 0.0):
         self.design = design
         self.alpha_integral_radps = float(alpha_integral_radps)
+        self.alpha_integral_max_deg = float(alpha_integral_max_deg)
         self.roll_feedforward = float(roll_feedforward)
         self.roll_rate_feedforward = float(roll_rate_feedforward)
         self.feedforward_rotation = float(feedforward_rotation)
@@ -306,8 +307,10 @@ class Controller:
             self._coord[7:11] = np.linalg.inv(d.lateral_B).ravel()
         self._ub = self.u0.copy()  # u_0 + u_ff (u_0 without the feedforward)
         self._fed = self._feeds_forward  # read once: _feedforward runs every frame
-        # omega_I [rad/s], dt [s] and z_I, the integral of the alpha error [deg s]
-        self._ig = np.array([self.alpha_integral_radps, reference.dt_s, 0.0])
+        # omega_I [rad/s], dt [s], z_I, the integral of the alpha error [deg s], and the
+        # largest |omega_I z_I| [deg] (0: any)
+        self._ig = np.array([self.alpha_integral_radps, reference.dt_s, 0.0,
+                             self.alpha_integral_max_deg])
         # f, c_ff, alpha_d [rad], q_bar_d [Pa], u_ff per unit mu_dot_d'' (3), B, B^-1,
         # the largest |mu_dot_d''| fed forward [deg/s^2] (0: any), c_s, V_d [m/s] and
         # the aileron and rudder of u_ss per unit mu_dot_d
@@ -370,7 +373,8 @@ class Controller:
                          self._ff, self.u0, self._ub)
 
     def _integral(self) -> None:
-        """Add this frame's integral action to ``_ub`` (``inner.alpha_integral_radps``)."""
+        """Add this frame's integral action to ``_ub`` (``inner.alpha_integral_radps``,
+        ``inner.alpha_integral_max_deg``)."""
         if self.alpha_integral_radps:
             if not self._fed:  # _feedforward wrote u_0 into _ub otherwise
                 self._ub[:] = self.u0
@@ -665,13 +669,19 @@ def _integral(e, u, limits, K, ig, ub):  # pragma: no cover - compiled
     standing alpha error a proportional loop holds as the trim changes (a bank that
     descends and gains speed).  ``e`` and ``u`` are the previous frame's error and
     command; z_I is held while that command is at or beyond a stop (conditional
-    integration, against windup: Astrom & Hagglund 2006, Advanced PID Control, sec. 3.5).
-    ig = [omega_I [rad/s], dt [s], z_I [deg s]]."""
+    integration, against windup: Astrom & Hagglund 2006, Advanced PID Control, sec. 3.5)
+    and clamped to |omega_I z_I| <= z_max (``inner.alpha_integral_max_deg``; 0: not),
+    which bounds what a wound-up integral can hold when the elevator cannot close the
+    error (integrator clamping, ibid.).
+    ig = [omega_I [rad/s], dt [s], z_I [deg s], z_max [deg]]."""
     held = False
     for i in range(3):
         held = held or u[i] <= limits[i, 0] or u[i] >= limits[i, 1]
     if not held:
         ig[2] += e[0] * ig[1]
+        if ig[3] > 0.0:
+            bound = ig[3] / ig[0]
+            ig[2] = min(max(ig[2], -bound), bound)
     for i in range(3):
         ub[i] += ig[0] * K[i, 0] * ig[2]
 

@@ -168,7 +168,8 @@ def make_controller(name: str, design: ProportionalDesign,
                  "feedforward_rotation": settings.inner.feedforward_rotation,
                  "feedforward_max_dps2": settings.inner.feedforward_max_dps2,
                  "roll_rate_feedforward": settings.inner.roll_rate_feedforward,
-                 "alpha_integral_radps": settings.inner.alpha_integral_radps}
+                 "alpha_integral_radps": settings.inner.alpha_integral_radps,
+                 "alpha_integral_max_deg": settings.inner.alpha_integral_max_deg}
     if name in ("p", "p_sched", "p_inner"):
         return ProportionalController(design, settings.input_scale, schedule, name=name,
                                       **inner)

@@ -325,16 +325,21 @@ class InnerLoopSettings(_Settings):
     the paper's roll mu_dot stayed near 20 of the commanded 30 deg/s.
     ``alpha_integral_radps`` omega_I makes the loop proportional-integral in alpha, u =
     u_0 + K_p (e + omega_I [z_I, 0, 0, 0, 0]) with z_I the integral of the alpha error,
-    held while the command is at a stop (:func:`~nfc.control.controller._integral`); 0:
-    none.  It removes the standing alpha error a proportional loop holds as the trim
+    held while the command is at a stop and clamped to |omega_I z_I| <=
+    ``alpha_integral_max_deg`` (0: not clamped; :func:`~nfc.control.controller._integral`);
+    0: none.  It removes the standing alpha error a proportional loop holds as the trim
     changes, e.g. as the c172x banks, descends and gains speed.  On beta and mu_dot too
     it wound up where the speed decays and the roll-rate limit cuts the command (a long
-    fast roll at trim throttle, README "The inner loop's integral on alpha").  0.1
-    rad/s scored lowest on the 512 tuning samples (of 0.05-1) and was shipped and flown
-    once on every held-out set: tracking improved, but with the elevator at 30 % of its
-    effectiveness (``sweeps/elevator_effectiveness.yaml``) the GRBFN and ``p_inner``
-    limit-cycle in pitch in all three cases, where without it they do not; so the
-    default is 0 (off).
+    fast roll at trim throttle, README "The inner loop's integral on alpha").  Unclamped,
+    0.1 rad/s scored lowest on the 512 tuning samples and was shipped once: with the
+    elevator at 30 % of its effectiveness (``sweeps/elevator_effectiveness.yaml``) it
+    wound up over the eleven seconds at alpha 30 deg that the weak elevator reaches only
+    slowly (never at a stop, so never held) and overshot the recovery, flagged unstable
+    for the GRBFN and ``p_inner`` in all three cases.  The clamp bounds the integral's
+    authority to a standing error of z_max: of omega_I 0.1-2 rad/s and z_max 0.15-4 deg
+    (and none) 2 rad/s with 0.15 deg scored lowest on the tuning samples (0.1370 against
+    0.2468 without the integral), and none of those clamped at 2 deg or less is unstable
+    in that sweep.
     ``roll_rate_limit_dps`` L limits the roll-rate command the loop tracks to
     |mu_dot_d| <= L sqrt(q_bar / q_bar_d) (an envelope limiter against the inertia
     coupling of a fast roll at low dynamic pressure, :mod:`nfc.control.controller`;
@@ -389,7 +394,8 @@ class InnerLoopSettings(_Settings):
     feedforward_rotation: number(ge=0, le=10) = 1.2
     feedforward_max_dps2: number(ge=0, le=10000) = 30.0
     roll_rate_feedforward: number(ge=0, le=10) = 0.0
-    alpha_integral_radps: number(ge=0, le=100) = 0.0
+    alpha_integral_radps: number(ge=0, le=100) = 2.0
+    alpha_integral_max_deg: number(ge=0, le=90) = 0.15
 
     def weights(self, design: DesignSettings) -> tuple[float, ...]:
         """The LQR weights Q of the inner loop: ``design``'s, Q_beta scaled."""

@@ -775,7 +775,8 @@ def test_issue10_grbf_paper_freezes_at_the_bound_and_grbf_sched_schedules(defaul
     ({"inner": {"elevator_qbar_exponent": 2.5}},
      "controller setting inner.elevator_qbar_exponent: Input should be less than or equal to 2"),
     ({"inner": {"speed": 0.8}}, "controller setting inner.speed: unknown key (expected one "
-                                "of: alpha_integral_radps, alpha_rate_limit_dps, beta_weight_scale, "
+                                "of: alpha_integral_max_deg, alpha_integral_radps, "
+                                "alpha_rate_limit_dps, beta_weight_scale, "
                                 "coordination, "
                                 "coordination_max_deg, elevator_qbar_exponent, "
                                 "elevator_weight_scale, feedforward_max_dps2, "
@@ -785,6 +786,9 @@ def test_issue10_grbf_paper_freezes_at_the_bound_and_grbf_sched_schedules(defaul
     ({"inner": {"alpha_integral_radps": -0.5}},
      "controller setting inner.alpha_integral_radps: Input should be greater than or equal "
      "to 0"),
+    ({"inner": {"alpha_integral_max_deg": -1}},
+     "controller setting inner.alpha_integral_max_deg: Input should be greater than or "
+     "equal to 0"),
     ({"inner": {"feedforward_max_dps2": -1}},
      "controller setting inner.feedforward_max_dps2: Input should be greater than or equal "
      "to 0"),
@@ -1271,6 +1275,32 @@ def test_alpha_integral_is_held_while_the_command_is_at_a_stop():
         zs.append(z)
     assert reached[:-1].any() and not reached[:-1].all()
     assert_allclose(u - free, np.outer(zs, design.K[:, 0]), rtol=1e-10, atol=1e-14)
+
+
+def test_alpha_integral_is_clamped_at_its_bound():
+    """``inner.alpha_integral_max_deg`` z_max: omega_I z_I is clamped to +-z_max after
+    each frame's sum, so the integral adds at most K_p[:, alpha] z_max; a bound the sum
+    never reaches changes nothing."""
+    design = synthetic_design(67)
+    rows, tracked, rates, tracked0 = synthetic_run(6, seed=68)
+    omega = 2.0
+    free, e = integral_run(design, rows, tracked, rates, tracked0)
+    u, _ = integral_run(design, rows, tracked, rates, tracked0, alpha_integral_radps=omega)
+    reach = float(np.abs(u - free)[:, 0].max() / abs(design.K[0, 0]))
+    bound = reach / 2
+    clamped, _ = integral_run(design, rows, tracked, rates, tracked0,
+                              alpha_integral_radps=omega, alpha_integral_max_deg=bound)
+    z, zs = 0.0, []
+    for n in range(6):
+        if n:
+            z = min(max(z + DT * e[n - 1, 0], -bound / omega), bound / omega)
+        zs.append(z)
+    assert bound / omega in np.abs(zs)
+    assert_allclose(clamped - free, omega * np.outer(zs, design.K[:, 0]), rtol=1e-10,
+                    atol=1e-14)
+    loose, _ = integral_run(design, rows, tracked, rates, tracked0,
+                            alpha_integral_radps=omega, alpha_integral_max_deg=2 * reach)
+    assert_allclose(loose, u, rtol=0, atol=0)
 
 
 @pytest.mark.parametrize("change,schedule,message", [
