@@ -27,6 +27,15 @@ from .settings import DEFAULTS, ControllerSettings, DesignSettings
 from ..plant.sim import Simulation
 from ..plant.trim import trim
 
+#: ``inner:`` settings that shape the inner loop's design (:func:`inner_design_for`),
+#: not keywords of the controller.
+DESIGN_OPTIONS = frozenset({"speed_ratio", "pitch_speed_ratio", "beta_weight_scale",
+                            "elevator_weight_scale"})
+#: ``inner:`` settings whose controller keyword differs (the network has a
+#: ``qbar_exponent`` of its own).
+_KEYWORDS = {"qbar_exponent": "gain_qbar_exponent"}
+
+
 def _linear_model(sim: Simulation, vt_mps: float, alt_m: float) -> tuple[LinearModel, dict]:
     """The linearisation at a trim of ``sim`` and the trim's point."""
     try:
@@ -135,6 +144,13 @@ def inner_design_for(design: ProportionalDesign, settings: ControllerSettings,
                           f"inner: {{{fix}}} flies the design point's K_p") from exc
 
 
+def inner_options(settings: ControllerSettings) -> dict:
+    """The controller keywords of ``settings.inner``: every ``inner:`` setting but the
+    design's (:data:`DESIGN_OPTIONS`)."""
+    return {_KEYWORDS.get(k, k): v
+            for k, v in settings.inner.model_dump(exclude=DESIGN_OPTIONS).items()}
+
+
 def make_controller(name: str, design: ProportionalDesign,
                     settings: ControllerSettings = DEFAULTS, *,
                     sim: Simulation | None = None) -> ControllerProtocol | None:
@@ -158,18 +174,7 @@ def make_controller(name: str, design: ProportionalDesign,
     inner = {"gain_qbar_exponent": 0.0, "roll_rate_limit_dps": 0.0}
     if name in ("grbf", "p_inner"):
         design = inner_design_for(design, settings, sim)
-        inner = {"gain_qbar_exponent": settings.inner.qbar_exponent,
-                 "elevator_qbar_exponent": settings.inner.elevator_qbar_exponent,
-                 "roll_rate_limit_dps": settings.inner.roll_rate_limit_dps,
-                 "coordination": settings.inner.coordination,
-                 "coordination_max_deg": settings.inner.coordination_max_deg,
-                 "alpha_rate_limit_dps": settings.inner.alpha_rate_limit_dps,
-                 "roll_feedforward": settings.inner.roll_feedforward,
-                 "feedforward_rotation": settings.inner.feedforward_rotation,
-                 "feedforward_max_dps2": settings.inner.feedforward_max_dps2,
-                 "roll_rate_feedforward": settings.inner.roll_rate_feedforward,
-                 "alpha_integral_radps": settings.inner.alpha_integral_radps,
-                 "alpha_integral_max_deg": settings.inner.alpha_integral_max_deg}
+        inner = inner_options(settings)
     if name in ("p", "p_sched", "p_inner"):
         return ProportionalController(design, settings.input_scale, schedule, name=name,
                                       **inner)

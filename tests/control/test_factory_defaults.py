@@ -9,7 +9,7 @@ from numpy.testing import assert_allclose
 from nfc.cli import main
 from nfc.control.controller import DEFAULT_INPUT_SCALE, NeuroFlightController
 from nfc.control.design import design_proportional
-from nfc.control.factory import design_for, make_controller
+from nfc.control.factory import DESIGN_OPTIONS, design_for, make_controller
 from nfc.control.rbf import FixedRBFN, GrowingRBFN
 from nfc.control.settings import DEFAULTS, ControllerSettings, settings_with
 from nfc.errors import HyperParameterError
@@ -80,3 +80,18 @@ def test_issue10_the_learning_rate_scale_multiplies_the_step_it_is_given():
         DEFAULTS.grbf.learning_rate
     with pytest.raises(HyperParameterError, match="learning_rate_scale"):
         settings_with({"grbf": {"learning_rate_scale": 0.0}})
+
+
+def test_every_inner_setting_reaches_the_controllers_of_the_inner_loop():
+    """Each ``inner:`` setting but the design's is a keyword of ``p_inner`` and ``grbf``
+    (``qbar_exponent`` as ``gain_qbar_exponent``); none is dropped on the way."""
+    sim = Simulation("f16_tp1538")
+    design = design_for(sim, DEFAULTS.design)
+    fields = set(type(DEFAULTS.inner).model_fields) - DESIGN_OPTIONS
+    changed = {k: getattr(DEFAULTS.inner, k) + 0.25 for k in fields}
+    settings = settings_with({"inner": changed})
+    for name in ("p_inner", "grbf"):
+        built = make_controller(name, design, settings, sim=sim)
+        got = {k: getattr(built, "gain_qbar_exponent" if k == "qbar_exponent" else k)
+               for k in fields}
+        assert got == changed
