@@ -404,6 +404,21 @@ def test_issue8_odd_worker_counts_are_usage_errors(tmp_path, capsys, workers):
     assert f"argument --workers: expected an integer from 1 to 1024, got '{workers}'" in stderr
 
 
+def long_sweep(tmp_path) -> Path:
+    """tiny.yaml's maneuver at 1000 speeds drawn from 140-160 m/s (2000 runs, about a
+    minute on two workers): a sweep that is still flying when a test interrupts it,
+    however fast the machine (tiny.yaml's 8 runs can end first)."""
+    path = tmp_path / "long.yaml"
+    text = copy_sweep(tmp_path).read_text(encoding="utf-8")
+    for old, new in (("{values: [150, 40]}", "{range: [140, 160]}"),
+                     ("  faults[1].time_s: {values: [10, 0.5]}",
+                      "sampling: {random: {samples: 1000, seed: 1}}")):
+        assert old in text
+        text = text.replace(old, new)
+    path.write_text(text, encoding="utf-8")
+    return path
+
+
 def test_issue8_two_sweeps_into_one_directory_are_refused_and_sigterm_stops_the_workers(
         tmp_path):
     """The second of two sweeps started into one DIR is refused at once; SIGTERM to the
@@ -411,8 +426,9 @@ def test_issue8_two_sweeps_into_one_directory_are_refused_and_sigterm_stops_the_
     import psutil
 
     out = tmp_path / "out"
+    first_sweep = long_sweep(tmp_path)
     other = copy_sweep(tmp_path, ("name: tiny", "name: other"))
-    first = subprocess.Popen([sys.executable, "-m", "nfc.cli", "sweep", str(TINY), "--out",
+    first = subprocess.Popen([sys.executable, "-m", "nfc.cli", "sweep", str(first_sweep), "--out",
                               str(out), "--workers", "2", "--quiet"], stdout=subprocess.PIPE,
                              stderr=subprocess.PIPE, text=True)
     try:
