@@ -338,8 +338,8 @@ class InnerLoopSettings(_Settings):
     for the GRBFN and ``p_inner`` in all three cases.  The clamp bounds the integral's
     authority to a standing error of z_max: of omega_I 0.1-2 rad/s and z_max 0.15-4 deg
     (and none) 2 rad/s with 0.15 deg scored lowest on the tuning samples (0.1370 against
-    0.2468 without the integral), and none of those clamped at 2 deg or less is unstable
-    in that sweep.
+    0.2468 without the integral), and neither it nor those flown there with omega_I 0.1 or
+    0.2 and z_max 0.5-2 deg is unstable in that sweep.
     ``roll_rate_limit_dps`` L limits the roll-rate command the loop tracks to
     |mu_dot_d| <= L sqrt(q_bar / q_bar_d) (an envelope limiter against the inertia
     coupling of a fast roll at low dynamic pressure, :mod:`nfc.control.controller`;
