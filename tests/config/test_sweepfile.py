@@ -497,3 +497,23 @@ def test_the_left_rolls_and_their_mirror_images_are_the_same_draws():
     assert {s.scenario.maneuver.direction for s in load_sweep(SUITES / "envelope_left.yaml")
             .samples} == {"left"}
 
+
+
+def test_the_left_tuning_rolls_are_new_left_draws_over_the_envelope_ranges():
+    """envelope_tuning_left.yaml: the envelope's ranges and base rolled left, no split, a
+    seed no other suite uses, no draw of the reported left rolls."""
+    from ruamel.yaml import YAML
+
+    read = YAML(typ="safe").load
+    env = read((SUITES / "envelope.yaml").read_text())
+    tuning = read((SUITES / "envelope_tuning_left.yaml").read_text())
+    assert tuning["parameters"] == {**env["parameters"],
+                                    "maneuver.direction": {"values": ["left"]}}
+    assert tuning["base"] == env["base"] and "split" not in tuning
+    others = {read(path.read_text()).get("sampling", {}).get("random", {}).get("seed")
+              for path in SUITES.glob("*.yaml") if path.name != "envelope_tuning_left.yaml"}
+    assert tuning["sampling"]["random"]["seed"] not in others
+    draws, reported = ([tuple(sorted(s.values.items())) for s in load_sweep(SUITES / n).samples]
+                       for n in ("envelope_tuning_left.yaml", "envelope_left.yaml"))
+    assert len(draws) == 120 and not set(draws) & set(reported)
+    assert {dict(d)["maneuver.direction"] for d in draws} == {"left"}
