@@ -308,9 +308,10 @@ class Controller:
         self._ub = self.u0.copy()  # u_0 + u_ff (u_0 without the feedforward)
         self._fed = self._feeds_forward  # read once: _feedforward runs every frame
         # omega_I [rad/s], dt [s], z_I, the integral of the alpha error [deg s], and the
-        # largest |omega_I z_I| [deg] (0: any)
-        self._ig = np.array([self.alpha_integral_radps, reference.dt_s, 0.0,
-                             self.alpha_integral_max_deg])
+        # largest |z_I|, z_max / omega_I [deg s] (0: any)
+        bound = (self.alpha_integral_max_deg / self.alpha_integral_radps
+                 if self.alpha_integral_radps else 0.0)
+        self._ig = np.array([self.alpha_integral_radps, reference.dt_s, 0.0, bound])
         # f, c_ff, alpha_d [rad], q_bar_d [Pa], u_ff per unit mu_dot_d'' (3), B, B^-1,
         # the largest |mu_dot_d''| fed forward [deg/s^2] (0: any), c_s, V_d [m/s] and
         # the aileron and rudder of u_ss per unit mu_dot_d
@@ -673,15 +674,14 @@ def _integral(e, u, limits, K, ig, ub):  # pragma: no cover - compiled
     and clamped to |omega_I z_I| <= z_max (``inner.alpha_integral_max_deg``; 0: not),
     which bounds what a wound-up integral can hold when the elevator cannot close the
     error (integrator clamping, ibid.).
-    ig = [omega_I [rad/s], dt [s], z_I [deg s], z_max [deg]]."""
+    ig = [omega_I [rad/s], dt [s], z_I [deg s], z_max / omega_I [deg s]]."""
     held = False
     for i in range(3):
         held = held or u[i] <= limits[i, 0] or u[i] >= limits[i, 1]
     if not held:
         ig[2] += e[0] * ig[1]
         if ig[3] > 0.0:
-            bound = ig[3] / ig[0]
-            ig[2] = min(max(ig[2], -bound), bound)
+            ig[2] = min(max(ig[2], -ig[3]), ig[3])
     for i in range(3):
         ub[i] += ig[0] * K[i, 0] * ig[2]
 
