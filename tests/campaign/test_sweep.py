@@ -428,8 +428,9 @@ def test_issue8_two_sweeps_into_one_directory_are_refused_and_sigterm_stops_the_
     out = tmp_path / "out"
     first_sweep = long_sweep(tmp_path)
     other = copy_sweep(tmp_path, ("name: tiny", "name: other"))
-    first = subprocess.Popen([sys.executable, "-m", "nfc.cli", "sweep", str(first_sweep), "--out",
-                              str(out), "--workers", "2", "--quiet"], stdout=subprocess.PIPE,
+    first = subprocess.Popen([sys.executable, "-m", "nfc.cli", "sweep", str(first_sweep),
+                              "--out", str(out), "--workers", "2", "--quiet"],
+                             stdout=subprocess.PIPE,
                              stderr=subprocess.PIPE, text=True)
     try:
         deadline = time.monotonic() + 60

@@ -513,7 +513,8 @@ def test_the_left_tuning_rolls_are_new_left_draws_over_the_envelope_ranges():
     others = {read(path.read_text()).get("sampling", {}).get("random", {}).get("seed")
               for path in SUITES.glob("*.yaml") if path.name != "envelope_tuning_left.yaml"}
     assert tuning["sampling"]["random"]["seed"] not in others
-    draws, reported = ([tuple(sorted(s.values.items())) for s in load_sweep(SUITES / n).samples]
+    draws, reported = ([tuple(sorted(s.values.items()))
+                        for s in load_sweep(SUITES / n).samples]
                        for n in ("envelope_tuning_left.yaml", "envelope_left.yaml"))
     assert len(draws) == 120 and not set(draws) & set(reported)
     assert {dict(d)["maneuver.direction"] for d in draws} == {"left"}
