@@ -124,7 +124,7 @@ class Range:
 #: on the elevator, from the twenty-second on its alpha-rate limit, and from the
 #: twenty-third on its roll feedforward and that feedforward's rotation with alpha, and
 #: after it the bound on the roll acceleration fed forward, the roll rate fed
-#: forward, and the integral on alpha.
+#: forward, and the integrals on alpha, beta and mu_dot.
 DEFAULT_SPACE: dict[str, Range] = {
     "inner.beta_weight_scale": Range(choices=(1.0, 1.5, 2.0, 3.0, 4.0)),
     "inner.qbar_exponent": Range(0.0, 1.0),
@@ -163,6 +163,10 @@ DEFAULT_SPACE: dict[str, Range] = {
     "inner.roll_rate_feedforward": Range(0.0, 1.5),
     "inner.alpha_integral_radps": Range(0.0, 5.0),
     "inner.alpha_integral_max_deg": Range(0.0, 10.0),
+    "inner.beta_integral_radps": Range(0.0, 5.0),
+    "inner.beta_integral_max_deg": Range(0.0, 5.0),
+    "inner.roll_rate_integral_radps": Range(0.0, 5.0),
+    "inner.roll_rate_integral_max_dps": Range(0.0, 20.0),
 }
 
 #: Trial 0 of :func:`tune`: the shipped settings (README, "The envelope suite and honest
@@ -194,7 +198,9 @@ START: dict[str, Any] = {
     "inner.alpha_rate_limit_dps": 13.0, "inner.roll_feedforward": 0.64,
     "inner.feedforward_rotation": 1.2, "inner.feedforward_max_dps2": 30.0,
     "inner.roll_rate_feedforward": 0.0, "inner.alpha_integral_radps": 2.0,
-    "inner.alpha_integral_max_deg": 0.15}
+    "inner.alpha_integral_max_deg": 0.15, "inner.beta_integral_radps": 0.0,
+    "inner.beta_integral_max_deg": 0.0, "inner.roll_rate_integral_radps": 0.0,
+    "inner.roll_rate_integral_max_dps": 0.0}
 
 
 def subspace(paths: Sequence[str], space: Mapping[str, Range] = DEFAULT_SPACE

@@ -211,10 +211,17 @@ class Controller:
                  coordination_max_deg: float = 30.0, alpha_rate_limit_dps: float = 0.0,
                  roll_feedforward: float = 0.0, feedforward_rotation: float = 1.0,
                  feedforward_max_dps2: float = 0.0, roll_rate_feedforward: float = 0.0,
-                 alpha_integral_radps: float = 0.0, alpha_integral_max_deg: float = 0.0):
+                 alpha_integral_radps: float = 0.0, alpha_integral_max_deg: float = 0.0,
+                 beta_integral_radps: float = 0.0, beta_integral_max_deg: float = 0.0,
+                 roll_rate_integral_radps: float = 0.0,
+                 roll_rate_integral_max_dps: float = 0.0):
         self.design = design
         self.alpha_integral_radps = float(alpha_integral_radps)
         self.alpha_integral_max_deg = float(alpha_integral_max_deg)
+        self.beta_integral_radps = float(beta_integral_radps)
+        self.beta_integral_max_deg = float(beta_integral_max_deg)
+        self.roll_rate_integral_radps = float(roll_rate_integral_radps)
+        self.roll_rate_integral_max_dps = float(roll_rate_integral_max_dps)
         self.roll_feedforward = float(roll_feedforward)
         self.roll_rate_feedforward = float(roll_rate_feedforward)
         self.feedforward_rotation = float(feedforward_rotation)
@@ -307,11 +314,14 @@ class Controller:
             self._coord[7:11] = np.linalg.inv(d.lateral_B).ravel()
         self._ub = self.u0.copy()  # u_0 + u_ff (u_0 without the feedforward)
         self._fed = self._feeds_forward  # read once: _feedforward runs every frame
-        # omega_I [rad/s], dt [s], z_I, the integral of the alpha error [deg s], and the
-        # largest |z_I|, z_max / omega_I [deg s] (0: any)
-        bound = (self.alpha_integral_max_deg / self.alpha_integral_radps
-                 if self.alpha_integral_radps else 0.0)
-        self._ig = np.array([self.alpha_integral_radps, reference.dt_s, 0.0, bound])
+        self._integrates = any(omega for omega, _ in self._integrals)  # likewise _integral
+        # omega_I [rad/s] (3), dt [s], z_I, the integrals of the alpha, beta and mu_dot
+        # errors [deg s, deg s, deg], and the largest |z_I|, z_max / omega_I (0: any)
+        self._ig = np.zeros(10)
+        self._ig[3] = reference.dt_s
+        for i, (omega, most) in enumerate(self._integrals):
+            self._ig[i] = omega
+            self._ig[7 + i] = most / omega if omega else 0.0
         # f, c_ff, alpha_d [rad], q_bar_d [Pa], u_ff per unit mu_dot_d'' (3), B, B^-1,
         # the largest |mu_dot_d''| fed forward [deg/s^2] (0: any), c_s, V_d [m/s] and
         # the aileron and rudder of u_ss per unit mu_dot_d
@@ -329,6 +339,13 @@ class Controller:
         if self.roll_rate_feedforward:
             self._ff[16:18] = (self.roll_rate_feedforward, d.design_point["vt_mps"])
             self._ff[18:20] = -np.linalg.solve(d.B[_LATERAL], d.A[(2, 4), 2])
+
+    @property
+    def _integrals(self) -> tuple[tuple[float, float], ...]:
+        """(omega_I, z_max) of the integrals on alpha, beta and mu_dot."""
+        return ((self.alpha_integral_radps, self.alpha_integral_max_deg),
+                (self.beta_integral_radps, self.beta_integral_max_deg),
+                (self.roll_rate_integral_radps, self.roll_rate_integral_max_dps))
 
     @property
     def _feeds_forward(self) -> bool:
@@ -375,8 +392,9 @@ class Controller:
 
     def _integral(self) -> None:
         """Add this frame's integral action to ``_ub`` (``inner.alpha_integral_radps``,
-        ``inner.alpha_integral_max_deg``)."""
-        if self.alpha_integral_radps:
+        ``inner.beta_integral_radps``, ``inner.roll_rate_integral_radps`` and their
+        clamps)."""
+        if self._integrates:
             if not self._fed:  # _feedforward wrote u_0 into _ub otherwise
                 self._ub[:] = self.u0
             _integral(self._e, self._u, self._limits, self._K, self._ig, self._ub)
@@ -664,26 +682,33 @@ def _feedforward(y, idx, xd, xd_dot, lim, ff, u0, ub):  # pragma: no cover - com
 
 @njit(cache=True)
 def _integral(e, u, limits, K, ig, ub):  # pragma: no cover - compiled
-    """ub += omega_I K_p[:, alpha] z_I, z_I the integral of the last frames' alpha errors
-    (``inner.alpha_integral_radps``): the proportional loop made proportional-integral in
-    alpha, u = u_0 + K_p (e + omega_I [z_I, 0, 0, 0, 0]), whose integral removes the
-    standing alpha error a proportional loop holds as the trim changes (a bank that
-    descends and gains speed).  ``e`` and ``u`` are the previous frame's error and
-    command; z_I is held while that command is at or beyond a stop (conditional
-    integration, against windup: Astrom & Hagglund 2006, Advanced PID Control, sec. 3.5)
-    and clamped to |omega_I z_I| <= z_max (``inner.alpha_integral_max_deg``; 0: not),
-    which bounds what a wound-up integral can hold when the elevator cannot close the
-    error (integrator clamping, ibid.).
-    ig = [omega_I [rad/s], dt [s], z_I [deg s], z_max / omega_I [deg s]]."""
+    """ub += K_p[:, :3] diag(omega_I) z_I, z_I the integrals of the last frames' alpha,
+    beta and mu_dot errors (``inner.alpha_integral_radps``, ``inner.beta_integral_radps``,
+    ``inner.roll_rate_integral_radps``; omega_I,j = 0: channel j not integrated): the
+    proportional loop made proportional-integral, u = u_0 + K_p (e + [omega_I z_I, 0,
+    0]), whose integral removes the standing errors a proportional loop holds as the
+    trim changes (a bank that descends and gains speed: alpha; the yaw rate a roll about
+    the velocity vector needs and the roll damping: beta and mu_dot).  ``e`` and ``u``
+    are the previous frame's error and command; z_I is held while that command is at or
+    beyond a stop (conditional integration, against windup: Astrom & Hagglund 2006,
+    Advanced PID Control, sec. 3.5) and clamped to |omega_I,j z_I,j| <= z_max,j
+    (``inner.alpha_integral_max_deg``, ``inner.beta_integral_max_deg``,
+    ``inner.roll_rate_integral_max_dps``; 0: not), which bounds what a wound-up
+    integral can hold when its surfaces cannot close the error (integrator clamping,
+    ibid.).
+    ig = [omega_I (3) [rad/s], dt [s], z_I (3) [deg s, deg s, deg], z_max / omega_I (3)]."""
     held = False
     for i in range(3):
         held = held or u[i] <= limits[i, 0] or u[i] >= limits[i, 1]
-    if not held:
-        ig[2] += e[0] * ig[1]
-        if ig[3] > 0.0:
-            ig[2] = min(max(ig[2], -ig[3]), ig[3])
-    for i in range(3):
-        ub[i] += ig[0] * K[i, 0] * ig[2]
+    for j in range(3):
+        if ig[j] == 0.0:
+            continue
+        if not held:
+            ig[4 + j] += e[j] * ig[3]
+            if ig[7 + j] > 0.0:
+                ig[4 + j] = min(max(ig[4 + j], -ig[7 + j]), ig[7 + j])
+        for i in range(3):
+            ub[i] += ig[j] * K[i, j] * ig[4 + j]
 
 
 @njit(cache=True)

@@ -340,6 +340,9 @@ class InnerLoopSettings(_Settings):
     (and none) 2 rad/s with 0.15 deg scored lowest on the tuning samples (0.1370 against
     0.2468 without the integral), and neither it nor those flown there with omega_I 0.1 or
     0.2 and z_max 0.5-2 deg is unstable in that sweep.
+    ``beta_integral_radps`` and ``roll_rate_integral_radps`` integrate the beta and
+    mu_dot errors likewise, clamped by ``beta_integral_max_deg`` and
+    ``roll_rate_integral_max_dps`` (README, "The lateral integrals"); 0: none.
     ``roll_rate_limit_dps`` L limits the roll-rate command the loop tracks to
     |mu_dot_d| <= L sqrt(q_bar / q_bar_d) (an envelope limiter against the inertia
     coupling of a fast roll at low dynamic pressure, :mod:`nfc.control.controller`;
@@ -396,6 +399,10 @@ class InnerLoopSettings(_Settings):
     roll_rate_feedforward: number(ge=0, le=10) = 0.0
     alpha_integral_radps: number(ge=0, le=100) = 2.0
     alpha_integral_max_deg: number(ge=0, le=90) = 0.15
+    beta_integral_radps: number(ge=0, le=100) = 0.0
+    beta_integral_max_deg: number(ge=0, le=90) = 0.0
+    roll_rate_integral_radps: number(ge=0, le=100) = 0.0
+    roll_rate_integral_max_dps: number(ge=0, le=1000) = 0.0
 
     def weights(self, design: DesignSettings) -> tuple[float, ...]:
         """The LQR weights Q of the inner loop: ``design``'s, Q_beta scaled."""

@@ -776,18 +776,26 @@ def test_issue10_grbf_paper_freezes_at_the_bound_and_grbf_sched_schedules(defaul
      "controller setting inner.elevator_qbar_exponent: Input should be less than or equal to 2"),
     ({"inner": {"speed": 0.8}}, "controller setting inner.speed: unknown key (expected one "
                                 "of: alpha_integral_max_deg, alpha_integral_radps, "
-                                "alpha_rate_limit_dps, beta_weight_scale, "
+                                "alpha_rate_limit_dps, beta_integral_max_deg, "
+                                "beta_integral_radps, beta_weight_scale, "
                                 "coordination, "
                                 "coordination_max_deg, elevator_qbar_exponent, "
                                 "elevator_weight_scale, feedforward_max_dps2, "
                                 "feedforward_rotation, pitch_speed_ratio, qbar_exponent, "
                                 "roll_feedforward, roll_rate_feedforward, "
+                                "roll_rate_integral_max_dps, roll_rate_integral_radps, "
                                 "roll_rate_limit_dps, speed_ratio)"),
     ({"inner": {"alpha_integral_radps": -0.5}},
      "controller setting inner.alpha_integral_radps: Input should be greater than or equal "
      "to 0"),
     ({"inner": {"alpha_integral_max_deg": -1}},
      "controller setting inner.alpha_integral_max_deg: Input should be greater than or "
+     "equal to 0"),
+    ({"inner": {"beta_integral_radps": -1}},
+     "controller setting inner.beta_integral_radps: Input should be greater than or equal "
+     "to 0"),
+    ({"inner": {"roll_rate_integral_max_dps": -2}},
+     "controller setting inner.roll_rate_integral_max_dps: Input should be greater than or "
      "equal to 0"),
     ({"inner": {"feedforward_max_dps2": -1}},
      "controller setting inner.feedforward_max_dps2: Input should be greater than or equal "
@@ -1037,6 +1045,39 @@ def test_coordination_rotates_the_qbar_scaled_gains():
         assert_allclose(stability_rotation(30.0) @ design.lateral_B @ u[1:],
                         stability_rotation(20.0) @ design.lateral_B @ (f * design.K[1:] @ E[n]),
                         rtol=1e-10, atol=1e-10)
+
+
+@pytest.mark.parametrize("channel,rate,most", [
+    (1, "beta_integral_radps", "beta_integral_max_deg"),
+    (2, "roll_rate_integral_radps", "roll_rate_integral_max_dps")])
+def test_lateral_integrals_add_their_channels_column_of_k_p_clamped(channel, rate, most):
+    """The integrals on beta and mu_dot: u = u_0 + K_p (e + omega_I z_I e_j) with z_I the
+    clamped sum of channel j's errors times dt, as on alpha, and independent of it: with
+    the integral on alpha as well the two actions add."""
+    design = synthetic_design(69 + channel)
+    rows, tracked, rates, tracked0 = synthetic_run(6, seed=71 + channel)
+    omega = 1.5
+    free, e = integral_run(design, rows, tracked, rates, tracked0)
+    u, _ = integral_run(design, rows, tracked, rates, tracked0, **{rate: omega})
+    z = DT * np.concatenate([[0.0], np.cumsum(e[:-1, channel])])
+    assert np.abs(z).max() > 0.0
+    assert_allclose(u - free, omega * np.outer(z, design.K[:, channel]), rtol=1e-10,
+                    atol=1e-14)
+    bound = omega * float(np.abs(z).max()) / 2
+    clamped, _ = integral_run(design, rows, tracked, rates, tracked0,
+                              **{rate: omega, most: bound})
+    zc, zs = 0.0, []
+    for n in range(6):
+        if n:
+            zc = min(max(zc + DT * e[n - 1, channel], -bound / omega), bound / omega)
+        zs.append(zc)
+    assert bound / omega in np.abs(zs)
+    assert_allclose(clamped - free, omega * np.outer(zs, design.K[:, channel]), rtol=1e-10,
+                    atol=1e-14)
+    alpha, _ = integral_run(design, rows, tracked, rates, tracked0, alpha_integral_radps=2.0)
+    both, _ = integral_run(design, rows, tracked, rates, tracked0, alpha_integral_radps=2.0,
+                           **{rate: omega})
+    assert_allclose(both - free, (alpha - free) + (u - free), rtol=1e-10, atol=1e-13)
 
 
 @pytest.mark.parametrize("change,schedule,message", [
