@@ -16,9 +16,13 @@ Two uses, both on the tuning halves of the suites ``nfc tune`` searches:
 tuning half of another split file, as a further ``nfc tune`` argument does (the sixteenth
 search's ``suites/learning_rate_band``).
 
+``--rows DIR`` also writes every flown row: ``DIR/baseline.csv`` (P) and
+``DIR/candidate<i>.csv`` (the i-th candidate, from 0), one row per sample with its suite
+file's name (``suite``) and index there (``sample``), to look at what a score is made of (e.g. the median max |beta|).
+
 Prints one line per candidate: the search's objective (trials only), the objective
-measured here, failures and the failed samples, the fraction that beats P (over all,
-then per suite file), and the settings as JSON::
+measured here, failures and the failed samples, the fraction with max |beta| beyond
+1 deg, the fraction that beats P (over all, then per suite file), and the settings as JSON::
 
     .venv/bin/python scripts/score_tuning.py --trials out/tune/trials.csv --top 6
 """
@@ -27,6 +31,7 @@ from __future__ import annotations
 import argparse
 import json
 import sys
+from pathlib import Path
 
 import pandas as pd
 
@@ -74,6 +79,17 @@ def by_suite(cases, rows, baselines) -> str:
                      for name, pairs in parts.items())
 
 
+def write_rows(folder: Path | None, name: str, cases, rows) -> None:
+    """``rows`` as ``folder/name.csv`` with each sample's suite file (if a folder is
+    given); a row's ``sample`` is its index in that file."""
+    if folder is None:
+        return
+    folder.mkdir(parents=True, exist_ok=True)
+    frame = pd.DataFrame(rows)
+    frame.insert(0, "suite", [plan.sweep.name for plan, _ in cases])
+    frame.to_csv(folder / f"{name}.csv", index=False)
+
+
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     group = parser.add_mutually_exclusive_group(required=True)
@@ -86,6 +102,8 @@ def main(argv=None) -> int:
     parser.add_argument("--suite", action="append", default=[], metavar="SUITE",
                         help="a split file whose tuning half is flown too, after the "
                              "default ones (e.g. suites/learning_rate_band)")
+    parser.add_argument("--rows", type=Path, metavar="DIR",
+                        help="write the rows flown to DIR (baseline.csv, candidate<i>.csv)")
     args = parser.parse_args(argv)
     todo = candidates(args)
     try:
@@ -95,13 +113,16 @@ def main(argv=None) -> int:
     cases = cases_of(plans)
     with executor(args.workers) as pool:
         baselines = fly_samples(cases, "p", pool)
-        for label, flat in todo:
+        write_rows(args.rows, "baseline", cases, baselines)
+        for i, (label, flat) in enumerate(todo):
             rows = fly_with(cases, nest(flat), "grbf", pool)
+            write_rows(args.rows, f"candidate{i}", cases, rows)
             parts = score(rows, baselines)
             lost = [f"{plan.sweep.name}:{sample.index}" for (plan, sample), row, base
                     in zip(cases, rows, baselines) if failed(row, base)]
             print(f"{label}, measured {parts['objective']:.4f}, failures {parts['failures']} "
-                  f"{lost}, beats P {parts['beats_baseline_frac']:.1%} "
+                  f"{lost}, max |beta| > 1 deg {parts['beta_beyond_frac']:.1%}, "
+                  f"beats P {parts['beats_baseline_frac']:.1%} "
                   f"({by_suite(cases, rows, baselines)}): {json.dumps(flat)}", flush=True)
     return 0
 

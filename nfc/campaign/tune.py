@@ -12,6 +12,7 @@ The objective (lower is better) puts stability before accuracy:
     J = 10 * failure fraction + (1 - win fraction) + mean over samples of
         max over m of ln(max(m_candidate, floor) / max(m_baseline, floor))
         + 0.1 * mean over samples of max(0, n - 15) / 15
+        + 0.5 * fraction of samples with max |beta| > 1 deg
 
 with m over alpha RMS error [deg], mu_dot RMS error [deg/s] and max |beta|
 [deg] (floors :data:`FLOORS` keep a near-zero metric from dominating).  The
@@ -43,7 +44,12 @@ units at the end (``neurons_final``), above :data:`MAX_UNITS`, issue 10's bound 
 the paper's roll, in units of that bound (a minimal network is MRAN's aim: Lu,
 Sundararajan & Saratchandran 1997, Neural Computation 9(2)); its weight,
 :data:`UNIT_WEIGHT`, makes 15 extra units in every run cost what ten more wins
-in a hundred gain.
+in a hundred gain.  The last term is issue 10's sideslip target, max |beta| < 1 deg (the
+paper's statement for its GRBFN, the fault sweeps' success bound), which the terms before
+it, all relative to the baseline, do not see: a candidate that beats P's 2-3 deg of
+sideslip by any margin scored the same (README, "The β weight").  A failed sample counts
+as beyond it.  Its weight, :data:`BETA_WEIGHT`, half the win fraction's, makes one more
+failure cost what twenty more samples within the target gain.
 
 The same suite, space, trials and seed give the same trials and the same best
 settings (the runs are deterministic, the sampler seeded).
@@ -84,6 +90,9 @@ EXCURSIONS = {column: EXCURSION_FACTOR * DEPARTURE_FACTOR * ERROR_THRESHOLDS[cha
 #: Hidden units above which a run's size is priced, and the weight of that price.
 MAX_UNITS = 15
 UNIT_WEIGHT = 0.1
+#: Issue 10's bound on max |beta| [deg], and the weight of the fraction of samples beyond it.
+BETA_TARGET_DEG = 1.0
+BETA_WEIGHT = 0.5
 SURFACES = ("elevator", "aileron", "rudder")
 #: Files of :func:`write_tuning` in its directory.
 TRIALS_CSV = "trials.csv"
@@ -179,7 +188,9 @@ DEFAULT_SPACE: dict[str, Range] = {
 #: the growth gain and thresholds and the lateral adaptation gains; the bound on the
 #: roll acceleration fed forward at 30 deg/s^2, chosen on them after it; the integral
 #: on alpha at 2 rad/s clamped at 0.15 deg, chosen on them after that: unclamped, its
-#: choice, 0.1 rad/s, wound up with a weak elevator),
+#: choice, 0.1 rad/s, wound up with a weak elevator; the LQR weight on beta kept at 1
+#: on them, the left tuning rolls and the further tuning doublets, the objective
+#: counting the 1 deg sideslip target),
 #: so that the search starts from them and can only improve on them, whatever the
 #: defaults are now.
 START: dict[str, Any] = {
@@ -252,21 +263,27 @@ def tracking_term(row: Mapping, baseline: Mapping) -> float:
 
 def score(rows: Sequence[Mapping], baselines: Sequence[Mapping]) -> dict:
     """The objective of the module docstring, with its parts."""
-    fails, terms, wins, compared = 0, [], 0, 0
+    fails, terms, wins, compared, within = 0, [], 0, 0, 0
     for row, base in zip(rows, baselines):
         if failed(row, base):
             fails += 1
             terms.append(math.log(CAP))
-        elif row.get("status") == "ok" and base.get("status") == "ok":
+            continue
+        if row.get("status") == "ok" and base.get("status") == "ok":
             terms.append(tracking_term(row, base))
             compared += 1
             wins += all(float(row[m]) < float(base[m]) for m in FLOORS)
+        within += (row.get("status") == "ok"
+                   and float(row["beta_max_abs_deg"]) <= BETA_TARGET_DEG)
     n = max(len(rows), 1)
     tracking = sum(terms) / max(len(terms), 1)
     size = sum(size_term(row) for row in rows) / n
-    objective = FAILURE_WEIGHT * fails / n + (1.0 - wins / n) + tracking + UNIT_WEIGHT * size
+    beyond = 1.0 - within / n
+    objective = (FAILURE_WEIGHT * fails / n + (1.0 - wins / n) + tracking + UNIT_WEIGHT * size
+                 + BETA_WEIGHT * beyond)
     return {"objective": objective, "failures": fails,
             "failure_frac": fails / n, "tracking": tracking, "size": size,
+            "beta_beyond_frac": beyond,
             "beats_baseline_frac": wins / max(compared, 1), "samples": len(rows)}
 
 

@@ -287,7 +287,13 @@ class InnerLoopSettings(_Settings):
     ``beta_weight_scale`` multiplies the LQR weight on beta (Q[1] of
     :class:`DesignSettings`) in that design alone: the price of sideslip against the
     other errors and the surfaces, of which max |beta| is the target the inner loop
-    missed.  ``elevator_weight_scale`` multiplies the LQR weight on the elevator (R[0])
+    missed.  Its default stays 1: doubled, it chose lowest on the 632 tuning samples (with
+    the left rolls of ``suites/envelope_tuning_left.yaml``) once the objective counted
+    issue 10's 1 deg sideslip target, and took the held-out median max |beta| from 1.08 to
+    0.73 deg, but it doubled the departures on the held-out doublets, and on the 240
+    further tuning doublets of ``suites/doublets_tuning2.yaml`` (5 failures at 1, 11 at
+    1.5, 12 at 2), over all 872 of which 1 scores lowest (README, "The β weight").
+    ``elevator_weight_scale`` multiplies the LQR weight on the elevator (R[0])
     in that design alone: a dearer elevator lowers the pitch gains, so that a fast alpha
     command drives the elevator into its rate limit less, where the rate-limited loop
     overshoots (the doublets of ``suites/doublets_tuning.yaml``: README, "Doublets");

@@ -9,9 +9,9 @@ from pathlib import Path
 import pandas as pd
 import pytest
 
-from nfc.campaign.tune import (CAP, DEFAULT_SPACE, EXCURSIONS, FAILURE_WEIGHT, FLOORS,
-                               MAX_UNITS, START, UNIT_WEIGHT, failed, nest, score, size_term,
-                               tracking_term)
+from nfc.campaign.tune import (BETA_WEIGHT, CAP, DEFAULT_SPACE, EXCURSIONS, FAILURE_WEIGHT,
+                               FLOORS, MAX_UNITS, START, UNIT_WEIGHT, failed, nest, score,
+                               size_term, tracking_term)
 from nfc.cli import main
 from nfc.control.settings import settings_with
 
@@ -78,9 +78,25 @@ def test_issue10_score_weights_failures_and_counts_wins_on_every_metric():
     assert parts["failures"] == 1 and parts["failure_frac"] == 0.25
     assert parts["tracking"] == pytest.approx(sum(terms) / 4)
     wins = 1 / 4  # of all samples: the failure is no win
-    assert parts["objective"] == pytest.approx(FAILURE_WEIGHT * 0.25 + (1 - wins) + sum(terms) / 4)
+    beyond = 2 / 4  # beta 2 deg and the failure beyond 1 deg; beta 1 deg within
+    assert parts["beta_beyond_frac"] == beyond
+    assert parts["objective"] == pytest.approx(FAILURE_WEIGHT * 0.25 + (1 - wins) + sum(terms) / 4
+                                               + BETA_WEIGHT * beyond)
     assert parts["beats_baseline_frac"] == pytest.approx(1 / 3)  # 1 of the 3 compared
     assert parts["size"] == 0.0
+
+
+def test_issue10_score_prices_sideslip_beyond_the_issues_one_degree():
+    """Issue 10's absolute target, max |beta| < 1 deg: two candidates that beat the same
+    baseline on every metric differ by BETA_WEIGHT times the fraction beyond 1 deg."""
+    assert BETA_WEIGHT == 0.5
+    base = [row(beta=3.0)] * 4
+    near = score([row(0.25, 2.5, 1.1)] * 4, base)
+    within = score([row(0.25, 2.5, 0.9)] * 3 + [row(0.25, 2.5, 1.1)], base)
+    assert near["beats_baseline_frac"] == within["beats_baseline_frac"] == 1.0
+    assert (near["beta_beyond_frac"], within["beta_beyond_frac"]) == (1.0, 0.25)
+    assert near["tracking"] == within["tracking"] == pytest.approx(math.log(0.5))  # alpha's
+    assert near["objective"] - within["objective"] == pytest.approx(BETA_WEIGHT * 0.75)
 
 
 def test_issue10_score_prices_hidden_units_above_the_paper_rolls_bound():

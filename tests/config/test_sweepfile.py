@@ -338,7 +338,7 @@ def test_issue10_a_split_sweep_needs_a_half_and_an_unsplit_one_has_none(tmp_path
 
 
 def test_issue10_fresh_and_unseen_rolls_are_new_draws_over_the_envelope_ranges():
-    """envelope_fresh.yaml, envelope_unseen{,2,...,19}.yaml and envelope_tuning2.yaml: the
+    """envelope_fresh.yaml, envelope_unseen{,2,...,20}.yaml and envelope_tuning2.yaml: the
     envelope suite's ranges and base, other seeds, no split, no sample of the suite or of
     each other."""
     from ruamel.yaml import YAML
@@ -358,7 +358,7 @@ def test_issue10_fresh_and_unseen_rolls_are_new_draws_over_the_envelope_ranges()
                        ("envelope_unseen13.yaml", 120), ("envelope_unseen14.yaml", 120),
                        ("envelope_unseen15.yaml", 120), ("envelope_unseen16.yaml", 120),
                        ("envelope_unseen17.yaml", 120), ("envelope_unseen18.yaml", 120),
-                       ("envelope_unseen19.yaml", 120)):
+                       ("envelope_unseen19.yaml", 120), ("envelope_unseen20.yaml", 120)):
         fresh = read((SUITES / name).read_text())
         assert fresh["parameters"] == env["parameters"] and fresh["base"] == env["base"]
         assert fresh["controllers"] == env["controllers"] and "split" not in fresh
@@ -405,7 +405,7 @@ def test_issue10_the_disturbed_tuning_rolls_fly_other_turbulence_than_the_report
 
 
 def test_issue10_doublet_suites_share_ranges_not_seeds_or_samples():
-    """doublets_tuning.yaml and doublets_unseen{,2,...,13}.yaml: the same
+    """doublets_tuning{,2}.yaml and doublets_unseen{,2,...,14}.yaml: the same
     ranges and base, seeds no other suite uses, no common sample; each draw reaches the
     doublet it flies."""
     from ruamel.yaml import YAML
@@ -413,7 +413,7 @@ def test_issue10_doublet_suites_share_ranges_not_seeds_or_samples():
     read = YAML(typ="safe").load
     names = ("tuning", "unseen", "unseen2", "unseen3", "unseen4", "unseen5", "unseen6",
              "unseen7", "unseen8", "unseen9", "unseen10", "unseen11", "unseen12",
-             "unseen13")
+             "unseen13", "unseen14", "tuning2")
     files = [read((SUITES / f"doublets_{n}.yaml").read_text()) for n in names]
     assert all(f["parameters"] == files[0]["parameters"] and f["base"] == files[0]["base"]
                for f in files)
@@ -423,8 +423,9 @@ def test_issue10_doublet_suites_share_ranges_not_seeds_or_samples():
     assert len(seeds) == len(names) and not seeds & others
     drawn = [load_sweep(SUITES / f"doublets_{n}.yaml").samples for n in names]
     values = [{tuple(s.values.values()) for s in samples} for samples in drawn]
-    assert [len(v) for v in values] == [120] * len(names)
-    assert len(set().union(*values)) == 120 * len(names)
+    sizes = [240 if n == "tuning2" else 120 for n in names]
+    assert [len(v) for v in values] == sizes
+    assert len(set().union(*values)) == sum(sizes)
     for sample in drawn[0][:20]:
         m, v = sample.scenario.maneuver, sample.values
         assert (m.type, m.alpha_high_deg, m.ramp_s, m.throttle) == (

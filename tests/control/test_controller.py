@@ -1412,7 +1412,8 @@ def test_issue10_grbf_and_p_inner_fly_the_inner_loop_designed_at_the_speed_ratio
     monkeypatch.setattr(factory, "_INNER", {})
     sim = Simulation("f16_tp1538")
     settings = settings_with({"inner": {"speed_ratio": 0.8, "qbar_exponent": 0.25,
-                                        "elevator_qbar_exponent": 0.1}})
+                                        "elevator_qbar_exponent": 0.1,
+                                        "beta_weight_scale": 1.0}})  # the design's Q
     design = design_for(sim, settings.design)
     slow = design_for(Simulation("f16_tp1538"), settings.design.model_copy(
         update={"vt_mps": 56.0}))
@@ -1476,7 +1477,8 @@ def test_issue10_the_inner_loop_prices_the_elevator_at_its_own_weight(monkeypatc
 
     monkeypatch.setattr(factory, "_INNER", {})
     sim = Simulation("f16_tp1538")
-    settings = settings_with({"inner": {"speed_ratio": 1, "elevator_weight_scale": 3.0}})
+    settings = settings_with({"inner": {"speed_ratio": 1, "elevator_weight_scale": 3.0,
+                                        "beta_weight_scale": 1.0}})  # the design's Q
     design = design_for(sim, settings.design)
     priced = design_for(Simulation("f16_tp1538"), settings.design.model_copy(
         update={"R": (3.0, 1.0, 1.0)}))
@@ -1503,7 +1505,8 @@ def test_issue10_pitch_speed_ratio_designs_pitch_and_lateral_loops_apart(monkeyp
 
     monkeypatch.setattr(factory, "_INNER", {})
     sim = Simulation("f16_tp1538")
-    settings = settings_with({"inner": {"speed_ratio": 0.8, "pitch_speed_ratio": 1.0}})
+    settings = settings_with({"inner": {"speed_ratio": 0.8, "pitch_speed_ratio": 1.0,
+                                        "beta_weight_scale": 1.0}})  # the design's Q
     design = design_for(sim, settings.design)
 
     def model(vt_mps):
