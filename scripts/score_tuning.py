@@ -18,7 +18,8 @@ search's ``suites/learning_rate_band``).
 
 ``--rows DIR`` also writes every flown row: ``DIR/baseline.csv`` (P) and
 ``DIR/candidate<i>.csv`` (the i-th candidate, from 0), one row per sample with its suite
-file's name (``suite``) and index there (``sample``), to look at what a score is made of (e.g. the median max |beta|).
+file's name (``suite``) and index there (``sample``), to look at what a score is made of
+(e.g. the median max |beta|).
 
 Prints one line per candidate: the search's objective (trials only), the objective
 measured here, failures and the failed samples, the fraction with max |beta| beyond

@@ -1047,39 +1047,6 @@ def test_coordination_rotates_the_qbar_scaled_gains():
                         rtol=1e-10, atol=1e-10)
 
 
-@pytest.mark.parametrize("channel,rate,most", [
-    (1, "beta_integral_radps", "beta_integral_max_deg"),
-    (2, "roll_rate_integral_radps", "roll_rate_integral_max_dps")])
-def test_lateral_integrals_add_their_channels_column_of_k_p_clamped(channel, rate, most):
-    """The integrals on beta and mu_dot: u = u_0 + K_p (e + omega_I z_I e_j) with z_I the
-    clamped sum of channel j's errors times dt, as on alpha, and independent of it: with
-    the integral on alpha as well the two actions add."""
-    design = synthetic_design(69 + channel)
-    rows, tracked, rates, tracked0 = synthetic_run(6, seed=71 + channel)
-    omega = 1.5
-    free, e = integral_run(design, rows, tracked, rates, tracked0)
-    u, _ = integral_run(design, rows, tracked, rates, tracked0, **{rate: omega})
-    z = DT * np.concatenate([[0.0], np.cumsum(e[:-1, channel])])
-    assert np.abs(z).max() > 0.0
-    assert_allclose(u - free, omega * np.outer(z, design.K[:, channel]), rtol=1e-10,
-                    atol=1e-14)
-    bound = omega * float(np.abs(z).max()) / 2
-    clamped, _ = integral_run(design, rows, tracked, rates, tracked0,
-                              **{rate: omega, most: bound})
-    zc, zs = 0.0, []
-    for n in range(6):
-        if n:
-            zc = min(max(zc + DT * e[n - 1, channel], -bound / omega), bound / omega)
-        zs.append(zc)
-    assert bound / omega in np.abs(zs)
-    assert_allclose(clamped - free, omega * np.outer(zs, design.K[:, channel]), rtol=1e-10,
-                    atol=1e-14)
-    alpha, _ = integral_run(design, rows, tracked, rates, tracked0, alpha_integral_radps=2.0)
-    both, _ = integral_run(design, rows, tracked, rates, tracked0, alpha_integral_radps=2.0,
-                           **{rate: omega})
-    assert_allclose(both - free, (alpha - free) + (u - free), rtol=1e-10, atol=1e-13)
-
-
 @pytest.mark.parametrize("change,schedule,message", [
     ({}, object(), "a gain schedule interpolates K_p itself"),
     ({"design_point": {}}, None, "the design has no trim alpha"),
@@ -1318,6 +1285,17 @@ def test_alpha_integral_is_held_while_the_command_is_at_a_stop():
     assert_allclose(u - free, np.outer(zs, design.K[:, 0]), rtol=1e-10, atol=1e-14)
 
 
+def clamped_sums(errors, most):
+    """z_I of each frame by hand: the sum of the frames' errors before it times dt, clamped
+    to +-``most`` after each step (no stop reached)."""
+    z, zs = 0.0, []
+    for n in range(len(errors)):
+        if n:
+            z = min(max(z + DT * errors[n - 1], -most), most)
+        zs.append(z)
+    return np.array(zs)
+
+
 def test_alpha_integral_is_clamped_at_its_bound():
     """``inner.alpha_integral_max_deg`` z_max: omega_I z_I is clamped to +-z_max after
     each frame's sum, so the integral adds at most K_p[:, alpha] z_max; a bound the sum
@@ -1331,17 +1309,42 @@ def test_alpha_integral_is_clamped_at_its_bound():
     bound = reach / 2
     clamped, _ = integral_run(design, rows, tracked, rates, tracked0,
                               alpha_integral_radps=omega, alpha_integral_max_deg=bound)
-    z, zs = 0.0, []
-    for n in range(6):
-        if n:
-            z = min(max(z + DT * e[n - 1, 0], -bound / omega), bound / omega)
-        zs.append(z)
+    zs = clamped_sums(e[:, 0], bound / omega)
     assert bound / omega in np.abs(zs)
     assert_allclose(clamped - free, omega * np.outer(zs, design.K[:, 0]), rtol=1e-10,
                     atol=1e-14)
     loose, _ = integral_run(design, rows, tracked, rates, tracked0,
                             alpha_integral_radps=omega, alpha_integral_max_deg=2 * reach)
     assert_allclose(loose, u, rtol=0, atol=0)
+
+
+@pytest.mark.parametrize("channel,rate,most", [
+    (1, "beta_integral_radps", "beta_integral_max_deg"),
+    (2, "roll_rate_integral_radps", "roll_rate_integral_max_dps")])
+def test_lateral_integrals_add_their_channels_column_of_k_p_clamped(channel, rate, most):
+    """The integrals on beta and mu_dot: u = u_0 + K_p (e + omega_I z_I e_j) with z_I the
+    clamped sum of channel j's errors times dt, as on alpha, and independent of it: with
+    the integral on alpha as well the two actions add."""
+    design = synthetic_design(69 + channel)
+    rows, tracked, rates, tracked0 = synthetic_run(6, seed=71 + channel)
+    omega = 1.5
+    free, e = integral_run(design, rows, tracked, rates, tracked0)
+    u, _ = integral_run(design, rows, tracked, rates, tracked0, **{rate: omega})
+    z = DT * np.concatenate([[0.0], np.cumsum(e[:-1, channel])])
+    assert np.abs(z).max() > 0.0
+    assert_allclose(u - free, omega * np.outer(z, design.K[:, channel]), rtol=1e-10,
+                    atol=1e-14)
+    bound = omega * float(np.abs(z).max()) / 2
+    clamped, _ = integral_run(design, rows, tracked, rates, tracked0,
+                              **{rate: omega, most: bound})
+    zs = clamped_sums(e[:, channel], bound / omega)
+    assert bound / omega in np.abs(zs)
+    assert_allclose(clamped - free, omega * np.outer(zs, design.K[:, channel]), rtol=1e-10,
+                    atol=1e-14)
+    alpha, _ = integral_run(design, rows, tracked, rates, tracked0, alpha_integral_radps=2.0)
+    both, _ = integral_run(design, rows, tracked, rates, tracked0, alpha_integral_radps=2.0,
+                           **{rate: omega})
+    assert_allclose(both - free, (alpha - free) + (u - free), rtol=1e-10, atol=1e-13)
 
 
 @pytest.mark.parametrize("change,schedule,message", [
