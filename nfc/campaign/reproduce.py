@@ -241,9 +241,16 @@ def _inner_text(summaries: dict[str, dict], settings: dict) -> str:
     pitch = inner.get("pitch_speed_ratio")
     apart = (f"; the elevator's loop apart, at `inner.pitch_speed_ratio` = {pitch} of it"
              if pitch else "")
+    weight = inner.get("beta_weight_scale", 1.0)
+    fade = (f", faded to 1 in V_t from `inner.beta_weight_fade_start` = "
+            f"{inner.get('beta_weight_fade_start')} to `inner.beta_weight_fade_end` = "
+            f"{inner.get('beta_weight_fade_end')} times the design speed"
+            if weight != 1.0 and inner.get("beta_weight_fade_start") else "")
+    priced = (f", beta's weight times `inner.beta_weight_scale` = {weight}{fade}"
+              if weight != 1.0 else "")
     return (f"The GRBFN and p_inner fly K_p, B_0 and P designed at {where} "
             f"(`inner.speed_ratio` = {inner.get('speed_ratio')} of the design speed, same "
-            f"altitude and weights{apart}), each surface's row scaled by min(1, (q_bar_d / "
+            f"altitude and weights{priced}{apart}), each surface's row scaled by min(1, (q_bar_d / "
             f"q_bar)^m), m = `inner.qbar_exponent` = {inner.get('qbar_exponent')} for the "
             f"aileron and rudder and `inner.elevator_qbar_exponent` = "
             f"{inner.get('elevator_qbar_exponent')} for the elevator, and track a roll-rate "

@@ -47,7 +47,7 @@ Sundararajan & Saratchandran 1997, Neural Computation 9(2)); its weight,
 in a hundred gain.  The last term is issue 10's sideslip target, max |beta| < 1 deg (the
 paper's statement for its GRBFN, the fault sweeps' success bound), which the terms before
 it, all relative to the baseline, do not see: a candidate that beats P's 2-3 deg of
-sideslip by any margin scored the same (README, "The β weight").  A failed sample counts
+sideslip by any margin scored the same (README, "The β weight, constant").  A failed sample counts
 as beyond it.  Its weight, :data:`BETA_WEIGHT`, half the win fraction's, makes one more
 failure cost what twenty more samples within the target gain.
 
@@ -135,7 +135,7 @@ class Range:
 #: after it the bound on the roll acceleration fed forward, the roll rate fed
 #: forward, and the integrals on alpha, beta and mu_dot.
 DEFAULT_SPACE: dict[str, Range] = {
-    "inner.beta_weight_scale": Range(choices=(1.0, 1.5, 2.0, 3.0, 4.0)),
+    "inner.beta_weight_scale": Range(choices=(1.0, 1.5, 2.0, 2.5, 3.0, 4.0)),
     "inner.qbar_exponent": Range(0.0, 1.0),
     "inner.elevator_qbar_exponent": Range(0.0, 1.0),
     "inner.roll_rate_limit_dps": Range(30.0, 100.0),
@@ -188,13 +188,14 @@ DEFAULT_SPACE: dict[str, Range] = {
 #: the growth gain and thresholds and the lateral adaptation gains; the bound on the
 #: roll acceleration fed forward at 30 deg/s^2, chosen on them after it; the integral
 #: on alpha at 2 rad/s clamped at 0.15 deg, chosen on them after that: unclamped, its
-#: choice, 0.1 rad/s, wound up with a weak elevator; the LQR weight on beta kept at 1
-#: on them, the left tuning rolls and the further tuning doublets, the objective
-#: counting the 1 deg sideslip target),
+#: choice, 0.1 rad/s, wound up with a weak elevator; the LQR weight on beta at 2.5,
+#: faded to 1 from 1.8 to 2.2 times the design speed (not searched), chosen on them, the
+#: left tuning rolls and the further tuning doublets, the objective counting the 1 deg
+#: sideslip target),
 #: so that the search starts from them and can only improve on them, whatever the
 #: defaults are now.
 START: dict[str, Any] = {
-    "inner.beta_weight_scale": 1.0, "inner.qbar_exponent": 0.046,
+    "inner.beta_weight_scale": 2.5, "inner.qbar_exponent": 0.046,
     "inner.elevator_qbar_exponent": 0.0,
     "inner.roll_rate_limit_dps": 51.0, "grbf.learning_rate": 0.018,
     "grbf.normalization": 2.1, "grbf.saturation": "rate", "grbf.leakage": 0.097,

@@ -540,17 +540,40 @@ def _draft(doc: LocatedDict, source: str) -> _Draft:
 
 
 def _sample(index: int, values: tuple, parameters, template: _Draft) -> Sample:
+    """The scenario with every value put, read once: settings checked together (e.g.
+    ``inner.beta_weight_fade_start`` below ``_end``) may be swept one per parameter."""
     draft = template.copy()
-    scenario = None
-    # Read after each value, so that a refusal names the parameter that caused it.
     for (parameter, put), value in zip(parameters, values):
         try:
             put(draft, value)
-            scenario = draft.parse()
         except ConfigError as exc:
-            shown = f"{value:g}" if is_number(value) else format_value(value)
-            raise parameter.fail(f"sample {index}: {parameter.path} = {shown}: {exc}") from exc
+            raise _refusal(index, parameter, value, exc) from exc
+    try:
+        scenario = draft.parse()
+    except ConfigError as exc:
+        parameter, value = _culprit(values, parameters, template)
+        raise _refusal(index, parameter, value, exc) from exc
     return Sample(index, {p.path: v for (p, _), v in zip(parameters, values)}, scenario)
+
+
+def _culprit(values: tuple, parameters, template: _Draft) -> tuple[Parameter, object]:
+    """The parameter and value of a sample that does not read after whose value the
+    scenario stopped reading for good (read again after each value)."""
+    draft = template.copy()
+    culprit = None
+    for (parameter, put), value in zip(parameters, values):
+        put(draft, value)
+        try:
+            draft.parse()
+            culprit = None
+        except ConfigError:
+            culprit = culprit or (parameter, value)
+    return culprit  # not None: with every value put the scenario did not read
+
+
+def _refusal(index: int, parameter: Parameter, value, exc: ConfigError) -> ConfigError:
+    shown = f"{value:g}" if is_number(value) else format_value(value)
+    return parameter.fail(f"sample {index}: {parameter.path} = {shown}: {exc}")
 
 
 def _count(parameters, sampling: _RandomSampling | None) -> int:

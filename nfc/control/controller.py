@@ -236,7 +236,7 @@ class Controller:
         self.elevator_qbar_exponent = (self.gain_qbar_exponent if elevator_qbar_exponent is None
                                        else float(elevator_qbar_exponent))
         self.roll_rate_limit_dps = float(roll_rate_limit_dps)
-        if self._scales_gain and schedule is not None:
+        if self._scales_gain and self._schedules_trims:
             raise HyperParameterError("a gain schedule interpolates K_p itself: "
                                       "inner.qbar_exponent and inner.elevator_qbar_exponent "
                                       "need a controller without one")
@@ -261,7 +261,7 @@ class Controller:
         """Refuse ``setting`` where the design data of its rotation with alpha are
         missing."""
         d = self.design
-        why = ("a gain schedule interpolates K_p itself" if self.schedule is not None
+        why = ("a gain schedule interpolates K_p itself" if self._schedules_trims
                else "the design has no trim alpha" if "alpha_deg" not in d.design_point
                else "the design has no lateral_B (a design without its linear model)"
                if d.lateral_B is None
@@ -352,6 +352,13 @@ class Controller:
         return bool(self.roll_feedforward or self.roll_rate_feedforward)
 
     @property
+    def _schedules_trims(self) -> bool:
+        """A schedule over trims (``p_sched``), whose design point is not every frame's:
+        the q_bar scaling and the rotations on alpha need one trim (a schedule of
+        weights at one trim, :meth:`GainSchedule.at_one_trim`, is one)."""
+        return self.schedule is not None and not self.schedule.one_trim
+
+    @property
     def _scales_gain(self) -> bool:
         return bool(self.gain_qbar_exponent or self.elevator_qbar_exponent)
 
@@ -367,11 +374,14 @@ class Controller:
     def _gains(self, y) -> None:
         """K_p(t) of this frame: scheduled, and scaled on q_bar (both optional)."""
         _schedule(y, self._idx, self._var, self._knots, self._Ks, self._K)
+        # each step from this frame's K_p: scheduled, then scaled, then rotated; from
+        # the constant K_p where nothing before it rewrote _K
         if self._scaled:
-            _scale_gain(y, self._idx, self._gain_q, self._Ks[0], self._K)
-        if self.coordination:  # from K_p itself, or from this frame's scaled K_p
-            _coordinate(y, self._idx, self._coord, self._K if self._scaled else self._Ks[0],
+            _scale_gain(y, self._idx, self._gain_q, self._K if self.schedule else self._Ks[0],
                         self._K)
+        if self.coordination:
+            _coordinate(y, self._idx, self._coord,
+                        self._K if self._scaled or self.schedule else self._Ks[0], self._K)
 
     def command(self, k: int, y) -> np.ndarray:
         """Surface commands [deg] at frame ``k`` from the output row ``y``."""

@@ -30,6 +30,7 @@ from ..plant.trim import trim
 #: ``inner:`` settings that shape the inner loop's design (:func:`inner_design_for`),
 #: not keywords of the controller.
 DESIGN_OPTIONS = frozenset({"speed_ratio", "pitch_speed_ratio", "beta_weight_scale",
+                            "beta_weight_fade_start", "beta_weight_fade_end",
                             "elevator_weight_scale"})
 #: ``inner:`` settings whose controller keyword differs (the network has a
 #: ``qbar_exponent`` of its own).
@@ -144,6 +145,26 @@ def inner_design_for(design: ProportionalDesign, settings: ControllerSettings,
                           f"inner: {{{fix}}} flies the design point's K_p") from exc
 
 
+def inner_schedule_for(design: ProportionalDesign, settings: ControllerSettings,
+                       sim: Simulation | None) -> GainSchedule | None:
+    """The faded beta weight of the inner loop (``inner.beta_weight_fade_start`` and
+    ``_end``, :class:`~nfc.control.settings.InnerLoopSettings`), or None: the inner
+    loop's design from ``design``, the design point's (:func:`inner_design_for`), held up to V_t = start x the design speed,
+    its design with ``beta_weight_scale`` 1 from end x that speed, K_p, B^T P and P
+    interpolated linearly in V_t between them (a gain schedule over the weights at
+    one trim; Rugh & Shamma 2000, Automatica 36(10))."""
+    inner = settings.inner
+    if not inner.fades_beta_weight:
+        return None
+    one = settings.model_copy(update={"inner": inner.model_copy(
+        update={"beta_weight_scale": 1.0, "beta_weight_fade_start": 0.0,
+                "beta_weight_fade_end": 0.0})})
+    vt_mps = settings.design.vt_mps
+    return GainSchedule.at_one_trim(
+        [inner_design_for(design, settings, sim), inner_design_for(design, one, sim)], "vt_mps",
+        [inner.beta_weight_fade_start * vt_mps, inner.beta_weight_fade_end * vt_mps])
+
+
 def inner_options(settings: ControllerSettings) -> dict:
     """The controller keywords of ``settings.inner``: every ``inner:`` setting but the
     design's (:data:`DESIGN_OPTIONS`)."""
@@ -173,6 +194,7 @@ def make_controller(name: str, design: ProportionalDesign,
         schedule = schedule_for(sim, settings)
     inner = {"gain_qbar_exponent": 0.0, "roll_rate_limit_dps": 0.0}
     if name in ("grbf", "p_inner"):
+        schedule = inner_schedule_for(design, settings, sim)
         design = inner_design_for(design, settings, sim)
         inner = inner_options(settings)
     if name in ("p", "p_sched", "p_inner"):

@@ -287,12 +287,22 @@ class InnerLoopSettings(_Settings):
     ``beta_weight_scale`` multiplies the LQR weight on beta (Q[1] of
     :class:`DesignSettings`) in that design alone: the price of sideslip against the
     other errors and the surfaces, of which max |beta| is the target the inner loop
-    missed.  Its default stays 1: doubled, it chose lowest on the 632 tuning samples (with
-    the left rolls of ``suites/envelope_tuning_left.yaml``) once the objective counted
-    issue 10's 1 deg sideslip target, and took the held-out median max |beta| from 1.08 to
-    0.73 deg, but it doubled the departures on the held-out doublets, and on the 240
-    further tuning doublets of ``suites/doublets_tuning2.yaml`` (5 failures at 1, 11 at
-    1.5, 12 at 2), over all 872 of which 1 scores lowest (README, "The β weight").
+    missed.  ``beta_weight_fade_start`` r_0 and ``beta_weight_fade_end`` r_1 fade it
+    out with the measured speed: K_p, B_0^T P and P are the weighted design's up to V_t
+    = r_0 V_d (V_d the design point's speed), those of the same trim with beta's design
+    weight from r_1 V_d, and linear in V_t between
+    (:func:`~nfc.control.factory.inner_schedule_for`; a gain schedule over the weights
+    at one trim, so that the coordination, the feedforward and the q_bar scaling keep
+    their trim); 0: not faded.  A constant weight 2 chose lowest on the 632 tuning samples
+    once the objective counted issue 10's 1 deg sideslip target and took the held-out
+    median max |beta| from 1.08 to 0.73 deg, but it doubled the departures on the
+    held-out doublets and on the 240 further tuning doublets of
+    ``suites/doublets_tuning2.yaml`` (5 failures at 1, 12 at 2), all of them fast
+    doublets, 2.4-2.7 times their design speed; the rolls' sideslip is made after the
+    pull has slowed the aircraft.  The defaults, 2.5 faded over 1.8-2.2, scored lowest
+    of the weights 1-3 and fades over 1.5-2.4 flown on all 872 tuning samples (0.5424
+    against 0.5995 at 1 unfaded, 7 failures against 8; README, "The β weight faded with
+    speed").
     ``elevator_weight_scale`` multiplies the LQR weight on the elevator (R[0])
     in that design alone: a dearer elevator lowers the pitch gains, so that a fast alpha
     command drives the elevator into its rate limit less, where the rate-limited loop
@@ -393,7 +403,9 @@ class InnerLoopSettings(_Settings):
     pitch_speed_ratio: number(ge=0, le=2) = 0.0
     qbar_exponent: number(ge=0, le=2) = 0.046
     elevator_qbar_exponent: number(ge=0, le=2) = 0.0
-    beta_weight_scale: number(gt=0, le=100) = 1.0
+    beta_weight_scale: number(gt=0, le=100) = 2.5
+    beta_weight_fade_start: number(ge=0, le=10) = 1.8
+    beta_weight_fade_end: number(ge=0, le=10) = 2.2
     roll_rate_limit_dps: number(ge=0, le=1000) = 51.0
     coordination: number(ge=0, le=10) = 0.15
     coordination_max_deg: number(gt=0, le=90) = 28.0
@@ -409,6 +421,20 @@ class InnerLoopSettings(_Settings):
     beta_integral_max_deg: number(ge=0, le=90) = 0.0
     roll_rate_integral_radps: number(ge=0, le=100) = 0.0
     roll_rate_integral_max_dps: number(ge=0, le=1000) = 0.0
+
+    @model_validator(mode="after")
+    def _fade(self) -> InnerLoopSettings:
+        start, end = self.beta_weight_fade_start, self.beta_weight_fade_end
+        if (start or end) and not 0 < start < end:
+            raise ValueError(f"beta_weight_fade_start ({start:g}) and beta_weight_fade_end "
+                             f"({end:g}) must be 0 (no fade) or 0 < start < end, a schedule "
+                             "of two speeds")
+        return self
+
+    @property
+    def fades_beta_weight(self) -> bool:
+        """A fade is set and has a weight to fade (``beta_weight_scale`` not 1)."""
+        return bool(self.beta_weight_fade_start) and self.beta_weight_scale != 1.0
 
     def weights(self, design: DesignSettings) -> tuple[float, ...]:
         """The LQR weights Q of the inner loop: ``design``'s, Q_beta scaled."""

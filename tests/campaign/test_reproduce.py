@@ -195,3 +195,16 @@ def test_issue10_the_report_names_a_pitch_loop_designed_apart():
     assert "designed at V_t = 55.3 m/s" in text
     assert "the elevator's loop apart, at `inner.pitch_speed_ratio` = 1.0 of it" in text
     assert "apart" not in _inner_text({}, {"inner": {**inner, "pitch_speed_ratio": 0.0}})
+
+
+def test_issue10_the_report_names_the_beta_weight_and_its_fade():
+    from nfc.campaign.reproduce import _inner_text
+
+    inner = {"speed_ratio": 0.86, "beta_weight_scale": 2.5, "beta_weight_fade_start": 1.8,
+             "beta_weight_fade_end": 2.2}
+    text = _inner_text({}, {"inner": inner})
+    assert ("beta's weight times `inner.beta_weight_scale` = 2.5, faded to 1 in V_t from "
+            "`inner.beta_weight_fade_start` = 1.8 to `inner.beta_weight_fade_end` = 2.2 "
+            "times the design speed") in text
+    assert "faded" not in _inner_text({}, {"inner": {**inner, "beta_weight_fade_start": 0.0}})
+    assert "beta's weight" not in _inner_text({}, {"inner": {**inner, "beta_weight_scale": 1}})

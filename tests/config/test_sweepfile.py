@@ -312,6 +312,24 @@ def test_issue8_a_sweep_of_too_many_runs_is_refused_at_once(tmp_path, monkeypatc
 SUITES = ROOT / "scenarios" / "suites"
 
 
+def test_issue10_settings_checked_together_are_swept_one_parameter_each(tmp_path):
+    """Every value of a sample is put before the scenario is read, so two settings checked
+    against each other (the beta weight's fade, start below end) may be two parameters
+    whose first alone is refused (an end of 1.5 below the default start, 1.8); a sample
+    they leave unreadable is refused, named after the value from which on it did not
+    read, with the message of all of them."""
+    fade = ("controllers: [grbf]\nparameters:\n  inner.beta_weight_scale: {values: [2.5]}\n"
+            "  inner.beta_weight_fade_end: {values: [1.5]}\n"
+            "  inner.beta_weight_fade_start: {values: [%s]}\n")
+    inner = load_sweep(write_sweep(tmp_path, fade % "1.2")).samples[0].scenario.controller.inner
+    assert (inner.beta_weight_scale, inner.beta_weight_fade_start,
+            inner.beta_weight_fade_end) == (2.5, 1.2, 1.5)
+    with pytest.raises(ConfigError, match=r"sample 0: inner.beta_weight_fade_end = 1.5: .*"
+                                          r"beta_weight_fade_start \(1.6\) and "
+                                          r"beta_weight_fade_end \(1.5\) must be 0"):
+        load_sweep(write_sweep(tmp_path, fade % "1.6", name="reversed.yaml"))
+
+
 def test_issue10_a_split_sweep_has_disjoint_halves_of_every_sample():
     """The tuning and held-out halves are fixed by the split's seed, disjoint, and
     together every sample; the sweep's name says which half it is."""
@@ -358,7 +376,8 @@ def test_issue10_fresh_and_unseen_rolls_are_new_draws_over_the_envelope_ranges()
                        ("envelope_unseen13.yaml", 120), ("envelope_unseen14.yaml", 120),
                        ("envelope_unseen15.yaml", 120), ("envelope_unseen16.yaml", 120),
                        ("envelope_unseen17.yaml", 120), ("envelope_unseen18.yaml", 120),
-                       ("envelope_unseen19.yaml", 120), ("envelope_unseen20.yaml", 120)):
+                       ("envelope_unseen19.yaml", 120), ("envelope_unseen20.yaml", 120),
+                       ("envelope_unseen21.yaml", 120)):
         fresh = read((SUITES / name).read_text())
         assert fresh["parameters"] == env["parameters"] and fresh["base"] == env["base"]
         assert fresh["controllers"] == env["controllers"] and "split" not in fresh
@@ -405,7 +424,7 @@ def test_issue10_the_disturbed_tuning_rolls_fly_other_turbulence_than_the_report
 
 
 def test_issue10_doublet_suites_share_ranges_not_seeds_or_samples():
-    """doublets_tuning{,2}.yaml and doublets_unseen{,2,...,14}.yaml: the same
+    """doublets_tuning{,2}.yaml and doublets_unseen{,2,...,15}.yaml: the same
     ranges and base, seeds no other suite uses, no common sample; each draw reaches the
     doublet it flies."""
     from ruamel.yaml import YAML
@@ -413,7 +432,7 @@ def test_issue10_doublet_suites_share_ranges_not_seeds_or_samples():
     read = YAML(typ="safe").load
     names = ("tuning", "unseen", "unseen2", "unseen3", "unseen4", "unseen5", "unseen6",
              "unseen7", "unseen8", "unseen9", "unseen10", "unseen11", "unseen12",
-             "unseen13", "unseen14", "tuning2")
+             "unseen13", "unseen14", "unseen15", "tuning2")
     files = [read((SUITES / f"doublets_{n}.yaml").read_text()) for n in names]
     assert all(f["parameters"] == files[0]["parameters"] and f["base"] == files[0]["base"]
                for f in files)

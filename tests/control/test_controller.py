@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+from types import SimpleNamespace
 
 import numpy as np
 import pytest
@@ -23,7 +24,7 @@ from numpy.testing import assert_allclose
 from nfc.control.controller import EXTRA_COLUMNS, MEASURED, ProportionalController, network_inputs
 from nfc.control.controller import NeuroFlightController as _NeuroFlightController
 from nfc.control.protocol import build_reference
-from nfc.control.design import ProportionalDesign
+from nfc.control.design import GainSchedule, ProportionalDesign
 from nfc.control.factory import design_for, make_controller
 from nfc.control.settings import ControllerSettings, settings_with
 from nfc.control.rbf import FixedRBFN
@@ -32,7 +33,7 @@ from nfc.config.scenario import load_scenario
 from nfc.plant.atmosphere import dynamic_pressure_pa
 from nfc.plant.sim import Simulation
 from nfc.resources import scenario_path
-from nfc.errors import ConfigError, HyperParameterError
+from nfc.errors import ConfigError, DesignError, HyperParameterError
 from plain_rule import GrowingRBFN
 
 
@@ -47,6 +48,8 @@ def NeuroFlightController(*args, **kwargs) -> _NeuroFlightController:  # noqa: N
 DT = 0.01
 SCALE = (30.0, 10.0, 30.0, 15.0, 10.0, 30.0)
 IDX = [5, 1, 7]  # positions of alpha, beta, mu_dot in the synthetic output rows
+#: Stands in for a schedule over trims (p_sched's), all the refusals read of it.
+TRIMS = SimpleNamespace(one_trim=False)
 N_ROW = 9
 COLUMNS = tuple({5: "alpha_deg", 1: "beta_deg", 7: "mu_dot_dps", 2: "vt_mps",
                  3: "alt_m"}.get(i, f"y{i}") for i in range(N_ROW))  # the names of the synthetic rows
@@ -407,12 +410,18 @@ def test_closed_loop_run(scenario, default_design, name, settings):
                                                  "rudder_nn_deg")])
     u0 = r1.trim.controls.as_array()[:3]
     ctrl = controllers[0]
-    # grbf: its inner loop (InnerLoopSettings), K_p(t) = K_p min(1, (q_bar_d / q_bar)^m)
-    point = ctrl.design.design_point
+    # grbf: its inner loop (InnerLoopSettings), K_p(t) = K_p min(1, (q_bar_d / q_bar)^m),
+    # K_p faded in V_t from the beta weight's design to the design weight's
+    point, vt_mps = ctrl.design.design_point, r1.column("vt_mps")[0]
     ratio = (dynamic_pressure_pa(point["vt_mps"], point["alt_m"])
-             / dynamic_pressure_pa(r1.column("vt_mps")[0], r1.column("alt_m")[0]))
+             / dynamic_pressure_pa(vt_mps, r1.column("alt_m")[0]))
     exponents = np.array([ctrl.elevator_qbar_exponent] + 2 * [ctrl.gain_qbar_exponent])
-    K = ctrl.design.K * np.minimum(1.0, ratio ** exponents)[:, None]
+    K = ctrl.design.K
+    if ctrl.schedule is not None:
+        (v0, v1), (K0, K1) = ctrl.schedule.knots, ctrl.schedule.K
+        t = min(max((vt_mps - v0) / (v1 - v0), 0.0), 1.0)
+        K = (1.0 - t) * K0 + t * K1
+    K = K * np.minimum(1.0, ratio ** exponents)[:, None]
     assert_allclose(cmd[0] - nn[0], u0 + K @ _frame0_error(r1), atol=1e-9)
     if name == "p":
         assert np.all(nn == 0)
@@ -777,7 +786,8 @@ def test_issue10_grbf_paper_freezes_at_the_bound_and_grbf_sched_schedules(defaul
     ({"inner": {"speed": 0.8}}, "controller setting inner.speed: unknown key (expected one "
                                 "of: alpha_integral_max_deg, alpha_integral_radps, "
                                 "alpha_rate_limit_dps, beta_integral_max_deg, "
-                                "beta_integral_radps, beta_weight_scale, "
+                                "beta_integral_radps, beta_weight_fade_end, "
+                                "beta_weight_fade_start, beta_weight_scale, "
                                 "coordination, "
                                 "coordination_max_deg, elevator_qbar_exponent, "
                                 "elevator_weight_scale, feedforward_max_dps2, "
@@ -818,6 +828,16 @@ def test_issue10_grbf_paper_freezes_at_the_bound_and_grbf_sched_schedules(defaul
      "controller setting inner.roll_rate_limit_dps: Input should be greater than or equal to 0"),
     ({"inner": {"beta_weight_scale": 0}},
      "controller setting inner.beta_weight_scale: Input should be greater than 0"),
+    ({"inner": {"beta_weight_fade_start": 2, "beta_weight_fade_end": 0}},
+     "controller setting inner: beta_weight_fade_start (2) and "
+     "beta_weight_fade_end (0) must be 0 (no fade) or 0 < start < end"),
+    ({"inner": {"beta_weight_scale": 2, "beta_weight_fade_start": 2.4,
+                "beta_weight_fade_end": 2}},
+     "controller setting inner: beta_weight_fade_start (2.4) and "
+     "beta_weight_fade_end (2) must be 0"),
+    ({"inner": {"beta_weight_fade_end": -1}},
+     "controller setting inner.beta_weight_fade_end: Input should be greater than or equal "
+     "to 0"),
     ({"inner": {"elevator_weight_scale": -2}},
      "controller setting inner.elevator_weight_scale: Input should be greater than 0"),
 ])
@@ -984,9 +1004,9 @@ def test_issue10_alpha_rate_limit_feeds_the_limited_alpha_to_k_p():
 def test_issue10_inner_gain_scaling_and_a_schedule_are_refused_together():
     design = synthetic_design(31)  # no design point: q_bar_d is unknown
     with pytest.raises(HyperParameterError, match="interpolates K_p itself"):
-        ProportionalController(design, SCALE, object(), gain_qbar_exponent=0.5)
+        ProportionalController(design, SCALE, TRIMS, gain_qbar_exponent=0.5)
     with pytest.raises(HyperParameterError, match="inner.elevator_qbar_exponent need"):
-        ProportionalController(design, SCALE, object(), elevator_qbar_exponent=0.5)
+        ProportionalController(design, SCALE, TRIMS, elevator_qbar_exponent=0.5)
     ctrl = ProportionalController(design, SCALE, gain_qbar_exponent=0.5)
     rows, tracked, rates, tracked0 = synthetic_run(1, 32)
     with pytest.raises(HyperParameterError, match="inner.qbar_exponent needs the design point"):
@@ -1047,8 +1067,48 @@ def test_coordination_rotates_the_qbar_scaled_gains():
                         rtol=1e-10, atol=1e-10)
 
 
+def test_issue10_a_schedule_at_one_trim_is_scaled_and_rotated_from_this_frames_gains():
+    """A schedule of weights at one trim (:meth:`GainSchedule.at_one_trim`, the faded
+    beta weight): K_p(t) interpolated linearly in V_t between the knots, then scaled on
+    q_bar and rotated on alpha as a constant K_p is (the trim's alpha, B and q_bar_d)."""
+    point = {"alpha_deg": 20.0, "vt_mps": 70.0, "alt_m": 1000.0}
+    low, high = (dataclasses.replace(synthetic_design(seed), lateral_B=np.diag([4.0, 1.0]),
+                                     design_point=point) for seed in (44, 45))
+    high = dataclasses.replace(high, A=low.A, B=low.B)
+    schedule = GainSchedule.at_one_trim([low, high], "vt_mps", [100.0, 160.0])
+    assert schedule.one_trim
+    ctrl = ProportionalController(low, SCALE, schedule, gain_qbar_exponent=0.5,
+                                  coordination=1.0)
+    for vt, t in [(130.0, 0.5), (145.0, 0.75), (90.0, 0.0), (200.0, 1.0)]:
+        rows, tracked, rates, tracked0 = rows_at(2, vt, 1000.0, seed=46)
+        rows[:, IDX[0]] = 30.0
+        ctrl.start(build_reference(tracked, rates, tracked0, DT), np.zeros(4), COLUMNS)
+        f = math.sqrt(dynamic_pressure_pa(70.0, 1000.0) / dynamic_pressure_pa(vt, 1000.0))
+        K = f * ((1.0 - t) * low.K + t * high.K)
+        E = expected_errors(rows, tracked, rates)
+        for n in range(2):
+            u = ctrl.command(n, rows[n])
+            assert_allclose(u[0], K[0] @ E[n], rtol=1e-10)
+            assert_allclose(stability_rotation(30.0) @ low.lateral_B @ u[1:],
+                            stability_rotation(20.0) @ low.lateral_B @ (K[1:] @ E[n]),
+                            rtol=1e-10, atol=1e-10)
+
+
+@pytest.mark.parametrize("change,knots,message", [
+    ({"design_point": {"alpha_deg": 21.0}}, [100.0, 160.0], "at one trim"),
+    ({"B": np.ones((5, 3))}, [100.0, 160.0], "at one trim"),
+    ({}, [160.0, 100.0], "increasing vt_mps"),
+    ({}, [100.0], "at least two design points"),
+])
+def test_issue10_a_schedule_at_one_trim_refuses_two_trims_and_bad_knots(change, knots,
+                                                                        message):
+    low = dataclasses.replace(synthetic_design(47), design_point={"alpha_deg": 20.0})
+    with pytest.raises(DesignError, match=message):
+        GainSchedule.at_one_trim([low, dataclasses.replace(low, **change)], "vt_mps", knots)
+
+
 @pytest.mark.parametrize("change,schedule,message", [
-    ({}, object(), "a gain schedule interpolates K_p itself"),
+    ({}, TRIMS, "a gain schedule interpolates K_p itself"),
     ({"design_point": {}}, None, "the design has no trim alpha"),
     ({"lateral_B": None}, None, "the design has no lateral_B"),
     ({"lateral_B": np.ones((2, 2))}, None, "the design's lateral_B is singular"),
@@ -1348,7 +1408,7 @@ def test_lateral_integrals_add_their_channels_column_of_k_p_clamped(channel, rat
 
 
 @pytest.mark.parametrize("change,schedule,message", [
-    ({}, object(), "a gain schedule interpolates K_p itself"),
+    ({}, TRIMS, "a gain schedule interpolates K_p itself"),
     ({"design_point": {"vt_mps": 70.0, "alt_m": 1000.0}}, None, "the design has no trim alpha"),
     ({"lateral_B": None}, None, "the design has no lateral_B (a design without its linear "
                                 "model)"),
@@ -1471,6 +1531,41 @@ def test_issue10_the_inner_loop_prices_beta_at_its_own_weight(monkeypatch):
     assert_allclose(grbf.design.K, priced.K, rtol=1e-9)
     assert not np.allclose(grbf.design.K, design.K)
     assert make_controller("p", design, settings, sim=sim).design is design
+
+
+def test_issue10_the_faded_beta_weight_schedules_the_inner_designs_on_vt(monkeypatch):
+    """``inner.beta_weight_fade_start`` / ``_end`` r_0, r_1: grbf and p_inner fly K_p
+    designed with ``beta_weight_scale`` up to r_0 V_d and with beta's design weight from
+    r_1 V_d, linear in V_t between (the inner loop's other options off: K_p alone)."""
+    from nfc.control import factory
+
+    monkeypatch.setattr(factory, "_INNER", {})
+    off = {"speed_ratio": 1, "qbar_exponent": 0, "roll_rate_limit_dps": 0, "coordination": 0,
+           "alpha_rate_limit_dps": 0, "roll_feedforward": 0, "alpha_integral_radps": 0}
+    sim = Simulation("f16_tp1538")
+    settings = settings_with({"inner": {**off, "beta_weight_scale": 2.0,
+                                        "beta_weight_fade_start": 1.5,
+                                        "beta_weight_fade_end": 2.0}})
+    design = design_for(sim, settings.design)
+    Q = list(settings.design.Q)
+    Q[1] *= 2.0
+    priced = design_for(Simulation("f16_tp1538"), settings.design.model_copy(
+        update={"Q": tuple(Q)}))
+    for name in ("grbf", "p_inner"):
+        ctrl = make_controller(name, design, settings, sim=sim)
+        assert_allclose(ctrl.schedule.knots, [105.0, 140.0])
+        assert_allclose(ctrl.schedule.K[0], priced.K, rtol=1e-9)
+        assert_allclose(ctrl.schedule.K[1], design.K, rtol=1e-9)
+    p_inner = make_controller("p_inner", design, settings, sim=sim)
+    for vt, expected in [(90.0, priced.K), (122.5, (priced.K + design.K) / 2),
+                         (180.0, design.K)]:
+        rows, tracked, rates, tracked0 = rows_at(2, vt, 1000.0, seed=48)
+        p_inner.start(build_reference(tracked, rates, tracked0, DT), np.zeros(4), COLUMNS)
+        E = expected_errors(rows, tracked, rates)
+        for n in range(2):
+            assert_allclose(p_inner.command(n, rows[n]), expected @ E[n], rtol=1e-9,
+                            atol=1e-12)
+    assert make_controller("p", design, settings, sim=sim).schedule is None
 
 
 def test_issue10_the_inner_loop_prices_the_elevator_at_its_own_weight(monkeypatch):
