@@ -213,29 +213,24 @@ class GainSchedule:
             return vt if variable == "vt_mps" else dynamic_pressure_pa(vt, alt)
 
         designs = sorted(designs, key=knot)
-        knots = np.array([knot(d) for d in designs])
-        if len(knots) < 2 or np.any(np.diff(knots) <= 0):
-            raise DesignError(f"a gain schedule needs at least two design points with "
-                              f"increasing {variable}, got {knots.tolist()}")
-        return cls._stacked(designs, variable, knots)
+        return cls._stacked(designs, variable, [knot(d) for d in designs])
 
     @classmethod
     def at_one_trim(cls, designs, variable: str, knots) -> GainSchedule:
         """Designs at one trim with different weights, each held from its own knot of
         ``variable`` (given, increasing): the weights scheduled, not the trim (the
         inner loop's faded beta weight, :func:`~nfc.control.factory.inner_schedule_for`)."""
+        schedule = cls._stacked(designs, variable, knots)
+        if not schedule.one_trim:
+            raise DesignError("a schedule of weights needs its designs at one trim")
+        return schedule
+
+    @classmethod
+    def _stacked(cls, designs, variable: str, knots) -> GainSchedule:
         knots = np.asarray(knots, float)
-        first = designs[0]
         if len(knots) != len(designs) or len(knots) < 2 or np.any(np.diff(knots) <= 0):
             raise DesignError(f"a gain schedule needs at least two design points with "
                               f"increasing {variable}, got {knots.tolist()}")
-        if any(d.design_point != first.design_point or not np.array_equal(d.B, first.B)
-               for d in designs):
-            raise DesignError("a schedule of weights needs its designs at one trim")
-        return cls._stacked(designs, variable, knots)
-
-    @classmethod
-    def _stacked(cls, designs, variable: str, knots: np.ndarray) -> GainSchedule:
         K, S, P = (np.ascontiguousarray(np.stack(m)) for m in zip(
             *[(d.K, d.B.T @ d.P, d.P) for d in designs]))
         return cls(tuple(designs), variable, knots, K, S, P)

@@ -149,10 +149,10 @@ def inner_schedule_for(design: ProportionalDesign, settings: ControllerSettings,
                        sim: Simulation | None) -> GainSchedule | None:
     """The faded beta weight of the inner loop (``inner.beta_weight_fade_start`` and
     ``_end``, :class:`~nfc.control.settings.InnerLoopSettings`), or None: the inner
-    loop's design from ``design``, the design point's (:func:`inner_design_for`), held up to V_t = start x the design speed,
-    its design with ``beta_weight_scale`` 1 from end x that speed, K_p, B^T P and P
-    interpolated linearly in V_t between them (a gain schedule over the weights at
-    one trim; Rugh & Shamma 2000, Automatica 36(10))."""
+    loop's design from ``design``, the design point's (:func:`inner_design_for`), held
+    up to V_t = start x the design speed, its design with ``beta_weight_scale`` 1 from
+    end x that speed, K_p, B^T P and P interpolated linearly in V_t between them (a gain
+    schedule over the weights at one trim; Rugh & Shamma 2000, Automatica 36(10))."""
     inner = settings.inner
     if not inner.fades_beta_weight:
         return None
