@@ -133,9 +133,13 @@ class Range:
 #: on the elevator, from the twenty-second on its alpha-rate limit, and from the
 #: twenty-third on its roll feedforward and that feedforward's rotation with alpha, and
 #: after it the bound on the roll acceleration fed forward, the roll rate fed
-#: forward, and the integrals on alpha, beta and mu_dot.
+#: forward, the integrals on alpha, beta and mu_dot, and the speeds over which the
+#: beta weight fades (chosen by hand before they were searched).
 DEFAULT_SPACE: dict[str, Range] = {
     "inner.beta_weight_scale": Range(choices=(1.0, 1.5, 2.0, 2.5, 3.0, 4.0)),
+    # disjoint, so that every draw fades (start < end); the designs stay the two
+    "inner.beta_weight_fade_start": Range(1.2, 1.95),
+    "inner.beta_weight_fade_end": Range(2.0, 3.0),
     "inner.qbar_exponent": Range(0.0, 1.0),
     "inner.elevator_qbar_exponent": Range(0.0, 1.0),
     "inner.roll_rate_limit_dps": Range(30.0, 100.0),
@@ -189,13 +193,14 @@ DEFAULT_SPACE: dict[str, Range] = {
 #: roll acceleration fed forward at 30 deg/s^2, chosen on them after it; the integral
 #: on alpha at 2 rad/s clamped at 0.15 deg, chosen on them after that: unclamped, its
 #: choice, 0.1 rad/s, wound up with a weak elevator; the LQR weight on beta at 2.5,
-#: faded to 1 from 1.8 to 2.2 times the design speed (not searched), chosen on them, the
+#: faded to 1 from 1.8 to 2.2 times the design speed (by hand, then), chosen on them, the
 #: left tuning rolls and the further tuning doublets, the objective counting the 1 deg
 #: sideslip target),
 #: so that the search starts from them and can only improve on them, whatever the
 #: defaults are now.
 START: dict[str, Any] = {
-    "inner.beta_weight_scale": 2.5, "inner.qbar_exponent": 0.046,
+    "inner.beta_weight_scale": 2.5, "inner.beta_weight_fade_start": 1.8,
+    "inner.beta_weight_fade_end": 2.2, "inner.qbar_exponent": 0.046,
     "inner.elevator_qbar_exponent": 0.0,
     "inner.roll_rate_limit_dps": 51.0, "grbf.learning_rate": 0.018,
     "grbf.normalization": 2.1, "grbf.saturation": "rate", "grbf.leakage": 0.097,
