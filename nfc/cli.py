@@ -371,6 +371,8 @@ def _linearize(args: argparse.Namespace) -> int:
 
 def add_run(commands) -> None:
     """``nfc run``: fly one scenario and write its outputs."""
+    from .control.settings import CONTROLLER_DESCRIPTIONS  # pydantic only, no JSBSim
+
     p = commands.add_parser(
         "run", help="fly a scenario and write its time series and summary",
         description="Trim at the scenario's initial condition and fly it, open loop (surface "
@@ -396,11 +398,8 @@ def add_run(commands) -> None:
                         "results.csv, of either half of a split sweep)")
     _add_out(p, "created if missing, its outputs replaced whole")
     p.add_argument("--controller", type=controller_spec, default="none", metavar="CONTROLLER",
-                   help="none: open loop (default); p: the proportional controller; rbf: with "
-                        "the fixed RBF network; grbf: with the growing RBF network; "
-                        "grbf_paper: the GRBFN with the paper's rule as written (Eq. 34); "
-                        "p_sched: P with K_p scheduled on the dynamic pressure; grbf_sched: "
-                        "the GRBFN on top of p_sched; "
+                   help="; ".join(f"{name}: {text}" for name, text in
+                                  CONTROLLER_DESCRIPTIONS.items()) + " (none is the default); "
                         "package.module:Class or path/to/file.py:Class: your own controller "
                         "class (see nfc.control.protocol), constructed as Class(design, "
                         "settings), e.g. examples.pid_controller:PidController from the "

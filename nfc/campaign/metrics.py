@@ -15,6 +15,11 @@ mu_dot_max_err_dps              max |mu_dot - mu_dot_cmd| [deg/s]
 beta_rms_err_deg                RMS of beta - beta_cmd [deg]
 beta_max_abs_deg                max |beta| [deg]
 neurons_final                   hidden units at the end (0 without a network)
+roll_deg, roll_cmd_deg, ...     maneuver completion: the roll about the velocity
+                                vector reached and commanded, the largest lag,
+                                the share reached, whether the roll was flown,
+                                the heading and flight-path changes
+                                (:mod:`nfc.campaign.completion`)
 *Surface positions* (s: elevator, aileron, rudder; the ``<s>_deg`` columns)
 <s>_max_abs_deg                 max |deflection| of surface s [deg]
 <s>_position_limit_frac         fraction of frames with s at a position limit
@@ -143,6 +148,7 @@ from collections.abc import Mapping
 
 import numpy as np
 
+from . import completion
 from ..control.commands import CHANNELS
 from ..errors import ConfigError
 from ..plant.profile import SURFACE_NAMES as SURFACES
@@ -413,10 +419,24 @@ def summarize(result, limits: dict | None = None) -> dict:
             t, errors, tracked, commands, {s: limits.get(s, no_limit)[0] for s in SURFACES}))
     else:
         out.update(dict.fromkeys(settling_keys()))
+    out.update(_completion(result, t))
     out.update({"sim_time_s": float(t[-1]), "frames": int(len(t)),
                 "substeps": result.info.get("substeps"),
                 "wall_time_s": float(result.wall_time_s)})
     out.update(_controller_keys(result, out))
+    return out
+
+
+def _completion(result, t: np.ndarray) -> dict:
+    """The maneuver-completion keys of :mod:`nfc.campaign.completion` (the roll keys
+    null without a mu_dot command, the path keys without the Euler angles)."""
+    out = dict.fromkeys(completion.KEYS)
+    if "mu_dot_cmd_dps" in result.columns:
+        out.update(completion.roll_completion(t, result.column("mu_dot_dps"),
+                                              result.column("mu_dot_cmd_dps")))
+    angles = ("alpha_deg", "beta_deg", "phi_deg", "theta_deg", "psi_deg")
+    if all(a in result.columns for a in angles):
+        out.update(completion.path_change(*(result.column(a) for a in angles)))
     return out
 
 

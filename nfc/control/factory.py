@@ -193,15 +193,17 @@ def make_controller(name: str, design: ProportionalDesign,
                               "make_controller needs sim")
         schedule = schedule_for(sim, settings)
     inner = {"gain_qbar_exponent": 0.0, "roll_rate_limit_dps": 0.0}
-    if name in ("grbf", "p_inner"):
+    if name in ("grbf", "grbf_frozen", "p_inner"):
         schedule = inner_schedule_for(design, settings, sim)
         design = inner_design_for(design, settings, sim)
         inner = inner_options(settings)
     if name in ("p", "p_sched", "p_inner"):
         return ProportionalController(design, settings.input_scale, schedule, name=name,
                                       **inner)
-    if name in ("grbf", "grbf_paper", "grbf_sched"):
+    if name in ("grbf", "grbf_frozen", "grbf_paper", "grbf_sched"):
         g = settings.grbf.paper() if name == "grbf_paper" else settings.grbf
+        if name == "grbf_frozen":  # eta 0 freezes the weights, centres and widths alike
+            g = g.model_copy(update={"learning_rate": 0.0})
         net = GrowingRBFN(**{**g.model_dump(exclude=CONTROLLER_OPTIONS),
                              "learning_rate": g.eta})
         return NeuroFlightController(design, net, name, settings.input_scale, g.growth_gain,

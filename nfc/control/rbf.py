@@ -189,10 +189,11 @@ def _learn(zeta, s_dir, err_norm, err_p, new_w, dmin, c, sig, w, work, window, i
             grew = 1
     bound = math.sqrt(n) * hp[_BOUND]
     outside = err_norm >= hp[_E0] and err_p >= hp[_E0P]
-    if (grew == 0 and n > 0 and outside
+    frozen = hp[_ETA] == 0.0  # learning frozen (grbf_frozen): units grow, nothing is tuned
+    if (grew == 0 and n > 0 and outside and not frozen
             and (st[_FREEZE] == 0 or _weight_norm2(w, n) <= bound * bound)):
         _tune(zeta, s_dir, c, sig, w, work, hp, st)
-    elif grew == 0 and n > 0 and not outside and hp[_LEAK_DZ] > 0.0:
+    elif grew == 0 and n > 0 and not outside and not frozen and hp[_LEAK_DZ] > 0.0:
         _decay(w, n, 1.0 - hp[_ETA] * hp[_LEAK_DZ])
     n = st[_N]
     if st[_FREEZE] == 0:  # ||W|| <= sqrt(h) N after any step, tuning or growth

@@ -23,13 +23,23 @@ from pydantic import Field, ValidationError, model_validator
 from ..errors import HyperParameterError
 from ..io.schema import Model, Number, integer, number
 
-#: Controllers the package builds by name (``none`` flies open loop).  ``p_sched`` is P
-#: with K_p(t) interpolated over a gain schedule (:class:`ScheduleSettings`);
-#: ``grbf_sched`` the GRBFN on top of it (K_p(t), P(t), B(t)); ``grbf_paper`` the GRBFN
-#: with the paper's rule as written (:meth:`GrbfSettings.paper`).
-#: ``p_inner`` is P on the inner loop of ``grbf`` (:class:`InnerLoopSettings`), the
-#: baseline a difference between ``grbf`` and it is the network's.
-CONTROLLERS = ("none", "p", "rbf", "grbf", "grbf_paper", "p_sched", "grbf_sched", "p_inner")
+#: Controllers the package builds by name, with what each is (``nfc run --help``).
+#: ``p_inner`` is the baseline of ``grbf``: the same inner loop without the network, so
+#: that a difference between them is the network's; ``grbf_frozen`` is ``grbf`` with its
+#: learning frozen (units grow as usual, eta, the centre and width steps 0), so that a
+#: difference between ``grbf`` and it is the tuning rule's.
+CONTROLLER_DESCRIPTIONS = {
+    "none": "open loop (the scenario's surface offsets)",
+    "p": "the proportional controller at the design point (the paper's)",
+    "p_inner": "P on the inner loop of grbf (the network's own baseline)",
+    "p_sched": "P with K_p scheduled on the dynamic pressure",
+    "rbf": "the paper's fixed RBF network (15 units, weights tuned)",
+    "grbf": "the growing, fully tuned RBF network on its inner loop (the default NFC)",
+    "grbf_frozen": "grbf with learning frozen: units grow, nothing is tuned",
+    "grbf_paper": "the GRBFN with the paper's rule as written (Eq. 34)",
+    "grbf_sched": "the GRBFN on top of p_sched",
+}
+CONTROLLERS = tuple(CONTROLLER_DESCRIPTIONS)
 
 #: Largest network and growth window a run may ask for (each unit and window
 #: slot is preallocated, so a typo such as 1e9 must not reach the allocator).
@@ -79,7 +89,7 @@ class DesignSettings(_Settings):
 class GrbfSettings(_Settings):
     """Hyper-parameters of :class:`~nfc.control.rbf.GrowingRBFN` and its NFC.
 
-    Tuning (Eq. 32-34): ``learning_rate`` eta of the weights, ``center_gain``
+    Tuning (Eq. 32-34): ``learning_rate`` eta of the weights (0: learning frozen, ``grbf_frozen``), ``center_gain``
     and ``width_gain`` scale eta for centres and widths, ``dead_zone`` e_0 on
     ||e||, ``weight_bound`` N of ||W|| <= sqrt(h) N.  Growth (MRAN, section 2.7):
     ``error_threshold`` E_1 on ||e||, ``distance_threshold`` E_2 on the
@@ -149,7 +159,7 @@ class GrbfSettings(_Settings):
     :mod:`nfc.control.rbf` and :mod:`nfc.control.controller`.
     """
 
-    learning_rate: Positive = 0.018
+    learning_rate: NonNegative = 0.018
     learning_rate_scale: Positive = 1.0
     center_gain: NonNegative = 0.007
     width_gain: NonNegative = 0.0047

@@ -207,9 +207,9 @@ def test_plots_are_written(serial):
     ("inner.speed_ratio: {values: [0.3]}",
      r":9: sample 0, controller grbf: inner.speed_ratio 0.3 \(21 m/s\): design point "
      r"cannot be trimmed: .*; inner: \{speed_ratio: 1\}"),
-    ("grbf.learning_rate: {values: [0.01, 0]}",
-     r":11: sample 1: grbf.learning_rate = 0: .*'controller.grbf.learning_rate' must be > 0, "
-     r"got 0.0$"),
+    ("grbf.learning_rate: {values: [0.01, -0.5]}",
+     r":11: sample 1: grbf.learning_rate = -0.5: .*'controller.grbf.learning_rate' must be "
+     r">= 0, got -0.5$"),
 ], ids=["design_point_without_trim", "issue10_inner_loop_without_trim",
         "network_hyper_parameter_out_of_range"])
 def test_prepare_refuses_a_bad_sample_naming_its_line(tmp_path, parameter, message):

@@ -470,6 +470,22 @@ def test_growing_step_does_not_tune():
     assert np.array_equal(after[2][:3], before[2])
 
 
+@pytest.mark.parametrize("options", [{}, {"normalization": 2.0, "leakage": 0.1,
+                                      "e_modification": 0.1, "dead_zone_leakage": 0.5}])
+def test_issue32_frozen_learning_holds_every_parameter_and_still_grows(options):
+    """learning_rate 0 (grbf_frozen): no tuning step, no leakage, but MRAN growth."""
+    rng = np.random.default_rng(320)
+    net = tuning_net(2, 3, 3, rng, learning_rate=0.0, dead_zone=1.0, **options)
+    before = snapshot(net)
+    for err in (5.0, 0.5):  # outside, then inside the dead zone
+        net.step(np.array([0.1, -0.2]), np.array([10.0, -10.0, 5.0]), err)
+        for got, held in zip(snapshot(net), before):
+            assert np.array_equal(got, held)
+    net.step(np.array([5.0, 5.0]), np.zeros(3), 50.0, np.array([0.1, 0.2, 0.3]))
+    assert net.n_neurons_ == 4
+    assert_allclose(net.weights_[3], [0.1, 0.2, 0.3])
+
+
 def test_growth_stops_at_max_neurons():
     net = mran(max_neurons=3, error_threshold=0.1, distance_threshold=0.1).start(1, 1)
     for z in (0.0, 0.5, 1.0):
@@ -490,7 +506,7 @@ def test_growth_stops_at_max_neurons():
 
 
 @pytest.mark.parametrize("name,value", [
-    ("learning_rate", 0.0), ("learning_rate", -0.1), ("initial_width", -0.5),
+    ("learning_rate", -0.1), ("initial_width", -0.5),
     ("initial_width", 0.0), ("min_width", -0.01), ("window", 2.5), ("window", 0),
     ("max_neurons", 0), ("max_neurons", -3), ("overlap", -1.0), ("dead_zone", -0.1),
     ("weight_bound", 0.0), ("error_threshold", -1.0), ("learning_rate", float("nan")),
