@@ -2,9 +2,9 @@
 # Fly one half of the envelope suite (every file of scenarios/suites/ that is split)
 # on one set of workers and print its tables and the issue-10 targets
 # (scripts/suite_table.py).
-#   bash scripts/suite.sh held_out [OUT]     # or: tuning
+#   bash scripts/suite.sh validation [OUT]   # or: tuning (held_out: validation's old name)
 set -euo pipefail
-half=${1:?usage: scripts/suite.sh tuning|held_out [OUT]}
+half=${1:?usage: scripts/suite.sh tuning|validation [OUT]}
 out=${2:-out/suite}
 repo=$(cd "$(dirname "$0")/.." && pwd)
 suites=(envelope paper_roll faults delta_b c172x)

@@ -11,11 +11,11 @@ then each target of the issue with the measured figure, the failures by ``nfc tu
 criterion, those where P completes without being flagged unstable itself (in
 turbulence no error settles, so P is flagged too) and how many runs the
 roll-rate limiter acted in.  The README's suite tables come from
-``bash scripts/suite.sh held_out`` (and ``tuning``), that is::
+``bash scripts/suite.sh validation`` (and ``tuning``), that is::
 
     .venv/bin/nfc sweep suites/envelope suites/paper_roll suites/faults suites/delta_b \
-      suites/c172x --half held_out --out out/suite/held_out
-    .venv/bin/python scripts/suite_table.py out/suite/held_out/*
+      suites/c172x --half validation --out out/suite/validation
+    .venv/bin/python scripts/suite_table.py out/suite/validation/*
 """
 from __future__ import annotations
 

@@ -36,7 +36,8 @@ every run.  :func:`run_sweep` flies the runs that ``DIR`` does not hold yet:
   whole) counts as not flown: the run is flown again and the file replaced
   (:attr:`Outcome.unreadable` lists them);
 * ``DIR/sweep.json`` records the sweep's name, file, contents and their
-  SHA-256; a ``DIR`` that holds another sweep (by name) is refused;
+  SHA-256, and for a drawn sweep (:class:`~nfc.config.sweepfile.Draw`) the
+  seed and samples drawn; a ``DIR`` that holds another sweep (by name) is refused;
 * ``DIR`` is held by this process for the whole sweep
   (:class:`~nfc.io.output.OutputDirectory`): a second nfc process is refused;
 * a progress bar on stderr (tqdm), unless ``quiet`` or stderr is not a terminal;
@@ -311,9 +312,12 @@ def _check_claim(out: Path, sweep: Sweep) -> None:
 def _claim(out: Path, sweep: Sweep) -> None:
     """Make ``out`` the directory of ``sweep`` (checked by :func:`_check_claim`): record it."""
     (out / RUNS_DIR).mkdir(parents=True, exist_ok=True)
-    write_json(out / SWEEP_JSON, {"name": sweep.name, "source": sweep.source,
-                        "sha256": hashlib.sha256(sweep.text.encode("utf-8")).hexdigest(),
-                        "text": sweep.text})
+    record = {"name": sweep.name, "source": sweep.source,
+              "sha256": hashlib.sha256(sweep.text.encode("utf-8")).hexdigest(),
+              "text": sweep.text}
+    if sweep.draw is not None:  # the text's own sampling: is not what was flown
+        record["draw"] = {"seed": sweep.draw.seed, "samples": len(sweep.samples)}
+    write_json(out / SWEEP_JSON, record)
 
 
 def _worker_start(parent_pid: int) -> None:

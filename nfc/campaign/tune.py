@@ -3,7 +3,7 @@
 :func:`tune` searches settings of one controller (default ``grbf``) with
 Optuna's TPE sampler (seeded; trials run one after another, each trial's runs
 in parallel on local worker processes), on the samples of a sweep file -- the
-tuning half of an envelope suite (``scenarios/suites/``); the held-out half is
+tuning half of an envelope suite (``scenarios/suites/``); the validation half is
 never flown here.  Every sample is also flown once by a baseline controller
 (default ``p``), against which the candidate is judged.
 
@@ -314,7 +314,7 @@ def nest(flat: Mapping[str, float]) -> dict:
 def tuning_plans(suites: Sequence[str], more: Sequence[str] = ()) -> list[Plan]:
     """What a search flies: the tuning half of each split sweep file of ``suites``, and
     each unsplit file of ``more`` (extra tuning rolls) whole; a split file in ``more`` is
-    a :class:`~nfc.errors.ConfigError` (it would fly its held-out half)."""
+    a :class:`~nfc.errors.ConfigError` (it would fly its validation half)."""
     plans = [prepare(load_sweep(scenario_path(s), half="tuning")) for s in suites]
     return plans + [prepare(load_sweep(scenario_path(s))) for s in more]
 

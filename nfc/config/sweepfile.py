@@ -65,6 +65,15 @@ parameters' values, the first parameter varying slowest.  ``{random:
 from Python's :class:`random.Random` seeded with ``s`` (``values``: a seeded
 choice, ``range``: a seeded uniform), so a file always gives the same samples.
 
+``split: {seed: s}`` divides the samples of a file into a **tuning** half and a
+**validation** half (:class:`_Split`); such a sweep is flown one half at a time
+(``half``: :data:`HALVES`; ``held_out``, the validation half's old name, is
+accepted for it).  Fresh samples, never seen by tuning, are **drawn** from a
+random sweep's own ranges with another seed (:class:`Draw`, issue 32): exactly
+the samples the same file with ``sampling: {random: {samples: n, seed: s}}``
+would give, without its split; :mod:`nfc.config.ledger` records which seeds
+have been drawn and what for.
+
 A sweep has at most :data:`MAX_RUNS` runs (samples x controllers); more are
 refused before any sample is made.
 
@@ -131,7 +140,10 @@ THRESHOLD_METRICS: tuple[str, ...] = (
 SUCCESS_FLAGS: tuple[str, ...] = ("unstable",)
 DEFAULT_SUCCESS: Mapping[str, float] = {"beta_max_abs_deg": 1.0}
 #: The halves of a split sweep (``split:``), and ``all`` for both.
-HALVES = ("tuning", "held_out", "all")
+HALVES = ("tuning", "validation", "all")
+#: Old names of halves: ``held_out`` is the validation half.  The sweep's name keeps the
+#: half as given, so that a directory flown with ``held_out`` resumes under that name.
+HALF_ALIASES: Mapping[str, str] = {"held_out": "validation"}
 #: Most runs (samples x controllers) a sweep may have; refused before any is generated.
 MAX_RUNS = 100_000
 
@@ -174,6 +186,30 @@ class Parameter:
 
 
 @dataclass(frozen=True)
+class Draw:
+    """Fresh samples of a random sweep's own ranges (issue 32): ``samples`` of them
+    (default: the file's own count), drawn with ``random.Random(seed)`` as the file's
+    ``sampling:`` would draw them with that seed; a drawn sweep has no split."""
+
+    seed: int
+    samples: int | None = None
+
+    def __post_init__(self):
+        if isinstance(self.seed, bool) or not isinstance(self.seed, int) or self.seed < 0:
+            raise ConfigError(f"a draw's seed must be an integer >= 0, got {self.seed!r}")
+        if self.samples is not None and (isinstance(self.samples, bool)
+                                         or not isinstance(self.samples, int)
+                                         or self.samples < 1):
+            raise ConfigError(f"a draw's samples must be an integer >= 1, got "
+                              f"{self.samples!r}")
+
+
+def drawn_name(suite: str, seed: int) -> str:
+    """The name of the sweep drawn with ``seed`` from the sweep file named ``suite``."""
+    return f"{suite}-draw{seed}"
+
+
+@dataclass(frozen=True)
 class Sample:
     """One point of a sweep: its index, the parameter values by path and the scenario they give."""
 
@@ -187,7 +223,8 @@ class Sweep(FileLocations):
     """A sweep file (see the module docstring): every sample, ready to fly.
 
     ``source`` is the file and ``text`` its contents; ``key_lines`` the line
-    of each top-level key, for :meth:`where`.
+    of each top-level key, for :meth:`where`; ``draw`` the draw that made the
+    samples, if they are not the file's own.
     """
 
     name: str
@@ -200,6 +237,7 @@ class Sweep(FileLocations):
     text: str
     line: int = field(compare=False, repr=False)
     key_lines: Mapping[str, int] = field(compare=False, repr=False)
+    draw: Draw | None = None
 
 
 # --------------------------------------------------------------------------
@@ -421,7 +459,7 @@ class _RandomSampling(Model):
 
 class _Split(Model):
     """``split: {seed: s}``: the samples shuffled by ``random.Random(s)``, the first
-    half (rounded down) the tuning half, the rest the held-out half."""
+    half (rounded down) the tuning half, the rest the validation half."""
 
     seed: integer(ge=0)
 
@@ -593,51 +631,78 @@ def _rows(parameters, sampling: _RandomSampling | None) -> list[tuple]:
 
 def split_indices(count: int, seed: int) -> dict[str, list[int]]:
     """The sample indices of each half of a split of ``count`` samples (:class:`_Split`):
-    ``tuning``, ``held_out`` (each in sample order) and ``all``."""
+    ``tuning``, ``validation`` (each in sample order) and ``all``."""
     order = list(range(count))
     random.Random(seed).shuffle(order)
-    return {"tuning": sorted(order[:count // 2]), "held_out": sorted(order[count // 2:]),
+    return {"tuning": sorted(order[:count // 2]), "validation": sorted(order[count // 2:]),
             "all": list(range(count))}
 
 
 def _half(doc: LocatedDict, spec: _SweepFile, count: int, half: str | None) -> list[int]:
     """The indices of the samples to fly: all of them, or ``half`` of a split sweep."""
-    if half is not None and half not in HALVES:
-        raise ConfigError(f"half must be one of: {', '.join(HALVES)}, got {half!r}")
+    if half is not None and HALF_ALIASES.get(half, half) not in HALVES:
+        raise ConfigError(f"half must be one of: {', '.join(HALVES)} (or held_out, the "
+                          f"validation half's old name), got {half!r}")
     if spec.split is None:
         if half not in (None, "all"):
             raise located(ConfigError, doc.source, doc.line, f"{spec.name} has no split "
-                          "(split: {seed: s}): it has no tuning or held-out half", "split")
+                          "(split: {seed: s}): it has no tuning or validation half", "split")
         return list(range(count))
     if half is None:
         raise located(ConfigError, doc.source, doc.line_of("split"),
-                      f"{spec.name} is split into a tuning and a held-out half: choose one "
-                      "(--half tuning or --half held_out; --half all flies both)", "split")
-    return split_indices(count, spec.split.seed)[half]
+                      f"{spec.name} is split into a tuning and a validation half: choose one "
+                      "(--half tuning or --half validation; --half all flies both)", "split")
+    return split_indices(count, spec.split.seed)[HALF_ALIASES.get(half, half)]
 
 
-def load_sweep(path: str | os.PathLike[str], half: str | None = None) -> Sweep:
+def _sampling(doc: LocatedDict, spec: _SweepFile, half: str | None,
+              draw: Draw | None) -> _RandomSampling | None:
+    """How the samples are made: as the file says, or by ``draw`` over its ranges."""
+    if draw is None:
+        return spec.sampling
+    if half is not None:
+        raise ConfigError(f"{spec.name}: a drawn sweep has no halves (it flies all its "
+                          f"draws): give a draw or a half, not both")
+    if spec.sampling is None:
+        raise located(ConfigError, doc.source, doc.line_of("sampling"),
+                      f"{spec.name} samples a grid, which has nothing to draw: only a random "
+                      "sweep (sampling: {random: ...}) is drawn from anew", "sampling")
+    samples = spec.sampling.random.samples if draw.samples is None else draw.samples
+    return _RandomSampling(random=_Random(samples=samples, seed=draw.seed))
+
+
+def _name(spec: _SweepFile, half: str | None, draw: Draw | None) -> str:
+    """The sweep's name: the file's, with the half flown or the seed drawn."""
+    if draw is not None:
+        return drawn_name(spec.name, draw.seed)
+    return spec.name if spec.split is None or half == "all" else f"{spec.name}-{half}"
+
+
+def load_sweep(path: str | os.PathLike[str], half: str | None = None,
+               draw: Draw | None = None) -> Sweep:
     """Load and check the sweep file ``path`` (see the module docstring); raises
     :class:`~nfc.errors.ConfigError`.  ``half`` (:data:`HALVES`) chooses the samples
-    of a split sweep (required for one); the sweep's name then ends in ``-<half>``."""
+    of a split sweep (required for one); the sweep's name then ends in ``-<half>``.
+    ``draw`` instead makes fresh samples of a random sweep's ranges, all flown; the
+    name then ends in ``-draw<seed>`` (:func:`drawn_name`)."""
     source = str(path)
     doc = load_yaml(path, error=ConfigError)
     spec = validate(_SweepFile, doc, ConfigError, "sweep")
     template = _draft(doc, source)
     template.parse()  # the sweep file's faults; their messages name the sweep file
     parameters = _parameters(doc, spec, template)
-    count = _count(parameters, spec.sampling)
+    sampling = _sampling(doc, spec, half, draw)
+    count = _count(parameters, sampling)
     runs = count * len(spec.controllers)
     if runs > MAX_RUNS:
-        key = "sampling" if spec.sampling is not None else "parameters"
+        key = "sampling" if sampling is not None else "parameters"
         raise located(ConfigError, source, doc.line_of(key),
                       f"{count} samples x {len(spec.controllers)} controllers = {runs} runs, "
                       f"more than the limit of {MAX_RUNS}", key)
-    rows = _rows(parameters, spec.sampling)
-    chosen = _half(doc, spec, count, half)
-    name = spec.name if spec.split is None or half == "all" else f"{spec.name}-{half}"
-    return Sweep(name=name, description=spec.description, controllers=spec.controllers,
+    rows = _rows(parameters, sampling)
+    chosen = list(range(count)) if draw is not None else _half(doc, spec, count, half)
+    return Sweep(name=_name(spec, half, draw), description=spec.description, controllers=spec.controllers,
                  parameters=tuple(p for p, _ in parameters), success=_success(doc, spec),
                  samples=tuple(_sample(i, rows[i], parameters, template) for i in chosen),
                  source=source, text=Path(source).read_text(encoding="utf-8"), line=doc.line,
-                 key_lines=dict(doc.key_lines))
+                 key_lines=dict(doc.key_lines), draw=draw)

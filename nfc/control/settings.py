@@ -294,9 +294,9 @@ class InnerLoopSettings(_Settings):
     (:func:`~nfc.control.factory.inner_schedule_for`; a gain schedule over the weights
     at one trim, so that the coordination, the feedforward and the q_bar scaling keep
     their trim); 0: not faded.  A constant weight 2 chose lowest on the 632 tuning samples
-    once the objective counted issue 10's 1 deg sideslip target and took the held-out
+    once the objective counted issue 10's 1 deg sideslip target and took the validation
     median max |beta| from 1.08 to 0.73 deg, but it doubled the departures on the
-    held-out doublets and on the 240 further tuning doublets of
+    validation doublets and on the 240 further tuning doublets of
     ``suites/doublets_tuning2.yaml`` (5 failures at 1, 12 at 2), all of them fast
     doublets, 2.4-2.7 times their design speed; the rolls' sideslip is made after the
     pull has slowed the aircraft.  The defaults, 2.5 faded over 1.8-2.2, scored lowest

@@ -333,7 +333,7 @@ def load_profile(name_or_path: str | Path, root: Path = AIRCRAFT_ROOT) -> Aircra
 def _parsed(path: Path, resolved: Path, digest: str) -> AircraftProfile:
     """The profile at ``path`` (``resolved``) with contents of SHA-256 ``digest``,
     parsed once per process: a sweep loads a simulation per run, and parsing the YAML
-    with its line numbers took a fifth of a held-out envelope run's wall time.  A
+    with its line numbers took a fifth of an envelope run's wall time.  A
     profile is never mutated, so every caller can share it; an edited file is parsed
     again."""
     return parse_profile(yamlio.load_yaml(path, error=ProfileError), path)

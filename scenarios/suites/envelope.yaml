@@ -1,7 +1,8 @@
 # The flight-envelope suite (issue 10): 160 stability-axis rolls drawn over the
-# envelope, split with a fixed seed into a tuning half and a held-out half
-# (nfc sweep ... --half tuning | held_out). Settings are chosen on the tuning
-# half only (nfc tune); the held-out half is flown once, to report.
+# envelope, split with a fixed seed into a tuning half and a validation half
+# (nfc sweep ... --half tuning | validation). Settings are chosen on the tuning
+# half only (nfc tune); the validation half is flown to report. Fresh test rolls
+# over the same ranges are drawn with seeds of their own (nfc draw; draws.yaml).
 name: envelope
 description: >-
   Start 100-200 m/s and 500-6000 m; alpha 10-30 deg; roll rate 20-60 deg/s;

@@ -1,7 +1,7 @@
 # Issue 10: the default GRBFN's stability over a wide band of learning rates, 0.3x to
 # 3x the default (nfc/control/settings.py), on envelope rolls drawn like envelope.yaml
 # (a scale of the learning rate drawn per roll, so the band follows whatever eta is,
-# the default or a candidate of nfc tune's); split like the envelope, and the held-out
+# the default or a candidate of nfc tune's); split like the envelope, and the validation
 # half is the one reported.
 name: learning-rate-band
 description: >-

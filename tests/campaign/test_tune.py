@@ -188,7 +188,7 @@ def test_issue10_nfc_tune_flies_extra_tuning_rolls_whole_and_refuses_a_split_fil
     assert main(["tune", str(SUITE), "--more", str(SUITE), "--trials", "1",
                  "--out", str(tmp_path / "no")]) == 2
     err = capsys.readouterr().err.strip()
-    assert "is split into a tuning and a held-out half" in err and "\n" not in err
+    assert "is split into a tuning and a validation half" in err and "\n" not in err
     assert not (tmp_path / "no").exists()
 
 

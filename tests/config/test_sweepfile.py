@@ -13,7 +13,7 @@ from nfc.plant.faults import StuckFault, WindFault, check
 from nfc.plant.profile import load_profile
 from nfc.config.scenario import TRIM, InitialCondition
 from nfc.campaign.sweep import prepare
-from nfc.config.sweepfile import DEFAULT_SUCCESS, load_sweep
+from nfc.config.sweepfile import DEFAULT_SUCCESS, Draw, load_sweep
 
 ROOT = Path(__file__).resolve().parents[2]
 DATA = Path(__file__).parents[1] / "data" / "sweeps"
@@ -144,6 +144,77 @@ def test_the_sweep_remembers_its_text_and_lines():
     assert sweep.text == path.read_text(encoding="utf-8")
     assert sweep.where("parameters") == f"{path}:7"
     assert sweep.parameters[1].where == f"{path}:9"
+
+
+# --------------------------------------------------------------------------
+# Issue 32: fresh samples drawn from a random sweep's own ranges
+
+
+def draws_of(sweep) -> list[tuple]:
+    return [tuple(s.values.values()) for s in sweep.samples]
+
+
+def test_issue32_a_draw_is_the_same_for_its_seed_and_another_for_another_seed():
+    first, again, other = (load_sweep(DATA / "random.yaml", draw=Draw(seed))
+                           for seed in (101, 101, 102))
+    assert first.samples == again.samples
+    assert len(first.samples) == len(other.samples) == 20  # the file's own count
+    assert not set(draws_of(first)) & set(draws_of(other))
+    assert not set(draws_of(first)) & set(draws_of(load_sweep(DATA / "random.yaml")))
+
+
+def test_issue32_a_draw_is_what_the_file_would_sample_with_that_seed(tmp_path):
+    """A draw's samples are the file's with ``sampling: {random: {samples, seed}}``
+    rewritten: the scenarios too, not only the values."""
+    text = (DATA / "random.yaml").read_text(encoding="utf-8")
+    path = tmp_path / "random.yaml"
+    path.write_text(text.replace("samples: 20, seed: 8", "samples: 7, seed: 101")
+                    .replace("base: base.yaml", f"base: {BASE}"), encoding="utf-8")
+    drawn = load_sweep(DATA / "random.yaml", draw=Draw(101, samples=7))
+    assert [(s.index, s.values, s.scenario) for s in drawn.samples] == [
+        (s.index, s.values, s.scenario) for s in load_sweep(path).samples]
+
+
+def test_issue32_a_drawn_sample_of_the_envelope_is_envelope_unseen21s():
+    """envelope_unseen21.yaml (deleted) was the envelope's ranges drawn 120 times with
+    seed 44683; the same draws, computed here from random.Random and the ranges."""
+    rng = random.Random(44683)
+    expected = [(rng.uniform(100, 200), rng.uniform(500, 6000), rng.uniform(10, 30),
+                 rng.uniform(20, 60), rng.uniform(90, 360), rng.choice(("full", "trim")),
+                 rng.choice(("smooth", "sharp"))) for _ in range(120)]
+    sweep = load_sweep(SUITES / "envelope.yaml", draw=Draw(44683, samples=120))
+    assert draws_of(sweep) == expected
+    assert [s.index for s in sweep.samples] == list(range(120))
+    initial = sweep.samples[119].scenario.initial
+    assert (initial.vt_mps, initial.alt_m) == expected[119][:2]
+
+
+def test_issue32_a_draw_has_no_split_and_is_named_after_its_seed():
+    sweep = load_sweep(SUITES / "envelope.yaml", draw=Draw(44683, samples=3))
+    assert sweep.name == "envelope-draw44683" and len(sweep.samples) == 3
+    assert sweep.draw == Draw(44683, samples=3)
+    assert load_sweep(SUITES / "envelope.yaml", half="all").draw is None
+    with pytest.raises(ConfigError, match="envelope: a drawn sweep has no halves"):
+        load_sweep(SUITES / "envelope.yaml", half="validation", draw=Draw(44683))
+
+
+def test_issue32_a_grid_sweep_has_nothing_to_draw():
+    path = DATA / "grid.yaml"
+    with pytest.raises(ConfigError) as info:
+        load_sweep(path, draw=Draw(5))
+    assert str(info.value) == (f"{path}:1: grid-test samples a grid, which has nothing to "
+                               "draw: only a random sweep (sampling: {random: ...}) is drawn "
+                               "from anew")
+
+
+@pytest.mark.parametrize("draw, message", [
+    (dict(seed=-1), "a draw's seed must be an integer >= 0, got -1"),
+    (dict(seed=1.5), "a draw's seed must be an integer >= 0, got 1.5"),
+    (dict(seed=1, samples=0), "a draw's samples must be an integer >= 1, got 0"),
+])
+def test_issue32_a_draw_of_a_bad_seed_or_count_is_refused(draw, message):
+    with pytest.raises(ConfigError, match=f"^{message}$"):
+        Draw(**draw)
 
 
 # --------------------------------------------------------------------------
@@ -331,27 +402,38 @@ def test_issue10_settings_checked_together_are_swept_one_parameter_each(tmp_path
 
 
 def test_issue10_a_split_sweep_has_disjoint_halves_of_every_sample():
-    """The tuning and held-out halves are fixed by the split's seed, disjoint, and
+    """The tuning and validation halves are fixed by the split's seed, disjoint, and
     together every sample; the sweep's name says which half it is."""
     tuning = load_sweep(SUITES / "envelope.yaml", half="tuning")
-    held_out = load_sweep(SUITES / "envelope.yaml", half="held_out")
+    validation = load_sweep(SUITES / "envelope.yaml", half="validation")
     every = load_sweep(SUITES / "envelope.yaml", half="all")
     a = {s.index for s in tuning.samples}
-    b = {s.index for s in held_out.samples}
+    b = {s.index for s in validation.samples}
     assert not a & b and a | b == {s.index for s in every.samples} == set(range(160))
     assert len(a) == len(b) == 80
-    assert (tuning.name, held_out.name, every.name) == ("envelope-tuning", "envelope-held_out",
-                                                        "envelope")
+    assert (tuning.name, validation.name, every.name) == (
+        "envelope-tuning", "envelope-validation", "envelope")
     assert [s.scenario for s in tuning.samples] == [every.samples[i].scenario for i in sorted(a)]
+
+
+def test_issue32_held_out_is_the_old_name_of_the_validation_half():
+    """``--half held_out`` flies the validation half under the name it had, so that an
+    output directory flown before the rename still resumes."""
+    held_out = load_sweep(SUITES / "envelope.yaml", half="held_out")
+    validation = load_sweep(SUITES / "envelope.yaml", half="validation")
+    assert held_out.samples == validation.samples
+    assert held_out.name == "envelope-held_out"
 
 
 def test_issue10_a_split_sweep_needs_a_half_and_an_unsplit_one_has_none(tmp_path):
     with pytest.raises(ConfigError, match=r"envelope.yaml:\d+: envelope is split into a tuning "
-                                          r"and a held-out half: choose one"):
+                                          r"and a validation half: choose one"):
         load_sweep(SUITES / "envelope.yaml")
     with pytest.raises(ConfigError, match="has no split"):
         load_sweep(ROOT / "scenarios" / "sweeps" / "delta_b.yaml", half="tuning")
-    with pytest.raises(ConfigError, match="half must be one of: tuning, held_out, all"):
+    with pytest.raises(ConfigError, match=r"half must be one of: tuning, validation, all \(or "
+                                          r"held_out, the validation half's old name\), "
+                                          r"got 'test'"):
         load_sweep(SUITES / "envelope.yaml", half="test")
 
 
