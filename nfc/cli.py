@@ -7,11 +7,14 @@ Implemented subcommands (``nfc <command> --help`` for each)::
              [--substeps N] [--json]
     nfc linearize --aircraft NAME --vt-mps V --alt-m H [--throttle] [--substeps N] [--json]
     nfc run SCENARIO --out DIR [--controller none|p|rbf|grbf|module:Class|file.py:Class]
-            [--substeps N] [--plots]
+            [--substeps N] [--plots] [--sample N [--draw SEED [--ledger PATH]]]
     nfc reproduce --out DIR [--scenario SCENARIO] [--substeps N] [--no-plots]
     nfc bench [--scenario SCENARIO] [--repeat N] [--substeps N] [--json]
-    nfc sweep SWEEP [SWEEP ...] --out DIR [--workers N | --scheduler ADDRESS] [--half HALF]
-              [--no-plots] [--quiet]
+    nfc sweep SWEEP [SWEEP ...] --out DIR [--workers N | --scheduler ADDRESS]
+              [--half HALF | --draw SEED [--samples N] [--ledger PATH]] [--no-plots] [--quiet]
+    nfc draw SUITE --seed SEED --purpose TEXT [--samples N] [--ledger PATH]
+    nfc tune SUITE [SUITE ...] --out DIR [--more SUITE] [--trials N] [--seed S] [--workers N]
+             [--only SETTING]
 
 Exit codes: 0 success; 2 an error of the user's input (an invalid argument,
 file, aircraft or flight condition) or of the system (a full disk, a
@@ -71,6 +74,10 @@ ALT_MAX_M = 20000.0
 PSI_MAX_DEG = 360.0
 WORKERS_MAX = 1024
 REPEAT_MAX = 100
+SEED_MAX = 2**32 - 1  # a draw's seed (--draw, nfc draw --seed)
+# Most samples of a draw: a sweep has no more runs (nfc.config.sweepfile.MAX_RUNS, not
+# imported here: the parser is built before the library loads).
+SAMPLES_MAX = 100_000
 
 # Unit of a quantity from the suffix of its name (longest suffixes first).
 UNIT_SUFFIXES = (("_radps2", "rad/s^2"), ("_mps2", "m/s^2"), ("_dps", "deg/s"),
@@ -123,16 +130,16 @@ def number(unit_text: str, minimum: float = -math.inf, maximum: float = math.inf
     return parse
 
 
-def count(maximum: int) -> Callable[[str], int]:
-    """Argument type: an integer from 1 to ``maximum``."""
+def count(maximum: int, minimum: int = 1) -> Callable[[str], int]:
+    """Argument type: an integer from ``minimum`` to ``maximum``."""
     def parse(text: str) -> int:
         try:
             value = int(text)
         except ValueError:
-            value = 0
-        if not 1 <= value <= maximum:
-            raise argparse.ArgumentTypeError(f"expected an integer from 1 to {maximum}, "
-                                             f"got '{text}'")
+            value = minimum - 1
+        if not minimum <= value <= maximum:
+            raise argparse.ArgumentTypeError(f"expected an integer from {minimum} to "
+                                             f"{maximum}, got '{text}'")
         return value
 
     return parse
@@ -369,6 +376,28 @@ def _linearize(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
+def _add_draw_source(parser: argparse.ArgumentParser, group, what: str) -> None:
+    """``--draw SEED`` (doing ``what``) in ``group`` of ``parser``, and the ``--ledger``
+    it is looked up in."""
+    group.add_argument("--draw", type=count(SEED_MAX, minimum=0), metavar="SEED", help=what)
+    _add_ledger(parser, "with --draw: the ledger of draws it must be recorded in")
+
+
+def _add_ledger(parser: argparse.ArgumentParser, what: str) -> None:
+    parser.add_argument("--ledger", metavar="PATH",
+                        help=f"{what} (default: draws.yaml beside the sweep file; give one "
+                             "where the sweep file's directory is not yours, e.g. an "
+                             "installed package's)")
+
+
+def _drawn(args: argparse.Namespace, path: Path):
+    """The sweep of the recorded draw ``--draw`` of the sweep file ``path``."""
+    from .config.ledger import load_drawn
+
+    return load_drawn(path, args.draw, samples=getattr(args, "samples", None),
+                      ledger=args.ledger)
+
+
 def add_run(commands) -> None:
     """``nfc run``: fly one scenario and write its outputs."""
     p = commands.add_parser(
@@ -386,7 +415,8 @@ def add_run(commands) -> None:
                "nfc run scenarios/pid_doublet.yaml --out out/pid "
                "--controller examples.pid_controller:PidController; "
                "nfc run suites/envelope --sample 119 --controller grbf --out out/s119 "
-               "(one run of a sweep, with its time series)")
+               "(one run of a sweep, with its time series); nfc run suites/envelope "
+               "--draw 44683 --sample 7 --controller grbf --out out/d7 (one of a drawn sweep)")
     p.add_argument("scenario", metavar="SCENARIO",
                    help="scenario file, or the name of a shipped scenario (see 'nfc list'); "
                         "with --sample, a sweep file")
@@ -394,6 +424,8 @@ def add_run(commands) -> None:
                    help="fly sample N of the sweep file SCENARIO (its drawn parameters, "
                         "faults and settings, as 'nfc sweep' flies it; N as in the sweep's "
                         "results.csv, of either half of a split sweep)")
+    _add_draw_source(p, p, "with --sample: fly sample N of the draw SEED of the sweep file "
+                        "SCENARIO (as 'nfc sweep SCENARIO --draw SEED' flies it)")
     _add_out(p, "created if missing, its outputs replaced whole")
     p.add_argument("--controller", type=controller_spec, default="none", metavar="CONTROLLER",
                    help="none: open loop (default); p: the proportional controller; rbf: with "
@@ -422,18 +454,25 @@ def _flight_notes(scenario, controller: str) -> None:
 
 def _run_scenario_of(args: argparse.Namespace):
     """The scenario ``nfc run`` flies: the file, or with ``--sample`` that sample of the
-    sweep file (a sample the sweep does not have is a one-line error)."""
+    sweep file or of its draw ``--draw`` (a sample the sweep does not have is a
+    one-line error)."""
     from .config.scenario import load_scenario
     from .config.sweepfile import load_sweep
     from .resources import scenario_path
 
     path = scenario_path(args.scenario)
     if args.sample is None:
+        if args.draw is not None or args.ledger is not None:
+            raise ConfigError("--draw and --ledger choose a drawn sample: give --sample N")
         return load_scenario(path)
-    try:
-        samples = {s.index: s for s in load_sweep(path, half="all").samples}
-    except ConfigError as exc:  # e.g. a scenario file given with --sample
-        raise ConfigError(f"--sample {args.sample} reads a sweep file: {exc}") from None
+    if args.draw is not None:
+        sweep = _drawn(args, path)
+    else:
+        try:
+            sweep = load_sweep(path, half="all")
+        except ConfigError as exc:  # e.g. a scenario file given with --sample
+            raise ConfigError(f"--sample {args.sample} reads a sweep file: {exc}") from None
+    samples = {s.index: s for s in sweep.samples}
     if args.sample not in samples:
         raise ConfigError(f"{path}: no sample {args.sample} (its samples are numbered "
                           f"{min(samples)} to {max(samples)})")
@@ -568,8 +607,9 @@ def add_sweep(commands) -> None:
                     "or incomplete), not errors of the command.",
         epilog="examples: nfc sweep scenarios/sweeps/elevator_effectiveness.yaml "
                "--out out/sweeps/elevator_effectiveness; nfc sweep suites/envelope "
-               "suites/faults --half held_out --out out/suite/held_out (writes "
-               "out/suite/held_out/envelope and .../faults)")
+               "suites/faults --half validation --out out/suite/validation (writes "
+               "out/suite/validation/envelope and .../faults); nfc sweep suites/envelope "
+               "--draw 44683 --out out/draw44683 (a draw recorded by 'nfc draw')")
     p.add_argument("sweep", metavar="SWEEP", nargs="+",
                    help="sweep file (see nfc/config/sweepfile.py), or a shipped one by name, "
                         "e.g. sweeps/delta_b; several are checked first, then flown one "
@@ -583,20 +623,42 @@ def add_sweep(commands) -> None:
     where.add_argument("--scheduler", metavar="ADDRESS",
                        help="fly on the Dask distributed cluster whose scheduler is at ADDRESS "
                             "(e.g. tcp://10.0.0.5:8786) instead of local processes")
-    p.add_argument("--half", metavar="HALF",
-                   help="for a split sweep (split: in the file, e.g. the envelope suite's): "
-                        "fly its tuning half, its held_out half, or all of it")
+    samples = p.add_mutually_exclusive_group()
+    samples.add_argument("--half", metavar="HALF",
+                         help="for a split sweep (split: in the file, e.g. the envelope "
+                              "suite's): fly its tuning half, its validation half (also "
+                              "called held_out, its old name), or all of it")
+    _add_draw_source(p, samples, "fly fresh samples of the ranges of the random sweep file "
+                              "SWEEP (one file), drawn with this seed; SEED must be "
+                              "recorded for it with 'nfc draw'")
+    p.add_argument("--samples", type=count(SAMPLES_MAX), metavar="N",
+                   help="with --draw: fly the first N of the draw's samples (default: all "
+                        "the ledger records; more are refused)")
     p.add_argument("--no-plots", action="store_true", help="skip the plots")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.set_defaults(handler=_sweep)
 
 
-def _sweep(args: argparse.Namespace) -> int:
-    from .campaign.sweep import executor, format_summary, prepare, run_sweep
+def _sweeps_of(args: argparse.Namespace) -> list:
+    """The sweeps ``nfc sweep`` flies: each file (or its ``--half``), or the draw of one."""
     from .config.sweepfile import load_sweep
     from .resources import scenario_path
 
-    plans = [prepare(load_sweep(scenario_path(s), half=args.half)) for s in args.sweep]
+    paths = [scenario_path(s) for s in args.sweep]
+    if args.draw is None:
+        if args.samples is not None or args.ledger is not None:
+            raise ConfigError("--samples and --ledger are options of a draw: give --draw SEED")
+        return [load_sweep(path, half=args.half) for path in paths]
+    if len(paths) > 1:
+        raise ConfigError(f"--draw {args.draw} draws from one sweep file, not {len(paths)}: "
+                          "a seed is recorded for one suite")
+    return [_drawn(args, paths[0])]
+
+
+def _sweep(args: argparse.Namespace) -> int:
+    from .campaign.sweep import executor, format_summary, prepare, run_sweep
+
+    plans = [prepare(sweep) for sweep in _sweeps_of(args)]
     outs = _sweep_dirs(Path(args.out), [Path(p.sweep.source) for p in plans])
     plot = None if args.no_plots else _sweep_plot()
     with executor(args.workers, args.scheduler,
@@ -632,6 +694,45 @@ def _sweep_dirs(out: Path, sources: list[Path]) -> list[Path]:
                               "sweep them apart")
         seen[source.stem] = source
     return [out / source.stem for source in sources]
+
+
+def add_draw(commands) -> None:
+    """``nfc draw``: record a fresh draw of a suite's ranges in the ledger of draws."""
+    p = commands.add_parser(
+        "draw", help="record a fresh draw of a random suite's ranges in the ledger of draws",
+        description="Draw samples of a random sweep file's own parameter ranges with a new "
+                    "seed, as its sampling: would with that seed (no split), check that every "
+                    "sample reads, and append the draw to the ledger of draws (suite, seed, "
+                    "samples, date, git commit, purpose; nfc/config/ledger.py), so that "
+                    "'nfc sweep SUITE --draw SEED' may fly it.  Refused, the ledger left as it "
+                    "was: a seed the ledger holds (for any suite), a seed a suite file uses in "
+                    "its own sampling: or split:, a grid suite.",
+        epilog="example: nfc draw suites/envelope --seed 46703 --purpose validation, then "
+               "nfc sweep suites/envelope --draw 46703 --out out/draw46703")
+    p.add_argument("suite", metavar="SUITE",
+                   help="a random sweep file, or a shipped one by name (e.g. suites/envelope)")
+    p.add_argument("--seed", required=True, type=count(SEED_MAX, minimum=0), metavar="SEED",
+                   help=f"the draw's seed, 0 to {SEED_MAX}; never one drawn before")
+    p.add_argument("--purpose", required=True, metavar="TEXT",
+                   help="what the draw is for, one line (e.g. validation, test)")
+    p.add_argument("--samples", type=count(SAMPLES_MAX), metavar="N",
+                   help="samples to draw (default: as many as the suite's own sampling:)")
+    _add_ledger(p, "the ledger of draws to append to, created if missing")
+    p.set_defaults(handler=_draw)
+
+
+def _draw(args: argparse.Namespace) -> int:
+    from .config.ledger import record_draw
+    from .resources import scenario_path
+
+    path = scenario_path(args.suite)
+    entry = record_draw(path, args.seed, args.purpose, samples=args.samples,
+                        ledger=args.ledger)
+    print(f"{entry.where}: drew seed {entry.seed} of {entry.suite} ({entry.samples} samples, "
+          f"{entry.date.isoformat()}, commit {entry.commit}, for {entry.purpose!r}); fly it "
+          f"with: nfc sweep {args.suite} --draw {entry.seed} --out DIR"
+          f"{'' if args.ledger is None else f' --ledger {args.ledger}'}")
+    return EXIT_OK
 
 
 def add_list(commands) -> None:
@@ -672,7 +773,7 @@ def add_tune(commands) -> None:
                     "mu_dot RMS and max |beta| at once, then the mean of the largest log "
                     "ratio of the three to the baseline's, then the network's size (hidden "
                     "units above 15).  "
-                    "Writes DIR/trials.csv and DIR/best.json; the held-out half is never flown.",
+                    "Writes DIR/trials.csv and DIR/best.json; the validation half is never flown.",
         epilog="example: nfc tune suites/envelope suites/faults --trials 30 --out out/tune")
     p.add_argument("suites", nargs="+", metavar="SUITE",
                    help="split sweep files (files or shipped names, e.g. suites/envelope)")
@@ -734,7 +835,7 @@ def _tune(args: argparse.Namespace) -> int:
 
 #: Functions adding one subcommand each to the subparsers of :func:`build_parser`.
 COMMANDS: list[Callable] = [add_list, add_trim, add_linearize, add_run, add_reproduce, add_bench,
-                            add_sweep, add_tune]
+                            add_sweep, add_draw, add_tune]
 
 
 def build_parser() -> ArgumentParser:

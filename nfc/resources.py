@@ -14,6 +14,9 @@ from pathlib import Path
 from .errors import ConfigError
 
 YAML_SUFFIXES = (".yaml", ".yml")
+#: The file name of a ledger of drawn samples (:mod:`nfc.config.ledger`): YAML beside
+#: the suites, but not a scenario.
+LEDGER_NAME = "draws.yaml"
 
 
 def _data(name: str) -> Path:
@@ -33,9 +36,10 @@ def shipped_aircraft() -> list[str]:
 
 def shipped_scenarios() -> list[str]:
     """Names of the shipped scenario, sweep and suite files, relative to the
-    scenario root and without suffix (``doublet``, ``sweeps/delta_b``)."""
+    scenario root and without suffix (``doublet``, ``sweeps/delta_b``); ledgers of
+    draws (:data:`LEDGER_NAME`) are none of them."""
     return sorted(str(p.relative_to(SCENARIO_ROOT).with_suffix(""))
-                  for p in SCENARIO_ROOT.rglob("*.yaml"))
+                  for p in SCENARIO_ROOT.rglob("*.yaml") if p.name != LEDGER_NAME)
 
 
 def scenario_path(name_or_path: str) -> Path:

@@ -17,6 +17,8 @@ import pandas as pd
 import pytest
 
 from nfc.cli import main
+from nfc.config.ledger import load_ledger
+from nfc.config.sweepfile import Draw, load_sweep
 from nfc.io import output
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -323,6 +325,89 @@ def test_issue10_run_sample_errors_are_one_line(nfc, tmp_path):
                           "--sample 0 reads a sweep file: ", str(DOUBLET),
                           "unknown key 'aircraft' in sweep")
     assert not (tmp_path / "x").exists()
+
+
+# ------------------------------------------------------------- issue 32
+SHORT_DRAW = ROOT / "tests" / "data" / "suites" / "short_draw.yaml"
+
+
+def test_issue32_draw_then_sweep_the_draw_resume_it_and_run_one_of_its_samples(nfc, tmp_path):
+    """``nfc draw`` records a seed, ``nfc sweep --draw`` flies its samples (and resumes
+    into the same directory), ``nfc run --draw --sample`` flies one as the sweep did."""
+    ledger = tmp_path / "draws.yaml"
+    code, out, err = nfc("draw", SHORT_DRAW, "--seed", 921, "--purpose", "test",
+                         "--ledger", ledger)
+    assert code == 0, err
+    assert out.startswith(f"{ledger}:7: drew seed 921 of short-draw (2 samples, ")
+    assert load_ledger(ledger).find(921).purpose == "test"
+    sweep = ("sweep", SHORT_DRAW, "--draw", 921, "--ledger", ledger, "--out", tmp_path / "s",
+             "--workers", 1, "--no-plots", "--quiet")
+    code, out, err = nfc(*sweep)
+    assert code == 0, err
+    assert "short-draw-draw921: 2 runs (2 flown now, 0 already in" in out
+    rows = pd.read_csv(tmp_path / "s" / "results.csv")
+    drawn = load_sweep(SHORT_DRAW, draw=Draw(921)).samples
+    assert list(rows["initial.vt_mps"]) == [s.values["initial.vt_mps"] for s in drawn]
+    code, out, err = nfc(*sweep)
+    assert code == 0, err
+    assert "2 runs (0 flown now, 2 already in" in out
+    code, _, err = nfc("run", SHORT_DRAW, "--draw", 921, "--ledger", ledger, "--sample", 1,
+                       "--controller", "p", "--out", tmp_path / "one")
+    assert code == 0, err
+    summary = json.loads((tmp_path / "one" / "summary.json").read_text())
+    row = rows[rows["sample"] == 1].iloc[0]
+    for key in ("alpha_rms_err_deg", "beta_max_abs_deg", "frames"):
+        assert summary[key] == row[key], key
+
+
+def test_issue32_a_seed_drawn_before_is_refused_and_the_ledger_untouched(nfc, tmp_path):
+    ledger = tmp_path / "draws.yaml"
+    assert nfc("draw", SHORT_DRAW, "--seed", 922, "--purpose", "test", "--ledger", ledger)[0] == 0
+    before = ledger.read_bytes()
+    assert_one_line_error(*nfc("draw", SHORT_DRAW, "--seed", 922, "--purpose", "again",
+                               "--ledger", ledger),
+                          f"{ledger}:7: seed 922 is already drawn (from short-draw")
+    assert_one_line_error(*nfc("draw", "suites/envelope", "--seed", 2026, "--purpose", "x",
+                               "--ledger", ledger), "sampling.random.seed is 2026")
+    assert ledger.read_bytes() == before
+
+
+SWEEP_OPTIONS = ("--ledger", "LEDGER", "--out", "OUT")
+
+
+@pytest.mark.parametrize("args, fragment", [
+    (("sweep", SHORT_DRAW, "--draw", 923, *SWEEP_OPTIONS), "seed 923 is not in this ledger of "
+     f"draws: record it first with 'nfc draw {SHORT_DRAW} --seed 923 --purpose TEXT --ledger"),
+    (("sweep", "suites/envelope", "--draw", 1, "--half", "tuning", *SWEEP_OPTIONS),
+     "argument --half: not allowed with argument --draw"),
+    (("sweep", "sweeps/delta_b", "--draw", 1, *SWEEP_OPTIONS),
+     "delta-b samples a grid, which has nothing to draw"),
+    (("sweep", SHORT_DRAW, "--samples", 1, "--out", "OUT"),
+     "--samples and --ledger are options of a draw"),
+    (("sweep", SHORT_DRAW, SHORT_DRAW, "--draw", 1, *SWEEP_OPTIONS),
+     "--draw 1 draws from one sweep file, not 2"),
+    (("run", SHORT_DRAW, "--draw", 1, *SWEEP_OPTIONS),
+     "--draw and --ledger choose a drawn sample: give --sample N"),
+    (("run", SHORT_DRAW, "--draw", 923, "--sample", 0, *SWEEP_OPTIONS),
+     "seed 923 is not in this ledger"),
+    (("draw", SHORT_DRAW, "--seed", -1, "--purpose", "x", "--ledger", "LEDGER"),
+     "argument --seed: expected an integer from 0 to 4294967295, got '-1'"),
+    (("draw", "sweeps/delta_b", "--seed", 924, "--purpose", "x", "--ledger", "LEDGER"),
+     "delta-b samples a grid"),
+])
+def test_issue32_draw_errors_are_one_line(nfc, tmp_path, args, fragment):
+    ledger = tmp_path / "draws.yaml"
+    ledger.write_text("draws: []\n")
+    paths = {"LEDGER": ledger, "OUT": tmp_path / "x"}
+    assert_one_line_error(*nfc(*(paths.get(a, a) for a in args)), fragment)
+    assert not (tmp_path / "x").exists() and ledger.read_text() == "draws: []\n"
+
+
+def test_issue32_the_samples_limit_is_the_sweeps():
+    from nfc.cli import SAMPLES_MAX
+    from nfc.config.sweepfile import MAX_RUNS
+
+    assert SAMPLES_MAX == MAX_RUNS
 
 
 # ------------------------------------------------------------- issue 8

@@ -1,0 +1,1 @@
+draws: {suite: "s", seed: 3}  # <- error

@@ -1,0 +1,2 @@
+draws:
+  - {suite: "s", seed: 3, samples: 2, date: "2026-12-21", commit: "abc1234", purpose: ""}  # <- error

@@ -1,0 +1,3 @@
+draws:
+  - {suite: "s", seed: 1, samples: 2, date: "2026-12-21", commit: "abc1234", purpose: "test"}
+  - {suite: "s", seed: "abc", samples: 2, date: "2026-12-21", commit: "abc1234", purpose: "test"}  # <- error
