@@ -403,6 +403,26 @@ def test_issue32_draw_errors_are_one_line(nfc, tmp_path, args, fragment):
     assert not (tmp_path / "x").exists() and ledger.read_text() == "draws: []\n"
 
 
+def test_issue32_the_shipped_ledger_is_not_a_scenario(nfc):
+    code, out, _ = nfc("list", "--json")
+    names = json.loads(out)["scenarios"]
+    assert code == 0 and "suites/envelope" in names and "suites/draws" not in names
+
+
+def test_issue32_a_shipped_draw_flies_by_its_suites_name(nfc, tmp_path):
+    """The shipped ledger, beside the shipped suites, is the default: the envelope's draw
+    44683 (once envelope_unseen21.yaml) loads by the suite's name with its 120 recorded
+    samples, and no more are flown."""
+    from nfc.config.ledger import load_drawn
+    from nfc.resources import scenario_path
+
+    sweep = load_drawn(scenario_path("suites/envelope"), 44683)
+    assert sweep.name == "envelope-draw44683" and len(sweep.samples) == 120
+    assert_one_line_error(*nfc("sweep", "suites/envelope", "--draw", 44683, "--samples", 121,
+                               "--out", tmp_path / "x"),
+                          "seed 44683 was drawn for 120 samples, not 121")
+
+
 def test_issue32_the_samples_limit_is_the_sweeps():
     from nfc.cli import SAMPLES_MAX
     from nfc.config.sweepfile import MAX_RUNS

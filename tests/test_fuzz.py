@@ -80,7 +80,7 @@ from nfc.cli import main
 from nfc.config.sweepfile import THRESHOLD_METRICS
 from nfc.control.settings import SETTINGS_PARTS, ControllerSettings
 from nfc.plant.faults import FAULT_CLASSES
-from nfc.resources import AIRCRAFT_ROOT
+from nfc.resources import AIRCRAFT_ROOT, LEDGER_NAME
 
 ROOT = Path(__file__).resolve().parents[1]
 SCENARIOS = ROOT / "scenarios"
@@ -123,7 +123,8 @@ def _documents(*patterns: str) -> list[Path]:
     return sorted(p for pattern in patterns for p in SCENARIOS.glob(pattern))
 
 
-_SCENARIO_FILES = _documents("*.yaml", "suites/*.yaml")
+# The ledger of draws (nfc.config.ledger) is neither a scenario nor a sweep file.
+_SCENARIO_FILES = [p for p in _documents("*.yaml", "suites/*.yaml") if p.name != LEDGER_NAME]
 SCENARIO_SEEDS = [p for p in _SCENARIO_FILES if "base" not in _load(p)]
 SWEEP_SEEDS = _documents("sweeps/*.yaml") + [p for p in _SCENARIO_FILES if "base" in _load(p)]
 PROFILE_SEEDS = sorted((ROOT / "aircraft").glob("*.yaml"))

@@ -1,7 +1,8 @@
 # Doublets to choose settings on (issue 10): the rolls of the envelope suite have
 # no fast alpha reversal, and the PID example's doublet (pid_doublet.yaml) showed
 # the GRBFN's weakness there. 120 draws (a seed of their own); settings may be
-# chosen on them, so they are never reported as held-out: doublets_unseen.yaml is.
+# chosen on them, so they are never reported as validation: the draws of their
+# ranges recorded in draws.yaml are (nfc sweep suites/doublets_tuning --draw SEED).
 # The design point is drawn too (the envelope rolls are all designed at 70 m/s).
 name: doublets-tuning
 description: >-

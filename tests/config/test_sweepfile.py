@@ -13,6 +13,7 @@ from nfc.plant.faults import StuckFault, WindFault, check
 from nfc.plant.profile import load_profile
 from nfc.config.scenario import TRIM, InitialCondition
 from nfc.campaign.sweep import prepare
+from nfc.config.ledger import load_drawn, load_ledger, suite_file_seed
 from nfc.config.sweepfile import DEFAULT_SUCCESS, Draw, load_sweep
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -176,8 +177,9 @@ def test_issue32_a_draw_is_what_the_file_would_sample_with_that_seed(tmp_path):
 
 
 def test_issue32_a_drawn_sample_of_the_envelope_is_envelope_unseen21s():
-    """envelope_unseen21.yaml (deleted) was the envelope's ranges drawn 120 times with
-    seed 44683; the same draws, computed here from random.Random and the ranges."""
+    """envelope_unseen21.yaml (now the ledger's seed 44683) was the envelope's ranges
+    drawn 120 times with that seed; the same draws, computed here from random.Random
+    and the ranges."""
     rng = random.Random(44683)
     expected = [(rng.uniform(100, 200), rng.uniform(500, 6000), rng.uniform(10, 30),
                  rng.uniform(20, 60), rng.uniform(90, 360), rng.choice(("full", "trim")),
@@ -437,36 +439,78 @@ def test_issue10_a_split_sweep_needs_a_half_and_an_unsplit_one_has_none(tmp_path
         load_sweep(SUITES / "envelope.yaml", half="test")
 
 
-def test_issue10_fresh_and_unseen_rolls_are_new_draws_over_the_envelope_ranges():
-    """envelope_fresh.yaml, envelope_unseen{,2,...,20}.yaml and envelope_tuning2.yaml: the
-    envelope suite's ranges and base, other seeds, no split, no sample of the suite or of
-    each other."""
+def ledger_draws(suite: str) -> list:
+    """The entries of the shipped ledger of draws (suites/draws.yaml) of ``suite``."""
+    return [e for e in load_ledger(SUITES / "draws.yaml").entries if e.suite == suite]
+
+
+def ledger_seeds() -> set:
+    return {e.seed for e in load_ledger(SUITES / "draws.yaml").entries}
+
+
+def file_seeds(skip) -> set:
+    """The sampling and split seeds of the suite files whose name ``skip`` does not accept."""
+    from ruamel.yaml import YAML
+
+    read = YAML(typ="safe").load
+    docs = [read(path.read_text()) for path in SUITES.glob("*.yaml") if not skip(path.name)]
+    return ({d.get("sampling", {}).get("random", {}).get("seed") for d in docs}
+            | {d.get("split", {}).get("seed") for d in docs}) - {None}
+
+
+def other_seeds(skip) -> set:
+    """:func:`file_seeds` and every seed drawn in the shipped ledger."""
+    return file_seeds(skip) | ledger_seeds()
+
+
+def test_issue32_the_ledger_holds_the_redraws_that_were_suite_files():
+    """The 37 files that were the envelope's or the tuning doublets' ranges with another
+    seed are the ledger's entries, with their seeds and counts, spent for validation; no
+    suite file uses a seed of the ledger."""
+    entries = load_ledger(SUITES / "draws.yaml").entries
+    was = {e.purpose.removeprefix("validation (was ").removesuffix(")"): e for e in entries}
+    assert sorted(was) == sorted(["envelope_fresh.yaml", "envelope_unseen.yaml",
+                                  "doublets_unseen.yaml"]
+                                 + [f"envelope_unseen{k}.yaml" for k in range(2, 22)]
+                                 + [f"doublets_unseen{k}.yaml" for k in range(2, 16)])
+    assert all(not (SUITES / name).exists() for name in was)
+    assert (was["envelope_unseen21.yaml"].seed, was["envelope_unseen21.yaml"].samples) == (
+        44683, 120)
+    assert (was["doublets_unseen15.yaml"].seed, was["doublets_unseen15.yaml"].suite) == (
+        45691, "doublets-tuning")
+    assert {was[n].samples for n in ("envelope_fresh.yaml", "envelope_unseen.yaml",
+                                     "envelope_unseen2.yaml")} == {80}
+    assert suite_file_seed(44683, SUITES / "envelope.yaml") is None
+    assert len(ledger_seeds()) == len(entries) == 37
+    assert not ledger_seeds() & file_seeds(lambda name: False)
+
+
+def test_issue10_envelope_draws_share_its_ranges_not_its_seeds_or_samples():
+    """The envelope's validation draws (the ledger's, once envelope_fresh.yaml and
+    envelope_unseen{,2,...,21}.yaml) and envelope_tuning2.yaml: the envelope suite's
+    ranges and base, other seeds, no split, no sample of the suite or of each other."""
     from ruamel.yaml import YAML
 
     read = YAML(typ="safe").load
     env = read((SUITES / "envelope.yaml").read_text())
+    tuning2 = read((SUITES / "envelope_tuning2.yaml").read_text())
+    assert {k: tuning2[k] for k in ("parameters", "base", "controllers")} == {
+        k: env[k] for k in ("parameters", "base", "controllers")} and "split" not in tuning2
     seen = {tuple(s.values.values()) for s in load_sweep(SUITES / "envelope.yaml",
                                                           half="all").samples}
-    seeds = {env["sampling"]["random"]["seed"]}
-    for name, size in (("envelope_fresh.yaml", 80), ("envelope_unseen.yaml", 80),
-                       ("envelope_unseen2.yaml", 80), ("envelope_unseen3.yaml", 120),
-                       ("envelope_unseen4.yaml", 120), ("envelope_unseen5.yaml", 120),
-                       ("envelope_tuning2.yaml", 240), ("envelope_unseen6.yaml", 120),
-                       ("envelope_unseen7.yaml", 120), ("envelope_unseen8.yaml", 120),
-                       ("envelope_unseen9.yaml", 120), ("envelope_unseen10.yaml", 120),
-                       ("envelope_unseen11.yaml", 120), ("envelope_unseen12.yaml", 120),
-                       ("envelope_unseen13.yaml", 120), ("envelope_unseen14.yaml", 120),
-                       ("envelope_unseen15.yaml", 120), ("envelope_unseen16.yaml", 120),
-                       ("envelope_unseen17.yaml", 120), ("envelope_unseen18.yaml", 120),
-                       ("envelope_unseen19.yaml", 120), ("envelope_unseen20.yaml", 120),
-                       ("envelope_unseen21.yaml", 120)):
-        fresh = read((SUITES / name).read_text())
-        assert fresh["parameters"] == env["parameters"] and fresh["base"] == env["base"]
-        assert fresh["controllers"] == env["controllers"] and "split" not in fresh
-        assert fresh["sampling"]["random"]["seed"] not in seeds
-        seeds.add(fresh["sampling"]["random"]["seed"])
-        new = {tuple(s.values.values()) for s in load_sweep(SUITES / name).samples}
-        assert len(new) == size and not new & seen
+    seeds = {env["sampling"]["random"]["seed"], tuning2["sampling"]["random"]["seed"]}
+    sets = [load_sweep(SUITES / "envelope_tuning2.yaml")]
+    entries = ledger_draws("envelope")
+    assert len(entries) == 22
+    for entry in entries:
+        assert entry.seed not in seeds
+        seeds.add(entry.seed)
+        sets.append(load_drawn(SUITES / "envelope.yaml", entry.seed))
+    assert [len(s.samples) for s in sets] == [240] + [e.samples for e in entries]
+    for sweep in sets:
+        new = {tuple(s.values.values()) for s in sweep.samples}
+        assert len(new) == len(sweep.samples) and not new & seen
+        assert sweep.controllers == tuple(env["controllers"])
         seen |= new
 
 
@@ -482,9 +526,7 @@ def test_issue10_disturbed_rolls_are_the_envelope_ranges_in_turbulence_and_a_gus
     assert {k: v for k, v in new["parameters"].items() if not k.startswith("faults")} == \
         env["parameters"]
     assert new["base"] == env["base"] and "split" not in new
-    others = {read(path.read_text()).get("sampling", {}).get("random", {}).get("seed")
-              for path in SUITES.glob("*.yaml") if path.name != name}
-    assert new["sampling"]["random"]["seed"] not in others
+    assert new["sampling"]["random"]["seed"] not in other_seeds(lambda n: n == name)
     samples = load_sweep(SUITES / name).samples
     assert len(samples) == 60
     for sample in samples[:10]:
@@ -506,28 +548,28 @@ def test_issue10_the_disturbed_tuning_rolls_fly_other_turbulence_than_the_report
 
 
 def test_issue10_doublet_suites_share_ranges_not_seeds_or_samples():
-    """doublets_tuning{,2}.yaml and doublets_unseen{,2,...,15}.yaml: the same
-    ranges and base, seeds no other suite uses, no common sample; each draw reaches the
-    doublet it flies."""
+    """doublets_tuning{,2}.yaml and the ledger's validation draws of doublets_tuning.yaml
+    (once doublets_unseen{,2,...,15}.yaml): the same ranges and base, seeds no other
+    suite uses, no common sample; each draw reaches the doublet it flies."""
     from ruamel.yaml import YAML
 
     read = YAML(typ="safe").load
-    names = ("tuning", "unseen", "unseen2", "unseen3", "unseen4", "unseen5", "unseen6",
-             "unseen7", "unseen8", "unseen9", "unseen10", "unseen11", "unseen12",
-             "unseen13", "unseen14", "unseen15", "tuning2")
-    files = [read((SUITES / f"doublets_{n}.yaml").read_text()) for n in names]
+    files = [read((SUITES / f"doublets_{n}.yaml").read_text()) for n in ("tuning", "tuning2")]
     assert all(f["parameters"] == files[0]["parameters"] and f["base"] == files[0]["base"]
                for f in files)
-    others = {read(path.read_text()).get("sampling", {}).get("random", {}).get("seed")
-              for path in SUITES.glob("*.yaml") if not path.name.startswith("doublets_")}
-    seeds = {f["sampling"]["random"]["seed"] for f in files}
-    assert len(seeds) == len(names) and not seeds & others
-    drawn = [load_sweep(SUITES / f"doublets_{n}.yaml").samples for n in names]
+    entries = ledger_draws("doublets-tuning")
+    seeds = {f["sampling"]["random"]["seed"] for f in files} | {e.seed for e in entries}
+    assert len(seeds) == 2 + len(entries) == 17
+    others = file_seeds(lambda name: name.startswith("doublets_")) | (
+        ledger_seeds() - {e.seed for e in entries})
+    assert not seeds & others
+    drawn = [load_sweep(SUITES / f"doublets_{n}.yaml").samples for n in ("tuning", "tuning2")]
+    drawn += [load_drawn(SUITES / "doublets_tuning.yaml", e.seed).samples for e in entries]
     values = [{tuple(s.values.values()) for s in samples} for samples in drawn]
-    sizes = [240 if n == "tuning2" else 120 for n in names]
+    sizes = [120, 240] + [120] * len(entries)
     assert [len(v) for v in values] == sizes
     assert len(set().union(*values)) == sum(sizes)
-    for sample in drawn[0][:20]:
+    for sample in drawn[2][:20]:
         m, v = sample.scenario.maneuver, sample.values
         assert (m.type, m.alpha_high_deg, m.ramp_s, m.throttle) == (
             "doublet", v["maneuver.alpha_high_deg"], v["maneuver.ramp_s"],
@@ -588,10 +630,9 @@ def test_the_left_rolls_and_their_mirror_images_are_the_same_draws():
         assert f["parameters"] == {**env["parameters"],
                                    "maneuver.direction": {"values": [direction]}}
         assert f["base"] == env["base"] and "split" not in f
-    others = {read(path.read_text()).get("sampling", {}).get("random", {}).get("seed")
-              for path in SUITES.glob("*.yaml") if not path.name.startswith("envelope_left")}
     assert left["sampling"] == right["sampling"]
-    assert left["sampling"]["random"]["seed"] not in others
+    assert left["sampling"]["random"]["seed"] not in other_seeds(
+        lambda name: name.startswith("envelope_left"))
     draws = [[{k: v for k, v in s.values.items() if k != "maneuver.direction"}
               for s in load_sweep(SUITES / f"envelope_left{n}.yaml").samples]
              for n in ("", "_mirrored")]
@@ -612,9 +653,8 @@ def test_the_left_tuning_rolls_are_new_left_draws_over_the_envelope_ranges():
     assert tuning["parameters"] == {**env["parameters"],
                                     "maneuver.direction": {"values": ["left"]}}
     assert tuning["base"] == env["base"] and "split" not in tuning
-    others = {read(path.read_text()).get("sampling", {}).get("random", {}).get("seed")
-              for path in SUITES.glob("*.yaml") if path.name != "envelope_tuning_left.yaml"}
-    assert tuning["sampling"]["random"]["seed"] not in others
+    assert tuning["sampling"]["random"]["seed"] not in other_seeds(
+        lambda name: name == "envelope_tuning_left.yaml")
     draws, reported = ([tuple(sorted(s.values.items()))
                         for s in load_sweep(SUITES / n).samples]
                        for n in ("envelope_tuning_left.yaml", "envelope_left.yaml"))
