@@ -20,9 +20,9 @@ number), or ``unknown`` outside one; ``purpose``, one line of free text
 
 Implemented here: :func:`load_ledger` reads a ledger (a missing file is an
 empty ledger); :func:`record_draw` checks a draw and appends its entry,
-refusing a seed the ledger holds for any suite and a seed that a suite file
-uses itself in ``sampling:`` or ``split:`` (the shipped ones, and the files
-beside the suite); the file is then rewritten whole and atomically, so a
+refusing a seed the ledger holds for any suite (so do the ledger beside the
+suite and the shipped one) and a seed that a suite file uses itself in
+``sampling:`` or ``split:`` (the shipped ones, and the files beside the suite); the file is then rewritten whole and atomically, so a
 refusal leaves it as it was, byte for byte.  :func:`load_drawn` loads the
 samples of a recorded draw and refuses a seed that is not recorded for that
 suite, or more samples than were recorded.  The default ledger is
@@ -212,17 +212,28 @@ def current_commit(directory: str | os.PathLike[str]) -> str:
     return commit if done.returncode == 0 and _COMMIT.fullmatch(commit) else "unknown"
 
 
+def _drawn_entry(seed: int, ledgers: tuple[Path, ...]) -> Entry | None:
+    """The entry of ``seed`` in the first of ``ledgers`` that holds it, if one does."""
+    for path in dict.fromkeys(Path(os.path.realpath(p)) for p in ledgers):
+        held = load_ledger(path).find(seed)
+        if held is not None:
+            return held
+    return None
+
+
 def record_draw(suite: str | os.PathLike[str], seed: int, purpose: str,
                 samples: int | None = None, ledger: str | os.PathLike[str] | None = None
                 ) -> Entry:
     """Check the draw of ``samples`` (default: the suite's own count) with ``seed`` from
     the suite file ``suite`` and append it to ``ledger`` (default
     :func:`default_ledger`); the entry.  Refused, the ledger untouched: a seed it
-    holds, a seed a suite file uses itself, a purpose that is not one line, a
-    grid suite or a draw whose samples do not read.  The entry is returned as read
-    back from the file written."""
+    holds (or the ledger beside the suite, or the shipped one: a private ledger
+    must not draw a spent seed again), a seed a suite file uses itself, a purpose
+    that is not one line, a grid suite or a draw whose samples do not read.  The
+    entry is returned as read back from the file written."""
     book = load_ledger(ledger if ledger is not None else default_ledger(suite))
-    held = book.find(seed)
+    held = _drawn_entry(seed, (book.path, default_ledger(suite),
+                               SCENARIO_ROOT / "suites" / LEDGER_NAME))
     if held is not None:
         raise located(ConfigError, held.source, held.line,
                       f"seed {seed} is already drawn (from {held.suite}, {held.samples} "

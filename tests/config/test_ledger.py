@@ -70,6 +70,17 @@ def test_issue32_a_seed_the_ledger_holds_is_refused_for_any_suite(tmp_path):
     assert ledger.read_bytes() == before
 
 
+def test_issue32_a_private_ledger_refuses_a_seed_the_shipped_one_holds(tmp_path):
+    """envelope_unseen21.yaml's seed, spent in the shipped ledger, is not drawn again
+    into a ledger of one's own (an installed wheel's user's)."""
+    ledger = tmp_path / "mine.yaml"
+    with pytest.raises(ConfigError, match=r"suites/draws.yaml:\d+: seed 44683 is already drawn "
+                                          r"\(from envelope, 120 samples, 2026-12-21, for "
+                                          r"'validation \(was envelope_unseen21.yaml\)'\)"):
+        record_draw(SUITE, 44683, "test", ledger=ledger)
+    assert not ledger.exists()
+
+
 @pytest.mark.parametrize("seed, where", [
     (6, "short_draw.yaml:6: sampling.random.seed"),  # the suite's own samples
     (3, "short_suite.yaml:6: sampling.random.seed"),  # a file beside it
