@@ -17,4 +17,9 @@ nfc="$work/venv/bin/nfc"
 "$nfc" run stability_axis_roll --out run-roll --controller p
 "$nfc" reproduce --out results --no-plots
 test -s results/report.md && test -s results/grbf/timeseries.csv
-echo "wheel check passed: installed nfc ran trim, run and reproduce from $work"
+# The shipped ledger of draws is found beside the installed suites; a draw of one's
+# own goes into a ledger outside site-packages.
+"$nfc" run suites/envelope --draw 44683 --sample 0 --controller p --out run-drawn
+"$nfc" draw suites/envelope --seed 46703 --purpose "wheel check" --ledger draws.yaml
+test -s draws.yaml
+echo "wheel check passed: installed nfc ran trim, run, reproduce and draw from $work"
