@@ -22,10 +22,11 @@ Implemented here: :func:`load_ledger` reads a ledger (a missing file is an
 empty ledger); :func:`record_draw` checks a draw and appends its entry,
 refusing a seed the ledger holds for any suite (so do the ledger beside the
 suite and the shipped one) and a seed that a suite file uses itself in
-``sampling:`` or ``split:`` (the shipped ones, and the files beside the suite); the file is then rewritten whole and atomically, so a
-refusal leaves it as it was, byte for byte.  :func:`load_drawn` loads the
-samples of a recorded draw and refuses a seed that is not recorded for that
-suite, or more samples than were recorded.  The default ledger is
+``sampling:`` or ``split:`` (the shipped ones, and the files beside the
+suite); the file is then rewritten whole and atomically, so a refusal leaves
+it as it was, byte for byte.  :func:`load_drawn` loads the samples of a
+recorded draw and refuses a seed that is not recorded for that suite, or more
+samples than were recorded.  The default ledger is
 :data:`LEDGER_NAME` beside the suite file (:func:`default_ledger`).  Every
 problem is a :class:`~nfc.errors.ConfigError` of one line that names the
 file and line.
@@ -33,6 +34,7 @@ file and line.
 from __future__ import annotations
 
 import datetime
+import errno
 import json
 import os
 import re
@@ -60,6 +62,7 @@ HEADER = """\
 """
 _COMMIT = re.compile(r"[0-9a-f]{4,40}")
 _GIT_TIMEOUT_S = 10
+_READ_ONLY = (errno.EACCES, errno.EPERM, errno.EROFS)
 
 
 def _iso_date(text: str) -> str:
@@ -214,7 +217,7 @@ def current_commit(directory: str | os.PathLike[str]) -> str:
 
 def _drawn_entry(seed: int, ledgers: tuple[Path, ...]) -> Entry | None:
     """The entry of ``seed`` in the first of ``ledgers`` that holds it, if one does."""
-    for path in dict.fromkeys(Path(os.path.realpath(p)) for p in ledgers):
+    for path in ledgers:
         held = load_ledger(path).find(seed)
         if held is not None:
             return held
@@ -250,7 +253,14 @@ def record_draw(suite: str | os.PathLike[str], seed: int, purpose: str,
     sweep = load_sweep(suite, draw=Draw(seed, samples))
     entry = Entry(_suite_name(sweep), seed, len(sweep.samples), datetime.date.today(),
                   current_commit(Path(suite).parent), purpose)
-    write_text(book.path, format_ledger(book.entries + (entry,)))
+    try:
+        write_text(book.path, format_ledger(book.entries + (entry,)))
+    except OSError as exc:
+        if exc.errno not in _READ_ONLY:
+            raise
+        # e.g. the shipped ledger of an installed wheel, in site-packages
+        raise ConfigError(f"{book.path}: cannot write the ledger ({exc.strerror}): record "
+                          "the draw in a ledger of your own (--ledger PATH)") from exc
     return load_ledger(book.path).find(seed)  # located in the file as written
 
 

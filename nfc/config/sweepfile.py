@@ -195,13 +195,15 @@ class Draw:
     samples: int | None = None
 
     def __post_init__(self):
-        if isinstance(self.seed, bool) or not isinstance(self.seed, int) or self.seed < 0:
-            raise ConfigError(f"a draw's seed must be an integer >= 0, got {self.seed!r}")
-        if self.samples is not None and (isinstance(self.samples, bool)
-                                         or not isinstance(self.samples, int)
-                                         or self.samples < 1):
-            raise ConfigError(f"a draw's samples must be an integer >= 1, got "
-                              f"{self.samples!r}")
+        for name, least in (("seed", 0), ("samples", 1)):
+            value = getattr(self, name)
+            if not (value is None and name == "samples" or _whole_at_least(value, least)):
+                raise ConfigError(f"a draw's {name} must be an integer >= {least}, got "
+                                  f"{value!r}")
+
+
+def _whole_at_least(value: object, least: int) -> bool:
+    return isinstance(value, int) and not isinstance(value, bool) and value >= least
 
 
 def drawn_name(suite: str, seed: int) -> str:
@@ -662,7 +664,7 @@ def _sampling(doc: LocatedDict, spec: _SweepFile, half: str | None,
         return spec.sampling
     if half is not None:
         raise ConfigError(f"{spec.name}: a drawn sweep has no halves (it flies all its "
-                          f"draws): give a draw or a half, not both")
+                          "draws): give a draw or a half, not both")
     if spec.sampling is None:
         raise located(ConfigError, doc.source, doc.line_of("sampling"),
                       f"{spec.name} samples a grid, which has nothing to draw: only a random "
@@ -701,8 +703,9 @@ def load_sweep(path: str | os.PathLike[str], half: str | None = None,
                       f"more than the limit of {MAX_RUNS}", key)
     rows = _rows(parameters, sampling)
     chosen = list(range(count)) if draw is not None else _half(doc, spec, count, half)
-    return Sweep(name=_name(spec, half, draw), description=spec.description, controllers=spec.controllers,
-                 parameters=tuple(p for p, _ in parameters), success=_success(doc, spec),
+    return Sweep(name=_name(spec, half, draw), description=spec.description,
+                 controllers=spec.controllers, parameters=tuple(p for p, _ in parameters),
+                 success=_success(doc, spec),
                  samples=tuple(_sample(i, rows[i], parameters, template) for i in chosen),
                  source=source, text=Path(source).read_text(encoding="utf-8"), line=doc.line,
                  key_lines=dict(doc.key_lines), draw=draw)

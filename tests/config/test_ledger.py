@@ -129,6 +129,23 @@ def test_issue32_the_ledger_is_written_atomically(tmp_path, monkeypatch):
     assert sorted(p.name for p in tmp_path.iterdir()) == ["draws.yaml"]
 
 
+def test_issue32_a_ledger_that_cannot_be_written_says_to_give_another(tmp_path, monkeypatch):
+    from nfc.io import output
+
+    ledger = ledger_with(tmp_path, entry(916))
+    before = ledger.read_bytes()
+
+    def read_only(*args):
+        raise OSError(30, "Read-only file system", str(tmp_path / ".draws.yaml.x.tmp"))
+
+    monkeypatch.setattr(output.os, "open", read_only)
+    with pytest.raises(ConfigError) as info:
+        record_draw(SUITE, 917, "test", ledger=ledger)
+    assert str(info.value) == (f"{ledger}: cannot write the ledger (Read-only file system): "
+                               "record the draw in a ledger of your own (--ledger PATH)")
+    assert ledger.read_bytes() == before
+
+
 # --------------------------------------------------------------------------
 # Reading it strictly: each invalid file marks its line with "# <- error"
 
