@@ -13,7 +13,8 @@ from nfc.plant.faults import StuckFault, WindFault, check
 from nfc.plant.profile import load_profile
 from nfc.config.scenario import TRIM, InitialCondition
 from nfc.campaign.sweep import prepare
-from nfc.config.sweepfile import DEFAULT_SUCCESS, load_sweep
+from nfc.config.ledger import load_drawn, load_ledger, suite_file_seed
+from nfc.config.sweepfile import DEFAULT_SUCCESS, Draw, load_sweep
 
 ROOT = Path(__file__).resolve().parents[2]
 DATA = Path(__file__).parents[1] / "data" / "sweeps"
@@ -144,6 +145,78 @@ def test_the_sweep_remembers_its_text_and_lines():
     assert sweep.text == path.read_text(encoding="utf-8")
     assert sweep.where("parameters") == f"{path}:7"
     assert sweep.parameters[1].where == f"{path}:9"
+
+
+# --------------------------------------------------------------------------
+# Issue 32: fresh samples drawn from a random sweep's own ranges
+
+
+def draws_of(sweep) -> list[tuple]:
+    return [tuple(s.values.values()) for s in sweep.samples]
+
+
+def test_issue32_a_draw_is_the_same_for_its_seed_and_another_for_another_seed():
+    first, again, other = (load_sweep(DATA / "random.yaml", draw=Draw(seed))
+                           for seed in (101, 101, 102))
+    assert first.samples == again.samples
+    assert len(first.samples) == len(other.samples) == 20  # the file's own count
+    assert not set(draws_of(first)) & set(draws_of(other))
+    assert not set(draws_of(first)) & set(draws_of(load_sweep(DATA / "random.yaml")))
+
+
+def test_issue32_a_draw_is_what_the_file_would_sample_with_that_seed(tmp_path):
+    """A draw's samples are the file's with ``sampling: {random: {samples, seed}}``
+    rewritten: the scenarios too, not only the values."""
+    text = (DATA / "random.yaml").read_text(encoding="utf-8")
+    path = tmp_path / "random.yaml"
+    path.write_text(text.replace("samples: 20, seed: 8", "samples: 7, seed: 101")
+                    .replace("base: base.yaml", f"base: {BASE}"), encoding="utf-8")
+    drawn = load_sweep(DATA / "random.yaml", draw=Draw(101, samples=7))
+    assert [(s.index, s.values, s.scenario) for s in drawn.samples] == [
+        (s.index, s.values, s.scenario) for s in load_sweep(path).samples]
+
+
+def test_issue32_a_drawn_sample_of_the_envelope_is_envelope_unseen21s():
+    """envelope_unseen21.yaml (now the ledger's seed 44683) was the envelope's ranges
+    drawn 120 times with that seed; the same draws, computed here from random.Random
+    and the ranges."""
+    rng = random.Random(44683)
+    expected = [(rng.uniform(100, 200), rng.uniform(500, 6000), rng.uniform(10, 30),
+                 rng.uniform(20, 60), rng.uniform(90, 360), rng.choice(("full", "trim")),
+                 rng.choice(("smooth", "sharp"))) for _ in range(120)]
+    sweep = load_sweep(SUITES / "envelope.yaml", draw=Draw(44683, samples=120))
+    assert draws_of(sweep) == expected
+    assert [s.index for s in sweep.samples] == list(range(120))
+    initial = sweep.samples[119].scenario.initial
+    assert (initial.vt_mps, initial.alt_m) == expected[119][:2]
+
+
+def test_issue32_a_draw_has_no_split_and_is_named_after_its_seed():
+    sweep = load_sweep(SUITES / "envelope.yaml", draw=Draw(44683, samples=3))
+    assert sweep.name == "envelope-draw44683" and len(sweep.samples) == 3
+    assert sweep.draw == Draw(44683, samples=3)
+    assert load_sweep(SUITES / "envelope.yaml", half="all").draw is None
+    with pytest.raises(ConfigError, match="envelope: a drawn sweep has no halves"):
+        load_sweep(SUITES / "envelope.yaml", half="validation", draw=Draw(44683))
+
+
+def test_issue32_a_grid_sweep_has_nothing_to_draw():
+    path = DATA / "grid.yaml"
+    with pytest.raises(ConfigError) as info:
+        load_sweep(path, draw=Draw(5))
+    assert str(info.value) == (f"{path}:1: grid-test samples a grid, which has nothing to "
+                               "draw: only a random sweep (sampling: {random: ...}) is drawn "
+                               "from anew")
+
+
+@pytest.mark.parametrize("draw, message", [
+    (dict(seed=-1), "a draw's seed must be an integer >= 0, got -1"),
+    (dict(seed=1.5), "a draw's seed must be an integer >= 0, got 1.5"),
+    (dict(seed=1, samples=0), "a draw's samples must be an integer >= 1, got 0"),
+])
+def test_issue32_a_draw_of_a_bad_seed_or_count_is_refused(draw, message):
+    with pytest.raises(ConfigError, match=f"^{message}$"):
+        Draw(**draw)
 
 
 # --------------------------------------------------------------------------
@@ -331,60 +404,113 @@ def test_issue10_settings_checked_together_are_swept_one_parameter_each(tmp_path
 
 
 def test_issue10_a_split_sweep_has_disjoint_halves_of_every_sample():
-    """The tuning and held-out halves are fixed by the split's seed, disjoint, and
+    """The tuning and validation halves are fixed by the split's seed, disjoint, and
     together every sample; the sweep's name says which half it is."""
     tuning = load_sweep(SUITES / "envelope.yaml", half="tuning")
-    held_out = load_sweep(SUITES / "envelope.yaml", half="held_out")
+    validation = load_sweep(SUITES / "envelope.yaml", half="validation")
     every = load_sweep(SUITES / "envelope.yaml", half="all")
     a = {s.index for s in tuning.samples}
-    b = {s.index for s in held_out.samples}
+    b = {s.index for s in validation.samples}
     assert not a & b and a | b == {s.index for s in every.samples} == set(range(160))
     assert len(a) == len(b) == 80
-    assert (tuning.name, held_out.name, every.name) == ("envelope-tuning", "envelope-held_out",
-                                                        "envelope")
+    assert (tuning.name, validation.name, every.name) == (
+        "envelope-tuning", "envelope-validation", "envelope")
     assert [s.scenario for s in tuning.samples] == [every.samples[i].scenario for i in sorted(a)]
+
+
+def test_issue32_held_out_is_the_old_name_of_the_validation_half():
+    """``--half held_out`` flies the validation half under the name it had, so that an
+    output directory flown before the rename still resumes."""
+    held_out = load_sweep(SUITES / "envelope.yaml", half="held_out")
+    validation = load_sweep(SUITES / "envelope.yaml", half="validation")
+    assert held_out.samples == validation.samples
+    assert held_out.name == "envelope-held_out"
 
 
 def test_issue10_a_split_sweep_needs_a_half_and_an_unsplit_one_has_none(tmp_path):
     with pytest.raises(ConfigError, match=r"envelope.yaml:\d+: envelope is split into a tuning "
-                                          r"and a held-out half: choose one"):
+                                          r"and a validation half: choose one"):
         load_sweep(SUITES / "envelope.yaml")
     with pytest.raises(ConfigError, match="has no split"):
         load_sweep(ROOT / "scenarios" / "sweeps" / "delta_b.yaml", half="tuning")
-    with pytest.raises(ConfigError, match="half must be one of: tuning, held_out, all"):
+    with pytest.raises(ConfigError, match=r"half must be one of: tuning, validation, all \(or "
+                                          r"held_out, the validation half's old name\), "
+                                          r"got 'test'"):
         load_sweep(SUITES / "envelope.yaml", half="test")
 
 
-def test_issue10_fresh_and_unseen_rolls_are_new_draws_over_the_envelope_ranges():
-    """envelope_fresh.yaml, envelope_unseen{,2,...,20}.yaml and envelope_tuning2.yaml: the
-    envelope suite's ranges and base, other seeds, no split, no sample of the suite or of
-    each other."""
+def ledger_draws(suite: str) -> list:
+    """The entries of the shipped ledger of draws (suites/draws.yaml) of ``suite``."""
+    return [e for e in load_ledger(SUITES / "draws.yaml").entries if e.suite == suite]
+
+
+def ledger_seeds() -> set:
+    return {e.seed for e in load_ledger(SUITES / "draws.yaml").entries}
+
+
+def file_seeds(skip) -> set:
+    """The sampling and split seeds of the suite files whose name ``skip`` does not accept."""
+    from ruamel.yaml import YAML
+
+    read = YAML(typ="safe").load
+    docs = [read(path.read_text()) for path in SUITES.glob("*.yaml") if not skip(path.name)]
+    return ({d.get("sampling", {}).get("random", {}).get("seed") for d in docs}
+            | {d.get("split", {}).get("seed") for d in docs}) - {None}
+
+
+def other_seeds(skip) -> set:
+    """:func:`file_seeds` and every seed drawn in the shipped ledger."""
+    return file_seeds(skip) | ledger_seeds()
+
+
+def test_issue32_the_ledger_holds_the_redraws_that_were_suite_files():
+    """The 37 files that were the envelope's or the tuning doublets' ranges with another
+    seed are the ledger's entries, with their seeds and counts, spent for validation; no
+    suite file uses a seed of the ledger."""
+    entries = load_ledger(SUITES / "draws.yaml").entries
+    was = {e.purpose.removeprefix("validation (was ").removesuffix(")"): e for e in entries}
+    assert sorted(was) == sorted(["envelope_fresh.yaml", "envelope_unseen.yaml",
+                                  "doublets_unseen.yaml"]
+                                 + [f"envelope_unseen{k}.yaml" for k in range(2, 22)]
+                                 + [f"doublets_unseen{k}.yaml" for k in range(2, 16)])
+    assert all(not (SUITES / name).exists() for name in was)
+    assert (was["envelope_unseen21.yaml"].seed, was["envelope_unseen21.yaml"].samples) == (
+        44683, 120)
+    assert (was["doublets_unseen15.yaml"].seed, was["doublets_unseen15.yaml"].suite) == (
+        45691, "doublets-tuning")
+    assert {was[n].samples for n in ("envelope_fresh.yaml", "envelope_unseen.yaml",
+                                     "envelope_unseen2.yaml")} == {80}
+    assert suite_file_seed(44683, SUITES / "envelope.yaml") is None
+    assert len(ledger_seeds()) == len(entries) == 37
+    assert not ledger_seeds() & file_seeds(lambda name: False)
+
+
+def test_issue10_envelope_draws_share_its_ranges_not_its_seeds_or_samples():
+    """The envelope's validation draws (the ledger's, once envelope_fresh.yaml and
+    envelope_unseen{,2,...,21}.yaml) and envelope_tuning2.yaml: the envelope suite's
+    ranges and base, other seeds, no split, no sample of the suite or of each other."""
     from ruamel.yaml import YAML
 
     read = YAML(typ="safe").load
     env = read((SUITES / "envelope.yaml").read_text())
+    tuning2 = read((SUITES / "envelope_tuning2.yaml").read_text())
+    assert {k: tuning2[k] for k in ("parameters", "base", "controllers")} == {
+        k: env[k] for k in ("parameters", "base", "controllers")} and "split" not in tuning2
     seen = {tuple(s.values.values()) for s in load_sweep(SUITES / "envelope.yaml",
                                                           half="all").samples}
-    seeds = {env["sampling"]["random"]["seed"]}
-    for name, size in (("envelope_fresh.yaml", 80), ("envelope_unseen.yaml", 80),
-                       ("envelope_unseen2.yaml", 80), ("envelope_unseen3.yaml", 120),
-                       ("envelope_unseen4.yaml", 120), ("envelope_unseen5.yaml", 120),
-                       ("envelope_tuning2.yaml", 240), ("envelope_unseen6.yaml", 120),
-                       ("envelope_unseen7.yaml", 120), ("envelope_unseen8.yaml", 120),
-                       ("envelope_unseen9.yaml", 120), ("envelope_unseen10.yaml", 120),
-                       ("envelope_unseen11.yaml", 120), ("envelope_unseen12.yaml", 120),
-                       ("envelope_unseen13.yaml", 120), ("envelope_unseen14.yaml", 120),
-                       ("envelope_unseen15.yaml", 120), ("envelope_unseen16.yaml", 120),
-                       ("envelope_unseen17.yaml", 120), ("envelope_unseen18.yaml", 120),
-                       ("envelope_unseen19.yaml", 120), ("envelope_unseen20.yaml", 120),
-                       ("envelope_unseen21.yaml", 120)):
-        fresh = read((SUITES / name).read_text())
-        assert fresh["parameters"] == env["parameters"] and fresh["base"] == env["base"]
-        assert fresh["controllers"] == env["controllers"] and "split" not in fresh
-        assert fresh["sampling"]["random"]["seed"] not in seeds
-        seeds.add(fresh["sampling"]["random"]["seed"])
-        new = {tuple(s.values.values()) for s in load_sweep(SUITES / name).samples}
-        assert len(new) == size and not new & seen
+    seeds = {env["sampling"]["random"]["seed"], tuning2["sampling"]["random"]["seed"]}
+    sets = [load_sweep(SUITES / "envelope_tuning2.yaml")]
+    entries = ledger_draws("envelope")
+    assert len(entries) == 22
+    for entry in entries:
+        assert entry.seed not in seeds
+        seeds.add(entry.seed)
+        sets.append(load_drawn(SUITES / "envelope.yaml", entry.seed))
+    assert [len(s.samples) for s in sets] == [240] + [e.samples for e in entries]
+    for sweep in sets:
+        new = {tuple(s.values.values()) for s in sweep.samples}
+        assert len(new) == len(sweep.samples) and not new & seen
+        assert sweep.controllers == tuple(env["controllers"])
         seen |= new
 
 
@@ -400,9 +526,7 @@ def test_issue10_disturbed_rolls_are_the_envelope_ranges_in_turbulence_and_a_gus
     assert {k: v for k, v in new["parameters"].items() if not k.startswith("faults")} == \
         env["parameters"]
     assert new["base"] == env["base"] and "split" not in new
-    others = {read(path.read_text()).get("sampling", {}).get("random", {}).get("seed")
-              for path in SUITES.glob("*.yaml") if path.name != name}
-    assert new["sampling"]["random"]["seed"] not in others
+    assert new["sampling"]["random"]["seed"] not in other_seeds(lambda n: n == name)
     samples = load_sweep(SUITES / name).samples
     assert len(samples) == 60
     for sample in samples[:10]:
@@ -424,28 +548,28 @@ def test_issue10_the_disturbed_tuning_rolls_fly_other_turbulence_than_the_report
 
 
 def test_issue10_doublet_suites_share_ranges_not_seeds_or_samples():
-    """doublets_tuning{,2}.yaml and doublets_unseen{,2,...,15}.yaml: the same
-    ranges and base, seeds no other suite uses, no common sample; each draw reaches the
-    doublet it flies."""
+    """doublets_tuning{,2}.yaml and the ledger's validation draws of doublets_tuning.yaml
+    (once doublets_unseen{,2,...,15}.yaml): the same ranges and base, seeds no other
+    suite uses, no common sample; each draw reaches the doublet it flies."""
     from ruamel.yaml import YAML
 
     read = YAML(typ="safe").load
-    names = ("tuning", "unseen", "unseen2", "unseen3", "unseen4", "unseen5", "unseen6",
-             "unseen7", "unseen8", "unseen9", "unseen10", "unseen11", "unseen12",
-             "unseen13", "unseen14", "unseen15", "tuning2")
-    files = [read((SUITES / f"doublets_{n}.yaml").read_text()) for n in names]
+    files = [read((SUITES / f"doublets_{n}.yaml").read_text()) for n in ("tuning", "tuning2")]
     assert all(f["parameters"] == files[0]["parameters"] and f["base"] == files[0]["base"]
                for f in files)
-    others = {read(path.read_text()).get("sampling", {}).get("random", {}).get("seed")
-              for path in SUITES.glob("*.yaml") if not path.name.startswith("doublets_")}
-    seeds = {f["sampling"]["random"]["seed"] for f in files}
-    assert len(seeds) == len(names) and not seeds & others
-    drawn = [load_sweep(SUITES / f"doublets_{n}.yaml").samples for n in names]
+    entries = ledger_draws("doublets-tuning")
+    seeds = {f["sampling"]["random"]["seed"] for f in files} | {e.seed for e in entries}
+    assert len(seeds) == 2 + len(entries) == 17
+    others = file_seeds(lambda name: name.startswith("doublets_")) | (
+        ledger_seeds() - {e.seed for e in entries})
+    assert not seeds & others
+    drawn = [load_sweep(SUITES / f"doublets_{n}.yaml").samples for n in ("tuning", "tuning2")]
+    drawn += [load_drawn(SUITES / "doublets_tuning.yaml", e.seed).samples for e in entries]
     values = [{tuple(s.values.values()) for s in samples} for samples in drawn]
-    sizes = [240 if n == "tuning2" else 120 for n in names]
+    sizes = [120, 240] + [120] * len(entries)
     assert [len(v) for v in values] == sizes
     assert len(set().union(*values)) == sum(sizes)
-    for sample in drawn[0][:20]:
+    for sample in drawn[2][:20]:
         m, v = sample.scenario.maneuver, sample.values
         assert (m.type, m.alpha_high_deg, m.ramp_s, m.throttle) == (
             "doublet", v["maneuver.alpha_high_deg"], v["maneuver.ramp_s"],
@@ -506,10 +630,9 @@ def test_the_left_rolls_and_their_mirror_images_are_the_same_draws():
         assert f["parameters"] == {**env["parameters"],
                                    "maneuver.direction": {"values": [direction]}}
         assert f["base"] == env["base"] and "split" not in f
-    others = {read(path.read_text()).get("sampling", {}).get("random", {}).get("seed")
-              for path in SUITES.glob("*.yaml") if not path.name.startswith("envelope_left")}
     assert left["sampling"] == right["sampling"]
-    assert left["sampling"]["random"]["seed"] not in others
+    assert left["sampling"]["random"]["seed"] not in other_seeds(
+        lambda name: name.startswith("envelope_left"))
     draws = [[{k: v for k, v in s.values.items() if k != "maneuver.direction"}
               for s in load_sweep(SUITES / f"envelope_left{n}.yaml").samples]
              for n in ("", "_mirrored")]
@@ -530,9 +653,8 @@ def test_the_left_tuning_rolls_are_new_left_draws_over_the_envelope_ranges():
     assert tuning["parameters"] == {**env["parameters"],
                                     "maneuver.direction": {"values": ["left"]}}
     assert tuning["base"] == env["base"] and "split" not in tuning
-    others = {read(path.read_text()).get("sampling", {}).get("random", {}).get("seed")
-              for path in SUITES.glob("*.yaml") if path.name != "envelope_tuning_left.yaml"}
-    assert tuning["sampling"]["random"]["seed"] not in others
+    assert tuning["sampling"]["random"]["seed"] not in other_seeds(
+        lambda name: name == "envelope_tuning_left.yaml")
     draws, reported = ([tuple(sorted(s.values.items()))
                         for s in load_sweep(SUITES / n).samples]
                        for n in ("envelope_tuning_left.yaml", "envelope_left.yaml"))
