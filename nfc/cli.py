@@ -515,16 +515,18 @@ DEFAULT_MANEUVER = "stability_axis_roll"
 
 
 def add_reproduce(commands) -> None:
-    """``nfc reproduce``: the paper's four runs, figures and report."""
+    """``nfc reproduce``: the paper's runs, the baselines, figures and report."""
+    from .campaign.reproduce import RUNS  # no JSBSim
+
     p = commands.add_parser(
         "reproduce", help="reproduce the paper: P (linear, nonlinear), RBFN and GRBFN",
-        description="Fly the high-alpha stability-axis roll four times -- the proportional "
-                    "controller on the linearization (p_linear) and on the JSBSim model (p), "
-                    "with the fixed 15-unit RBFN (rbf) and with the growing, fully tuned RBFN "
-                    "(grbf) -- and write DIR/<run>/timeseries.csv and summary.json, "
-                    "DIR/summary.json (keyed by run), DIR/design.json, DIR/report.md and the "
-                    "paper's figures, as one set: DIR is replaced whole, and refused if it "
-                    "holds other files.",
+        description=f"Fly the high-alpha stability-axis roll {len(RUNS)} times ("
+                    + ", ".join(f"{key}: {run.title}" for key, run in RUNS.items())
+                    + ") and write DIR/<run>/timeseries.csv and summary.json, "
+                    "DIR/summary.json (keyed by run), DIR/design.json, DIR/report.md (the "
+                    "roll reached beside the roll commanded, the paper's statements and the "
+                    "targets) and the paper's figures, as one set: DIR is replaced whole, "
+                    "and refused if it holds other files.",
         epilog="example: nfc reproduce --out results")
     _add_out(p, "created if missing, its outputs replaced whole")
     p.add_argument("--scenario", default=DEFAULT_MANEUVER, metavar="SCENARIO",
@@ -763,16 +765,16 @@ def add_tune(commands) -> None:
                     "Optuna's seeded TPE sampler on the tuning half of one or more split "
                     "sweep files (the envelope suite: scenarios/suites/), and on unsplit "
                     "files of extra tuning rolls whole (--more), each trial's runs on "
-                    "local workers, against the baseline flown once.  The objective puts "
-                    "stability first (failures: unstable, incomplete, a departure at any "
-                    "time, or commands beyond a stop in more than 1 % of frames, or faster "
-                    "than the rate limit in more than 1 % and than the baseline's, where "
-                    "the baseline completes), then the fraction "
-                    "of samples not won on alpha RMS, "
-                    "mu_dot RMS and max |beta| at once, then the mean of the largest log "
-                    "ratio of the three to the baseline's, then the network's size (hidden "
-                    "units above 15).  "
-                    "Writes DIR/trials.csv and DIR/best.json; the validation half is never flown.",
+                    "local workers, against p_inner (the GRBFN's own inner loop without the "
+                    "network) flown once.  The objective puts the command first (runs whose "
+                    "roll ends more than 10 % off the command), then stability (unstable, "
+                    "incomplete, a departure at any time, or commands beyond a stop or the "
+                    "rate limit, where p_inner completes), then the fraction of samples "
+                    "not won on alpha RMS, mu_dot RMS and max |beta| at once, then the "
+                    "mean of the largest log ratio of the three to p_inner's, then the "
+                    "network's size (hidden units above 15) and sideslip beyond 1 deg.  "
+                    "Writes DIR/trials.csv and DIR/best.json; validation and test data are "
+                    "never flown.",
         epilog="example: nfc tune suites/envelope suites/faults --trials 30 --out out/tune")
     p.add_argument("suites", nargs="+", metavar="SUITE",
                    help="split sweep files (files or shipped names, e.g. suites/envelope)")
@@ -803,7 +805,7 @@ def _tune(args: argparse.Namespace) -> int:
     with OutputDirectory(args.out, TUNING_LAYOUT) as out, executor(args.workers) as pool:
         def progress(trial: int, record: dict) -> None:
             print(f"trial {trial}: objective {record['objective']:.4f} (failures "
-                  f"{record['failures']}, tracking {record['tracking']:+.4f}, size "
+                  f"{record['failures']}, unflown {record['unflown_frac']:.0%}, tracking {record['tracking']:+.4f}, size "
                   f"{record['size']:.3f})", flush=True)
 
         def write() -> dict:
@@ -824,8 +826,8 @@ def _tune(args: argparse.Namespace) -> int:
             return EXIT_INTERRUPTED
         top = write()
     print(f"best: trial {top['trial']}, objective {top['objective']:.4f}, failure fraction "
-          f"{top['failure_frac']:.3f}, beats the baseline on every metric in "
-          f"{top['beats_baseline_frac']:.0%} of the samples")
+          f"{top['failure_frac']:.3f}, beats p_inner in {top['beats_baseline_frac']:.0%} of "
+          f"the samples")
     from .io.output import json_text
 
     print(f"wrote {Path(args.out) / 'best.json'}: {json_text(top['settings']).strip()}")

@@ -1,20 +1,27 @@
-"""Reproduction of the paper's experiment (section 3.3).
+"""Reproduction of the paper's experiment (section 3.3), with the attribution of issue 32.
 
-Six runs of the high-alpha stability-axis roll, keyed as in ``summary.json``:
+Runs of the high-alpha stability-axis roll, keyed as in ``summary.json``
+(:data:`RUNS`):
 
-``p_linear``  the proportional controller on the linearization about the
-              maneuver's initial trim (point A) -- Fig. 2, dashed;
-``p``         the proportional controller alone on the JSBSim model -- Fig. 2;
-``rbf``       P + the fixed 15-unit RBFN, weights only -- Fig. 3;
-``grbf``      P + the growing, fully tuned RBFN -- Fig. 3, 4, 5;
-``grbf_paper`` the same with Eq. (34) as written (no update beyond the weight bound);
-``p_sched``   P with K_p interpolated on the dynamic pressure over LQR designs at
-              several trims (not in the paper; a baseline for the adaptive ones).
+``p_linear``      the proportional controller on the linearization about the
+                  maneuver's initial trim (point A) -- Fig. 2, dashed;
+``p``             the proportional controller alone on the JSBSim model -- Fig. 2;
+``p_inner``       P on the GRBFN's own inner loop: what the GRBFN adds to it is the
+                  network's;
+``p_sched``       P with K_p interpolated on the dynamic pressure over LQR designs at
+                  several trims (not in the paper; a classical baseline);
+``rbf``           P + the fixed 15-unit RBFN, weights only -- Fig. 3;
+``grbf``          the growing, fully tuned RBFN on its inner loop -- Fig. 3, 4, 5;
+``grbf_frozen``   the same with learning frozen (units grow, nothing is tuned): what
+                  ``grbf`` adds to it is the tuning rule's;
+``grbf_paper``    the GRBFN with Eq. (34) as written;
+``grbf_eta_x0.3``, ``grbf_eta_x3``  ``grbf`` at 0.3 and 3 times its learning rate (the
+                  band issue 32 asks to stay stable).
 
 :func:`run_all` flies them, after a warm-up of a few frames each so that
 numba's compilation (or the loading of its cache) is not in any run's wall
-time; :func:`targets` checks the paper's statements against the measured
-metrics; :func:`report_markdown` writes the report; :func:`write_reproduction`
+time; :func:`targets` checks the paper's statements and issue 32's targets against the
+measured metrics; :func:`report_markdown` writes the report; :func:`write_reproduction`
 writes every file, whose names :data:`REPRODUCTION_LAYOUT` lists.  The
 plant's integration (frame time ``dt_s`` and ``substeps``, JSBSim steps per
 frame: the scenario's, else the profile's) is recorded in ``design.json``, the
@@ -36,9 +43,48 @@ from .metrics import FINAL_WINDOW_S, SURFACES
 from .runner import RunResult, run_scenario, scenario_simulation
 from ..config.scenario import Scenario
 
-RUNS = ("p_linear", "p", "rbf", "grbf", "grbf_paper", "p_sched", "p_inner")
+@dataclass(frozen=True)
+class ReproductionRun:
+    """One run of :data:`RUNS`: the controller, its learning-rate scale, whether it flies
+    the linear model, its title in tables and what the paper says of it."""
+
+    controller: str
+    title: str
+    paper: str
+    learning_rate_scale: float = 1.0
+    linear: bool = False
+
+
+RUNS = {
+    "p_linear": ReproductionRun("p", "P, linear model",
+                                "performs quite well on the linear model (Fig. 2)", linear=True),
+    "p": ReproductionRun("p", "P, nonlinear", "tracking deteriorates greatly on the nonlinear "
+                         "model; beta about 5 deg (Fig. 2)"),
+    "p_inner": ReproductionRun("p_inner", "P on the GRBFN's inner loop",
+                               "(not in the paper: the GRBFN's inner loop alone; what the "
+                               "GRBFN adds to it is the network's)"),
+    "p_sched": ReproductionRun("p_sched", "P, K_p scheduled on q_bar",
+                               "(not in the paper: K_p from LQR designs at several trims)"),
+    "rbf": ReproductionRun("rbf", "P + RBFN (15, weights)",
+                           "poor performance with weights-only tuning, 15 fixed units (Fig. 3)"),
+    "grbf": ReproductionRun("grbf", "GRBFN (fully tuned)",
+                            "good alpha and mu_dot tracking, beta within 1 deg, no saturation, "
+                            "12 units (Fig. 3-4)"),
+    "grbf_frozen": ReproductionRun("grbf_frozen", "GRBFN, learning frozen",
+                                   "(not in the paper: units grow, nothing is tuned; what the "
+                                   "GRBFN adds to it is the tuning rule's)"),
+    "grbf_paper": ReproductionRun("grbf_paper", "GRBFN, Eq. 34 as written",
+                                  "the tuning rule of Eq. (34): no update while ||W|| > "
+                                  "sqrt(h) N"),
+    "grbf_eta_x0.3": ReproductionRun("grbf", "GRBFN at 0.3 eta",
+                                     "(not in the paper: the learning rate 0.3 times)", 0.3),
+    "grbf_eta_x3": ReproductionRun("grbf", "GRBFN at 3 eta",
+                                   "(not in the paper: the learning rate 3 times)", 3.0),
+}
 #: Runs whose controller has a network (the others have no neurons to count).
-NETWORK_RUNS = ("rbf", "grbf", "grbf_paper")
+NETWORK_RUNS = tuple(k for k, run in RUNS.items() if run.controller not in ("p", "p_inner",
+                                                                          "p_sched"))
+RUN_TITLES = {key: run.title for key, run in RUNS.items()}
 #: The paper's figures (:func:`nfc.plots.plotting.render_paper_figures`).
 FIG2_PNG = "fig2_p_linear_vs_nonlinear.png"
 FIG3_PNG = "fig3_rbfn_vs_grbfn.png"
@@ -56,20 +102,15 @@ REPRODUCTION_LAYOUT = Layout(frozenset({SUMMARY_JSON, DESIGN_JSON, REPORT_MD, FI
                              {key: RUN_LAYOUT for key in RUNS})
 #: Simulated time of each warm-up flight [s].
 WARM_UP_S = 0.05
-RUN_TITLES = {"p_linear": "P, linear model", "p": "P, nonlinear", "rbf": "P + RBFN (15, weights)",
-              "grbf": "P + GRBFN (fully tuned)", "grbf_paper": "P + GRBFN, Eq. 34 as written",
-              "p_sched": "P, K_p scheduled on q_bar", "p_inner": "P on the GRBFN's inner loop"}
-PAPER = {
-    "p_linear": "performs quite well on the linear model (Fig. 2)",
-    "p": "tracking deteriorates greatly on the nonlinear model; beta about 5 deg (Fig. 2)",
-    "rbf": "poor performance with weights-only tuning, 15 fixed units (Fig. 3)",
-    "grbf": "good alpha and mu_dot tracking, beta within 1 deg, no saturation, 12 units "
-            "(Fig. 3-4)",
-    "grbf_paper": "the tuning rule of Eq. (34): no update while ||W|| > sqrt(h) N",
-    "p_sched": "(not in the paper: K_p from LQR designs at several trims)",
-    "p_inner": "(not in the paper: the GRBFN's K_p alone, designed at inner.speed_ratio "
-               "times the design speed; what the GRBFN adds to it is the network's)",
-}
+#: Issue 32's targets on the paper's roll: the roll's end within ROLL_TOL_DEG of its
+#: command (ROLL_BAND_TOL_DEG at 0.3 and 3 times the learning rate), mu_dot and alpha
+#: RMS errors [deg/s, deg], max |beta| [deg] and fewer units than MAX_UNITS.
+ROLL_TOL_DEG = 5.0
+ROLL_BAND_TOL_DEG = 10.0
+MU_DOT_RMS_TARGET_DPS = 2.5
+ALPHA_RMS_TARGET_DEG = 0.8
+BETA_TARGET_DEG = 1.0
+MAX_UNITS = 15
 
 
 @dataclass(frozen=True)
@@ -104,50 +145,95 @@ def run_all(scenario: Scenario, settings: ControllerSettings | None = None,
 def _fly(scenario: Scenario, key: str, design: ProportionalDesign,
          settings: ControllerSettings, sim) -> RunResult:
     """Run ``key`` of :data:`RUNS`; ``sim`` designs the gain schedule of ``p_sched``."""
-    name = "p" if key == "p_linear" else key
-    return run_scenario(scenario, make_controller(name, design, settings, sim=sim),
-                        linear=key == "p_linear")
+    run = RUNS[key]
+    if run.learning_rate_scale != 1.0:
+        settings = settings.model_copy(update={"grbf": settings.grbf.model_copy(
+            update={"learning_rate_scale": run.learning_rate_scale})})
+    return run_scenario(scenario, make_controller(run.controller, design, settings, sim=sim),
+                        linear=run.linear)
+
+
+def _roll_text(s: dict) -> str:
+    return f"roll {s['roll_deg']:.1f} of {s['roll_cmd_deg']:.1f} deg"
+
+
+def _saturation(s: dict) -> tuple[str, bool]:
+    """Frames with a surface at a limit and with a command beyond one (the positions lag
+    the commands: a command past a stop or faster than the rate limit is saturation even
+    while the surface has not reached the stop), and whether any is."""
+    pos = ", ".join(f"{x} {100 * s[f'{x}_limit_frac']:.1f} %" for x in SURFACES)
+    cmd = ", ".join(f"{x} {100 * s[f'{x}_cmd_limit_frac']:.1f} % (peak "
+                    f"{s[f'{x}_cmd_max_abs_deg']:.1f} deg)" for x in SURFACES)
+    saturated = any(s[f"{x}_limit_frac"] or s[f"{x}_cmd_limit_frac"] for x in SURFACES)
+    return (f"frames with the position at a limit: {pos}; with the command beyond one: "
+            f"{cmd}"), saturated
+
+
+def _band(s: dict) -> tuple[str, bool]:
+    off = abs(s["roll_deg"] - s["roll_cmd_deg"])
+    return (f"{_roll_text(s)}, {'unstable: ' + s['unstable_reason'] if s['unstable'] else 'stable'}",
+            s["complete"] and not s["unstable"] and off <= ROLL_BAND_TOL_DEG)
+
+
+def _beats_text(g: dict, other: dict) -> str:
+    return (f"alpha RMS {g['alpha_rms_err_deg']:.2f} vs {other['alpha_rms_err_deg']:.2f} deg, "
+            f"mu_dot RMS {g['mu_dot_rms_err_dps']:.2f} vs {other['mu_dot_rms_err_dps']:.2f} "
+            f"deg/s, max abs(beta) {g['beta_max_abs_deg']:.2f} vs "
+            f"{other['beta_max_abs_deg']:.2f} deg; {_roll_text(g)} vs {_roll_text(other)}")
 
 
 def targets(summaries: dict[str, dict]) -> list[tuple[str, str, bool]]:
-    """The paper's targets: (target, measured, met) for each."""
-    g, r, p = summaries.get("grbf"), summaries.get("rbf"), summaries.get("p")
-    inner = summaries.get("p_inner")
+    """The paper's statements and issue 32's targets: (target, measured, met) for each.
+
+    A comparison is won by :func:`~nfc.campaign.compare.beats`: the command flown first
+    (the roll within 10 %), then stability, then every tracking metric smaller."""
+    from .compare import beats
+
+    g, p = summaries.get("grbf"), summaries.get("p")
     out = []
     if g:
-        out.append(("GRBFN: beta within 1 deg throughout", f"max abs(beta) = {g['beta_max_abs_deg']:.2f} deg",
-                    g["beta_max_abs_deg"] < 1.0))
-        # The positions lag the commands: a command past a stop (or faster than the
-        # rate limit) is saturation even while the surface has not reached the stop.
-        pos = ", ".join(f"{s} {100 * g[f'{s}_limit_frac']:.1f} %" for s in SURFACES)
-        cmd = ", ".join(f"{s} {100 * g[f'{s}_cmd_limit_frac']:.1f} % (peak "
-                        f"{g[f'{s}_cmd_max_abs_deg']:.1f} deg)" for s in SURFACES)
-        saturated = any(g[f"{s}_limit_frac"] or g[f"{s}_cmd_limit_frac"] for s in SURFACES)
-        out.append(("GRBFN without actuator saturation",
-                    f"frames with the position at a limit: {pos}; with the command beyond "
-                    f"one: {cmd}", not saturated))
+        off = abs(g["roll_deg"] - g["roll_cmd_deg"])
+        out.append((f"GRBFN flies the roll: its end within {ROLL_TOL_DEG:g} deg of the command",
+                    f"{_roll_text(g)} (largest lag {g['roll_lag_max_deg']:.1f} deg)",
+                    g["complete"] and off <= ROLL_TOL_DEG))
+        out.append((f"GRBFN tracks: mu_dot RMS <= {MU_DOT_RMS_TARGET_DPS:g} deg/s, alpha RMS "
+                    f"<= {ALPHA_RMS_TARGET_DEG:g} deg",
+                    f"mu_dot RMS {g['mu_dot_rms_err_dps']:.2f} deg/s, alpha RMS "
+                    f"{g['alpha_rms_err_deg']:.2f} deg",
+                    g["mu_dot_rms_err_dps"] <= MU_DOT_RMS_TARGET_DPS
+                    and g["alpha_rms_err_deg"] <= ALPHA_RMS_TARGET_DEG))
+        out.append((f"GRBFN: beta within {BETA_TARGET_DEG:g} deg throughout",
+                    f"max abs(beta) = {g['beta_max_abs_deg']:.2f} deg",
+                    g["beta_max_abs_deg"] < BETA_TARGET_DEG))
+        measured, saturated = _saturation(g)
+        out.append(("GRBFN without actuator saturation", measured, not saturated))
         out.append(("GRBFN ends stable: no limit cycle, no surface command on a stop",
                     g["unstable_reason"] or "no oscillation in the final "
                     f"{FINAL_WINDOW_S:g} s, no command on a stop at the end",
                     g["unstable"] is False))
-        out.append(("GRBFN about 12 neurons, fewer than the RBFN's 15",
-                    f"{g['neurons_final']} neurons", g["neurons_final"] < 15))
-    for other, label in ((r, "weights-only RBFN"), (p, "P controller"),
-                         (inner, "P on the same inner loop")):
-        if g and other:
-            better = (g["alpha_rms_err_deg"] < other["alpha_rms_err_deg"]
-                      and g["mu_dot_rms_err_dps"] < other["mu_dot_rms_err_dps"]
-                      and g["beta_max_abs_deg"] < other["beta_max_abs_deg"])
-            out.append((f"GRBFN errors below the {label}'s",
-                        f"alpha RMS {g['alpha_rms_err_deg']:.2f} vs {other['alpha_rms_err_deg']:.2f}"
-                        f" deg, mu_dot RMS {g['mu_dot_rms_err_dps']:.2f} vs "
-                        f"{other['mu_dot_rms_err_dps']:.2f} deg/s, max abs(beta) "
-                        f"{g['beta_max_abs_deg']:.2f} vs {other['beta_max_abs_deg']:.2f} deg",
-                        better))
+        out.append((f"GRBFN fewer than {MAX_UNITS} neurons (the paper: about 12; the RBFN 15)",
+                    f"{g['neurons_final']} neurons", g["neurons_final"] < MAX_UNITS))
+    for key, label in (("grbf_eta_x0.3", "0.3"), ("grbf_eta_x3", "3")):
+        if key in summaries:
+            measured, met = _band(summaries[key])
+            out.append((f"GRBFN at {label} times its learning rate: stable, the roll within "
+                        f"{ROLL_BAND_TOL_DEG:g} deg", measured, met))
+    for key, label in (("p_inner", "its own inner loop alone (p_inner)"),
+                       ("grbf_frozen", "itself with learning frozen"),
+                       ("rbf", "the weights-only RBFN"), ("p", "the P controller")):
+        if g and key in summaries:
+            other = summaries[key]
+            out.append((f"GRBFN beats {label}", _beats_text(g, other),
+                        beats(_row(g), _row(other))))
     if p:
         out.append(("P alone lets beta exceed 1 deg (the paper: about 5 deg)",
                     f"max abs(beta) = {p['beta_max_abs_deg']:.2f} deg", p["beta_max_abs_deg"] > 1.0))
     return out
+
+
+def _row(summary: dict) -> dict:
+    """A run's summary as a sweep row (``status`` ``ok`` for a complete run)."""
+    return {**summary, "status": "ok" if summary["complete"] else "incomplete"}
 
 
 def _fmt(value, digits=2) -> str:
@@ -160,7 +246,9 @@ def _fmt(value, digits=2) -> str:
     return f"{value:.{digits}f}"
 
 
-ROWS = [("alpha RMS error [deg]", "alpha_rms_err_deg"), ("alpha max error [deg]", "alpha_max_err_deg"),
+ROWS = [("roll reached [deg]", "roll_deg"), ("roll commanded [deg]", "roll_cmd_deg"),
+        ("largest roll lag [deg]", "roll_lag_max_deg"), ("roll flown (within 10 %)", "roll_flown"),
+        ("alpha RMS error [deg]", "alpha_rms_err_deg"), ("alpha max error [deg]", "alpha_max_err_deg"),
         ("mu_dot RMS error [deg/s]", "mu_dot_rms_err_dps"),
         ("mu_dot max error [deg/s]", "mu_dot_max_err_dps"), ("max abs beta [deg]", "beta_max_abs_deg"),
         ("neurons at the end", "neurons_final"),
@@ -208,11 +296,12 @@ def report_markdown(summaries: dict[str, dict], design: dict, settings: dict, sc
              "that compiles the numba kernels.", "",
              _integration_text(integration), "",
              "## Beside the paper", "", "| run | the paper says | measured here |", "|---|---|---|"]
-    for k in RUNS:
+    for k, run in RUNS.items():
         if k in summaries:
             s = summaries[k]
-            lines.append(f"| {RUN_TITLES[k]} | {PAPER[k]} | alpha RMS {_fmt(s['alpha_rms_err_deg'])} "
-                         f"deg, mu_dot RMS {_fmt(s['mu_dot_rms_err_dps'])} deg/s, max abs beta "
+            lines.append(f"| {run.title} | {run.paper} | {_roll_text(s)}, alpha RMS "
+                         f"{_fmt(s['alpha_rms_err_deg'])} deg, mu_dot RMS "
+                         f"{_fmt(s['mu_dot_rms_err_dps'])} deg/s, max abs beta "
                          f"{_fmt(s['beta_max_abs_deg'])} deg |")
     lines += ["", "## Targets", "", "| target | measured | met |", "|---|---|---|"]
     lines += [f"| {t} | {m} | {'yes' if ok else '**no**'} |" for t, m, ok in targets(summaries)]

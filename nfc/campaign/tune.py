@@ -1,58 +1,35 @@
-"""Choosing controller settings on a suite's tuning half, honestly and rerunnably.
+"""Choosing controller settings on tuning data, honestly and rerunnably.
 
-:func:`tune` searches settings of one controller (default ``grbf``) with
-Optuna's TPE sampler (seeded; trials run one after another, each trial's runs
-in parallel on local worker processes), on the samples of a sweep file -- the
-tuning half of an envelope suite (``scenarios/suites/``); the validation half is
-never flown here.  Every sample is also flown once by a baseline controller
-(default ``p``), against which the candidate is judged.
+:func:`tune` searches settings of one controller (default ``grbf``) with Optuna's TPE
+sampler (seeded; trials run one after another, each trial's runs in parallel on local
+worker processes) on the tuning half of split sweep files and on whole tuning files
+(``scenarios/suites/``).  Validation data (the other halves, draws recorded as
+``validation`` in the ledger) and test data are never flown here.  Every sample is also
+flown once by a baseline, by default ``p_inner``: the candidate's own inner loop without
+the network, so that what is scored is the network's contribution (issue 32).
 
-The objective (lower is better) puts stability before accuracy:
+The objective (lower is better) puts the command first, then stability, then accuracy:
 
-    J = 10 * failure fraction + (1 - win fraction) + mean over samples of
-        max over m of ln(max(m_candidate, floor) / max(m_baseline, floor))
+    J = 10 * failure fraction + 10 * unflown fraction + (1 - win fraction)
+        + mean over samples of max over m of ln(max(m_candidate, floor) / max(m_baseline, floor))
         + 0.1 * mean over samples of max(0, n - 15) / 15
         + 0.5 * fraction of samples with max |beta| > 1 deg
 
-with m over alpha RMS error [deg], mu_dot RMS error [deg/s] and max |beta|
-[deg] (floors :data:`FLOORS` keep a near-zero metric from dominating).  The
-worst of the three ratios counts, not their mean: issue 10 asks the candidate to
-beat the baseline on every metric of a case, and a mean let a large mu_dot gain
-pay for a worse alpha error.  The *win fraction* is the fraction of samples in
-which the candidate beats the baseline on all three metrics (a failure is no
-win): issue 10's target itself; the mean log ratio, about ten times smaller
-in its changes, orders settings that win equally often.  A
-sample is a *failure* of the candidate if the baseline completed it but the
-candidate did not (status not ``ok``), was flagged ``unstable``
-(:mod:`nfc.campaign.metrics`), departed at any time where the baseline did not (an
-alpha error or a sideslip beyond :data:`EXCURSION_FACTOR` times the metrics'
-departure bound, 10 deg, at any frame: ``unstable`` judges the final seconds only,
-and a deep stall recovered from before them is still a departure; not mu_dot, whose
-error at the onset of a sharp 60 deg/s roll is the command itself; from the ninth
-search on), or commanded a surface beyond a stop in more than
-:data:`MAX_CMD_LIMIT_FRAC` of its frames (issue 10's stability target), or faster
-than its rate limit in more than that fraction *and* in more frames than the
-baseline did (issue 10 counts both as command saturation; before the eighth search
-only the stops counted, and the sixth search's network commanded the rate limit away
-in most runs; through the twelfth search the rate fraction was judged like the stops',
-which failed the candidate where P's own steps ask for more: P does so in more than
-1 % of the frames of 70 of the 120 tuning doublets, and a command limiter that keeps
-the network out of that lags the actuator into departures, README "Doublets"); a
-failed sample's tracking term is its worst possible value,
-ln(:data:`CAP`).  The last term prices the network's size: n is a run's hidden
-units at the end (``neurons_final``), above :data:`MAX_UNITS`, issue 10's bound on
-the paper's roll, in units of that bound (a minimal network is MRAN's aim: Lu,
-Sundararajan & Saratchandran 1997, Neural Computation 9(2)); its weight,
-:data:`UNIT_WEIGHT`, makes 15 extra units in every run cost what ten more wins
-in a hundred gain.  The last term is issue 10's sideslip target, max |beta| < 1 deg (the
-paper's statement for its GRBFN, the fault sweeps' success bound), which the terms before
-it, all relative to the baseline, do not see: a candidate that beats P's 2-3 deg of
-sideslip by any margin scored the same (README, "The β weight, constant").  A failed sample counts
-as beyond it.  Its weight, :data:`BETA_WEIGHT`, half the win fraction's, makes one more
-failure cost what twenty more samples within the target gain.
+* a *failure* is :func:`~nfc.campaign.compare.failed` against the baseline (incomplete,
+  unstable, departed or saturating where the baseline was not);
+* *unflown*: the candidate did not fly its command (``roll_flown`` false: its roll ended
+  more than 10 % off the command, :mod:`nfc.campaign.completion`);
+* a *win* is :func:`~nfc.campaign.compare.beats`: flown, not failed, and better on alpha
+  RMS, mu_dot RMS and max |beta| than a baseline that flew;
+* the log-ratio term (floors :data:`FLOORS`) orders settings that win equally often; the
+  worst of the three ratios counts, so that one metric's gain cannot pay for another's
+  loss; a failed sample counts ln(:data:`CAP`);
+* n is a run's hidden units at the end, above :data:`MAX_UNITS`, the bound on the
+  paper's roll (a minimal network is MRAN's aim: Lu, Sundararajan & Saratchandran 1997);
+* the last term is the paper's sideslip bound, which the relative terms do not see.
 
-The same suite, space, trials and seed give the same trials and the same best
-settings (the runs are deterministic, the sampler seeded).
+The same files, space, trials and seed give the same trials and the same best settings
+(the runs are deterministic, the sampler seeded).
 """
 from __future__ import annotations
 
@@ -66,34 +43,25 @@ from ..config.sweepfile import Sample, load_sweep
 from ..control.settings import settings_with
 from ..errors import ConfigError
 from ..io.output import Layout, write_csv, write_json
-from .metrics import DEPARTURE_FACTOR, ERROR_THRESHOLDS
+from .compare import (EXCURSIONS, MAX_CMD_LIMIT_FRAC, SURFACES, beats, completed,  # noqa: F401
+                      failed, flew)
 from ..resources import scenario_path
 from .sweep import Plan, Run, born_ignoring_sigint, fly, prepare
 
-#: Fraction of frames commanded beyond a stop, or faster than a rate limit (and than
-#: the baseline), above which a run fails (issue 10).
-MAX_CMD_LIMIT_FRAC = 0.01
 #: Compared metrics and the floor of each [deg, deg/s, deg].
 FLOORS = {"alpha_rms_err_deg": 0.05, "mu_dot_rms_err_dps": 0.2, "beta_max_abs_deg": 0.05}
-#: Weight of the failure fraction in the objective.
+#: Weights in the objective of the failure fraction and of the fraction of samples whose
+#: command is not flown (issue 32: the command first, then stability).
 FAILURE_WEIGHT = 10.0
+UNFLOWN_WEIGHT = 10.0
 #: Ratio to the baseline counted for a failed sample.
 CAP = 10.0
-#: A departure during the run: a largest alpha or beta error beyond this many times the
-#: departure bound of :mod:`nfc.campaign.metrics` (the beta command is 0 in every suite,
-#: so max |beta| is its largest error).  The ninth search also bounded the mu_dot error
-#: (at 30 deg/s), which counted the onsets of fast rolls (README).
-EXCURSION_FACTOR = 2.0
-EXCURSIONS = {column: EXCURSION_FACTOR * DEPARTURE_FACTOR * ERROR_THRESHOLDS[channel]
-              for column, channel in (("alpha_max_err_deg", "alpha"),
-                                      ("beta_max_abs_deg", "beta"))}
 #: Hidden units above which a run's size is priced, and the weight of that price.
 MAX_UNITS = 15
 UNIT_WEIGHT = 0.1
 #: Issue 10's bound on max |beta| [deg], and the weight of the fraction of samples beyond it.
 BETA_TARGET_DEG = 1.0
 BETA_WEIGHT = 0.5
-SURFACES = ("elevator", "aileron", "rudder")
 #: Files of :func:`write_tuning` in its directory.
 TRIALS_CSV = "trials.csv"
 BEST_JSON = "best.json"
@@ -232,29 +200,6 @@ def subspace(paths: Sequence[str], space: Mapping[str, Range] = DEFAULT_SPACE
     return {p: space[p] for p in paths} if paths else dict(space)
 
 
-def failed(row: Mapping, baseline: Mapping) -> bool:
-    """True if ``row`` fails where ``baseline`` completed (module docstring)."""
-    if baseline.get("status") != "ok":
-        return False
-    if row.get("status") != "ok" or row.get("unstable"):
-        return True
-    if any(float(row.get(m, 0.0)) > bound >= float(baseline.get(m, 0.0))
-           for m, bound in EXCURSIONS.items()):
-        return True
-    return any(_beyond(row, s, "position", 0.0)
-               or _beyond(row, s, "rate", _frac(baseline, s, "rate")) for s in SURFACES)
-
-
-def _frac(row: Mapping, surface: str, kind: str) -> float:
-    return float(row.get(f"{surface}_cmd_{kind}_limit_frac") or 0.0)
-
-
-def _beyond(row: Mapping, surface: str, kind: str, allowed: float) -> bool:
-    """``row`` commands ``surface`` beyond its ``kind`` limit in more frames than
-    :data:`MAX_CMD_LIMIT_FRAC` and than the fraction ``allowed``."""
-    return _frac(row, surface, kind) > max(MAX_CMD_LIMIT_FRAC, allowed)
-
-
 def size_term(row: Mapping) -> float:
     """The price of ``row``'s network size (module docstring), before its weight."""
     return max(0.0, float(row.get("neurons_final") or 0) - MAX_UNITS) / MAX_UNITS
@@ -269,27 +214,27 @@ def tracking_term(row: Mapping, baseline: Mapping) -> float:
 
 def score(rows: Sequence[Mapping], baselines: Sequence[Mapping]) -> dict:
     """The objective of the module docstring, with its parts."""
-    fails, terms, wins, compared, within = 0, [], 0, 0, 0
+    fails, terms, wins, compared, within, unflown = 0, [], 0, 0, 0, 0
     for row, base in zip(rows, baselines):
+        unflown += not flew(row)
         if failed(row, base):
             fails += 1
             terms.append(math.log(CAP))
             continue
-        if row.get("status") == "ok" and base.get("status") == "ok":
+        if completed(row) and completed(base):
             terms.append(tracking_term(row, base))
             compared += 1
-            wins += all(float(row[m]) < float(base[m]) for m in FLOORS)
-        within += (row.get("status") == "ok"
-                   and float(row["beta_max_abs_deg"]) <= BETA_TARGET_DEG)
+            wins += beats(row, base)
+        within += completed(row) and float(row["beta_max_abs_deg"]) <= BETA_TARGET_DEG
     n = max(len(rows), 1)
     tracking = sum(terms) / max(len(terms), 1)
     size = sum(size_term(row) for row in rows) / n
     beyond = 1.0 - within / n
-    objective = (FAILURE_WEIGHT * fails / n + (1.0 - wins / n) + tracking + UNIT_WEIGHT * size
-                 + BETA_WEIGHT * beyond)
+    objective = (FAILURE_WEIGHT * fails / n + UNFLOWN_WEIGHT * unflown / n + (1.0 - wins / n)
+                 + tracking + UNIT_WEIGHT * size + BETA_WEIGHT * beyond)
     return {"objective": objective, "failures": fails,
-            "failure_frac": fails / n, "tracking": tracking, "size": size,
-            "beta_beyond_frac": beyond,
+            "failure_frac": fails / n, "unflown_frac": unflown / n, "tracking": tracking,
+            "size": size, "beta_beyond_frac": beyond,
             "beats_baseline_frac": wins / max(compared, 1), "samples": len(rows)}
 
 
@@ -343,7 +288,7 @@ def fly_samples(cases: Sequence[tuple[Plan, Sample]], controller: str, pool) -> 
 
 
 def tune(plans: Sequence[Plan], space: Mapping[str, Range], *, trials: int, seed: int, pool,
-         controller: str = "grbf", baseline: str = "p",
+         controller: str = "grbf", baseline: str = "p_inner",
          progress: Callable[[int, dict], None] | None = None,
          records: list[dict] | None = None) -> list[dict]:
     """Run the search (module docstring) over the samples of every plan; one record
@@ -391,8 +336,8 @@ def best(records: Sequence[Mapping], space: Mapping[str, Range]) -> dict:
     top = min(finite, key=lambda r: (r["objective"], r["trial"]))
     return {"trial": top["trial"], "settings": nest({p: top[p] for p in space}),
             "samples": top["samples"],
-            **{k: top[k] for k in ("objective", "failure_frac", "tracking", "size",
-                                   "beats_baseline_frac")}}
+            **{k: top[k] for k in ("objective", "failure_frac", "unflown_frac", "tracking",
+                                   "size", "beats_baseline_frac")}}
 
 
 #: What :func:`write_tuning` writes.

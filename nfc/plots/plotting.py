@@ -35,6 +35,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from matplotlib.figure import Figure
 
+from ..campaign.completion import roll_angle
 from ..campaign.reproduce import (BASELINES_PNG, FIG2_PNG, FIG3_PNG, FIG4_PNG, FIG5_PNG,
                                   NEURONS_PNG)
 from ..io.output import write_bytes
@@ -129,9 +130,7 @@ def with_roll_angles(frame):
         out["phi_deg"] = np.degrees(np.unwrap(np.radians(frame["phi_deg"].to_numpy())))
     for rate, angle in ROLL_ANGLES:
         if rate in frame.columns:
-            values = frame[rate].to_numpy()
-            steps = 0.5 * (values[1:] + values[:-1]) * np.diff(time_s)
-            out[angle] = np.concatenate([[0.0], np.cumsum(steps)])
+            out[angle] = roll_angle(time_s, frame[rate].to_numpy())
     return out
 
 
@@ -197,11 +196,13 @@ RUN_STYLE = {"p_linear": ("#2e8b57", "--", "P, linear model"),
              "grbf": ("#1f5fa8", "-", "GRBFN (fully tuned)"),
              "grbf_paper": ("#8e44ad", ":", "GRBFN, Eq. 34 as written"),
              "p_sched": ("#d35400", "--", "P, K_p scheduled on q_bar"),
-             "p_inner": ("#7f8c8d", "-.", "P on the GRBFN's inner loop")}
+             "p_inner": ("#7f8c8d", "-.", "P on the GRBFN's inner loop"),
+             "grbf_frozen": ("#16a085", "--", "GRBFN, learning frozen")}
 #: Runs of the figure beyond the paper (BASELINES_PNG), those present in the order given.
-BASELINE_RUNS = ("p", "p_sched", "p_inner", "grbf_paper", "grbf")
+BASELINE_RUNS = ("p", "p_sched", "p_inner", "grbf_paper", "grbf_frozen", "grbf")
 TRACKED = (("alpha_deg", "alpha_cmd_deg", r"$\alpha$ [deg]"),
            ("mu_dot_dps", "mu_dot_cmd_dps", r"$\dot\mu$ [deg/s]"),
+           ("mu_deg", "mu_cmd_deg", r"$\mu = \int\dot\mu\,dt$ [deg]"),
            ("beta_deg", "beta_cmd_deg", r"$\beta$ [deg]"))
 SURFACES = ("elevator", "aileron", "rudder")
 
@@ -213,9 +214,11 @@ def _png(fig) -> bytes:
 
 
 def render_tracking(frames: Mapping, runs, title: str) -> bytes:
-    """alpha, mu_dot, beta of several runs with the command (Fig. 2 and 3)."""
-    fig = Figure(figsize=(7.5, 7.0), dpi=DPI, layout="constrained")
-    axes = fig.subplots(3, 1, sharex=True)
+    """alpha, mu_dot, the roll angle mu and beta of several runs with the command
+    (Fig. 2 and 3, and the roll reached beside the roll commanded)."""
+    frames = {run: with_roll_angles(frames[run]) for run in runs}
+    fig = Figure(figsize=(7.5, 9.0), dpi=DPI, layout="constrained")
+    axes = fig.subplots(len(TRACKED), 1, sharex=True)
     for ax, (name, cmd, label) in zip(axes, TRACKED):
         first = frames[runs[0]]
         ax.plot(first["time_s"], first[cmd], color="black", lw=1.0, ls=":", label="command")
@@ -226,10 +229,9 @@ def render_tracking(frames: Mapping, runs, title: str) -> bytes:
         ax.set_ylabel(label)
         ax.grid(True, lw=0.4, alpha=0.5)
         ax.margins(x=0)
-    axes[2].axhspan(-1.0, 1.0, color="#2e8b57", alpha=0.08, label=r"$|\beta| < 1$ deg")
-    axes[0].legend(fontsize=8, loc="lower center")
-    axes[2].legend(fontsize=8, loc="best")
-    axes[2].set_xlabel("time [s]")
+    axes[-1].axhspan(-1.0, 1.0, color="#2e8b57", alpha=0.08)  # the paper's |beta| < 1 deg
+    axes[2].legend(fontsize=8, loc="upper left")  # one legend, where the roll leaves room
+    axes[-1].set_xlabel("time [s]")
     fig.suptitle(title, fontsize=11)
     return _png(fig)
 

@@ -1,7 +1,7 @@
 """The paper's experiment end to end (issue 3), on a shortened maneuver.
 
 ``tests/data/maneuvers/short_roll.yaml`` is the stability-axis roll compressed to
-10 s.  The test flies the four runs of :mod:`nfc.campaign.reproduce` and checks what the
+10 s.  The test flies the runs of :mod:`nfc.campaign.reproduce` and checks what the
 paper reports: the GRBFN tracks better than the proportional controller and the
 weights-only RBFN, with fewer units than the RBFN's 15, and nothing saturates.
 The full maneuver is what ``nfc reproduce`` (``make run``) flies.
@@ -33,7 +33,7 @@ def summaries(reproduction):
     return {k: r.summary() for k, r in reproduction.results.items()}
 
 
-def test_all_four_runs_complete(summaries):
+def test_every_run_completes(summaries):
     assert list(summaries) == list(RUNS)
     assert all(s["complete"] and not s["diverged"] for s in summaries.values())
 
@@ -99,6 +99,27 @@ def test_targets_are_judged_from_the_metrics(summaries):
         g["unstable"] is False)
 
 
+def test_issue32_the_roll_targets_are_judged_from_the_roll_reached(summaries):
+    met = {t: ok for t, _, ok in targets(summaries)}
+    g = summaries["grbf"]
+    assert met["GRBFN flies the roll: its end within 5 deg of the command"] == (
+        abs(g["roll_deg"] - g["roll_cmd_deg"]) <= 5.0)
+    for key, label in (("grbf_eta_x0.3", "0.3"), ("grbf_eta_x3", "3")):
+        s = summaries[key]
+        assert met[f"GRBFN at {label} times its learning rate: stable, the roll within 10 deg"] == (
+            not s["unstable"] and abs(s["roll_deg"] - s["roll_cmd_deg"]) <= 10.0)
+
+
+def test_issue32_the_attribution_runs_fly_the_grbfns_inner_loop(summaries, reproduction):
+    """p_inner and grbf_frozen share grbf's inner loop; the frozen network grows units but
+    flies differently from the one that learns."""
+    assert summaries["p_inner"]["design_vt_mps"] == summaries["grbf"]["design_vt_mps"]
+    assert summaries["grbf_frozen"]["design_vt_mps"] == summaries["grbf"]["design_vt_mps"]
+    assert summaries["grbf_frozen"]["neurons_final"] > 0
+    assert not np.array_equal(reproduction.results["grbf_frozen"].data,
+                              reproduction.results["grbf"].data)
+
+
 def test_runs_are_deterministic(reproduction):
     again = run_all(load_scenario(SHORT), runs=("grbf",))
     assert np.array_equal(again.results["grbf"].data, reproduction.results["grbf"].data)
@@ -128,7 +149,7 @@ def test_written_outputs(reproduction, tmp_path):
                  "baselines.png"):
         assert (tmp_path / name).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     report = (tmp_path / "report.md").read_text()
-    assert "P + GRBFN" in report and f"{summaries['grbf']['beta_max_abs_deg']:.2f}" in report
+    assert "GRBFN (fully tuned)" in report and f"{summaries['grbf']['beta_max_abs_deg']:.2f}" in report
     assert (f"| peak rudder command [deg] | {summaries['p_linear']['rudder_cmd_max_abs_deg']:.2f}"
             in report)
     assert "| unstable (limit cycle or on a stop) | no |" in report
@@ -138,7 +159,7 @@ def test_written_outputs(reproduction, tmp_path):
         pytest.approx(vt))
     assert summaries["p"]["design_vt_mps"] == reproduction.settings.design.vt_mps
     assert f"designed at V_t = {vt:g} m/s" in report
-    assert "GRBFN errors below the P on the same inner loop's" in report
+    assert "GRBFN beats its own inner loop alone (p_inner)" in report
     design = json.loads((tmp_path / "design.json").read_text())
     assert np.max(np.real([complex(*z) for z in design["design"]["closed_loop_eigenvalues"]])) < 0
 
@@ -157,8 +178,9 @@ def test_issue8_report_shows_no_neuron_count_for_controllers_without_a_network(s
     row = next(line for line in metrics_table(summaries).splitlines()
                if line.startswith("| neurons at the end"))
     cells = [cell.strip() for cell in row.strip("|").split("|")[1:]]
-    assert cells == ["–", "–", "15", str(summaries["grbf"]["neurons_final"]),
-                     str(summaries["grbf_paper"]["neurons_final"]), "–", "–"]
+    networks = ("grbf", "grbf_frozen", "grbf_paper", "grbf_eta_x0.3", "grbf_eta_x3")
+    assert cells == ["–", "–", "–", "–", "15"] + [str(summaries[k]["neurons_final"])
+                                                for k in networks]
 
 
 def test_issue8_reproduce_refuses_a_directory_holding_other_outputs(tmp_path, capsys):
@@ -178,7 +200,7 @@ def test_issue8_reproduce_writes_its_tree_as_one_set(tmp_path, capsys):
     (out / "p").mkdir(parents=True)
     (out / "p" / "timeseries.png").write_text("a stale plot of an older reproduction")
     assert main(["reproduce", "--scenario", str(SHORT), "--out", str(out), "--no-plots"]) == 0
-    assert "flying P + GRBFN" in capsys.readouterr().out
+    assert "flying GRBFN (fully tuned)" in capsys.readouterr().out
     assert sorted(p.name for p in out.iterdir()) == sorted(
         ["design.json", "report.md", "summary.json", *RUNS])
     assert sorted(p.name for p in (out / "p").iterdir()) == ["summary.json", "timeseries.csv"]

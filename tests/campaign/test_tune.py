@@ -9,8 +9,8 @@ from pathlib import Path
 import pandas as pd
 import pytest
 
-from nfc.campaign.tune import (BETA_WEIGHT, CAP, DEFAULT_SPACE, EXCURSIONS, FAILURE_WEIGHT,
-                               FLOORS, MAX_UNITS, START, UNIT_WEIGHT, failed, nest, score,
+from nfc.campaign.tune import (BETA_WEIGHT, CAP, DEFAULT_SPACE, FAILURE_WEIGHT, FLOORS,
+                               MAX_UNITS, START, UNFLOWN_WEIGHT, UNIT_WEIGHT, nest, score,
                                size_term, tracking_term)
 from nfc.cli import main
 from nfc.control.settings import settings_with
@@ -34,42 +34,6 @@ def test_issue10_tracking_term_is_the_worst_log_ratio():
     assert FLOORS["alpha_rms_err_deg"] == 0.05
 
 
-def test_issue10_a_failure_is_unstable_incomplete_or_beyond_a_stop_where_the_baseline_flew():
-    base = row()
-    assert not failed(row(), base)
-    assert failed(row(unstable=True), base)
-    assert failed(row(status="incomplete"), base)
-    assert failed(row(rudder_cmd_position_limit_frac=0.0101), base)
-    assert not failed(row(rudder_cmd_position_limit_frac=0.01), base)
-    # command-rate saturation counts as much (issue 10: "count command saturation")
-    assert failed(row(aileron_cmd_rate_limit_frac=0.0101), base)
-    assert not failed(row(aileron_cmd_rate_limit_frac=0.01, elevator_rate_limit_frac=0.5), base)
-
-
-def test_issue10_rate_saturation_fails_only_beyond_the_baselines_own():
-    """Where P's steps themselves ask for more than the rate limit (sharp doublets),
-    the candidate may too, up to P's fraction; beyond a stop stays absolute."""
-    base = row(elevator_cmd_rate_limit_frac=0.05, rudder_cmd_position_limit_frac=0.05)
-    assert not failed(row(elevator_cmd_rate_limit_frac=0.05), base)
-    assert failed(row(elevator_cmd_rate_limit_frac=0.0501), base)
-    assert failed(row(aileron_cmd_rate_limit_frac=0.0101), base)  # not P's surface
-    assert failed(row(rudder_cmd_position_limit_frac=0.0101), base)
-
-
-def test_issue10_a_departure_recovered_from_is_a_failure_where_the_baseline_did_not_depart():
-    """Twice the metrics' departure bound (5 x 1 deg) on alpha and beta at any frame;
-    not mu_dot: a fast roll's onset error (held-out sample 17: 30.9 deg/s against P's
-    27.9 at a 58 deg/s command) is no departure."""
-    assert EXCURSIONS == {"alpha_max_err_deg": 10.0, "beta_max_abs_deg": 10.0}
-    calm = row(alpha_max_err_deg=4.0, mu_dot_max_err_dps=27.9)
-    assert failed(row(alpha_max_err_deg=32.5), calm)  # tuning sample 51 of the eighth search
-    assert failed(row(beta=10.5), calm)
-    assert not failed(row(mu_dot_max_err_dps=30.9), calm)
-    assert not failed(row(alpha_max_err_deg=10.0), calm)
-    assert not failed(row(alpha_max_err_deg=34.0), row(alpha_max_err_deg=35.0))  # both depart
-    assert not failed(row(unstable=True), row(status="incomplete"))  # the baseline failed too
-
-
 def test_issue10_score_weights_failures_and_counts_wins_on_every_metric():
     base = [row(), row(), row(), row()]
     rows = [row(0.25, 2.5, 1.0), row(1.0, 2.5, 1.0), row(unstable=True), row(0.5, 5.0, 2.0)]
@@ -84,6 +48,19 @@ def test_issue10_score_weights_failures_and_counts_wins_on_every_metric():
                                                + BETA_WEIGHT * beyond)
     assert parts["beats_baseline_frac"] == pytest.approx(1 / 3)  # 1 of the 3 compared
     assert parts["size"] == 0.0
+    assert parts["unflown_frac"] == 0.0
+
+
+def test_issue32_score_prices_a_command_not_flown_and_counts_it_no_win():
+    """A run whose roll ends more than 10 % off the command (roll_flown false) costs
+    UNFLOWN_WEIGHT and wins nothing, however small its errors."""
+    assert UNFLOWN_WEIGHT == FAILURE_WEIGHT == 10.0
+    base = [row(), row()]
+    flown = score([row(0.25, 2.5, 1.0, roll_flown=True)] * 2, base)
+    short = score([row(0.25, 2.5, 1.0, roll_flown=False), row(0.25, 2.5, 1.0)], base)
+    assert (flown["unflown_frac"], short["unflown_frac"]) == (0.0, 0.5)
+    assert (flown["beats_baseline_frac"], short["beats_baseline_frac"]) == (1.0, 0.5)
+    assert short["objective"] - flown["objective"] == pytest.approx(UNFLOWN_WEIGHT * 0.5 + 0.5)
 
 
 def test_issue10_score_prices_sideslip_beyond_the_issues_one_degree():
