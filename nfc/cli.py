@@ -697,6 +697,41 @@ def _sweep_dirs(out: Path, sources: list[Path]) -> list[Path]:
     return [out / source.stem for source in sources]
 
 
+def add_evaluate(commands) -> None:
+    """``nfc evaluate``: fly an evaluation file's sets and write its result tables."""
+    p = commands.add_parser(
+        "evaluate", help="fly an evaluation's sets and write its markdown result tables",
+        description="Fly every set of an evaluation file (nfc/config/evaluation.py: sweep "
+                    "files, halves and recorded draws, flown by the file's controllers) into "
+                    "DIR/sets/<set>/ as resumable sweeps on one pool of workers, then write "
+                    "DIR/tables/summary.md (per set and pooled, per controller: failures "
+                    "where p_inner completes, the rolls flown and reached, the median "
+                    "errors, units), attribution.md (grbf against each controller on the "
+                    "same samples) and targets.md (issue 32's targets for a test set), with "
+                    "evaluation.json, as one set.",
+        epilog="example: nfc evaluate evaluations/validation --out out/validation")
+    p.add_argument("evaluation", metavar="FILE",
+                   help="evaluation file, or the name of a shipped one (see 'nfc list')")
+    _add_out(p, "created if missing; its sets are resumed, its tables replaced whole")
+    p.add_argument("--workers", type=count(WORKERS_MAX), metavar="N",
+                   help="local worker processes (default: the number of CPUs)")
+    p.add_argument("--quiet", action="store_true", help="no progress bars")
+    p.set_defaults(handler=_evaluate)
+
+
+def _evaluate(args: argparse.Namespace) -> int:
+    from .campaign.evaluate import TABLES_DIR, run_evaluation
+    from .config.evaluation import load_evaluation
+    from .resources import scenario_path
+
+    evaluation = load_evaluation(scenario_path(args.evaluation))
+    files = run_evaluation(evaluation, args.out, workers=args.workers, quiet=args.quiet,
+                           progress=lambda name: print(f"flying {name} ...", flush=True))
+    for name in files:
+        print(f"wrote {Path(args.out) / TABLES_DIR / name}")
+    return EXIT_OK
+
+
 def add_draw(commands) -> None:
     """``nfc draw``: record a fresh draw of a suite's ranges in the ledger of draws."""
     p = commands.add_parser(
@@ -835,8 +870,8 @@ def _tune(args: argparse.Namespace) -> int:
 
 
 #: Functions adding one subcommand each to the subparsers of :func:`build_parser`.
-COMMANDS: list[Callable] = [add_list, add_trim, add_linearize, add_run, add_reproduce, add_bench,
-                            add_sweep, add_draw, add_tune]
+COMMANDS: list[Callable] = [add_list, add_trim, add_linearize, add_run, add_reproduce,
+                            add_evaluate, add_bench, add_sweep, add_draw, add_tune]
 
 
 def build_parser() -> ArgumentParser:

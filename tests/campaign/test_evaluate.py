@@ -1,0 +1,123 @@
+"""Tests of nfc evaluate (issue 32): evaluation files, the tables' figures on hand-written
+rows, and a small evaluation end to end."""
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pandas as pd
+import pytest
+
+from nfc.campaign.evaluate import evaluation_tables, targets, split_kinds, Cases
+from nfc.cli import main
+from nfc.config.evaluation import Evaluation, load_evaluation
+from nfc.errors import ConfigError
+
+DATA = Path(__file__).parents[1] / "data"
+SHORT = DATA / "evaluations" / "short.yaml"
+
+
+def row(controller, sample, alpha=0.5, mu_dot=5.0, beta=0.8, reached=1.0, **extra):
+    roll = {} if reached is None else {"roll_reached_frac": reached,
+                                       "roll_flown": abs(reached - 1.0) <= 0.1}
+    return {"sample": sample, "controller": controller, "status": "ok", "unstable": False,
+            "alpha_rms_err_deg": alpha, "mu_dot_rms_err_dps": mu_dot, "beta_max_abs_deg": beta,
+            "neurons_final": 5, **roll, **extra}
+
+
+def write(tmp_path, text):
+    path = tmp_path / "evaluation.yaml"
+    path.write_text(text)
+    return path
+
+
+@pytest.mark.parametrize("text, message", [
+    ("name: e\ncontrollers: [p_inner, grbf]\nsets: [{suite: " + str(DATA / "suites" / "short_suite.yaml")
+     + ", half: validation, draw: 3}]\n", "takes half or draw, not both"),
+    ("name: e\ncontrollers: [grbf]\nsets: [{suite: suites/envelope, half: validation}]\n",
+     "must include p_inner"),
+    ("name: e\ncontrollers: [p_inner]\nsets: [{suite: suites/envelope, half: validation}]\n"
+     "extra: 1\n", "unknown key"),
+    ("name: e\ncontrollers: [p_inner, none]\nsets: [{suite: suites/envelope, half: validation}]\n",
+     "open loop"),
+    ("name: e\ncontrollers: [p_inner]\nsets: [{suite: suites/envelope, samples: 3}]\n",
+     "is an option of a draw"),
+])
+def test_issue32_an_evaluation_file_is_read_strictly(tmp_path, text, message):
+    with pytest.raises(ConfigError, match=message) as info:
+        load_evaluation(write(tmp_path, text))
+    assert str(info.value).startswith(str(tmp_path / "evaluation.yaml"))
+
+
+def test_issue32_a_set_flown_twice_is_refused(tmp_path):
+    suite = DATA / "suites" / "short_suite.yaml"
+    text = (f"name: e\ncontrollers: [p_inner]\nsets:\n  - {{suite: {suite}, half: tuning}}\n"
+            f"  - {{suite: {suite}, half: tuning}}\n")
+    with pytest.raises(ConfigError, match=r":5: sets\[1\] is 'short-suite-tuning' again"):
+        load_evaluation(write(tmp_path, text))
+
+
+def test_issue32_the_shipped_validation_evaluation_flies_the_recorded_validation_draws():
+    from nfc.config.ledger import default_ledger, load_ledger
+    from nfc.resources import scenario_path
+
+    evaluation = load_evaluation(scenario_path("evaluations/validation"))
+    assert {"p_inner", "grbf", "grbf_frozen"} <= set(evaluation.controllers)
+    ledger = load_ledger(default_ledger(scenario_path("suites/envelope")))
+    for sweep in evaluation.sweeps:
+        assert sweep.controllers == evaluation.controllers
+        if sweep.draw is not None:
+            assert ledger.find(sweep.draw.seed).purpose.startswith("validation")
+
+
+def test_issue32_rolls_and_doublets_are_told_apart_by_the_roll_commanded():
+    rows = {"p_inner": [row("p_inner", 0), row("p_inner", 1, reached=None)],
+            "grbf": [row("grbf", 0), row("grbf", 1, reached=None)]}
+    rolls, doublets = split_kinds("x", rows)
+    assert (rolls.name, rolls.size, doublets.name, doublets.size) == ("x rolls", 1,
+                                                                      "x doublets", 1)
+
+
+def test_issue32_the_targets_are_judged_from_the_rows():
+    """Four rolls: grbf reaches 96-100 % in three and 80 % in one; it is more accurate
+    than p_inner on all three metrics in one (roll 1's beta, roll 2's alpha are worse, roll
+    3 is not flown), on mu_dot in three; it wins the three it flies, p_inner flying none;
+    one doublet it fails."""
+    g = [row("grbf", 0, 0.4, 3.0, 0.5), row("grbf", 1, 0.4, 3.0, 0.9, reached=0.96),
+         row("grbf", 2, 0.6, 3.0, 0.5), row("grbf", 3, 0.4, 6.0, 0.5, reached=0.8)]
+    inner = [row("p_inner", i, reached=0.8) for i in range(4)]
+    frozen = [row("grbf_frozen", i, 0.5, 4.0, 0.6) for i in range(4)]
+    rolls = Cases("rolls", {"grbf": g, "p_inner": inner, "grbf_frozen": frozen})
+    doublets = Cases("doublets", {"grbf": [row("grbf", 4, reached=None, unstable=True)],
+                                  "p_inner": [row("p_inner", 4, reached=None)]})
+    got = {t.split(" (")[0]: (m, ok) for t, m, ok in targets(rolls, doublets)}
+    assert got["never unstable, diverged or stopped where p_inner completes"] == ("0 of 4", True)
+    assert got[">= 90% of the commanded roll in >= 90% of the rolls"] == ("75 %", False)
+    assert got["median roll reached >= 95%"] == ("98 %", True)
+    beats = got["more accurate than p_inner on alpha RMS, mu_dot RMS and max abs beta together "
+                "in >= 75% of the rolls"]
+    assert beats == ("25 % (wins, the command first: 75 %)", False)
+    assert got["more accurate than p_inner on mu_dot RMS in >= 90%"] == ("75 %", False)
+    assert got["more accurate than itself with learning frozen on all three in >= 60%"] == (
+        "25 % (wins: 25 %)", False)
+    assert got["median max abs beta < 1 deg"] == ("0.50 deg", True)
+    assert got["0 doublet departures"] == ("1 of 1", False)
+
+
+def test_issue32_nfc_evaluate_writes_the_tables_and_resumes(tmp_path, capsys):
+    out = tmp_path / "out"
+    assert main(["evaluate", str(SHORT), "--out", str(out), "--quiet", "--workers", "2"]) == 0
+    tables = out / "tables"
+    assert sorted(p.name for p in tables.iterdir()) == ["attribution.md", "evaluation.json",
+                                                       "summary.md", "targets.md"]
+    figures = json.loads((tables / "evaluation.json").read_text())
+    results = pd.read_csv(out / "sets" / "short-suite-validation" / "results.csv")
+    grbf = results[results["controller"] == "grbf"]
+    assert figures["figures"]["summary"]["all rolls"]["grbf"]["runs"] == len(grbf) == 3
+    assert (figures["figures"]["summary"]["all rolls"]["grbf"]["median_units"]
+            == grbf["neurons_final"].median())
+    assert "| grbf |" in (tables / "summary.md").read_text()
+    before = (tables / "summary.md").read_bytes()
+    capsys.readouterr()
+    assert main(["evaluate", str(SHORT), "--out", str(out), "--quiet"]) == 0  # all reused
+    assert (tables / "summary.md").read_bytes() == before
