@@ -327,9 +327,6 @@ def _inner_text(summaries: dict[str, dict], settings: dict) -> str:
     vt = next((summaries[k]["design_vt_mps"] for k in ("grbf", "p_inner")
                if "design_vt_mps" in summaries.get(k, {})), None)
     where = f"V_t = {vt:g} m/s" if vt is not None else "the inner loop's trim"
-    pitch = inner.get("pitch_speed_ratio")
-    apart = (f"; the elevator's loop apart, at `inner.pitch_speed_ratio` = {pitch} of it"
-             if pitch else "")
     weight = inner.get("beta_weight_scale", 1.0)
     fade = (f", faded to 1 in V_t from `inner.beta_weight_fade_start` = "
             f"{inner.get('beta_weight_fade_start')} to `inner.beta_weight_fade_end` = "
@@ -339,10 +336,9 @@ def _inner_text(summaries: dict[str, dict], settings: dict) -> str:
               if weight != 1.0 else "")
     return (f"The GRBFN and p_inner fly K_p, B_0 and P designed at {where} "
             f"(`inner.speed_ratio` = {inner.get('speed_ratio')} of the design speed, same "
-            f"altitude and weights{priced}{apart}), each surface's row scaled by min(1, (q_bar_d / "
-            f"q_bar)^m), m = `inner.qbar_exponent` = {inner.get('qbar_exponent')} for the "
-            f"aileron and rudder and `inner.elevator_qbar_exponent` = "
-            f"{inner.get('elevator_qbar_exponent')} for the elevator, and track a roll-rate "
+            f"altitude and weights{priced}), the aileron's and rudder's rows scaled by min(1, "
+            f"(q_bar_d / q_bar)^m), m = `inner.qbar_exponent` = {inner.get('qbar_exponent')}, "
+            f"the elevator's not, and track a roll-rate "
             f"command limited to L sqrt(q_bar / q_bar_d), L = `inner.roll_rate_limit_dps` = "
             f"{inner.get('roll_rate_limit_dps')} deg/s (0: none), and an alpha command "
             f"rate-limited to `inner.alpha_rate_limit_dps` = "

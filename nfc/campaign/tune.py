@@ -109,7 +109,6 @@ DEFAULT_SPACE: dict[str, Range] = {
     "inner.beta_weight_fade_start": Range(1.2, 1.95),
     "inner.beta_weight_fade_end": Range(2.0, 3.0),
     "inner.qbar_exponent": Range(0.0, 1.0),
-    "inner.elevator_qbar_exponent": Range(0.0, 1.0),
     "inner.roll_rate_limit_dps": Range(30.0, 100.0),
     "grbf.learning_rate": Range(0.005, 0.2, log=True),
     "grbf.normalization": Range(0.0, 6.0),
@@ -136,18 +135,12 @@ DEFAULT_SPACE: dict[str, Range] = {
     "inner.coordination": Range(0.0, 3.0),
     "inner.coordination_max_deg": Range(2.0, 30.0),
     "grbf.qbar_input_tau_s": Range(0.0, 4.0),
-    "inner.elevator_weight_scale": Range(1.0, 5.0, log=True),
     "inner.alpha_rate_limit_dps": Range(0.0, 40.0),
     "inner.roll_feedforward": Range(0.0, 1.5),
     "inner.feedforward_rotation": Range(0.0, 3.0),
     "inner.feedforward_max_dps2": Range(0.0, 200.0),
-    "inner.roll_rate_feedforward": Range(0.0, 1.5),
     "inner.alpha_integral_radps": Range(0.0, 5.0),
     "inner.alpha_integral_max_deg": Range(0.0, 10.0),
-    "inner.beta_integral_radps": Range(0.0, 5.0),
-    "inner.beta_integral_max_deg": Range(0.0, 5.0),
-    "inner.roll_rate_integral_radps": Range(0.0, 5.0),
-    "inner.roll_rate_integral_max_dps": Range(0.0, 20.0),
 }
 
 #: Trial 0 of :func:`tune`: the shipped settings (README, "The envelope suite and honest
@@ -169,7 +162,6 @@ DEFAULT_SPACE: dict[str, Range] = {
 START: dict[str, Any] = {
     "inner.beta_weight_scale": 2.5, "inner.beta_weight_fade_start": 1.8,
     "inner.beta_weight_fade_end": 2.2, "inner.qbar_exponent": 0.046,
-    "inner.elevator_qbar_exponent": 0.0,
     "inner.roll_rate_limit_dps": 51.0, "grbf.learning_rate": 0.018,
     "grbf.normalization": 2.1, "grbf.saturation": "rate", "grbf.leakage": 0.097,
     "grbf.leakage_onset": 0.26, "grbf.dead_zone_p": 2.1, "grbf.center_gain": 0.007,
@@ -179,13 +171,10 @@ START: dict[str, Any] = {
     "grbf.qbar_exponent": 0.88, "grbf.elevator_gain": 1.5, "grbf.aileron_gain": 0.85,
     "grbf.rudder_gain": 0.91, "grbf.dead_zone_leakage": 0.69, "grbf.dead_zone_pitch": 0.5,
     "grbf.qbar_input": 0.25, "inner.coordination": 0.15, "inner.coordination_max_deg": 28.0,
-    "grbf.qbar_input_tau_s": 0.0, "inner.elevator_weight_scale": 1.0,
+    "grbf.qbar_input_tau_s": 0.0,
     "inner.alpha_rate_limit_dps": 13.0, "inner.roll_feedforward": 0.64,
     "inner.feedforward_rotation": 1.2, "inner.feedforward_max_dps2": 30.0,
-    "inner.roll_rate_feedforward": 0.0, "inner.alpha_integral_radps": 2.0,
-    "inner.alpha_integral_max_deg": 0.15, "inner.beta_integral_radps": 0.0,
-    "inner.beta_integral_max_deg": 0.0, "inner.roll_rate_integral_radps": 0.0,
-    "inner.roll_rate_integral_max_dps": 0.0}
+    "inner.alpha_integral_radps": 2.0, "inner.alpha_integral_max_deg": 0.15}
 
 
 def subspace(paths: Sequence[str], space: Mapping[str, Range] = DEFAULT_SPACE

@@ -33,11 +33,9 @@ may be designed at a slower, higher-alpha trim than the design point, and its ga
 scaled on the dynamic pressure, each surface's row K_p,i(t) = K_p,i min(1, (q_bar_d /
 q_bar)^m_i): the control effectiveness is proportional to q_bar, so the loop gain of the
 high-alpha design stays that of its trim where the aircraft flies faster.  The aileron's
-and rudder's rows take m (``inner.qbar_exponent``), the elevator's its own m_e
-(``inner.elevator_qbar_exponent``): lowering the elevator's gains with q_bar as the
-lateral ones costs alpha tracking where the aircraft flies fast (README, "The NFC's
-inner loop").  That inner
-loop may also limit the roll-rate command it tracks at low dynamic pressure
+and rudder's rows take m (``inner.qbar_exponent``), the elevator's is not scaled (m_e = 0):
+lowering the elevator's gains with q_bar as the lateral ones costs alpha tracking where
+the aircraft flies fast (README, "The NFC's inner loop").  That inner loop may also limit the roll-rate command it tracks at low dynamic pressure
 (``inner.roll_rate_limit_dps`` L),
 
     |mu_dot_d(t)| <= L sqrt(q_bar / q_bar_d),
@@ -153,9 +151,6 @@ _N_OPT = 30
 SATURATION_MODES = ("ignore", "freeze", "clip", "limit", "rate", "actuator")
 #: What a gain schedule interpolates on, by its index in the kernels.
 SCHEDULE_VARIABLES = ("qbar_pa", "vt_mps", "alpha_deg")
-#: The design model's rows of mu_dot'', beta'' by the columns of aileron, rudder: the
-#: lateral block the roll-rate feedforward inverts.
-_LATERAL = np.ix_((2, 4), (1, 2))
 #: Network input scale [deg, deg, deg/s, deg/s, deg/s, deg/s^2] for
 #: [alpha_d, beta_d, mu_dot_d, alpha_d', beta_d', mu_dot_d'] (nfc.control.settings).
 DEFAULT_INPUT_SCALE = DEFAULTS.input_scale
@@ -206,24 +201,15 @@ class Controller:
 
     def __init__(self, design: ProportionalDesign, input_scale=DEFAULT_INPUT_SCALE,
                  schedule: GainSchedule | None = None, *, gain_qbar_exponent: float = 0.0,
-                 elevator_qbar_exponent: float | None = None,
                  roll_rate_limit_dps: float = 0.0, coordination: float = 0.0,
                  coordination_max_deg: float = 30.0, alpha_rate_limit_dps: float = 0.0,
                  roll_feedforward: float = 0.0, feedforward_rotation: float = 1.0,
-                 feedforward_max_dps2: float = 0.0, roll_rate_feedforward: float = 0.0,
-                 alpha_integral_radps: float = 0.0, alpha_integral_max_deg: float = 0.0,
-                 beta_integral_radps: float = 0.0, beta_integral_max_deg: float = 0.0,
-                 roll_rate_integral_radps: float = 0.0,
-                 roll_rate_integral_max_dps: float = 0.0):
+                 feedforward_max_dps2: float = 0.0, alpha_integral_radps: float = 0.0,
+                 alpha_integral_max_deg: float = 0.0):
         self.design = design
         self.alpha_integral_radps = float(alpha_integral_radps)
         self.alpha_integral_max_deg = float(alpha_integral_max_deg)
-        self.beta_integral_radps = float(beta_integral_radps)
-        self.beta_integral_max_deg = float(beta_integral_max_deg)
-        self.roll_rate_integral_radps = float(roll_rate_integral_radps)
-        self.roll_rate_integral_max_dps = float(roll_rate_integral_max_dps)
         self.roll_feedforward = float(roll_feedforward)
-        self.roll_rate_feedforward = float(roll_rate_feedforward)
         self.feedforward_rotation = float(feedforward_rotation)
         self.feedforward_max_dps2 = float(feedforward_max_dps2)
         self.alpha_rate_limit_dps = float(alpha_rate_limit_dps)
@@ -232,30 +218,18 @@ class Controller:
         self.input_scale = tuple(float(s) for s in input_scale)
         self.schedule = schedule
         self.gain_qbar_exponent = float(gain_qbar_exponent)
-        #: m_e of the elevator's row (None: ``gain_qbar_exponent``, as the others).
-        self.elevator_qbar_exponent = (self.gain_qbar_exponent if elevator_qbar_exponent is None
-                                       else float(elevator_qbar_exponent))
         self.roll_rate_limit_dps = float(roll_rate_limit_dps)
-        if self._scales_gain and self._schedules_trims:
+        if self.gain_qbar_exponent and self._schedules_trims:
             raise HyperParameterError("a gain schedule interpolates K_p itself: "
-                                      "inner.qbar_exponent and inner.elevator_qbar_exponent "
-                                      "need a controller without one")
+                                      "inner.qbar_exponent needs a controller without one")
         if self.coordination:
             self._check_rotation("inner.coordination", self.coordination, "rotate K_p")
-        for setting, value, what in (
-                ("inner.roll_feedforward", self.roll_feedforward,
-                 "feed the roll acceleration forward"),
-                ("inner.roll_rate_feedforward", self.roll_rate_feedforward,
-                 "feed the roll rate forward")):
-            if value:
-                self._check_rotation(setting, value, what)
-                if abs(np.linalg.det(design.B[2:5])) < 1e-12:
-                    self._refuse(setting, value, what,
-                                 "its B has no inverse on [mu_dot'', alpha'', beta'']")
-        if self.roll_rate_feedforward and abs(np.linalg.det(design.B[_LATERAL])) < 1e-12:
-            self._refuse("inner.roll_rate_feedforward", self.roll_rate_feedforward,
-                         "feed the roll rate forward",
-                         "its B has no inverse on [mu_dot'', beta''] by [aileron, rudder]")
+        if self.roll_feedforward:
+            what = "feed the roll acceleration forward"
+            self._check_rotation("inner.roll_feedforward", self.roll_feedforward, what)
+            if abs(np.linalg.det(design.B[2:5])) < 1e-12:
+                self._refuse("inner.roll_feedforward", self.roll_feedforward, what,
+                             "its B has no inverse on [mu_dot'', alpha'', beta'']")
 
     def _check_rotation(self, setting: str, value: float, what: str) -> None:
         """Refuse ``setting`` where the design data of its rotation with alpha are
@@ -294,12 +268,12 @@ class Controller:
         self._Ss = sch.S if sch else np.ascontiguousarray(d.B.T @ d.P)[None]
         self._Ps = sch.P if sch else d.P[None]
         self._K, self._S, self._P = self._Ks[0].copy(), self._Ss[0].copy(), self._Ps[0].copy()
-        # m, q_bar_d and m_e of K_p,i(t) = K_p,i min(1, (q_bar_d/q_bar)^m_i)
-        self._gain_q = np.zeros(3)
-        self._scaled = self._scales_gain  # read once: _gains runs every frame
+        # m and q_bar_d of K_p,i(t) = K_p,i min(1, (q_bar_d/q_bar)^m), i aileron and rudder
+        self._gain_q = np.zeros(2)
+        self._scaled = bool(self.gain_qbar_exponent)  # read once: _gains runs every frame
         if self._scaled:
-            self._gain_q[:] = (self.gain_qbar_exponent, self._design_qbar_pa("inner.qbar_exponent"),
-                               self.elevator_qbar_exponent)
+            self._gain_q[:] = (self.gain_qbar_exponent,
+                               self._design_qbar_pa("inner.qbar_exponent"))
         self._limited = 0  # frames whose roll-rate command was limited
         self._roll_lim = np.zeros(2)  # L and q_bar_d of |mu_dot_d| <= L sqrt(q_bar / q_bar_d)
         if self.roll_rate_limit_dps:
@@ -313,43 +287,22 @@ class Controller:
             self._coord[3:7] = d.lateral_B.ravel()
             self._coord[7:11] = np.linalg.inv(d.lateral_B).ravel()
         self._ub = self.u0.copy()  # u_0 + u_ff (u_0 without the feedforward)
-        self._fed = self._feeds_forward  # read once: _feedforward runs every frame
-        self._integrates = any(omega for omega, _ in self._integrals)  # likewise _integral
-        # omega_I [rad/s] (3), dt [s], z_I, the integrals of the alpha, beta and mu_dot
-        # errors [deg s, deg s, deg], and the largest |z_I|, z_max / omega_I (0: any)
-        self._ig = np.zeros(10)
-        self._ig[3] = reference.dt_s
-        for i, (omega, most) in enumerate(self._integrals):
-            self._ig[i] = omega
-            self._ig[7 + i] = most / omega if omega else 0.0
-        # f, c_ff, alpha_d [rad], q_bar_d [Pa], u_ff per unit mu_dot_d'' (3), B, B^-1,
-        # the largest |mu_dot_d''| fed forward [deg/s^2] (0: any), c_s, V_d [m/s] and
-        # the aileron and rudder of u_ss per unit mu_dot_d
-        self._ff = np.zeros(20)
-        if self._fed:
-            setting = ("inner.roll_feedforward" if self.roll_feedforward
-                       else "inner.roll_rate_feedforward")
+        # omega_I [rad/s], dt [s], z_I the integral of the alpha error [deg s] and the
+        # largest |z_I|, z_max / omega_I (0: any)
+        omega = self.alpha_integral_radps
+        most = self.alpha_integral_max_deg / omega if omega else 0.0
+        self._ig = np.array([omega, reference.dt_s, 0.0, most])
+        # f, c_ff, alpha_d [rad], q_bar_d [Pa], u_ff per unit mu_dot_d'' (3), B, B^-1 and
+        # the largest |mu_dot_d''| fed forward [deg/s^2] (0: any)
+        self._ff = np.zeros(16)
+        if self.roll_feedforward:
             self._ff[:4] = (self.roll_feedforward, self.feedforward_rotation,
                             math.radians(d.design_point["alpha_deg"]),
-                            self._design_qbar_pa(setting))
+                            self._design_qbar_pa("inner.roll_feedforward"))
             self._ff[4:7] = np.linalg.solve(d.B[2:5], [1.0, 0.0, 0.0])
             self._ff[7:11] = d.lateral_B.ravel()
             self._ff[11:15] = np.linalg.inv(d.lateral_B).ravel()
             self._ff[15] = self.feedforward_max_dps2
-        if self.roll_rate_feedforward:
-            self._ff[16:18] = (self.roll_rate_feedforward, d.design_point["vt_mps"])
-            self._ff[18:20] = -np.linalg.solve(d.B[_LATERAL], d.A[(2, 4), 2])
-
-    @property
-    def _integrals(self) -> tuple[tuple[float, float], ...]:
-        """(omega_I, z_max) of the integrals on alpha, beta and mu_dot."""
-        return ((self.alpha_integral_radps, self.alpha_integral_max_deg),
-                (self.beta_integral_radps, self.beta_integral_max_deg),
-                (self.roll_rate_integral_radps, self.roll_rate_integral_max_dps))
-
-    @property
-    def _feeds_forward(self) -> bool:
-        return bool(self.roll_feedforward or self.roll_rate_feedforward)
 
     @property
     def _schedules_trims(self) -> bool:
@@ -357,10 +310,6 @@ class Controller:
         the q_bar scaling and the rotations on alpha need one trim (a schedule of
         weights at one trim, :meth:`GainSchedule.at_one_trim`, is one)."""
         return self.schedule is not None and not self.schedule.one_trim
-
-    @property
-    def _scales_gain(self) -> bool:
-        return bool(self.gain_qbar_exponent or self.elevator_qbar_exponent)
 
     def _design_qbar_pa(self, setting: str) -> float:
         """q_bar [Pa] at the design point, for a setting scaled by q_bar / q_bar_d."""
@@ -394,18 +343,16 @@ class Controller:
         raise NotImplementedError
 
     def _feedforward(self, k: int, y) -> None:
-        """u_0 + u_ff of this frame into ``_ub`` (``inner.roll_feedforward``,
-        ``inner.roll_rate_feedforward``)."""
-        if self._fed:
+        """u_0 + u_ff of this frame into ``_ub`` (``inner.roll_feedforward``)."""
+        if self.roll_feedforward:
             _feedforward(y, self._idx, self._tracked[k], self._rates[k], self._roll_lim,
                          self._ff, self.u0, self._ub)
 
     def _integral(self) -> None:
-        """Add this frame's integral action to ``_ub`` (``inner.alpha_integral_radps``,
-        ``inner.beta_integral_radps``, ``inner.roll_rate_integral_radps`` and their
-        clamps)."""
-        if self._integrates:
-            if not self._fed:  # _feedforward wrote u_0 into _ub otherwise
+        """Add this frame's integral action to ``_ub`` (``inner.alpha_integral_radps``
+        and its clamp)."""
+        if self.alpha_integral_radps:
+            if not self.roll_feedforward:  # _feedforward wrote u_0 into _ub otherwise
                 self._ub[:] = self.u0
             _integral(self._e, self._u, self._limits, self._K, self._ig, self._ub)
 
@@ -595,16 +542,13 @@ def _schedule(y, idx, var, knots, stack, out):  # pragma: no cover - compiled
 
 @njit(cache=True)
 def _scale_gain(y, idx, gain_q, K0, K):  # pragma: no cover - compiled
-    """K_i = K0_i min(1, (q_bar_d / q_bar)^m_i) row by row, gain_q = [m, q_bar_d, m_e]:
-    m_e on the elevator's row (``inner.elevator_qbar_exponent``), m on the others
-    (``inner.qbar_exponent``)."""
-    ratio = gain_q[1] / _qbar_pa(y[idx[3]], y[idx[4]])
-    f_lat = min(1.0, ratio ** gain_q[0])
-    f_elev = min(1.0, ratio ** gain_q[2])
-    for a in range(K.shape[0]):
-        f = f_elev if a == 0 else f_lat
-        for b in range(K.shape[1]):
-            K[a, b] = f * K0[a, b]
+    """K = K0 with the aileron's and rudder's rows times min(1, (q_bar_d / q_bar)^m),
+    gain_q = [m, q_bar_d] (``inner.qbar_exponent``); the elevator's row not scaled."""
+    f = min(1.0, (gain_q[1] / _qbar_pa(y[idx[3]], y[idx[4]])) ** gain_q[0])
+    for b in range(K.shape[1]):
+        K[0, b] = K0[0, b]
+        K[1, b] = f * K0[1, b]
+        K[2, b] = f * K0[2, b]
 
 
 @njit(cache=True)
@@ -638,33 +582,26 @@ def _coordinate(y, idx, co, src, K):  # pragma: no cover - compiled
 
 @njit(cache=True)
 def _feedforward(y, idx, xd, xd_dot, lim, ff, u0, ub):  # pragma: no cover - compiled
-    """ub = u_0 + u_ff + u_ss, the roll acceleration and rate fed forward
-    (``inner.roll_feedforward``, ``inner.roll_rate_feedforward``).
+    """ub = u_0 + u_ff, the roll acceleration fed forward (``inner.roll_feedforward``).
 
     u_ff = f min(1, q_bar_d / q_bar) B_3^-1 [mu_dot_d'', 0, 0] inverts the design's
     tracking model z' = A z + B u on its accelerated rows (B_3 = B's mu_dot'', alpha'',
     beta'' rows): the surfaces that start the commanded stability-axis roll acceleration
     with no sideslip or alpha acceleration at the design trim, scaled as the control
-    effectiveness (proportional to q_bar) rises above it.  u_ss = -c_s (V_d / V)
-    B_lat^-1 A_lat[:, mu_dot] mu_dot_d holds the commanded roll rate: the aileron and
-    rudder that cancel the design model's mu_dot'' and beta'' of that rate (roll damping
-    and the yaw the roll needs; A_lat, B_lat the mu_dot'', beta'' rows, B_lat its aileron
-    and rudder columns), which a proportional loop otherwise supplies only from a
-    standing error; the rate derivatives' moments per surface moment scale as b / 2V
-    (Stevens, Lewis & Johnson 2016, ch. 2), hence V_d / V.  Both lateral parts are then
+    effectiveness (proportional to q_bar) rises above it.  Its lateral part is then
     rotated with the measured alpha, u_lat = B^-1 R(a) B u_lat, a = c_ff (alpha_d -
-    alpha), as ``inner.coordination`` rotates K_p: at c_ff = 1 they ask at alpha for the
-    stability-axis accelerations they ask for at alpha_d (:func:`_coordinate`).  While
+    alpha), as ``inner.coordination`` rotates K_p: at c_ff = 1 it asks at alpha for the
+    stability-axis accelerations it asks for at alpha_d (:func:`_coordinate`).  While
     the roll-rate limit cuts mu_dot_d (the tracked command's rate is then not the
-    pilot's) u_ff is 0 and u_ss holds the limited rate.
-    mu_dot_d'' is clipped to +-A first (``inner.feedforward_max_dps2``; 0: not), the
-    acceleration of a fast roll-rate reversal being many times a roll's onset's.
+    pilot's) u_ff is 0.  mu_dot_d'' is clipped to +-A first (``inner.feedforward_max_dps2``;
+    0: not), the acceleration of a fast roll-rate reversal being many times a roll's
+    onset's.
     ff = [f, c_ff, alpha_d [rad], q_bar_d [Pa], B_3^-1 e_1 (3), B (row-major), B^-1
-    (row-major), A [deg/s^2], c_s, V_d [m/s], u_ss,lat per unit mu_dot_d (2)].
+    (row-major), A [deg/s^2]].
     """
     for i in range(3):
         ub[i] = u0[i]
-    if xd_dot[2] == 0.0 and (ff[16] == 0.0 or xd[2] == 0.0):  # most frames: no q_bar needed
+    if xd_dot[2] == 0.0:  # most frames: no q_bar needed
         return
     qbar = _qbar_pa(y[idx[3]], y[idx[4]])
     mu_dot_d = _limited_roll_rate(xd[2], lim, qbar) if lim[0] > 0.0 else xd[2]
@@ -674,51 +611,38 @@ def _feedforward(y, idx, xd, xd_dot, lim, ff, u0, ub):  # pragma: no cover - com
         if ff[15] > 0.0:
             mdd = min(max(mdd, -ff[15]), ff[15])
         k = ff[0] * mdd * min(1.0, ff[3] / qbar)
-    ks = ff[16] * mu_dot_d * ff[17] / y[idx[3]]
     a = ff[1] * (ff[2] - math.radians(y[idx[0]]))
     ca, sa = math.cos(a), math.sin(a)
     pd = ff[7] * ff[5] + ff[8] * ff[6]  # B u_ff,lat per unit k: body [p', r']
     rd = ff[9] * ff[5] + ff[10] * ff[6]
-    ps = ff[7] * ff[18] + ff[8] * ff[19]  # B u_ss,lat per unit ks
-    rs = ff[9] * ff[18] + ff[10] * ff[19]
     pr = ca * pd + sa * rd  # R(a)
     rr = -sa * pd + ca * rd
-    prs = ca * ps + sa * rs
-    rrs = -sa * ps + ca * rs
     ub[0] += k * ff[4]
-    ub[1] += k * (ff[11] * pr + ff[12] * rr) + ks * (ff[11] * prs + ff[12] * rrs)
-    ub[2] += k * (ff[13] * pr + ff[14] * rr) + ks * (ff[13] * prs + ff[14] * rrs)
+    ub[1] += k * (ff[11] * pr + ff[12] * rr)
+    ub[2] += k * (ff[13] * pr + ff[14] * rr)
 
 
 @njit(cache=True)
 def _integral(e, u, limits, K, ig, ub):  # pragma: no cover - compiled
-    """ub += K_p[:, :3] diag(omega_I) z_I, z_I the integrals of the last frames' alpha,
-    beta and mu_dot errors (``inner.alpha_integral_radps``, ``inner.beta_integral_radps``,
-    ``inner.roll_rate_integral_radps``; omega_I,j = 0: channel j not integrated): the
-    proportional loop made proportional-integral, u = u_0 + K_p (e + [omega_I z_I, 0,
-    0]), whose integral removes the standing errors a proportional loop holds as the
-    trim changes (a bank that descends and gains speed: alpha; the yaw rate a roll about
-    the velocity vector needs and the roll damping: beta and mu_dot).  ``e`` and ``u``
+    """ub += K_p[:, alpha] omega_I z_I, z_I the integral of the last frames' alpha errors
+    (``inner.alpha_integral_radps``): the proportional loop made proportional-integral in
+    alpha, u = u_0 + K_p (e + [omega_I z_I, 0, 0, 0, 0]), whose integral removes the
+    standing alpha error a proportional loop holds as the trim changes.  ``e`` and ``u``
     are the previous frame's error and command; z_I is held while that command is at or
     beyond a stop (conditional integration, against windup: Astrom & Hagglund 2006,
-    Advanced PID Control, sec. 3.5) and clamped to |omega_I,j z_I,j| <= z_max,j
-    (``inner.alpha_integral_max_deg``, ``inner.beta_integral_max_deg``,
-    ``inner.roll_rate_integral_max_dps``; 0: not), which bounds what a wound-up
-    integral can hold when its surfaces cannot close the error (integrator clamping,
-    ibid.).
-    ig = [omega_I (3) [rad/s], dt [s], z_I (3) [deg s, deg s, deg], z_max / omega_I (3)]."""
+    Advanced PID Control, sec. 3.5) and clamped to |omega_I z_I| <= z_max
+    (``inner.alpha_integral_max_deg``; 0: not), which bounds what a wound-up integral can
+    hold when its surfaces cannot close the error (integrator clamping, ibid.).
+    ig = [omega_I [rad/s], dt [s], z_I [deg s], z_max / omega_I [deg s]]."""
     held = False
     for i in range(3):
         held = held or u[i] <= limits[i, 0] or u[i] >= limits[i, 1]
-    for j in range(3):
-        if ig[j] == 0.0:
-            continue
-        if not held:
-            ig[4 + j] += e[j] * ig[3]
-            if ig[7 + j] > 0.0:
-                ig[4 + j] = min(max(ig[4 + j], -ig[7 + j]), ig[7 + j])
-        for i in range(3):
-            ub[i] += ig[j] * K[i, j] * ig[4 + j]
+    if not held:
+        ig[2] += e[0] * ig[1]
+        if ig[3] > 0.0:
+            ig[2] = min(max(ig[2], -ig[3]), ig[3])
+    for i in range(3):
+        ub[i] += ig[0] * K[i, 0] * ig[2]
 
 
 @njit(cache=True)

@@ -112,37 +112,6 @@ class ProportionalDesign:
         }
 
 
-#: The longitudinal error states (alpha, alpha') and input (elevator) of
-#: :data:`ERROR_STATES` and :data:`INPUTS`; the rest are lateral-directional.
-LONGITUDINAL_STATES = (0, 3)
-LONGITUDINAL_INPUTS = (0,)
-
-
-def decoupled_model(pitch: LinearModel, lateral: LinearModel) -> tuple[np.ndarray, np.ndarray]:
-    """A, B in :data:`ERROR_STATES` with the longitudinal blocks (alpha, alpha' and the
-    elevator) of ``pitch``'s tracking model, the lateral-directional blocks (beta, mu_dot,
-    beta' and aileron, rudder) of ``lateral``'s, and no coupling between the two.
-
-    At a wings-level trim of a symmetric aircraft the two subsystems are decoupled
-    (Stevens, Lewis & Johnson 2016, Aircraft Control and Simulation, 3rd ed., the
-    longitudinal and lateral-directional linear models), so each may be designed at its
-    own flight condition, as the pitch and lateral-directional loops of a flight control
-    system are.  What couples them in a trim's model (e.g. d mu_dot' / d alpha) is small
-    and is left out.
-    """
-    A_lon, B_lon = tracking_model(pitch)
-    A, B = tracking_model(lateral)
-    lon_x = list(LONGITUDINAL_STATES)
-    lat_x = [i for i in range(len(ERROR_STATES)) if i not in lon_x]
-    lon_u = list(LONGITUDINAL_INPUTS)
-    lat_u = [j for j in range(len(INPUTS)) if j not in lon_u]
-    A[np.ix_(lon_x, lon_x)] = A_lon[np.ix_(lon_x, lon_x)]
-    B[np.ix_(lon_x, lon_u)] = B_lon[np.ix_(lon_x, lon_u)]
-    A[np.ix_(lon_x, lat_x)], A[np.ix_(lat_x, lon_x)] = 0.0, 0.0
-    B[np.ix_(lon_x, lat_u)], B[np.ix_(lat_x, lon_u)] = 0.0, 0.0
-    return A, B
-
-
 def design_proportional(lm: LinearModel, Q=_DEFAULT.Q, R=_DEFAULT.R,
                         Q_lyapunov=_DEFAULT.Q_lyapunov,
                         design_point: dict | None = None) -> ProportionalDesign:
@@ -161,7 +130,7 @@ def design_on(A: np.ndarray, B: np.ndarray, Q=_DEFAULT.Q, R=_DEFAULT.R,
               design_point: dict | None = None, *,
               lateral_B: np.ndarray | None = None) -> ProportionalDesign:
     """LQR proportional gain and Lyapunov P on the tracking model A, B
-    (:func:`tracking_model` or :func:`decoupled_model`)."""
+    (:func:`tracking_model`)."""
     import control
 
     Q, R = tuple(float(q) for q in Q), tuple(float(r) for r in R)

@@ -15,8 +15,7 @@ set of settings flies every shipped maneuver.
 from __future__ import annotations
 
 from .controller import NeuroFlightController, ProportionalController
-from .design import (GainSchedule, ProportionalDesign, decoupled_model, design_on,
-                     design_proportional, lateral_body_B)
+from .design import GainSchedule, ProportionalDesign, design_proportional
 from ..errors import ConfigError, DesignError, TrimError
 from ..plant.linearize import LinearModel, linearize
 from .rbf import FixedRBFN, GrowingRBFN, grid_centers
@@ -29,9 +28,8 @@ from ..plant.trim import trim
 
 #: ``inner:`` settings that shape the inner loop's design (:func:`inner_design_for`),
 #: not keywords of the controller.
-DESIGN_OPTIONS = frozenset({"speed_ratio", "pitch_speed_ratio", "beta_weight_scale",
-                            "beta_weight_fade_start", "beta_weight_fade_end",
-                            "elevator_weight_scale"})
+DESIGN_OPTIONS = frozenset({"speed_ratio", "beta_weight_scale", "beta_weight_fade_start",
+                            "beta_weight_fade_end"})
 #: ``inner:`` settings whose controller keyword differs (the network has a
 #: ``qbar_exponent`` of its own).
 _KEYWORDS = {"qbar_exponent": "gain_qbar_exponent"}
@@ -51,19 +49,6 @@ def design_for(sim: Simulation, settings: DesignSettings) -> ProportionalDesign:
     model, point = _linear_model(sim, settings.vt_mps, settings.alt_m)
     return design_proportional(model, settings.Q, settings.R, settings.Q_lyapunov,
                                design_point=point)
-
-
-def decoupled_design_for(sim: Simulation, settings: DesignSettings,
-                         pitch_vt_mps: float) -> ProportionalDesign:
-    """K_p and P on :func:`~nfc.control.design.decoupled_model`: the lateral-directional
-    loop at ``settings``' point, the longitudinal one at ``pitch_vt_mps`` (same altitude),
-    each trimmed on a fresh copy of ``sim``'s aircraft.  The design point recorded (the
-    q_bar of the roll-rate limit) is the lateral one's, with ``pitch_vt_mps``."""
-    lateral, point = _linear_model(_fresh(sim), settings.vt_mps, settings.alt_m)
-    pitch, _ = _linear_model(_fresh(sim), pitch_vt_mps, settings.alt_m)
-    return design_on(*decoupled_model(pitch, lateral), settings.Q, settings.R,
-                     settings.Q_lyapunov, design_point={**point, "pitch_vt_mps": pitch_vt_mps},
-                     lateral_B=lateral_body_B(lateral))
 
 
 #: Schedules and inner loops designed in this process, by aircraft, integration and
@@ -109,40 +94,26 @@ def schedule_for(sim: Simulation, settings: ControllerSettings) -> GainSchedule:
 def inner_design_for(design: ProportionalDesign, settings: ControllerSettings,
                      sim: Simulation | None) -> ProportionalDesign:
     """The inner loop of ``grbf`` and ``p_inner`` (:class:`~nfc.control.settings.
-    InnerLoopSettings`): ``design`` itself at ``speed_ratio`` 1 and both weight scales
+    InnerLoopSettings`): ``design`` itself at ``speed_ratio`` 1 and ``beta_weight_scale``
     1, else K_p, B_0 and P designed at ``speed_ratio`` times the design speed, with the
     inner loop's weights, on a fresh copy of ``sim``'s aircraft (memoised per process,
     as :func:`schedule_for`)."""
     inner = settings.inner
-    ratio, pitch = inner.speed_ratio, inner.pitch_speed_ratio
-    elevator = inner.elevator_weight_scale
-    if ratio == 1.0 and inner.beta_weight_scale == 1.0 and not pitch and elevator == 1.0:
+    ratio = inner.speed_ratio
+    if ratio == 1.0 and inner.beta_weight_scale == 1.0:
         return design
-    pitch_text = f"pitch_speed_ratio: {pitch:g}, " if pitch else ""
-    elevator_text = f", elevator_weight_scale: {elevator:g}" if elevator != 1.0 else ""
     if sim is None:
-        raise ConfigError(f"inner: {{speed_ratio: {ratio:g}, {pitch_text}beta_weight_scale: "
-                          f"{inner.beta_weight_scale:g}{elevator_text}}} designs the inner "
-                          "loop on the aircraft: make_controller needs sim")
+        raise ConfigError(f"inner: {{speed_ratio: {ratio:g}, beta_weight_scale: "
+                          f"{inner.beta_weight_scale:g}}} designs the inner loop on the "
+                          "aircraft: make_controller needs sim")
     point = settings.design.model_copy(update={"vt_mps": ratio * settings.design.vt_mps,
-                                               "Q": inner.weights(settings.design),
-                                               "R": inner.input_weights(settings.design)})
-    pitch_vt_mps = pitch * settings.design.vt_mps
-
-    def build() -> ProportionalDesign:
-        if pitch:
-            return decoupled_design_for(sim, point, pitch_vt_mps)
-        return design_for(_fresh(sim), point)
-
+                                               "Q": inner.weights(settings.design)})
     try:
-        return _memo(_INNER, (repr(sim.profile), sim.dt_s, sim.substeps, point, pitch), build)
+        return _memo(_INNER, (repr(sim.profile), sim.dt_s, sim.substeps, point),
+                     lambda: design_for(_fresh(sim), point))
     except DesignError as exc:
-        where, fix = "", "speed_ratio: 1"
-        if pitch:
-            where = f", pitch_speed_ratio {pitch:g} ({pitch_vt_mps:g} m/s)"
-            fix += ", pitch_speed_ratio: 0"
-        raise DesignError(f"inner.speed_ratio {ratio:g} ({point.vt_mps:g} m/s){where}: {exc}; "
-                          f"inner: {{{fix}}} flies the design point's K_p") from exc
+        raise DesignError(f"inner.speed_ratio {ratio:g} ({point.vt_mps:g} m/s): {exc}; "
+                          "inner: {speed_ratio: 1} flies the design point's K_p") from exc
 
 
 def inner_schedule_for(design: ProportionalDesign, settings: ControllerSettings,

@@ -279,158 +279,48 @@ class ScheduleSettings(_Settings):
 
 
 class InnerLoopSettings(_Settings):
-    """The inner loop of the default NFC (``grbf``) and of ``p_inner``: K_p, B_0 and P
-    designed (with :class:`DesignSettings`' weights, at its altitude) at a trim
-    ``speed_ratio`` times the design point's speed -- a slower trim sits at a higher
-    alpha, where the LQR coordinates a roll about the velocity vector with the rudder
-    (README, "What sets max |beta|") -- and each surface's row of K_p scaled,
-    K_p,i(t) = K_p,i min(1, (q_bar_d / q_bar)^m_i), with m_i = ``qbar_exponent`` on the
-    aileron's and rudder's rows and ``elevator_qbar_exponent`` on the elevator's: the
-    gains scaled down as the dynamic pressure, to which the control effectiveness is
-    proportional, rises above the inner loop's design q_bar_d (scheduling on dynamic
-    pressure; Rugh & Shamma 2000, Automatica 36(10)), so that the loop gain of a
-    high-alpha design stays that of its trim.  The elevator's exponent is 0 (its row
-    not scaled): through the seventeenth search one exponent scaled all three rows, and
-    the elevator's row lowered with the others cost alpha tracking at high q_bar
-    (README, "The NFC's inner loop").  Set it equal to ``qbar_exponent`` for one
-    exponent on all rows.
-    ``beta_weight_scale`` multiplies the LQR weight on beta (Q[1] of
-    :class:`DesignSettings`) in that design alone: the price of sideslip against the
-    other errors and the surfaces, of which max |beta| is the target the inner loop
-    missed.  ``beta_weight_fade_start`` r_0 and ``beta_weight_fade_end`` r_1 fade it
-    out with the measured speed: K_p, B_0^T P and P are the weighted design's up to V_t
-    = r_0 V_d (V_d the design point's speed), those of the same trim with beta's design
-    weight from r_1 V_d, and linear in V_t between
-    (:func:`~nfc.control.factory.inner_schedule_for`; a gain schedule over the weights
-    at one trim, so that the coordination, the feedforward and the q_bar scaling keep
-    their trim); 0: not faded.  A constant weight 2 chose lowest on the 632 tuning samples
-    once the objective counted issue 10's 1 deg sideslip target and took the validation
-    median max |beta| from 1.08 to 0.73 deg, but it doubled the departures on the
-    validation doublets and on the 240 further tuning doublets of
-    ``suites/doublets_tuning2.yaml`` (5 failures at 1, 12 at 2), all of them fast
-    doublets, 2.4-2.7 times their design speed; the rolls' sideslip is made after the
-    pull has slowed the aircraft.  The defaults, 2.5 faded over 1.8-2.2, scored lowest
-    of the weights 1-3 and fades over 1.5-2.4 flown on all 872 tuning samples (0.5424
-    against 0.5995 at 1 unfaded, 7 failures against 8; README, "The β weight faded with
-    speed").
-    ``elevator_weight_scale`` multiplies the LQR weight on the elevator (R[0])
-    in that design alone: a dearer elevator lowers the pitch gains, so that a fast alpha
-    command drives the elevator into its rate limit less, where the rate-limited loop
-    overshoots (the doublets of ``suites/doublets_tuning.yaml``: README, "Doublets");
-    P keeps the design's R.  ``alpha_rate_limit_dps`` L_alpha limits the rate of the
-    alpha command the loop tracks, |alpha_d'| <= L_alpha (a command limiter ahead of the
-    pitch loop, :func:`~nfc.control.controller.limited_alpha`; 0: none): the other
-    remedy for that overshoot, which leaves the pitch gains alone.  Its default, 13 deg/s,
-    was chosen on the 512 tuning samples over the shipped settings (README, "The envelope
-    suite and honest tuning"): 12 deg/s scored a little lower, but cut the pull of the
-    paper's roll, the tuning maneuver (alpha from trim to 30 deg over 3 s, 13.3 deg/s at
-    most), and grew its network to 15 units, the issue's bound; a doublet's ramps are
-    limited at either.
-    ``roll_feedforward`` f feeds the commanded roll acceleration forward, u = u_0 +
-    u_ff + K_p e with u_ff = f min(1, q_bar_d / q_bar) B_3^-1 [mu_dot_d'', 0, 0] (B_3 the
-    design model's rows of mu_dot'', alpha'' and beta'': the surfaces that start the
-    commanded roll about the velocity vector without sideslip at the design trim, a
-    two-degree-of-freedom controller's feedforward; Astrom & Murray, Feedback Systems),
-    its aileron and rudder rotated with the measured alpha by ``feedforward_rotation``
-    c_ff as ``coordination`` rotates K_p, a = c_ff (alpha_d - alpha) both ways
-    (:func:`~nfc.control.controller._feedforward`); 0: none.  A proportional loop
-    answers a roll command only once its error has grown, and the network starts every
-    run empty, so a roll's onset is flown on K_p's coordination alone, which is that of
-    the design trim's alpha (README, "The inner loop's roll feedforward").
-    ``feedforward_max_dps2`` A clips the roll acceleration fed forward to |mu_dot_d''|
-    <= A (0: none): a doublet's roll-rate reversal commands up to 400 deg/s^2, ten
-    times a roll's onset.  Its default, 30 deg/s^2, was chosen by hand on the 512 tuning
-    samples over the twenty-third search's settings (of 0, 30, 45, 60 and 90 the lowest
-    objective, the only one without the band's departure: README, "The inner loop's
-    roll feedforward").
-    ``roll_rate_feedforward`` c_s feeds the commanded roll rate forward, u_ss = -c_s
-    (V_d / V) B_lat^-1 A_lat[:, mu_dot] mu_dot_d (the design model's mu_dot'' and beta''
-    rows, its aileron and rudder: the surfaces that hold the commanded rate against the
-    roll damping without sideslip, the rate derivatives scaled as 1 / V), rotated as u_ff
-    is; 0: none.  A proportional loop holds a roll rate only from a standing error: on
-    the paper's roll mu_dot stayed near 20 of the commanded 30 deg/s.
-    ``alpha_integral_radps`` omega_I makes the loop proportional-integral in alpha, u =
-    u_0 + K_p (e + omega_I [z_I, 0, 0, 0, 0]) with z_I the integral of the alpha error,
-    held while the command is at a stop and clamped to |omega_I z_I| <=
-    ``alpha_integral_max_deg`` (0: not clamped; :func:`~nfc.control.controller._integral`);
-    0: none.  It removes the standing alpha error a proportional loop holds as the trim
-    changes, e.g. as the c172x banks, descends and gains speed.  On beta and mu_dot too
-    it wound up where the speed decays and the roll-rate limit cuts the command (a long
-    fast roll at trim throttle, README "The inner loop's integral on alpha").  Unclamped,
-    0.1 rad/s scored lowest on the 512 tuning samples and was shipped once: with the
-    elevator at 30 % of its effectiveness (``sweeps/elevator_effectiveness.yaml``) it
-    wound up over the eleven seconds at alpha 30 deg that the weak elevator reaches only
-    slowly (never at a stop, so never held) and overshot the recovery, flagged unstable
-    for the GRBFN and ``p_inner`` in all three cases.  The clamp bounds the integral's
-    authority to a standing error of z_max: of omega_I 0.1-2 rad/s and z_max 0.15-4 deg
-    (and none) 2 rad/s with 0.15 deg scored lowest on the tuning samples (0.1370 against
-    0.2468 without the integral), and neither it nor those flown there with omega_I 0.1 or
-    0.2 and z_max 0.5-2 deg is unstable in that sweep.
-    ``beta_integral_radps`` and ``roll_rate_integral_radps`` integrate the beta and
-    mu_dot errors likewise, clamped by ``beta_integral_max_deg`` and
-    ``roll_rate_integral_max_dps`` (README, "The lateral integrals"); 0: none.
-    ``roll_rate_limit_dps`` L limits the roll-rate command the loop tracks to
-    |mu_dot_d| <= L sqrt(q_bar / q_bar_d) (an envelope limiter against the inertia
-    coupling of a fast roll at low dynamic pressure, :mod:`nfc.control.controller`;
-    0: none).  ``pitch_speed_ratio``, if not 0, designs the longitudinal loop (the
-    elevator from alpha and alpha') at that ratio times the design speed and the
-    lateral-directional loop at ``speed_ratio``, decoupled
-    (:func:`~nfc.control.design.decoupled_model`): the coordination of a high-alpha
-    trim without its pitch gains at high q_bar.  ``coordination`` c rotates the
-    aileron's and rudder's rows of K_p with the measured alpha above the design trim's,
-    K_lat(t) = B^-1 R(a) B K_lat with a = c (alpha_d - alpha) for alpha > alpha_d, |a| at
-    most ``coordination_max_deg`` (B the design's body-axis [p', r'] per [aileron,
-    rudder], R the rotation of (p, r) into stability axes): at c = 1 the loop asks at
-    alpha for the stability-axis accelerations it was designed to ask for at alpha_d,
-    so that a roll about the velocity vector gets the yaw rate r = mu_dot sin(alpha) it
-    needs (Stevens, Lewis & Johnson 2016, the stability axes; README, "What sets max
-    |beta|"); 0: none.  Below alpha_d the design's own coordination is kept: rotated
-    both ways, it raised the GRBFN's median max |beta| on the tuning rolls from 1.05
-    to 1.22 deg.  ``speed_ratio`` 1, both exponents 0, ``coordination`` 0,
-    both feedforwards and the integral 0, both weight scales 1 and both rate limits 0: the
-    design point's constant K_p, the paper's experiment (``p``, ``rbf`` and
-    ``grbf_paper`` always fly that; ``p_sched`` and ``grbf_sched`` their schedule).
+    """The inner loop of ``grbf``, ``grbf_frozen`` and ``p_inner`` (README, "The NFC's inner
+    loop"); every other controller flies the design point's constant K_p.
 
-    The default, 0.86 (60.2 m/s for the F-16's 70 m/s design, trim alpha 22 deg), and
-    the constant K_p were chosen on the tuning half of the envelope suite
-    (``scripts/baseline_study.sh``; README, "The NFC's inner loop"): of the speed
-    ratios 0.79-0.86 and q_bar exponents 0-1 flown there, the only one with no
-    failure of the GRBFN.  The roll-rate limit was first measured with the eighth
-    search's network settings on the tuning half and the extra tuning rolls of
-    ``suites/envelope_tuning2.yaml`` (README, "The roll-rate limiter": without it a
-    long fast roll at trim throttle departs in pitch at its arrest; 55 deg/s was best
-    of 0 and 30-100 deg/s), then searched with the network (30-100 deg/s) by the
-    eleventh search on the same rolls, which chose 59 deg/s; the twelfth, with the
-    tuning doublets too, kept 59 deg/s and set the q_bar exponent to 0.012; the
-    thirteenth chose 41 deg/s and 0.037 (K_p 8 % lower at ten times q_bar_d), the
-    fifteenth 40 deg/s and 0.014, the sixteenth 51 deg/s and 0.046, which the
-    eighteenth kept, with the elevator's exponent 0.  The roll feedforward (0.64, its
-    rotation 1.2) and the coordination (0.15, its cap 28 deg) are the twenty-third
-    search's, with the network's step, growth and lateral gains, on the 512 tuning
-    samples (README, "The inner loop's roll feedforward"; its trial 37, rounded)."""
+    * ``speed_ratio``: K_p, B_0 and P designed at this times the design speed (same
+      altitude) [-]; 1: the design point.
+    * ``qbar_exponent`` m: the aileron's and rudder's rows of K_p scaled by
+      min(1, (q_bar_d / q_bar)^m), the elevator's not [-]; 0: none.
+    * ``beta_weight_scale``: the LQR weight on beta (Q[1]) times this in the inner
+      design [-]; 1: the design's.
+    * ``beta_weight_fade_start``, ``beta_weight_fade_end``: that weight faded to the
+      design's, K_p linear in V_t between these times the design speed [-]; 0: not faded.
+    * ``roll_rate_limit_dps`` L: the tracked roll-rate command held to
+      |mu_dot_d| <= L sqrt(q_bar / q_bar_d) [deg/s]; 0: none.
+    * ``coordination`` c: the aileron's and rudder's rows of K_p rotated with the
+      measured alpha above the trim's, by c (alpha_d - alpha) [-]; 0: none.
+    * ``coordination_max_deg``: the largest angle of that rotation [deg].
+    * ``alpha_rate_limit_dps``: the tracked alpha command's rate limit [deg/s]; 0: none.
+    * ``roll_feedforward`` f: the commanded roll acceleration fed forward through the
+      design model's inverse, scaled by min(1, q_bar_d / q_bar) [-]; 0: none.
+    * ``feedforward_rotation``: the angle factor of that feedforward's rotation with
+      alpha, as ``coordination``'s [-]; 0: not rotated.
+    * ``feedforward_max_dps2``: the roll acceleration fed forward clipped to this
+      [deg/s^2]; 0: not clipped.
+    * ``alpha_integral_radps`` omega_I: u = u_0 + K_p (e + omega_I [z_I, 0, 0, 0, 0]), z_I
+      the alpha error's integral, held at a stop [rad/s]; 0: none.
+    * ``alpha_integral_max_deg``: |omega_I z_I| clamped to this [deg]; 0: not clamped.
+    """
 
     speed_ratio: number(gt=0, le=2) = 0.86
-    pitch_speed_ratio: number(ge=0, le=2) = 0.0
     qbar_exponent: number(ge=0, le=2) = 0.046
-    elevator_qbar_exponent: number(ge=0, le=2) = 0.0
     beta_weight_scale: number(gt=0, le=100) = 2.5
     beta_weight_fade_start: number(ge=0, le=10) = 1.8
     beta_weight_fade_end: number(ge=0, le=10) = 2.2
     roll_rate_limit_dps: number(ge=0, le=1000) = 51.0
     coordination: number(ge=0, le=10) = 0.15
     coordination_max_deg: number(gt=0, le=90) = 28.0
-    elevator_weight_scale: number(gt=0, le=1000) = 1.0
     alpha_rate_limit_dps: number(ge=0, le=1000) = 13.0
     roll_feedforward: number(ge=0, le=10) = 0.64
     feedforward_rotation: number(ge=0, le=10) = 1.2
     feedforward_max_dps2: number(ge=0, le=10000) = 30.0
-    roll_rate_feedforward: number(ge=0, le=10) = 0.0
     alpha_integral_radps: number(ge=0, le=100) = 2.0
     alpha_integral_max_deg: number(ge=0, le=90) = 0.15
-    beta_integral_radps: number(ge=0, le=100) = 0.0
-    beta_integral_max_deg: number(ge=0, le=90) = 0.0
-    roll_rate_integral_radps: number(ge=0, le=100) = 0.0
-    roll_rate_integral_max_dps: number(ge=0, le=1000) = 0.0
 
     @model_validator(mode="after")
     def _fade(self) -> InnerLoopSettings:
@@ -451,12 +341,6 @@ class InnerLoopSettings(_Settings):
         Q = list(design.Q)
         Q[1] *= self.beta_weight_scale
         return tuple(Q)
-
-    def input_weights(self, design: DesignSettings) -> tuple[float, ...]:
-        """The LQR weights R of the inner loop: ``design``'s, the elevator's scaled."""
-        R = list(design.R)
-        R[0] *= self.elevator_weight_scale
-        return tuple(R)
 
 
 class ControllerSettings(_Settings):

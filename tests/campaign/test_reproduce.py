@@ -208,17 +208,6 @@ def test_issue8_reproduce_writes_its_tree_as_one_set(tmp_path, capsys):
     assert "after a warm-up" in (out / "report.md").read_text()
 
 
-def test_issue10_the_report_names_a_pitch_loop_designed_apart():
-    from nfc.campaign.reproduce import _inner_text
-
-    inner = {"speed_ratio": 0.79, "pitch_speed_ratio": 1.0, "qbar_exponent": 0.0,
-             "roll_rate_limit_dps": 55.0}
-    text = _inner_text({"grbf": {"design_vt_mps": 55.3}}, {"inner": inner})
-    assert "designed at V_t = 55.3 m/s" in text
-    assert "the elevator's loop apart, at `inner.pitch_speed_ratio` = 1.0 of it" in text
-    assert "apart" not in _inner_text({}, {"inner": {**inner, "pitch_speed_ratio": 0.0}})
-
-
 def test_issue10_the_report_names_the_beta_weight_and_its_fade():
     from nfc.campaign.reproduce import _inner_text
 

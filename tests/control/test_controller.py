@@ -410,12 +410,13 @@ def test_closed_loop_run(scenario, default_design, name, settings):
                                                  "rudder_nn_deg")])
     u0 = r1.trim.controls.as_array()[:3]
     ctrl = controllers[0]
-    # grbf: its inner loop (InnerLoopSettings), K_p(t) = K_p min(1, (q_bar_d / q_bar)^m),
-    # K_p faded in V_t from the beta weight's design to the design weight's
+    # grbf: its inner loop (InnerLoopSettings), the aileron's and rudder's rows of K_p(t)
+    # times min(1, (q_bar_d / q_bar)^m), K_p faded in V_t from the beta weight's design to
+    # the design weight's
     point, vt_mps = ctrl.design.design_point, r1.column("vt_mps")[0]
     ratio = (dynamic_pressure_pa(point["vt_mps"], point["alt_m"])
              / dynamic_pressure_pa(vt_mps, r1.column("alt_m")[0]))
-    exponents = np.array([ctrl.elevator_qbar_exponent] + 2 * [ctrl.gain_qbar_exponent])
+    exponents = np.array([0.0] + 2 * [ctrl.gain_qbar_exponent])
     K = ctrl.design.K
     if ctrl.schedule is not None:
         (v0, v1), (K0, K1) = ctrl.schedule.knots, ctrl.schedule.K
@@ -781,31 +782,18 @@ def test_issue10_grbf_paper_freezes_at_the_bound_and_grbf_sched_schedules(defaul
      "controller setting grbf.qbar_input: Input should be greater than or equal to 0"),
     ({"grbf": {"qbar_input_tau_s": -0.1}},
      "controller setting grbf.qbar_input_tau_s: Input should be greater than or equal to 0"),
-    ({"inner": {"elevator_qbar_exponent": 2.5}},
-     "controller setting inner.elevator_qbar_exponent: Input should be less than or equal to 2"),
     ({"inner": {"speed": 0.8}}, "controller setting inner.speed: unknown key (expected one "
                                 "of: alpha_integral_max_deg, alpha_integral_radps, "
-                                "alpha_rate_limit_dps, beta_integral_max_deg, "
-                                "beta_integral_radps, beta_weight_fade_end, "
-                                "beta_weight_fade_start, beta_weight_scale, "
-                                "coordination, "
-                                "coordination_max_deg, elevator_qbar_exponent, "
-                                "elevator_weight_scale, feedforward_max_dps2, "
-                                "feedforward_rotation, pitch_speed_ratio, qbar_exponent, "
-                                "roll_feedforward, roll_rate_feedforward, "
-                                "roll_rate_integral_max_dps, roll_rate_integral_radps, "
+                                "alpha_rate_limit_dps, beta_weight_fade_end, "
+                                "beta_weight_fade_start, beta_weight_scale, coordination, "
+                                "coordination_max_deg, feedforward_max_dps2, "
+                                "feedforward_rotation, qbar_exponent, roll_feedforward, "
                                 "roll_rate_limit_dps, speed_ratio)"),
     ({"inner": {"alpha_integral_radps": -0.5}},
      "controller setting inner.alpha_integral_radps: Input should be greater than or equal "
      "to 0"),
     ({"inner": {"alpha_integral_max_deg": -1}},
      "controller setting inner.alpha_integral_max_deg: Input should be greater than or "
-     "equal to 0"),
-    ({"inner": {"beta_integral_radps": -1}},
-     "controller setting inner.beta_integral_radps: Input should be greater than or equal "
-     "to 0"),
-    ({"inner": {"roll_rate_integral_max_dps": -2}},
-     "controller setting inner.roll_rate_integral_max_dps: Input should be greater than or "
      "equal to 0"),
     ({"inner": {"feedforward_max_dps2": -1}},
      "controller setting inner.feedforward_max_dps2: Input should be greater than or equal "
@@ -822,8 +810,6 @@ def test_issue10_grbf_paper_freezes_at_the_bound_and_grbf_sched_schedules(defaul
      "controller setting inner.coordination: Input should be greater than or equal to 0"),
     ({"inner": {"coordination_max_deg": 0}},
      "controller setting inner.coordination_max_deg: Input should be greater than 0"),
-    ({"inner": {"pitch_speed_ratio": -1}},
-     "controller setting inner.pitch_speed_ratio: Input should be greater than or equal to 0"),
     ({"inner": {"roll_rate_limit_dps": -5}},
      "controller setting inner.roll_rate_limit_dps: Input should be greater than or equal to 0"),
     ({"inner": {"beta_weight_scale": 0}},
@@ -838,8 +824,6 @@ def test_issue10_grbf_paper_freezes_at_the_bound_and_grbf_sched_schedules(defaul
     ({"inner": {"beta_weight_fade_end": -1}},
      "controller setting inner.beta_weight_fade_end: Input should be greater than or equal "
      "to 0"),
-    ({"inner": {"elevator_weight_scale": -2}},
-     "controller setting inner.elevator_weight_scale: Input should be greater than 0"),
 ])
 def test_issue10_invalid_options_are_one_line_errors(overrides, message):
     with pytest.raises(HyperParameterError) as info:
@@ -881,45 +865,24 @@ def test_issue10_a_qbar_scaled_direction_without_a_design_point_is_a_named_error
         ctrl.start(build_reference(tracked, rates, tracked0, DT), np.zeros(4), COLUMNS)
 
 
+@pytest.mark.parametrize("m", [0.7, 0.3])
 @pytest.mark.parametrize("vt_mps,alt_m", [(50.0, 1000.0), (70.0, 1000.0), (140.0, 1000.0),
                                           (200.0, 3000.0)])
-def test_issue10_inner_gain_is_scaled_down_by_the_qbar_ratio_above_its_design(vt_mps, alt_m):
-    """K_p(t) = K_p min(1, (q_bar_d / q_bar)^m), q_bar = rho V^2 / 2 (InnerLoopSettings)."""
-    from nfc.plant.atmosphere import dynamic_pressure_pa
-
+def test_issue10_inner_lateral_gains_are_scaled_down_by_the_qbar_ratio_above_the_design(
+        vt_mps, alt_m, m):
+    """The aileron's and rudder's rows K_p,i(t) = K_p,i min(1, (q_bar_d / q_bar)^m), q_bar =
+    rho V^2 / 2; the elevator's row is K_p's (InnerLoopSettings)."""
     design = dataclasses.replace(synthetic_design(29), design_point={"vt_mps": 70.0,
                                                                       "alt_m": 1000.0})
-    m = 0.7
     ctrl = ProportionalController(design, SCALE, name="p_inner", gain_qbar_exponent=m)
     rows, tracked, rates, tracked0 = rows_at(3, vt_mps, alt_m, seed=30)
     ctrl.start(build_reference(tracked, rates, tracked0, DT), np.zeros(4), COLUMNS)
-    ratio = dynamic_pressure_pa(70.0, 1000.0) / dynamic_pressure_pa(vt_mps, alt_m)
+    f = min(1.0, (dynamic_pressure_pa(70.0, 1000.0) / dynamic_pressure_pa(vt_mps, alt_m)) ** m)
     E = expected_errors(rows, tracked, rates)
     for n in range(3):
-        assert_allclose(ctrl.command(n, rows[n]), min(1.0, ratio**m) * design.K @ E[n],
+        assert_allclose(ctrl.command(n, rows[n]), np.array([1.0, f, f]) * (design.K @ E[n]),
                         rtol=1e-12, atol=1e-12)
     assert ctrl.name == "p_inner" and ctrl.summary()["design_vt_mps"] == 70.0
-
-
-@pytest.mark.parametrize("m,m_e", [(0.7, 0.0), (0.0, 0.4), (0.3, 1.2)])
-@pytest.mark.parametrize("vt_mps,alt_m", [(50.0, 1000.0), (140.0, 1000.0), (200.0, 3000.0)])
-def test_elevator_row_takes_its_own_qbar_exponent(vt_mps, alt_m, m, m_e):
-    """K_p,i(t) = K_p,i min(1, (q_bar_d / q_bar)^m_i): m_e on the elevator's row
-    (``inner.elevator_qbar_exponent``), m on the aileron's and rudder's."""
-    from nfc.plant.atmosphere import dynamic_pressure_pa
-
-    design = dataclasses.replace(synthetic_design(35), design_point={"vt_mps": 70.0,
-                                                                      "alt_m": 1000.0})
-    ctrl = ProportionalController(design, SCALE, gain_qbar_exponent=m,
-                                  elevator_qbar_exponent=m_e)
-    rows, tracked, rates, tracked0 = rows_at(3, vt_mps, alt_m, seed=36)
-    ctrl.start(build_reference(tracked, rates, tracked0, DT), np.zeros(4), COLUMNS)
-    ratio = dynamic_pressure_pa(70.0, 1000.0) / dynamic_pressure_pa(vt_mps, alt_m)
-    rows_scale = np.array([min(1.0, ratio**m_e), min(1.0, ratio**m), min(1.0, ratio**m)])
-    E = expected_errors(rows, tracked, rates)
-    for n in range(3):
-        assert_allclose(ctrl.command(n, rows[n]), rows_scale * (design.K @ E[n]),
-                        rtol=1e-12, atol=1e-12)
 
 
 @pytest.mark.parametrize("vt_mps,alt_m", [(30.0, 1000.0), (70.0, 1000.0), (140.0, 4000.0)])
@@ -1005,8 +968,6 @@ def test_issue10_inner_gain_scaling_and_a_schedule_are_refused_together():
     design = synthetic_design(31)  # no design point: q_bar_d is unknown
     with pytest.raises(HyperParameterError, match="interpolates K_p itself"):
         ProportionalController(design, SCALE, TRIMS, gain_qbar_exponent=0.5)
-    with pytest.raises(HyperParameterError, match="inner.elevator_qbar_exponent need"):
-        ProportionalController(design, SCALE, TRIMS, elevator_qbar_exponent=0.5)
     ctrl = ProportionalController(design, SCALE, gain_qbar_exponent=0.5)
     rows, tracked, rates, tracked0 = synthetic_run(1, 32)
     with pytest.raises(HyperParameterError, match="inner.qbar_exponent needs the design point"):
@@ -1070,7 +1031,8 @@ def test_coordination_rotates_the_qbar_scaled_gains():
 def test_issue10_a_schedule_at_one_trim_is_scaled_and_rotated_from_this_frames_gains():
     """A schedule of weights at one trim (:meth:`GainSchedule.at_one_trim`, the faded
     beta weight): K_p(t) interpolated linearly in V_t between the knots, then scaled on
-    q_bar and rotated on alpha as a constant K_p is (the trim's alpha, B and q_bar_d)."""
+    q_bar (the aileron's and rudder's rows) and rotated on alpha as a constant K_p is (the
+    trim's alpha, B and q_bar_d)."""
     point = {"alpha_deg": 20.0, "vt_mps": 70.0, "alt_m": 1000.0}
     low, high = (dataclasses.replace(synthetic_design(seed), lateral_B=np.diag([4.0, 1.0]),
                                      design_point=point) for seed in (44, 45))
@@ -1084,7 +1046,8 @@ def test_issue10_a_schedule_at_one_trim_is_scaled_and_rotated_from_this_frames_g
         rows[:, IDX[0]] = 30.0
         ctrl.start(build_reference(tracked, rates, tracked0, DT), np.zeros(4), COLUMNS)
         f = math.sqrt(dynamic_pressure_pa(70.0, 1000.0) / dynamic_pressure_pa(vt, 1000.0))
-        K = f * ((1.0 - t) * low.K + t * high.K)
+        K = (1.0 - t) * low.K + t * high.K
+        K[1:] *= f
         E = expected_errors(rows, tracked, rates)
         for n in range(2):
             u = ctrl.command(n, rows[n])
@@ -1228,77 +1191,6 @@ def test_roll_feedforward_adds_to_the_nfc_command():
     assert_allclose(np.subtract(u[1], u[0]), u_p, rtol=1e-10, atol=1e-12)
 
 
-LATERAL = np.ix_((2, 4), (1, 2))  # the design model's [mu_dot'', beta''] per [aileron, rudder]
-
-
-@pytest.mark.parametrize("vt_mps,alpha_deg,c", [
-    (70.0, 22.0, 1.0),   # at the design trim: the design model's rate held
-    (35.0, 22.0, 0.6),   # half the design speed: twice the surfaces (V_d / V)
-    (70.0, 30.0, 1.0),   # rotated with alpha as u_ff is
-])
-def test_roll_rate_feedforward_holds_the_commanded_rate_on_the_design_model(
-        vt_mps, alpha_deg, c):
-    """``inner.roll_rate_feedforward`` c_s: with no commanded roll acceleration,
-    B_lat u_ss = -c_s (V_d / V) A_lat[:, mu_dot] mu_dot_d on the design model's mu_dot''
-    and beta'' rows, its aileron and rudder rotated at alpha as the acceleration's are
-    (c_ff 1); the elevator untouched."""
-    design = feedforward_design(57)
-    rows, tracked, rates, tracked0 = rows_at(3, vt_mps, 1000.0, seed=58)
-    rows[:, IDX[0]] = alpha_deg
-    rates[:, 2] = 0.0
-    tracked[:, 2] = [30.0, -12.0, 0.0]
-    u_ss = feedforward_of(design, rows, tracked, rates, tracked0, roll_rate_feedforward=c)
-    assert_allclose(u_ss[:, 0], 0.0, atol=1e-15)
-    for n in range(3):
-        trim = -c * (70.0 / vt_mps) * tracked[n, 2] * np.linalg.solve(
-            design.B[LATERAL], design.A[(2, 4), 2])
-        assert_allclose(stability_rotation(alpha_deg) @ design.lateral_B @ u_ss[n, 1:],
-                        stability_rotation(22.0) @ design.lateral_B @ trim,
-                        rtol=1e-9, atol=1e-12)
-    if alpha_deg == 22.0 and vt_mps == 70.0:
-        held = design.A[(2, 4), 2][:, None] * c * tracked[:, 2] + design.B[LATERAL] @ u_ss[:, 1:].T
-        assert_allclose(held, 0.0, atol=1e-10)
-
-
-def test_roll_rate_feedforward_holds_the_limited_rate_where_the_limit_cuts_the_command():
-    """While the roll-rate limit holds |mu_dot_d| <= L (at q_bar_d), u_ss is that of L,
-    not of the pilot's command, and the acceleration fed forward is 0."""
-    design = feedforward_design(59)
-    rows, tracked, rates, tracked0 = rows_at(2, 70.0, 1000.0, seed=60)
-    rows[:, IDX[0]] = 22.0
-    tracked[:, 2] = [50.0, -20.0]
-    limited = feedforward_of(design, rows, tracked, rates, tracked0, roll_feedforward=1.0,
-                             roll_rate_feedforward=1.0, roll_rate_limit_dps=20.0)
-    rates[:, 2] = [0.0, rates[1, 2]]
-    tracked[0, 2] = 20.0
-    assert_allclose(limited, feedforward_of(design, rows, tracked, rates, tracked0,
-                                            roll_feedforward=1.0, roll_rate_feedforward=1.0),
-                    rtol=1e-10, atol=1e-12)
-
-
-def test_roll_rate_feedforward_without_an_inverse_of_its_lateral_block_is_refused():
-    """B_3 invertible, but [mu_dot'', beta''] by [aileron, rudder] singular."""
-    B = np.zeros((5, 3))
-    B[2:5] = [[1.0, 1.0, 1.0], [0.0, 2.0, -1.0], [-1.0, 1.0, 1.0]]
-    design = dataclasses.replace(feedforward_design(62), B=B)
-    assert abs(np.linalg.det(B[2:5])) > 1.0
-    ProportionalController(design, SCALE, roll_feedforward=0.5)  # needs B_3 only
-    with pytest.raises(HyperParameterError) as info:
-        ProportionalController(design, SCALE, roll_rate_feedforward=0.5)
-    assert str(info.value) == ("inner.roll_rate_feedforward 0.5 cannot feed the roll rate "
-                               "forward here: its B has no inverse on [mu_dot'', beta''] by "
-                               "[aileron, rudder]; set it 0")
-
-
-def test_roll_rate_feedforward_without_its_design_data_is_refused():
-    design = dataclasses.replace(feedforward_design(61), lateral_B=None)
-    with pytest.raises(HyperParameterError) as info:
-        ProportionalController(design, SCALE, roll_rate_feedforward=0.5)
-    assert str(info.value) == ("inner.roll_rate_feedforward 0.5 cannot feed the roll rate "
-                               "forward here: the design has no lateral_B (a design without "
-                               "its linear model); set it 0")
-
-
 def integral_run(design, rows, tracked, rates, tracked0, limits=None, **inner):
     """Each frame's command and error of P with ``inner``."""
     ctrl = ProportionalController(design, SCALE, **inner)
@@ -1378,35 +1270,6 @@ def test_alpha_integral_is_clamped_at_its_bound():
     assert_allclose(loose, u, rtol=0, atol=0)
 
 
-@pytest.mark.parametrize("channel,rate,most", [
-    (1, "beta_integral_radps", "beta_integral_max_deg"),
-    (2, "roll_rate_integral_radps", "roll_rate_integral_max_dps")])
-def test_lateral_integrals_add_their_channels_column_of_k_p_clamped(channel, rate, most):
-    """The integrals on beta and mu_dot: u = u_0 + K_p (e + omega_I z_I e_j) with z_I the
-    clamped sum of channel j's errors times dt, as on alpha, and independent of it: with
-    the integral on alpha as well the two actions add."""
-    design = synthetic_design(69 + channel)
-    rows, tracked, rates, tracked0 = synthetic_run(6, seed=71 + channel)
-    omega = 1.5
-    free, e = integral_run(design, rows, tracked, rates, tracked0)
-    u, _ = integral_run(design, rows, tracked, rates, tracked0, **{rate: omega})
-    z = DT * np.concatenate([[0.0], np.cumsum(e[:-1, channel])])
-    assert np.abs(z).max() > 0.0
-    assert_allclose(u - free, omega * np.outer(z, design.K[:, channel]), rtol=1e-10,
-                    atol=1e-14)
-    bound = omega * float(np.abs(z).max()) / 2
-    clamped, _ = integral_run(design, rows, tracked, rates, tracked0,
-                              **{rate: omega, most: bound})
-    zs = clamped_sums(e[:, channel], bound / omega)
-    assert bound / omega in np.abs(zs)
-    assert_allclose(clamped - free, omega * np.outer(zs, design.K[:, channel]), rtol=1e-10,
-                    atol=1e-14)
-    alpha, _ = integral_run(design, rows, tracked, rates, tracked0, alpha_integral_radps=2.0)
-    both, _ = integral_run(design, rows, tracked, rates, tracked0, alpha_integral_radps=2.0,
-                           **{rate: omega})
-    assert_allclose(both - free, (alpha - free) + (u - free), rtol=1e-10, atol=1e-13)
-
-
 @pytest.mark.parametrize("change,schedule,message", [
     ({}, TRIMS, "a gain schedule interpolates K_p itself"),
     ({"design_point": {"vt_mps": 70.0, "alt_m": 1000.0}}, None, "the design has no trim alpha"),
@@ -1440,23 +1303,6 @@ def test_roll_feedforward_starts_the_papers_roll_with_less_error(default_design)
     assert onset[0.5][1] < onset[0.0][1]
 
 
-def test_roll_rate_feedforward_holds_the_papers_roll_closer_to_its_rate(default_design):
-    """On the paper's roll p_inner holds mu_dot through the held 30 deg/s (7-11 s) with a
-    much smaller error with the roll rate fed forward: without it a proportional loop
-    holds the rate only from a standing error."""
-    sim, design = Simulation("f16_tp1538"), default_design
-    scenario = load_scenario(scenario_path("stability_axis_roll"))
-    held = {}
-    for c in (0.0, 1.0):
-        settings = settings_with({"inner": {"roll_rate_feedforward": c}})
-        df = run_scenario(scenario, make_controller("p_inner", design, settings, sim=sim),
-                          sim=sim).to_frame()
-        window = df[(df.time_s >= 7.0) & (df.time_s <= 11.0)]
-        held[c] = float(np.mean(window.mu_dot_cmd_dps - window.mu_dot_dps))
-    assert held[0.0] > 5.0  # the standing error
-    assert abs(held[1.0]) < 0.5 * held[0.0]
-
-
 def test_design_records_the_body_axis_lateral_effectiveness(default_design):
     """lateral_B = [p', r'] per [aileron, rudder]: the trim's mu_dot' row of the design
     model is cos(alpha_0) p' + sin(alpha_0) r' (design model in stability axes)."""
@@ -1475,7 +1321,6 @@ def test_issue10_grbf_and_p_inner_fly_the_inner_loop_designed_at_the_speed_ratio
     monkeypatch.setattr(factory, "_INNER", {})
     sim = Simulation("f16_tp1538")
     settings = settings_with({"inner": {"speed_ratio": 0.8, "qbar_exponent": 0.25,
-                                        "elevator_qbar_exponent": 0.1,
                                         "beta_weight_scale": 1.0}})  # the design's Q
     design = design_for(sim, settings.design)
     slow = design_for(Simulation("f16_tp1538"), settings.design.model_copy(
@@ -1487,7 +1332,6 @@ def test_issue10_grbf_and_p_inner_fly_the_inner_loop_designed_at_the_speed_ratio
     assert_allclose(grbf.design.K, slow.K, rtol=1e-9)
     assert_allclose(grbf.design.P, slow.P, rtol=1e-9)
     assert grbf.gain_qbar_exponent == p_inner.gain_qbar_exponent == 0.25
-    assert grbf.elevator_qbar_exponent == p_inner.elevator_qbar_exponent == 0.1
     limited = settings_with({"inner": {"roll_rate_limit_dps": 35.0, "coordination": 1.5,
                                        "coordination_max_deg": 12.0,
                                        "alpha_rate_limit_dps": 12.0,
@@ -1503,7 +1347,6 @@ def test_issue10_grbf_and_p_inner_fly_the_inner_loop_designed_at_the_speed_ratio
     for name in ("p", "grbf_paper", "rbf"):
         built = make_controller(name, design, limited, sim=sim)
         assert built.design is design and built.gain_qbar_exponent == 0.0
-        assert built.elevator_qbar_exponent == 0.0
         assert built.roll_rate_limit_dps == 0.0 and built.coordination == 0.0
         assert built.alpha_rate_limit_dps == 0.0 and built.roll_feedforward == 0.0
     assert len(factory._INNER) == 1
@@ -1566,68 +1409,6 @@ def test_issue10_the_faded_beta_weight_schedules_the_inner_designs_on_vt(monkeyp
             assert_allclose(p_inner.command(n, rows[n]), expected @ E[n], rtol=1e-9,
                             atol=1e-12)
     assert make_controller("p", design, settings, sim=sim).schedule is None
-
-
-def test_issue10_the_inner_loop_prices_the_elevator_at_its_own_weight(monkeypatch):
-    """``inner.elevator_weight_scale`` s: the inner loop's LQR weighs the elevator s times
-    the design's R (the rest the design's), which lowers its pitch gains; P keeps R."""
-    from nfc.control import factory
-
-    monkeypatch.setattr(factory, "_INNER", {})
-    sim = Simulation("f16_tp1538")
-    settings = settings_with({"inner": {"speed_ratio": 1, "elevator_weight_scale": 3.0,
-                                        "beta_weight_scale": 1.0}})  # the design's Q
-    design = design_for(sim, settings.design)
-    priced = design_for(Simulation("f16_tp1538"), settings.design.model_copy(
-        update={"R": (3.0, 1.0, 1.0)}))
-    grbf = make_controller("grbf", design, settings, sim=sim)
-    assert grbf.design.R == (3.0, 1.0, 1.0) and grbf.design.Q == design.Q
-    assert_allclose(grbf.design.K, priced.K, rtol=1e-9)
-    # a dearer input: the elevator's gains on alpha and alpha' fall
-    assert np.all(np.abs(grbf.design.K[0, [0, 3]]) < np.abs(design.K[0, [0, 3]]))
-    assert make_controller("p", design, settings, sim=sim).design is design
-    with pytest.raises(ConfigError, match=r"inner: \{speed_ratio: 1, beta_weight_scale: 1, "
-                                          r"elevator_weight_scale: 3\} designs the inner loop"):
-        make_controller("p_inner", design, settings)
-
-
-def test_issue10_pitch_speed_ratio_designs_pitch_and_lateral_loops_apart(monkeypatch):
-    """``inner.pitch_speed_ratio`` r_p: the elevator's loop designed at r_p times the design
-    speed, the lateral-directional loop at ``speed_ratio``, decoupled; the recorded design
-    point (the q_bar of the roll-rate limit) is the lateral one's."""
-    from nfc.control import factory
-    from nfc.control.design import decoupled_model, design_on
-    from nfc.errors import DesignError
-    from nfc.plant.linearize import linearize
-    from nfc.plant.trim import trim
-
-    monkeypatch.setattr(factory, "_INNER", {})
-    sim = Simulation("f16_tp1538")
-    settings = settings_with({"inner": {"speed_ratio": 0.8, "pitch_speed_ratio": 1.0,
-                                        "beta_weight_scale": 1.0}})  # the design's Q
-    design = design_for(sim, settings.design)
-
-    def model(vt_mps):
-        fresh = Simulation("f16_tp1538")
-        return linearize(fresh, trim(fresh, vt_mps, 1000.0))
-
-    expected = design_on(*decoupled_model(model(70.0), model(56.0)))
-    grbf = make_controller("grbf", design, settings, sim=sim)
-    assert make_controller("p_inner", design, settings, sim=sim).design is grbf.design
-    assert_allclose(grbf.design.K, expected.K, rtol=1e-9)
-    assert_allclose(grbf.design.P, expected.P, rtol=1e-9)
-    assert grbf.design.design_point["vt_mps"] == pytest.approx(56.0)
-    assert grbf.design.design_point["pitch_vt_mps"] == 70.0
-    assert_allclose(grbf.design.K[0, 1:3], 0.0, atol=1e-12)  # no elevator from beta, mu_dot
-    assert make_controller("p", design, settings, sim=sim).design is design
-    with pytest.raises(ConfigError, match=r"inner: \{speed_ratio: 0.8, pitch_speed_ratio: 1, "
-                                          r"beta_weight_scale: 1\} designs the inner loop"):
-        make_controller("grbf", design, settings)
-    bad = settings_with({"inner": {"speed_ratio": 1, "pitch_speed_ratio": 0.2}})
-    with pytest.raises(DesignError, match=r"inner.speed_ratio 1 \(70 m/s\), pitch_speed_ratio "
-                                          r"0.2 \(14 m/s\): design point cannot be trimmed.*; "
-                                          r"inner: \{speed_ratio: 1, pitch_speed_ratio: 0\}"):
-        make_controller("grbf", design, bad, sim=sim)
 
 
 def test_issue10_an_inner_loop_without_a_trim_names_the_setting():

@@ -15,8 +15,8 @@ from numpy.testing import assert_allclose
 from scipy.linalg import solve_continuous_are
 
 from nfc.control.controller import NeuroFlightController, ProportionalController
-from nfc.control.design import (ERROR_STATES, INPUTS, decoupled_model, design_on,
-                                design_proportional, stability_axis_model, tracking_model)
+from nfc.control.design import (ERROR_STATES, INPUTS, design_proportional,
+                                stability_axis_model, tracking_model)
 from nfc.errors import ConfigError, DesignError
 from nfc.control.factory import design_for, make_controller
 
@@ -148,47 +148,6 @@ def test_lqr_gain_matches_scipy(model, design):
     assert_allclose(design.A, As, rtol=1e-12)
     assert_allclose(design.B, Bs, rtol=1e-12)
     assert design.Q == tuple(DEFAULT_Q) and design.R == tuple(DEFAULT_R)
-
-
-LON, LAT = [0, 3], [1, 2, 4]  # alpha, alpha' / beta, mu_dot, beta' of ERROR_STATES
-
-
-@pytest.fixture(scope="module")
-def slow_model():
-    sim = Simulation("f16_tp1538")
-    return linearize(sim, trim(sim, 55.0, 1000.0))
-
-
-def test_issue10_decoupled_model_takes_each_subsystem_from_its_own_trim(model, slow_model):
-    """Pitch from the 70 m/s trim, lateral-directional from the 55 m/s one, no coupling."""
-    A, B = decoupled_model(model, slow_model)
-    A70, B70 = tracking_model(model)
-    A55, B55 = tracking_model(slow_model)
-    assert_allclose(A[np.ix_(LON, LON)], A70[np.ix_(LON, LON)], rtol=1e-12)
-    assert_allclose(B[np.ix_(LON, [0])], B70[np.ix_(LON, [0])], rtol=1e-12)
-    assert_allclose(A[np.ix_(LAT, LAT)], A55[np.ix_(LAT, LAT)], rtol=1e-12)
-    assert_allclose(B[np.ix_(LAT, [1, 2])], B55[np.ix_(LAT, [1, 2])], rtol=1e-12)
-    assert not A[np.ix_(LON, LAT)].any() and not A[np.ix_(LAT, LON)].any()
-    assert not B[np.ix_(LON, [1, 2])].any() and not B[np.ix_(LAT, [0])].any()
-    # the two trims differ where it matters: the 55 m/s model rolls less per aileron
-    assert abs(B55[2, 1]) < 0.6 * abs(B70[2, 1])
-
-
-def test_issue10_decoupled_design_is_the_two_subsystem_lqrs(model, slow_model):
-    """LQR on the decoupled model = the pitch and lateral-directional LQRs (Riccati
-    solved per subsystem by scipy), assembled; P solves Eq. (13) on the assembled J."""
-    A, B = decoupled_model(model, slow_model)
-    d = design_on(A, B)
-    Q, R = np.diag(DEFAULT_Q), np.diag(DEFAULT_R)
-    K = np.zeros((3, 5))
-    for x, u in ((LON, [0]), (LAT, [1, 2])):
-        a, b = A[np.ix_(x, x)], B[np.ix_(x, u)]
-        q, r = Q[np.ix_(x, x)], R[np.ix_(u, u)]
-        K[np.ix_(u, x)] = -np.linalg.solve(r, b.T @ solve_continuous_are(a, b, q, r))
-    assert_allclose(d.K, K, rtol=1e-6, atol=1e-9)
-    J = A + B @ d.K
-    residual = J.T @ d.P + d.P @ J + np.diag(DesignSettings().Q_lyapunov)
-    assert np.max(np.abs(residual)) < 1e-9 * np.max(np.abs(d.P))
 
 
 def test_issue7_library_design_defaults_are_the_settings():
