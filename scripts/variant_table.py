@@ -31,16 +31,9 @@ from suite_table import METRICS, fails_where_p_calm, wins  # scripts/, on the pa
 
 VARIANTS = {
     "default": {},
-    "dead_zone_p 1.5": {"dead_zone_p": 1.5},
-    "dead_zone_p 2.5": {"dead_zone_p": 2.5},
     "learning_rate / 2": {"learning_rate_scale": 0.5},
-    "saturation limit": {"saturation": "limit"},
-    "saturation actuator": {"saturation": "actuator"},
+    "saturation ignore": {"saturation": "ignore"},
     "network off, saturation rate": {"learning_rate": 1e-4, "error_threshold": 100.0},
-    "network off, saturation limit": {"learning_rate": 1e-4, "error_threshold": 100.0,
-                                      "saturation": "limit"},
-    "network off, saturation actuator": {"learning_rate": 1e-4, "error_threshold": 100.0,
-                                         "saturation": "actuator"},
 }
 
 

@@ -150,7 +150,7 @@ NUMBERS = (0, 1, -1, 2, 3.0, 0.5, -0.0, 1e-9, 5e-324, -5e-324, 1e-300, 1e6, 1e9,
 NAMES = ("trim", "grid", "none", "p", "rbf", "grbf", "grbf_paper", "p_sched", "grbf_sched",
          "step", "linear", "smooth", "elevator", "aileron", "rudder", "deg", "rad", "norm",
          "jsbsim", "f16_tp1538", "c172x", "stability_axis_roll", "sweeps/delta_b",
-         "qbar_pa", "vt_mps", "project", "freeze", "clip", "ignore", "full", "sharp",
+         "qbar_pa", "vt_mps", "project", "freeze", "rate", "ignore", "full", "sharp",
          *(cls.model_fields["type"].default for cls in FAULT_CLASSES))
 #: Sweep parameter paths, good and bad.
 PATHS = ("initial.vt_mps", "initial.alt_m", "initial.psi_deg", "initial.x", "duration_s",

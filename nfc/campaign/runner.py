@@ -190,7 +190,7 @@ def _fly(scenario: Scenario, controller: ControllerProtocol | None, sim: Simulat
         columns = _start(scenario, controller, point, build_reference(
             cmd_values, cmd_rates, [point.state.alpha_deg, point.state.beta_deg, 0.0],
             plant.dt_s, [s.limits_deg for s in surfaces],
-            [s.rate_limit_dps for s in surfaces], [s.lag_radps for s in surfaces]),
+            [s.rate_limit_dps for s in surfaces]),
             names, columns)
     data = np.full((len(times), len(columns)), np.nan)
     outputs = data[:, :n_out]

@@ -82,27 +82,11 @@ class Range:
         return trial.suggest_float(name, self.low, self.high, log=self.log)
 
 
-#: What :func:`tune` searches by default: the GRBFN's step size, the robust options of
-#: issue 10 that measurably helped (normalisation, saturation awareness and command
-#: limiting, leakage and e-modification, the dead zone on ||e||_P, the weight bound
-#: projected onto, the output anchored at trim, the q_bar-scaled direction, the
-#: per-surface adaptation gains, the switching onset of the leakage), the tuning and
-#: growth gains and the growth thresholds E_1 and E_2; ranges widened where the search
-#: before chose a value near an end; the inner loop's LQR weight on beta, on a few
-#: values so that each worker designs each inner loop once; and the inner loop's
-#: roll-rate limit (from the tenth search on); from the twelfth search on, for the
-#: doublets (README, "Doublets"), the freeze of growth against a limit and the inner
-#: loop's q_bar exponent; from the thirteenth on, the ``actuator`` saturation mode; from
-#: the fifteenth on, the leakage inside the dead zone; from the seventeenth on, the
-#: elevator's own dead zone; from the eighteenth on, the q_bar exponent of the inner
-#: loop's elevator row; from the nineteenth on, the network's q_bar input and the inner
-#: loop's coordination on alpha (its angle and cap); from the twentieth on, the q_bar
-#: input's low-pass time constant; from the twenty-first on, the inner loop's LQR weight
-#: on the elevator, from the twenty-second on its alpha-rate limit, and from the
-#: twenty-third on its roll feedforward and that feedforward's rotation with alpha, and
-#: after it the bound on the roll acceleration fed forward, the roll rate fed
-#: forward, the integrals on alpha, beta and mu_dot, and the speeds over which the
-#: beta weight fades (chosen by hand before they were searched).
+#: What :func:`tune` searches by default: the inner loop's design weight on beta (on a
+#: few values, so that each worker designs each inner loop once) and its fade, q_bar
+#: exponent, command limits, coordination, roll feedforward and alpha integral; the
+#: GRBFN's step, tuning and growth gains, growth thresholds E_1 and E_2, weight bound,
+#: normalisation, e-modification, saturation mode and growth freeze.
 DEFAULT_SPACE: dict[str, Range] = {
     "inner.beta_weight_scale": Range(choices=(1.0, 1.5, 2.0, 2.5, 3.0, 4.0)),
     # disjoint, so that every draw fades (start < end); the designs stay the two
@@ -112,10 +96,7 @@ DEFAULT_SPACE: dict[str, Range] = {
     "inner.roll_rate_limit_dps": Range(30.0, 100.0),
     "grbf.learning_rate": Range(0.005, 0.2, log=True),
     "grbf.normalization": Range(0.0, 6.0),
-    "grbf.saturation": Range(choices=("freeze", "clip", "limit", "rate", "actuator")),
-    "grbf.leakage": Range(0.0, 0.1),
-    "grbf.leakage_onset": Range(0.0, 0.9),
-    "grbf.dead_zone_p": Range(0.0, 2.5),
+    "grbf.saturation": Range(choices=("ignore", "rate")),
     "grbf.center_gain": Range(0.001, 0.1, log=True),
     "grbf.width_gain": Range(0.001, 0.03, log=True),
     "grbf.growth_gain": Range(0.1, 1.5),
@@ -123,18 +104,9 @@ DEFAULT_SPACE: dict[str, Range] = {
     "grbf.distance_threshold": Range(0.1, 0.6),
     "grbf.weight_bound": Range(1.0, 40.0, log=True),
     "grbf.e_modification": Range(0.0, 0.1),
-    "grbf.trim_anchor": Range(choices=(False, True)),
     "grbf.growth_freeze": Range(choices=(False, True)),
-    "grbf.qbar_exponent": Range(-1.0, 1.0),
-    "grbf.elevator_gain": Range(0.3, 3.0, log=True),
-    "grbf.aileron_gain": Range(0.3, 3.0, log=True),
-    "grbf.rudder_gain": Range(0.3, 3.0, log=True),
-    "grbf.dead_zone_leakage": Range(0.0, 5.0),
-    "grbf.dead_zone_pitch": Range(0.0, 2.0),
-    "grbf.qbar_input": Range(0.0, 2.0),
     "inner.coordination": Range(0.0, 3.0),
     "inner.coordination_max_deg": Range(2.0, 30.0),
-    "grbf.qbar_input_tau_s": Range(0.0, 4.0),
     "inner.alpha_rate_limit_dps": Range(0.0, 40.0),
     "inner.roll_feedforward": Range(0.0, 1.5),
     "inner.feedforward_rotation": Range(0.0, 3.0),
@@ -143,38 +115,20 @@ DEFAULT_SPACE: dict[str, Range] = {
     "inner.alpha_integral_max_deg": Range(0.0, 10.0),
 }
 
-#: Trial 0 of :func:`tune`: the shipped settings (README, "The envelope suite and honest
-#: tuning"; the seventeenth search's trial 1, the sixteenth's trial 39 with the elevator's
-#: own dead zone at 0.5; that search's trial 0 was the sixteenth's; with the inner
-#: loop's elevator row not scaled on q_bar, chosen on the same tuning samples before the
-#: eighteenth, which kept it; the network's q_bar input at 0.25, chosen on them after it;
-#: the inner loop's alpha-rate limit at 13 deg/s, chosen on them after the twentieth; and
-#: the twenty-third's trial 37, rounded: the roll feedforward, the coordination, the step,
-#: the growth gain and thresholds and the lateral adaptation gains; the bound on the
-#: roll acceleration fed forward at 30 deg/s^2, chosen on them after it; the integral
-#: on alpha at 2 rad/s clamped at 0.15 deg, chosen on them after that: unclamped, its
-#: choice, 0.1 rad/s, wound up with a weak elevator; the LQR weight on beta at 2.5,
-#: faded to 1 from 1.8 to 2.2 times the design speed (by hand, then), chosen on them, the
-#: left tuning rolls and the further tuning doublets, the objective counting the 1 deg
-#: sideslip target),
-#: so that the search starts from them and can only improve on them, whatever the
-#: defaults are now.
+#: Trial 0 of :func:`tune`: the defaults (:mod:`nfc.control.settings`), so that the search
+#: starts from them and can only improve on them.
 START: dict[str, Any] = {
     "inner.beta_weight_scale": 2.5, "inner.beta_weight_fade_start": 1.8,
     "inner.beta_weight_fade_end": 2.2, "inner.qbar_exponent": 0.046,
-    "inner.roll_rate_limit_dps": 51.0, "grbf.learning_rate": 0.018,
-    "grbf.normalization": 2.1, "grbf.saturation": "rate", "grbf.leakage": 0.097,
-    "grbf.leakage_onset": 0.26, "grbf.dead_zone_p": 2.1, "grbf.center_gain": 0.007,
-    "grbf.width_gain": 0.0047, "grbf.growth_gain": 0.99, "grbf.error_threshold": 3.4,
-    "grbf.distance_threshold": 0.47, "grbf.weight_bound": 2.5,
-    "grbf.e_modification": 0.031, "grbf.trim_anchor": False, "grbf.growth_freeze": True,
-    "grbf.qbar_exponent": 0.88, "grbf.elevator_gain": 1.5, "grbf.aileron_gain": 0.85,
-    "grbf.rudder_gain": 0.91, "grbf.dead_zone_leakage": 0.69, "grbf.dead_zone_pitch": 0.5,
-    "grbf.qbar_input": 0.25, "inner.coordination": 0.15, "inner.coordination_max_deg": 28.0,
-    "grbf.qbar_input_tau_s": 0.0,
-    "inner.alpha_rate_limit_dps": 13.0, "inner.roll_feedforward": 0.64,
-    "inner.feedforward_rotation": 1.2, "inner.feedforward_max_dps2": 30.0,
-    "inner.alpha_integral_radps": 2.0, "inner.alpha_integral_max_deg": 0.15}
+    "inner.roll_rate_limit_dps": 51.0, "inner.coordination": 0.15,
+    "inner.coordination_max_deg": 28.0, "inner.alpha_rate_limit_dps": 13.0,
+    "inner.roll_feedforward": 0.64, "inner.feedforward_rotation": 1.2,
+    "inner.feedforward_max_dps2": 30.0, "inner.alpha_integral_radps": 2.0,
+    "inner.alpha_integral_max_deg": 0.15, "grbf.learning_rate": 0.01,
+    "grbf.center_gain": 0.007, "grbf.width_gain": 0.0047, "grbf.growth_gain": 0.99,
+    "grbf.error_threshold": 3.4, "grbf.distance_threshold": 0.47, "grbf.weight_bound": 20.0,
+    "grbf.normalization": 0.0, "grbf.e_modification": 0.0, "grbf.saturation": "rate",
+    "grbf.growth_freeze": True}
 
 
 def subspace(paths: Sequence[str], space: Mapping[str, Range] = DEFAULT_SPACE

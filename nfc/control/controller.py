@@ -23,7 +23,7 @@ Everything a controller needs per frame is precomputed by :meth:`start`
 compiled call.
 
 Gain scheduling (``p_sched``, ``grbf_sched``): with a
-:class:`~nfc.control.design.GainSchedule`, K_p(t), P(t) and B(t) are
+:class:`~nfc.control.design.GainSchedule`, K_p(t) and B(t)^T P(t) are
 interpolated linearly each frame on the measured dynamic pressure
 q_bar = rho(h) V_t^2 / 2 (or V_t) between LQR designs at several trims --
 K_p(t) and P(t) of Eq. (10)-(13) -- and held at the end points outside them.
@@ -60,63 +60,14 @@ also feed the commanded roll acceleration forward (``inner.roll_feedforward``,
 acceleration without sideslip by the design model, rotated with alpha, as a
 two-degree-of-freedom controller's command feedforward; the NFC adds its network to it.
 
-Options of the NFC (issue 10, :class:`~nfc.control.settings.GrbfSettings`, whose values
-are the constructor's defaults):
-
-* ``qbar_exponent`` m: the learning direction s = k^m B_0^T P e with
-  k(t) = q_bar(t) / q_bar_design, the control effectiveness relative to the
-  design point's (B(t) = k(t) B_0): m = 1 is Case 1 of section 2.5 (Eq. 24-25),
-  m = -1 keeps the adaptation's loop gain eta k s constant instead;
-* ``elevator_gain``, ``aileron_gain``, ``rudder_gain``: a diagonal adaptation gain
-  Gamma on the learning direction, s = Gamma B_0^T P e: each surface's share of the
-  network learns at its own rate (a positive diagonal Gamma keeps the Lyapunov
-  argument of section 2.4, V = e^T P e + tr(W~ Gamma^-1 W~^T) / eta; Ioannou & Sun
-  1996, ch. 4); all 1: the paper's scalar eta;
-* ``output_filter_radps`` omega: u_nn passes a first-order lag,
-  u_nn(n+1) = u_nn(n) + (1 - exp(-omega dt)) (g(n) - u_nn(n)), keeping the
-  network's bandwidth below the actuators' (20.2 rad/s);
-* ``saturation``: ``freeze`` zeroes s_i while surface i is commanded beyond a
-  stop and the step would push it further (anti-windup of the adaptation:
-  the network output moves by -eta phi^2 s); ``clip`` also cuts the network's
-  share of such a command back to the stop (never reversing its sign);
-  ``limit`` also holds the command u within the stops (command limiting: the
-  surface then sits at its stop instead of being asked for more than it has,
-  and the frozen learning keeps the network from winding up against it);
-  ``rate`` also holds the command's change per frame within each surface's rate
-  limit, |u(n) - u(n-1)| <= r dt, and freezes s_i while the step would push against
-  it (a command rate limiter, as a flight control system has ahead of its actuators:
-  a new unit's weight K_p e (MRAN's growth) otherwise steps the command by far more
-  than the actuator can follow in one frame, and the network then learns on errors
-  the surface could not have removed); ``actuator`` holds the command instead within
-  r / omega + r dt of the actuator's position x, modelled in the controller as the
-  plant's actuator, x' = clip(omega (u - x), +-r) (the aircraft profile's rate limit r
-  and bandwidth omega): as near as the actuator can follow at its full rate, where a
-  command rate limiter lets the position lag the command by 1 / omega and slows every
-  reversal (the doublets of ``suites/doublets_tuning.yaml``: README);
-* ``growth_freeze`` (with a saturation mode): a new unit's starting weight is zeroed
-  on a surface whose command it would push further against a limit, as s_i is (MRAN's
-  growth is learning too; README, "Doublets");
-* ``dead_zone_pitch`` e_0,theta: a dead zone of its own for the elevator's share of
-  the step, on the pitch channel's error ||(e_alpha, e_alpha')||_P_theta =
-  sqrt(e_theta^T P_theta e_theta), P_theta the (alpha, alpha') block of P: the
-  elevator learns while ||e||_P is at least ``dead_zone_p`` (the network's dead zone,
-  Eq. 34 with the norm of section 2.4) or that norm is at least e_0,theta, the aileron
-  and rudder only while ||e||_P is; the network's step is taken while the elevator
-  learns.  ||e||_P weighs beta thirty times alpha (Q_P of
-  :class:`~nfc.control.settings.DesignSettings`), so one dead zone sized for the
-  lateral errors' floor holds alpha errors of up to e_0 / sqrt(P_alpha,alpha) (1.9 deg
-  at e_0 = 2.1 on the inner loop) outside learning; a per-channel dead zone sizes each
-  from its own channel (the dead zone of robust adaptive control, Ioannou & Sun 1996,
-  section 8.5.4, applied per output).  0: none.
-* ``qbar_input`` s_q: the network's input gains a seventh component, the measured
-  dynamic pressure relative to the run's first frame, zeta_7 = ln(q_bar / q_bar(0)) / s_q
-  (0 in trim, as the other inputs are): the commanded states alone cannot tell the
-  aircraft that started a roll from the one its roll has slowed, whose control
-  effectiveness (proportional to q_bar) and trim differ, so a unit grown at one speed
-  acted at every other; with q_bar in its input a unit is local in flight condition too,
-  as the scheduling variable of a gain-scheduled controller is (Rugh & Shamma 2000).
-  It leaves the paper's network a function of the commands alone no longer (Eq. 10
-  with zeta = [x_t,d, x_t,d', ln q_bar]).  0: none (the paper's input).
+The NFC's ``saturation`` (:class:`~nfc.control.settings.GrbfSettings`): ``rate`` holds
+each command within the surface's stops and its change per frame within the rate limit,
+|u(n) - u(n-1)| <= r dt (a command rate limiter, as a flight control system has ahead of
+its actuators), cuts the network's share of a command beyond those limits back to them
+(never reversing its sign), and zeroes s_i while surface i's command is at a limit and
+the step would push it further (anti-windup of the adaptation: the network output moves
+by -eta phi^2 s); with ``growth_freeze`` a new unit's weight K_p e is zeroed likewise
+(MRAN's growth is learning too).  ``ignore`` does none of it (the paper's).
 """
 from __future__ import annotations
 
@@ -129,26 +80,18 @@ from ..errors import HyperParameterError
 from ..plant.atmosphere import dynamic_pressure_pa
 from .design import GainSchedule, ProportionalDesign
 from .protocol import TRACKED, Reference
-from .rbf import _E0P, RBFNetwork, _forward, _learn
+from .rbf import RBFNetwork, _forward, _learn
 from .settings import DEFAULTS
 
 #: Outputs the built-in controllers read (names of the plant's output row).
 MEASURED = TRACKED + ("vt_mps", "alt_m")
 _qbar_pa = njit(cache=True)(dynamic_pressure_pa)
-#: Layout of the NFC's option vector: q_bar exponent, q_bar at the design point,
-#: output-filter coefficient, saturation mode (0 ignore, 1 freeze, 2 clip, 3 limit,
-#: 4 rate, 5 actuator), growth gain, schedule variable (0 q_bar, 1 V_t, 2 alpha), lower and upper
-#: stops [deg], channel gains, largest change of each command in one frame [deg] (rate
-#: limit x dt), the actuator model's step coefficient 1 - exp(-omega dt) and the reach of
-#: the command beyond the modelled position, r / omega + r dt [deg] (``actuator``),
-#: 1 to freeze growth against a limit, the pitch channel's dead zone (0: none), and the
-#: q_bar input's scale s_q (0: none), q_bar(0) [Pa] (0 until the first positive q_bar),
-#: its low-pass step coefficient 1 - exp(-dt / tau) (0: unfiltered) and filtered value.
-(_QEXP, _QDES, _FILT, _SAT, _GROWTH, _VAR, _LO, _HI, _GAIN, _STEP, _ACTK, _REACH, _GFRZ,
- _E0PITCH, _QIN, _Q0, _QK, _QZ) = (0, 1, 2, 3, 4, 5, 6, 9, 12, 15, 18, 21, 24, 25, 26, 27, 28,
-                                   29)
-_N_OPT = 30
-SATURATION_MODES = ("ignore", "freeze", "clip", "limit", "rate", "actuator")
+#: Layout of the NFC's option vector: saturation mode (0 ignore, 1 rate), growth gain,
+#: 1 to freeze growth against a limit, lower and upper stops [deg] and the largest change
+#: of each command in one frame [deg] (rate limit x dt).
+_SAT, _GROWTH, _GFRZ, _LO, _HI, _STEP = 0, 1, 2, 3, 6, 9
+_N_OPT = 12
+SATURATION_MODES = ("ignore", "rate")
 #: What a gain schedule interpolates on, by its index in the kernels.
 SCHEDULE_VARIABLES = ("qbar_pa", "vt_mps", "alpha_deg")
 #: Network input scale [deg, deg, deg/s, deg/s, deg/s, deg/s^2] for
@@ -200,7 +143,7 @@ class Controller:
     extra_columns = EXTRA_COLUMNS
 
     def __init__(self, design: ProportionalDesign, input_scale=DEFAULT_INPUT_SCALE,
-                 schedule: GainSchedule | None = None, *, gain_qbar_exponent: float = 0.0,
+                 schedule: GainSchedule | None = None, *, qbar_exponent: float = 0.0,
                  roll_rate_limit_dps: float = 0.0, coordination: float = 0.0,
                  coordination_max_deg: float = 30.0, alpha_rate_limit_dps: float = 0.0,
                  roll_feedforward: float = 0.0, feedforward_rotation: float = 1.0,
@@ -217,9 +160,9 @@ class Controller:
         self.coordination_max_deg = float(coordination_max_deg)
         self.input_scale = tuple(float(s) for s in input_scale)
         self.schedule = schedule
-        self.gain_qbar_exponent = float(gain_qbar_exponent)
+        self.qbar_exponent = float(qbar_exponent)
         self.roll_rate_limit_dps = float(roll_rate_limit_dps)
-        if self.gain_qbar_exponent and self._schedules_trims:
+        if self.qbar_exponent and self._schedules_trims:
             raise HyperParameterError("a gain schedule interpolates K_p itself: "
                                       "inner.qbar_exponent needs a controller without one")
         if self.coordination:
@@ -266,13 +209,12 @@ class Controller:
         self._var = SCHEDULE_VARIABLES.index(sch.variable) if sch else 0
         self._Ks = sch.K if sch else d.K[None]
         self._Ss = sch.S if sch else np.ascontiguousarray(d.B.T @ d.P)[None]
-        self._Ps = sch.P if sch else d.P[None]
-        self._K, self._S, self._P = self._Ks[0].copy(), self._Ss[0].copy(), self._Ps[0].copy()
+        self._K, self._S = self._Ks[0].copy(), self._Ss[0].copy()
         # m and q_bar_d of K_p,i(t) = K_p,i min(1, (q_bar_d/q_bar)^m), i aileron and rudder
         self._gain_q = np.zeros(2)
-        self._scaled = bool(self.gain_qbar_exponent)  # read once: _gains runs every frame
+        self._scaled = bool(self.qbar_exponent)  # read once: _gains runs every frame
         if self._scaled:
-            self._gain_q[:] = (self.gain_qbar_exponent,
+            self._gain_q[:] = (self.qbar_exponent,
                                self._design_qbar_pa("inner.qbar_exponent"))
         self._limited = 0  # frames whose roll-rate command was limited
         self._roll_lim = np.zeros(2)  # L and q_bar_d of |mu_dot_d| <= L sqrt(q_bar / q_bar_d)
@@ -404,58 +346,30 @@ class NeuroFlightController(Controller):
 
     def __init__(self, design: ProportionalDesign, network: RBFNetwork, name: str,
                  input_scale=DEFAULT_INPUT_SCALE, growth_gain: float = _G.growth_gain, *,
-                 schedule: GainSchedule | None = None, qbar_exponent: float = _G.qbar_exponent,
-                 output_filter_radps: float = _G.output_filter_radps,
-                 saturation: str = _G.saturation, growth_freeze: bool = _G.growth_freeze,
-                 channel_gains=(_G.elevator_gain, _G.aileron_gain, _G.rudder_gain),
-                 dead_zone_pitch: float = _G.dead_zone_pitch,
-                 qbar_input: float = _G.qbar_input,
-                 qbar_input_tau_s: float = _G.qbar_input_tau_s, **inner):
+                 schedule: GainSchedule | None = None, saturation: str = _G.saturation,
+                 growth_freeze: bool = _G.growth_freeze, **inner):
         """``inner``: the inner loop's keywords of :class:`Controller`."""
         super().__init__(design, input_scale, schedule, **inner)
         self.network = network
         self.name = name
         self.growth_gain = float(growth_gain)
-        self.qbar_exponent = float(qbar_exponent)
-        self.output_filter_radps = float(output_filter_radps)
         self.saturation = saturation
         self.growth_freeze = bool(growth_freeze)
-        self.channel_gains = tuple(float(k) for k in channel_gains)
-        self.dead_zone_pitch = float(dead_zone_pitch)
-        self.qbar_input = float(qbar_input)
-        self.qbar_input_tau_s = float(qbar_input_tau_s)
 
     def start(self, reference: Reference, u0, columns) -> None:
         super().start(reference, u0, columns)
         self._zeta = network_inputs(reference, self.input_scale)
-        if self.qbar_input:  # zeta_7 = ln(q_bar / q_bar(0)) / s_q, written each frame
-            self._zeta = np.hstack([self._zeta, np.zeros((len(self._zeta), 1))])
         self.network.start(self._zeta.shape[1], 3)
         self._fb = np.zeros(3)
         self._s = np.zeros(3)
         self._new_w = np.zeros(3)
         self._unn = np.zeros(3)
         self._opt = np.zeros(_N_OPT)
-        self._opt[[_QEXP, _FILT, _SAT, _GROWTH, _VAR]] = [
-            self.qbar_exponent, 1.0 - math.exp(-self.output_filter_radps * reference.dt_s),
-            SATURATION_MODES.index(self.saturation), self.growth_gain, self._var]
-        self._opt[_GFRZ] = float(self.growth_freeze)
-        self._opt[_E0PITCH] = self.dead_zone_pitch
-        self._opt[_QIN] = self.qbar_input
-        if self.qbar_input_tau_s:
-            self._opt[_QK] = -math.expm1(-reference.dt_s / self.qbar_input_tau_s)
-        if self.qbar_exponent:
-            self._opt[_QDES] = self._design_qbar_pa("qbar_exponent")
+        self._opt[[_SAT, _GROWTH, _GFRZ]] = [SATURATION_MODES.index(self.saturation),
+                                            self.growth_gain, float(self.growth_freeze)]
         self._opt[_LO:_LO + 3], self._opt[_HI:_HI + 3] = self._limits[:, 0], self._limits[:, 1]
-        self._opt[_GAIN:_GAIN + 3] = self.channel_gains
         self._opt[_STEP:_STEP + 3] = reference.rate_limits_dps * reference.dt_s
-        omega, rate = reference.lags_radps, reference.rate_limits_dps
-        self._opt[_ACTK:_ACTK + 3] = -np.expm1(-omega * reference.dt_s)
-        lead = np.divide(rate, omega, out=np.zeros(3), where=np.isfinite(omega))
-        self._opt[_REACH:_REACH + 3] = np.where(np.isinf(rate), np.inf,
-                                                lead + rate * reference.dt_s)
         self._u[:] = self.u0  # the command of the frame before the first: trim
-        self._act = self.u0.copy()  # the actuators trimmed at rest
 
     def _frame(self, k: int, y) -> None:
         n, r = self.network, self.reference
@@ -463,12 +377,11 @@ class NeuroFlightController(Controller):
         self._feedforward(k, y)
         self._integral()
         _schedule(y, self._idx, self._var, self._knots, self._Ss, self._S)
-        _schedule(y, self._idx, self._var, self._knots, self._Ps, self._P)
         self._limited += _nfc_frame(
             y, self._idx, self._tracked[k], self._rates[k], self._roll_lim, self._prev, r.dt_s,
-            self._zeta[k], self._K, self._S, self._P, self._ub, self._opt, self._e, self._u,
-            self._extra, self._fb, self._s, self._new_w, self._act, self._unn, n._c, n._s, n._w,
-            n._work, n._window, n._idle, n._hp, n._st, n._out)
+            self._zeta[k], self._K, self._S, self._ub, self._opt, self._e, self._u,
+            self._extra, self._fb, self._s, self._new_w, self._unn, n._c, n._s, n._w,
+            n._work, n._window, n._hp, n._st, n._out)
 
     def summary(self) -> dict:
         return {"neurons_final": self.network.n_neurons_, **self._inner_keys()}
@@ -646,12 +559,9 @@ def _integral(e, u, limits, K, ig, ub):  # pragma: no cover - compiled
 
 
 @njit(cache=True)
-def _nfc_frame(y, idx, xd, xd_dot, lim, prev, dt, zeta, K, S, P, u0, opt, e, u, extra, fb, s,
-               new_w, act, unn, c, sig, w, work, window, idle, hp, st,
-               out):  # pragma: no cover - compiled
+def _nfc_frame(y, idx, xd, xd_dot, lim, prev, dt, zeta, K, S, u0, opt, e, u, extra, fb, s,
+               new_w, unn, c, sig, w, work, window, hp, st, out):  # pragma: no cover - compiled
     cut = _error(y, idx, xd, xd_dot, lim, prev, dt, e)
-    if opt[_QIN] > 0.0:
-        _qbar_input(y, idx, opt, zeta)
     norm2 = 0.0
     for j in range(5):
         norm2 += e[j] * e[j]
@@ -662,23 +572,11 @@ def _nfc_frame(y, idx, xd, xd_dot, lim, prev, dt, zeta, K, S, P, u0, opt, e, u, 
             acc_fb += K[i, j] * e[j]
             acc_s += S[i, j] * e[j]
         fb[i] = acc_fb
-        s[i] = opt[_GAIN + i] * acc_s  # Gamma B^T P e, Gamma = diag(channel gains)
+        s[i] = acc_s  # B^T P e
         new_w[i] = opt[_GROWTH] * acc_fb
-    err_p = 0.0
-    if hp[_E0P] > 0.0 or opt[_E0PITCH] > 0.0:  # dead zone on ||e||_P = sqrt(e^T P e)
-        for i in range(5):
-            for j in range(5):
-                err_p += e[i] * P[i, j] * e[j]
-        err_p = math.sqrt(max(err_p, 0.0))
-    if opt[_E0PITCH] > 0.0:
-        err_p = _channel_dead_zones(e, P, err_p, hp[_E0P], opt[_E0PITCH], s)
-    if opt[_QEXP] != 0.0:  # B(t) = k(t) B_0, k = q_bar / q_bar_design (section 2.5, Case 1)
-        k = (_qbar_pa(y[idx[3]], y[idx[4]]) / opt[_QDES]) ** opt[_QEXP]
-        for i in range(3):
-            s[i] *= k
-    dmin = _forward(zeta, c, sig, w, work, hp, st, out)
-    _command(u0, fb, out, unn, s, new_w, act, opt, u)
-    _learn(zeta, s, math.sqrt(norm2), err_p, new_w, dmin, c, sig, w, work, window, idle, hp, st)
+    dmin = _forward(zeta, c, sig, w, work, st, out)
+    _command(u0, fb, out, unn, s, new_w, opt, u)
+    _learn(zeta, s, math.sqrt(norm2), new_w, dmin, c, sig, w, work, window, hp, st)
     for i in range(3):
         extra[i] = u[i]
         extra[3 + i] = unn[i]
@@ -687,87 +585,27 @@ def _nfc_frame(y, idx, xd, xd_dot, lim, prev, dt, zeta, K, S, P, u0, opt, e, u, 
 
 
 @njit(cache=True)
-def _qbar_input(y, idx, opt, zeta):  # pragma: no cover - compiled
-    """zeta's last input = ln(q_bar / q_bar(0)) / s_q (``qbar_input``), low-passed with
-    time constant tau if ``qbar_input_tau_s`` is set (x_k = x_k-1 + (1 - exp(-dt / tau))
-    (ln(q_bar / q_bar(0)) - x_k-1), from 0: the flight condition the input is for
-    changes over seconds, a gust's airspeed in a fraction of one); q_bar(0) is the
-    first positive q_bar measured, and the input 0 until then (an aircraft at rest has
-    no dynamic pressure to compare)."""
-    q = _qbar_pa(y[idx[3]], y[idx[4]])
-    if opt[_Q0] == 0.0:
-        opt[_Q0] = q
-    ok = q > 0.0 and opt[_Q0] > 0.0
-    x = math.log(q / opt[_Q0]) if ok else 0.0
-    if opt[_QK] > 0.0:
-        opt[_QZ] += opt[_QK] * (x - opt[_QZ])
-        x = opt[_QZ]
-    zeta[zeta.shape[0] - 1] = x / opt[_QIN]
-
-
-@njit(cache=True)
-def _channel_dead_zones(e, P, err_p, e0, e0_pitch, s):  # pragma: no cover - compiled
-    """Per-channel dead zones (``dead_zone_pitch``): s_elevator zeroed while both
-    ||(e_alpha, e_alpha')||_P_theta < e0_pitch and ||e||_P < e0, s_aileron and s_rudder
-    while ||e||_P < e0; returns the ||e||_P the network's own dead zone then sees: at least
-    e0 (outside) while the elevator learns (always, when the others do), else ||e||_P
-    (inside: the dead-zone leakage acts)."""
-    lateral_learns = err_p >= e0
-    pitch_learns = lateral_learns or _pitch_norm(e, P) >= e0_pitch
-    if not pitch_learns:
-        s[0] = 0.0
-    if not lateral_learns:
-        s[1] = 0.0
-        s[2] = 0.0
-    return max(err_p, e0) if pitch_learns else err_p
-
-
-@njit(cache=True)
-def _pitch_norm(e, P):  # pragma: no cover - compiled
-    """||(e_alpha, e_alpha')|| on the (alpha, alpha') block of P."""
-    return math.sqrt(max(P[0, 0] * e[0] * e[0] + 2.0 * P[0, 3] * e[0] * e[3]
-                         + P[3, 3] * e[3] * e[3], 0.0))
-
-
-@njit(cache=True)
-def _command(u0, fb, g, unn, s, new_w, act, opt, u):  # pragma: no cover - compiled
-    """u = u_0 + u_nn + K_p e with u_nn = g or its filtered value; with a saturation
-    mode, s_i (and with ``growth_freeze`` the new unit's weight) is zeroed when it
-    would push surface i further beyond its limits, (``clip``) the network's share of a command beyond
-    them is cut back, and (``limit``) the command itself is held within the stops
-    (command limiting, as a flight control system does ahead of its actuators),
-    (``rate``) its change from the previous command, still in ``u``, within the rate
-    limit, or (``actuator``) its distance from the modelled actuator position ``act``
-    within the reach r / omega + r dt; ``act`` then takes the frame's step."""
-    a, mode = opt[_FILT], opt[_SAT]
+def _command(u0, fb, g, unn, s, new_w, opt, u):  # pragma: no cover - compiled
+    """u = u_0 + u_nn + K_p e with u_nn = g.  With ``rate`` (opt[_SAT] 1), against the
+    limits lo, hi of each surface -- its stops, and within r dt of its previous command,
+    still in ``u``: s_i (and with ``growth_freeze`` the new unit's weight) is zeroed where
+    it would push the command further beyond them, the network's share of a command
+    beyond them is cut back, and the command is held within them."""
     for i in range(3):
-        if mode > 4.0:
-            lo = max(opt[_LO + i], act[i] - opt[_REACH + i])
-            hi = min(opt[_HI + i], act[i] + opt[_REACH + i])
-        elif mode > 3.0:
+        v = g[i]
+        ui = u0[i] + v + fb[i]
+        if opt[_SAT] > 0.0:
             lo = max(opt[_LO + i], u[i] - opt[_STEP + i])
             hi = min(opt[_HI + i], u[i] + opt[_STEP + i])
-        else:
-            lo, hi = opt[_LO + i], opt[_HI + i]
-        v = g[i]
-        if a > 0.0:
-            v = unn[i] + a * (g[i] - unn[i])
-        ui = u0[i] + v + fb[i]
-        if mode > 0.0 and ((ui >= hi and s[i] < 0.0) or (ui <= lo and s[i] > 0.0)):
-            s[i] = 0.0
-        if mode > 0.0 and opt[_GFRZ] > 0.0 and (
-                (ui >= hi and new_w[i] > 0.0) or (ui <= lo and new_w[i] < 0.0)):
-            new_w[i] = 0.0
-        if mode > 1.0:
+            if (ui >= hi and s[i] < 0.0) or (ui <= lo and s[i] > 0.0):
+                s[i] = 0.0
+            if opt[_GFRZ] > 0.0 and ((ui >= hi and new_w[i] > 0.0)
+                                     or (ui <= lo and new_w[i] < 0.0)):
+                new_w[i] = 0.0
             if ui > hi and v > 0.0:
                 v = max(hi - u0[i] - fb[i], 0.0)
             elif ui < lo and v < 0.0:
                 v = min(lo - u0[i] - fb[i], 0.0)
-            ui = u0[i] + v + fb[i]
-        if mode > 2.0:
-            ui = min(max(ui, lo), hi)
+            ui = min(max(u0[i] + v + fb[i], lo), hi)
         unn[i] = v
         u[i] = ui
-        if mode > 4.0:  # x' = clip(omega (u - x), +-r) over one frame
-            step = (ui - act[i]) * opt[_ACTK + i]
-            act[i] += min(max(step, -opt[_STEP + i]), opt[_STEP + i])

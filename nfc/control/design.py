@@ -159,8 +159,8 @@ class GainSchedule:
 
     ``knots`` are q_bar [Pa] (``variable`` ``qbar_pa``), V_t [m/s] (``vt_mps``) or the
     trim alpha [deg] (``alpha_deg``) at the design points, the designs sorted so that
-    they increase; ``K``, ``S`` = B^T P and ``P`` their matrices stacked along the first
-    axis, for interpolation each frame (:mod:`nfc.control.controller`).
+    they increase; ``K`` and ``S`` = B^T P their matrices stacked along the first axis,
+    for interpolation each frame (:mod:`nfc.control.controller`).
     """
 
     designs: tuple[ProportionalDesign, ...]
@@ -168,7 +168,6 @@ class GainSchedule:
     knots: np.ndarray
     K: np.ndarray
     S: np.ndarray
-    P: np.ndarray
 
     @classmethod
     def from_designs(cls, designs, variable: str) -> GainSchedule:
@@ -200,9 +199,9 @@ class GainSchedule:
         if len(knots) != len(designs) or len(knots) < 2 or np.any(np.diff(knots) <= 0):
             raise DesignError(f"a gain schedule needs at least two design points with "
                               f"increasing {variable}, got {knots.tolist()}")
-        K, S, P = (np.ascontiguousarray(np.stack(m)) for m in zip(
-            *[(d.K, d.B.T @ d.P, d.P) for d in designs]))
-        return cls(tuple(designs), variable, knots, K, S, P)
+        K, S = (np.ascontiguousarray(np.stack(m)) for m in zip(
+            *[(d.K, d.B.T @ d.P) for d in designs]))
+        return cls(tuple(designs), variable, knots, K, S)
 
     @property
     def one_trim(self) -> bool:

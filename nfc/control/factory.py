@@ -30,9 +30,6 @@ from ..plant.trim import trim
 #: not keywords of the controller.
 DESIGN_OPTIONS = frozenset({"speed_ratio", "beta_weight_scale", "beta_weight_fade_start",
                             "beta_weight_fade_end"})
-#: ``inner:`` settings whose controller keyword differs (the network has a
-#: ``qbar_exponent`` of its own).
-_KEYWORDS = {"qbar_exponent": "gain_qbar_exponent"}
 
 
 def _linear_model(sim: Simulation, vt_mps: float, alt_m: float) -> tuple[LinearModel, dict]:
@@ -122,7 +119,7 @@ def inner_schedule_for(design: ProportionalDesign, settings: ControllerSettings,
     ``_end``, :class:`~nfc.control.settings.InnerLoopSettings`), or None: the inner
     loop's design from ``design``, the design point's (:func:`inner_design_for`), held
     up to V_t = start x the design speed, its design with ``beta_weight_scale`` 1 from
-    end x that speed, K_p, B^T P and P interpolated linearly in V_t between them (a gain
+    end x that speed, K_p and B^T P interpolated linearly in V_t between them (a gain
     schedule over the weights at one trim; Rugh & Shamma 2000, Automatica 36(10))."""
     inner = settings.inner
     if not inner.fades_beta_weight:
@@ -139,8 +136,7 @@ def inner_schedule_for(design: ProportionalDesign, settings: ControllerSettings,
 def inner_options(settings: ControllerSettings) -> dict:
     """The controller keywords of ``settings.inner``: every ``inner:`` setting but the
     design's (:data:`DESIGN_OPTIONS`)."""
-    return {_KEYWORDS.get(k, k): v
-            for k, v in settings.inner.model_dump(exclude=DESIGN_OPTIONS).items()}
+    return settings.inner.model_dump(exclude=DESIGN_OPTIONS)
 
 
 def make_controller(name: str, design: ProportionalDesign,
@@ -163,7 +159,7 @@ def make_controller(name: str, design: ProportionalDesign,
             raise ConfigError(f"controller '{name}' designs its gain schedule on the aircraft: "
                               "make_controller needs sim")
         schedule = schedule_for(sim, settings)
-    inner = {"gain_qbar_exponent": 0.0, "roll_rate_limit_dps": 0.0}
+    inner: dict = {}  # the design point's constant K_p (Controller's defaults)
     if name in ("grbf", "grbf_frozen", "p_inner"):
         schedule = inner_schedule_for(design, settings, sim)
         design = inner_design_for(design, settings, sim)
@@ -178,23 +174,11 @@ def make_controller(name: str, design: ProportionalDesign,
         net = GrowingRBFN(**{**g.model_dump(exclude=CONTROLLER_OPTIONS),
                              "learning_rate": g.eta})
         return NeuroFlightController(design, net, name, settings.input_scale, g.growth_gain,
-                                     schedule=schedule, **inner,
-                                     qbar_exponent=g.qbar_exponent,
-                                     output_filter_radps=g.output_filter_radps,
-                                     saturation=g.saturation, growth_freeze=g.growth_freeze,
-                                     channel_gains=(g.elevator_gain, g.aileron_gain,
-                                                    g.rudder_gain),
-                                     dead_zone_pitch=g.dead_zone_pitch,
-                                     qbar_input=g.qbar_input,
-                                     qbar_input_tau_s=g.qbar_input_tau_s)
-    else:
-        r = settings.rbf
-        centers = grid_centers({0: r.alpha_levels, 2: r.mu_dot_levels}, len(settings.input_scale))
-        net = FixedRBFN(centers=centers, width=r.width, learning_rate=r.learning_rate,
-                        dead_zone=r.dead_zone, weight_bound=r.weight_bound)
-    # The paper's weights-only baseline: no growth, no saturation awareness, none of the
-    # GRBFN's options (its defaults are the NFC constructor's).
-    return NeuroFlightController(design, net, name, settings.input_scale, saturation="ignore",
-                                 qbar_exponent=0.0, output_filter_radps=0.0,
-                                 channel_gains=(1.0, 1.0, 1.0), dead_zone_pitch=0.0,
-                                 qbar_input=0.0, qbar_input_tau_s=0.0)
+                                     schedule=schedule, **inner, saturation=g.saturation,
+                                     growth_freeze=g.growth_freeze)
+    r = settings.rbf
+    centers = grid_centers({0: r.alpha_levels, 2: r.mu_dot_levels}, len(settings.input_scale))
+    net = FixedRBFN(centers=centers, width=r.width, learning_rate=r.learning_rate,
+                    dead_zone=r.dead_zone, weight_bound=r.weight_bound)
+    # The paper's weights-only baseline: no growth, no saturation awareness.
+    return NeuroFlightController(design, net, name, settings.input_scale, saturation="ignore")

@@ -42,7 +42,7 @@ from __future__ import annotations
 
 import inspect
 from collections.abc import Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import Protocol
 
 import numpy as np
@@ -68,8 +68,6 @@ class Reference:
     dt_s: float  # frame time step [s]
     limits_deg: np.ndarray  # (3, 2) each surface's (lower, upper) stop [deg], SURFACES order
     rate_limits_dps: np.ndarray  # (3,) each surface's rate limit [deg/s] (inf: none)
-    #: (3,) each surface's first-order actuator bandwidth [rad/s] (inf: none)
-    lags_radps: np.ndarray = field(default_factory=lambda: np.full(3, np.inf))
 
 
 def _or_inf(values) -> np.ndarray:
@@ -78,18 +76,17 @@ def _or_inf(values) -> np.ndarray:
 
 
 def build_reference(tracked: np.ndarray, rates: np.ndarray, tracked0: np.ndarray,
-                    dt_s: float, limits_deg=None, rate_limits_dps=None,
-                    lags_radps=None) -> Reference:
+                    dt_s: float, limits_deg=None, rate_limits_dps=None) -> Reference:
     """The :class:`Reference` of (n, 3) commands ``tracked``, their ``rates``, the
     trimmed ``tracked0``, the surfaces' stops ``limits_deg``, rate limits
-    ``rate_limits_dps`` and actuator bandwidths ``lags_radps`` (default unbounded; a
-    None entry: no rate limit, no lag), as contiguous copies."""
+    ``rate_limits_dps`` (default unbounded; a None entry: no rate limit), as contiguous
+    copies."""
     limits = [(-np.inf, np.inf)] * 3 if limits_deg is None else limits_deg
     return Reference(np.ascontiguousarray(tracked, dtype=float),
                      np.ascontiguousarray(rates, dtype=float),
                      np.array(tracked0, dtype=float), float(dt_s),
                      np.array(limits, dtype=float).reshape(3, 2),
-                     _or_inf(rate_limits_dps), _or_inf(lags_radps))
+                     _or_inf(rate_limits_dps))
 
 
 class ControllerProtocol(Protocol):

@@ -26,10 +26,8 @@ or growth (rather than freezing the network there), so it holds at every
 step; ``weight_bound_mode="freeze"`` is Eq. (34) as written instead.  Widths,
 the first unit's included, are kept at or above ``min_width``.
 
-Robust-adaptation options of :class:`GrowingRBFN` (issue 10, all off by
-default; see its parameters): the normalised step, sigma- and
-e-modification of the weights, projection of centres and widths, a dead zone
-on ||e||_P, MRAN's decaying distance threshold and pruning.
+Two options of :class:`GrowingRBFN` beyond the paper's rule, both off by default
+(see its parameters): the normalised step and e-modification of the weights.
 
 A step that recruits a unit does not also tune (MRAN: grow or adapt).  The
 new unit gets mu = zeta(n), sigma = kappa d(n) (the first unit
@@ -64,28 +62,21 @@ _G, _R = DEFAULTS.grbf, DEFAULTS.rbf
 #: Settings of :class:`~nfc.control.settings.GrbfSettings` that the controller, not the
 #: network, applies (:class:`~nfc.control.controller.NeuroFlightController`; the
 #: learning-rate scale by :func:`~nfc.control.factory.make_controller`, into eta).
-CONTROLLER_OPTIONS = frozenset({"growth_gain", "qbar_exponent", "output_filter_radps",
-                                "saturation", "growth_freeze", "elevator_gain", "aileron_gain",
-                                "rudder_gain", "learning_rate_scale", "dead_zone_pitch",
-                                "qbar_input", "qbar_input_tau_s"})
+CONTROLLER_OPTIONS = frozenset({"growth_gain", "saturation", "growth_freeze",
+                                "learning_rate_scale"})
 
 # Layout of the float hyper-parameter vector handed to the kernel.
-(_ETA, _ETA_C, _ETA_S, _E0, _BOUND, _E1, _E2, _E3, _KAPPA, _W0, _WMIN, _NORM, _LEAK, _EMOD,
- _CBOX, _WMAX, _E0P, _E2_DECAY, _E2_MIN, _PRUNE, _ANCHOR, _LEAK_ON, _LEAK_DZ) = range(23)
-_N_HP = 23
+_ETA, _ETA_C, _ETA_S, _E0, _BOUND, _E1, _E2, _E3, _KAPPA, _W0, _WMIN, _NORM, _EMOD = range(13)
+_N_HP = 13
 # Layout of the integer state vector.
-_N, _GROW, _TUNE_ALL, _WIN_POS, _WIN_LEN, _MAX, _FRAME, _FREEZE, _PRUNE_M = range(9)
+_N, _GROW, _TUNE_ALL, _WIN_POS, _WIN_LEN, _MAX, _FREEZE = range(7)
+_N_ST = 7
 
 
-def network_output(zeta, centers, widths, weights, anchor: bool = False) -> np.ndarray:
-    """g(zeta) = W^T phi(zeta), Eq. (10); ``centers`` (h, d), ``widths`` (h,), ``weights`` (h, p).
-
-    ``anchor``: g(zeta) - g(0), the output anchored at the trim input (``GrowingRBFN``)."""
+def network_output(zeta, centers, widths, weights) -> np.ndarray:
+    """g(zeta) = W^T phi(zeta), Eq. (10); ``centers`` (h, d), ``widths`` (h,), ``weights`` (h, p)."""
     d2 = np.sum((np.asarray(zeta) - centers) ** 2, axis=1)
-    phi = np.exp(-d2 / widths**2)
-    if anchor:
-        phi = phi - np.exp(-np.sum(centers**2, axis=1) / widths**2)
-    return phi @ weights
+    return np.exp(-d2 / widths**2) @ weights
 
 
 def parameter_gradient(zeta, centers, widths, weights) -> np.ndarray:
@@ -116,19 +107,17 @@ def pack_parameters(centers, widths, weights) -> np.ndarray:
 
 
 @njit(cache=True, fastmath=False)
-def _kernel(zeta, s_dir, err_norm, err_p, new_w, c, sig, w, work, window, idle, hp, st,
+def _kernel(zeta, s_dir, err_norm, new_w, c, sig, w, work, window, hp, st,
             out):  # pragma: no cover
     """One step: :func:`_forward` (g with chi(n)) then :func:`_learn` (chi(n+1))."""
-    dmin = _forward(zeta, c, sig, w, work, hp, st, out)
-    return _learn(zeta, s_dir, err_norm, err_p, new_w, dmin, c, sig, w, work, window, idle, hp,
-                  st)
+    dmin = _forward(zeta, c, sig, w, work, st, out)
+    return _learn(zeta, s_dir, err_norm, new_w, dmin, c, sig, w, work, window, hp, st)
 
 
 @njit(cache=True, fastmath=False)
-def _forward(zeta, c, sig, w, work, hp, st, out):  # pragma: no cover
-    """out = g(zeta) (Eq. 10), or g(zeta) - g(0) anchored; work[k] = (||zeta - mu_k||^2,
-    phi_k, phi_k(0), ||mu_k||^2) (phi_k(0) = 0 unanchored); returns the distance to the
-    nearest centre (inf without units)."""
+def _forward(zeta, c, sig, w, work, st, out):  # pragma: no cover
+    """out = g(zeta) (Eq. 10); work[k] = (||zeta - mu_k||^2, phi_k); returns the distance
+    to the nearest centre (inf without units)."""
     n = st[_N]
     d = zeta.shape[0]
     p = out.shape[0]
@@ -137,30 +126,23 @@ def _forward(zeta, c, sig, w, work, hp, st, out):  # pragma: no cover
     dmin = np.inf
     for k in range(n):
         d2 = 0.0
-        m2 = 0.0
         for i in range(d):
             diff = zeta[i] - c[k, i]
             d2 += diff * diff
-            m2 += c[k, i] * c[k, i]
         work[k, 0] = d2
-        sk2 = sig[k] * sig[k]
-        phi = math.exp(-d2 / sk2)
+        phi = math.exp(-d2 / (sig[k] * sig[k]))
         work[k, 1] = phi
-        phi0 = math.exp(-m2 / sk2) if hp[_ANCHOR] > 0.0 else 0.0
-        work[k, 2] = phi0
-        work[k, 3] = m2
         for j in range(p):
-            out[j] += (phi - phi0) * w[k, j]
+            out[j] += phi * w[k, j]
         if d2 < dmin:
             dmin = d2
     return math.sqrt(dmin) if n > 0 else np.inf
 
 
 @njit(cache=True, fastmath=False)
-def _learn(zeta, s_dir, err_norm, err_p, new_w, dmin, c, sig, w, work, window, idle, hp,
+def _learn(zeta, s_dir, err_norm, new_w, dmin, c, sig, w, work, window, hp,
            st):  # pragma: no cover
-    """Grow (MRAN, section 2.7) or tune (Eq. 32-34), or inside the dead zone leak
-    (:func:`_decay`), bound W, prune; after :func:`_forward`."""
+    """Grow (MRAN, section 2.7) or tune (Eq. 32-34), then bound W; after :func:`_forward`."""
     n = st[_N]
     d = zeta.shape[0]
     p = w.shape[1]
@@ -169,12 +151,8 @@ def _learn(zeta, s_dir, err_norm, err_p, new_w, dmin, c, sig, w, work, window, i
     if win_len > 0:
         window[st[_WIN_POS]] = err_norm * err_norm
         st[_WIN_POS] = (st[_WIN_POS] + 1) % win_len
-    e2 = hp[_E2]
-    if hp[_E2_DECAY] < 1.0:  # MRAN: E_2(n) = max(E_2,max gamma^n, E_2,min)
-        e2 = max(e2 * hp[_E2_DECAY] ** st[_FRAME], hp[_E2_MIN])
-    st[_FRAME] += 1
     grew = 0
-    if st[_GROW] == 1 and n < st[_MAX] and err_norm > hp[_E1] and dmin > e2:
+    if st[_GROW] == 1 and n < st[_MAX] and err_norm > hp[_E1] and dmin > hp[_E2]:
         total = 0.0
         for i in range(win_len):
             total += window[i]
@@ -184,17 +162,13 @@ def _learn(zeta, s_dir, err_norm, err_p, new_w, dmin, c, sig, w, work, window, i
             sig[n] = max(hp[_W0] if n == 0 else hp[_KAPPA] * dmin, hp[_WMIN])
             for j in range(p):
                 w[n, j] = new_w[j]
-            idle[n] = 0
             st[_N] = n + 1
             grew = 1
     bound = math.sqrt(n) * hp[_BOUND]
-    outside = err_norm >= hp[_E0] and err_p >= hp[_E0P]
     frozen = hp[_ETA] == 0.0  # learning frozen (grbf_frozen): units grow, nothing is tuned
-    if (grew == 0 and n > 0 and outside and not frozen
+    if (grew == 0 and n > 0 and err_norm >= hp[_E0] and not frozen
             and (st[_FREEZE] == 0 or _weight_norm2(w, n) <= bound * bound)):
         _tune(zeta, s_dir, c, sig, w, work, hp, st)
-    elif grew == 0 and n > 0 and not outside and not frozen and hp[_LEAK_DZ] > 0.0:
-        _decay(w, n, 1.0 - hp[_ETA] * hp[_LEAK_DZ])
     n = st[_N]
     if st[_FREEZE] == 0:  # ||W|| <= sqrt(h) N after any step, tuning or growth
         wnorm2 = _weight_norm2(w, n)
@@ -204,22 +178,7 @@ def _learn(zeta, s_dir, err_norm, err_p, new_w, dmin, c, sig, w, work, window, i
             for k in range(n):
                 for j in range(p):
                     w[k, j] *= shrink
-    if hp[_PRUNE] > 0.0:
-        _prune(n - grew, c, sig, w, work, idle, hp, st)
     return grew
-
-
-@njit(cache=True, fastmath=False)
-def _decay(w, n, factor):  # pragma: no cover
-    """W(n+1) = (1 - eta sigma_0) W(n) inside the dead zone: the sigma-modification's
-    leakage (Ioannou & Kokotovic 1983) without the gradient the dead zone stops, so that
-    what a unit learned in a transient (MRAN's starting weight K_p e among it) does not
-    stay in the command as an offset the feedback must hold off with an error below the
-    dead zone; the leakage alone keeps ||W|| bounded, and once the error leaves the dead
-    zone the gradient resumes."""
-    for k in range(n):
-        for j in range(w.shape[1]):
-            w[k, j] *= factor
 
 
 @njit(cache=True, fastmath=False)
@@ -233,34 +192,32 @@ def _weight_norm2(w, n):  # pragma: no cover
 
 @njit(cache=True, fastmath=False)
 def _regressor_norm2(zeta, c, sig, w, work, hp, st):  # pragma: no cover
-    """||alpha(n)||^2 of Eq. (33) (of g(zeta) - g(0) anchored), the centre and width
-    blocks weighted by their gains relative to the weights' (the norm of the step
-    actually taken)."""
+    """||alpha(n)||^2 of Eq. (33), the centre and width blocks weighted by their gains
+    relative to the weights' (the norm of the step actually taken)."""
     n, p, d = st[_N], w.shape[1], zeta.shape[0]
     gc, gs = hp[_ETA_C] / hp[_ETA], hp[_ETA_S] / hp[_ETA]
     total = 0.0
     for k in range(n):
-        d2, phi, phi0, m2 = work[k, 0], work[k, 1], work[k, 2], work[k, 3]
-        total += p * (phi - phi0) * (phi - phi0)
+        d2, phi = work[k, 0], work[k, 1]
+        total += p * phi * phi
         if st[_TUNE_ALL] == 1:
             wk2 = 0.0
             for j in range(p):
                 wk2 += w[k, j] * w[k, j]
             sk2 = sig[k] * sig[k]
-            dc2 = 0.0  # ||phi (zeta - mu) + phi0 mu||^2: d/d mu of phi - phi0, over 2 / sk2
+            dc2 = 0.0  # ||phi (zeta - mu)||^2: d/d mu of phi, over 2 / sk2
             for i in range(d):
-                g = phi * (zeta[i] - c[k, i]) + phi0 * c[k, i]
+                g = phi * (zeta[i] - c[k, i])
                 dc2 += g * g
-            ds = (phi * d2 - phi0 * m2) / sig[k]
+            ds = phi * d2 / sig[k]
             total += wk2 * 4.0 / (sk2 * sk2) * (gc * dc2 + gs * ds * ds)
     return total
 
 
 @njit(cache=True, fastmath=False)
 def _tune(zeta, s_dir, c, sig, w, work, hp, st):  # pragma: no cover
-    """chi(n+1) = chi(n) - eta/m^2 alpha(n) s - eta f (sigma + nu ||s||) [W, 0, 0] (Eq. 32),
-    m^2 = 1 + gamma ||alpha||^2, with the centres and widths projected on their sets;
-    f = 1, or with a leakage onset the switching factor of :func:`_leak_switch`."""
+    """chi(n+1) = chi(n) - eta/m^2 alpha(n) s - eta nu ||s|| [W, 0, 0] (Eq. 32), m^2 = 1 +
+    gamma ||alpha||^2, the widths kept at or above ``min_width``."""
     n = st[_N]
     d = zeta.shape[0]
     p = w.shape[1]
@@ -268,18 +225,14 @@ def _tune(zeta, s_dir, c, sig, w, work, hp, st):  # pragma: no cover
     m2 = 1.0
     if hp[_NORM] > 0.0:
         m2 = 1.0 + hp[_NORM] * _regressor_norm2(zeta, c, sig, w, work, hp, st)
-    leak = hp[_LEAK]
+    leak = 0.0
     if hp[_EMOD] > 0.0:
         snorm2 = 0.0
         for j in range(p):
             snorm2 += s_dir[j] * s_dir[j]
-        leak += hp[_EMOD] * math.sqrt(snorm2)
-    if leak > 0.0 and hp[_LEAK_ON] > 0.0:
-        leak *= _leak_switch(math.sqrt(_weight_norm2(w, n)), math.sqrt(n) * hp[_BOUND],
-                             hp[_LEAK_ON])
-    box, wmax = hp[_CBOX], hp[_WMAX]
+        leak = hp[_EMOD] * math.sqrt(snorm2)
     for k in range(n):
-        phi, phi0 = work[k, 1], work[k, 2]  # phi0 = phi_k(0) anchored, else 0
+        phi = work[k, 1]
         ws = 0.0
         for j in range(p):
             ws += w[k, j] * s_dir[j]
@@ -287,58 +240,14 @@ def _tune(zeta, s_dir, c, sig, w, work, hp, st):  # pragma: no cover
             sk = sig[k]
             gc = hp[_ETA_C] * 2.0 * ws / (sk * sk) / m2
             for i in range(d):
-                c[k, i] -= gc * (phi * (zeta[i] - c[k, i]) + phi0 * c[k, i])
-                if box > 0.0:
-                    c[k, i] = min(max(c[k, i], -box), box)
-            grad_s = 2.0 * ws * (phi * work[k, 0] - phi0 * work[k, 3]) / (sk * sk * sk)
+                c[k, i] -= gc * (phi * (zeta[i] - c[k, i]))
+            grad_s = 2.0 * ws * (phi * work[k, 0]) / (sk * sk * sk)
             sig[k] = max(sk - hp[_ETA_S] * grad_s / m2, hp[_WMIN])
-            if wmax > 0.0:
-                sig[k] = min(sig[k], wmax)
         for j in range(p):
             wkj = w[k, j]
-            w[k, j] -= eta * (phi - phi0) * s_dir[j] / m2
+            w[k, j] -= eta * phi * s_dir[j] / m2
             if leak > 0.0:
                 w[k, j] -= eta * leak * wkj
-
-
-@njit(cache=True, fastmath=False)
-def _leak_switch(wnorm, bound, onset):  # pragma: no cover
-    """Switching sigma-modification (Ioannou & Sun 1996, section 8.5.3, made continuous):
-    f = 0 while ||W|| <= M_0 = onset sqrt(h) N, rising linearly to 1 at the bound sqrt(h) N.
-    Below M_0 the law is the pure gradient and keeps its tracking; the leakage acts only
-    where the weights drift towards the bound."""
-    m0 = onset * bound
-    return min(max((wnorm - m0) / (bound - m0), 0.0), 1.0)
-
-
-@njit(cache=True, fastmath=False)
-def _prune(n_seen, c, sig, w, work, idle, hp, st):  # pragma: no cover
-    """MRAN pruning (Lu et al. 1998): a unit whose contribution phi_k ||w_k||, relative
-    to the largest, stays below delta for M consecutive steps is removed (the last
-    unit takes its place).  Units recruited this step (index >= n_seen) are not judged."""
-    n, p = st[_N], w.shape[1]
-    largest = 0.0
-    for k in range(n_seen):
-        wk2 = 0.0
-        for j in range(p):
-            wk2 += w[k, j] * w[k, j]
-        work[k, 0] = work[k, 1] * math.sqrt(wk2)
-        largest = max(largest, work[k, 0])
-    for k in range(n_seen):
-        idle[k] = idle[k] + 1 if work[k, 0] < hp[_PRUNE] * largest else 0
-    k = 0
-    while k < n:
-        if idle[k] >= st[_PRUNE_M]:
-            last = n - 1
-            for i in range(c.shape[1]):
-                c[k, i] = c[last, i]
-            for j in range(p):
-                w[k, j] = w[last, j]
-            sig[k], idle[k] = sig[last], idle[last]
-            n -= 1
-        else:
-            k += 1
-    st[_N] = n
 
 
 def _check(settings_class, values: dict) -> None:
@@ -390,37 +299,32 @@ class RBFNetwork:
         self._c = np.zeros((capacity, self.n_inputs_))
         self._s = np.ones(capacity)
         self._w = np.zeros((capacity, self.n_outputs_))
-        self._work = np.zeros((capacity, 4))
+        self._work = np.zeros((capacity, 2))
         self._out = np.zeros(self.n_outputs_)
-        self._idle = np.zeros(capacity, dtype=np.int64)
         self._hp = np.zeros(_N_HP)
-        self._hp[[_ETA, _ETA_C, _ETA_S, _E0, _BOUND, _E2_DECAY]] = [
+        self._hp[[_ETA, _ETA_C, _ETA_S, _E0, _BOUND]] = [
             self.learning_rate, self.learning_rate * getattr(self, "center_gain", 0.0),
             self.learning_rate * getattr(self, "width_gain", 0.0), self.dead_zone,
-            self.weight_bound, 1.0]
-        self._st = np.zeros(9, dtype=np.int64)
+            self.weight_bound]
+        self._st = np.zeros(_N_ST, dtype=np.int64)
         self._st[_GROW] = int(self._grow)
         self._st[_TUNE_ALL] = int(self._tune_all)
         self._st[_MAX] = capacity
-        self._st[_PRUNE_M] = 1
         self._window = np.zeros(1)
         self._no_weight = np.zeros(self.n_outputs_)
 
     def predict(self, zeta) -> np.ndarray:
         """g(zeta) with the current parameters (no learning)."""
-        return network_output(np.asarray(zeta, float), self.centers_, self.widths_, self.weights_,
-                              anchor=bool(self._hp[_ANCHOR]))
+        return network_output(np.asarray(zeta, float), self.centers_, self.widths_, self.weights_)
 
-    def step(self, zeta, s_dir, err_norm: float, new_weight=None,
-             err_p: float | None = None) -> np.ndarray:
+    def step(self, zeta, s_dir, err_norm: float, new_weight=None) -> np.ndarray:
         """Output g(zeta(n)) with chi(n), then one learning step to chi(n+1).
 
-        ``err_p`` is the norm the ``dead_zone_p`` applies to (||e||_P; by default
-        ``err_norm``).  Returns a view of an internal buffer (overwritten by the next step).
+        Returns a view of an internal buffer (overwritten by the next step).
         """
-        _kernel(zeta, s_dir, float(err_norm), float(err_norm if err_p is None else err_p),
+        _kernel(zeta, s_dir, float(err_norm),
                 self._no_weight if new_weight is None else new_weight, self._c, self._s, self._w,
-                self._work, self._window, self._idle, self._hp, self._st, self._out)
+                self._work, self._window, self._hp, self._st, self._out)
         return self._out
 
 
@@ -456,35 +360,9 @@ class GrowingRBFN(RBFNetwork):
     normalization
         gamma of the normalised step eta / m^2, m^2 = 1 + gamma ||alpha(n)||^2
         (Ioannou & Sun 1996, normalised gradient laws, section 4.3); 0: none.
-    leakage, e_modification
-        sigma and nu of the leakage -eta (sigma + nu ||s||) W added to the weight
-        step: sigma-modification (Ioannou & Kokotovic 1983) and e-modification
-        (Narendra & Annaswamy 1987), ||s|| = ||B^T P e|| the signal driving the law.
-    leakage_onset
-        M_0 / (sqrt(h) N) in [0, 1) of the switching sigma-modification (Ioannou &
-        Sun 1996, section 8.5.3): the leakage is off while ||W|| <= M_0 and rises
-        linearly to its full value at the weight bound; 0: always on.
-    dead_zone_leakage
-        sigma_0 of W(n+1) = (1 - eta sigma_0) W(n) in the frames the dead zones
-        (``dead_zone``, ``dead_zone_p``) stop the tuning step; 0: W held there.
-    center_bound, max_width
-        Projection of every centre coordinate onto [-b, b] (the compact set of the
-        scaled inputs, section 2.3) and of the widths onto [min_width, max_width]
-        (0: no bound).
-    dead_zone_p
-        e_0 on ||e||_P = sqrt(e^T P e), the error norm of the Lyapunov function
-        (Eq. 12) in which e_0 has one unit (passed as ``err_p``); 0: none.
-    distance_decay, distance_min
-        MRAN's decaying distance threshold E_2(n) = max(E_2 gamma^n, E_2,min)
-        (Lu et al. 1998, eq. 9), n counted in steps; decay 1: constant E_2.
-    prune_threshold, prune_window
-        MRAN pruning: a unit whose phi_k ||w_k|| / max_j phi_j ||w_j|| stays below
-        delta for M consecutive steps is removed (Lu et al. 1998); 0: none.
-    trim_anchor
-        Output g(zeta) - g(0) and its gradient alpha(zeta) - alpha(0) (Eq. 33) in the
-        step: zero at the trim input zeta = 0, where u_0 of Eq. (10) already holds the
-        trim.  Unanchored, what a unit near zeta = 0 learned during the pull-up stays
-        in the command after the maneuver, an offset that feedback must hold off.
+    e_modification
+        nu of the leakage -eta nu ||s|| W added to the weight step (e-modification,
+        Narendra & Annaswamy 1987), ||s|| = ||B^T P e|| the signal driving the law; 0: none.
     """
 
     _tune_all = True
@@ -499,15 +377,8 @@ class GrowingRBFN(RBFNetwork):
                  overlap: float = _G.overlap, initial_width: float = _G.initial_width,
                  min_width: float = _G.min_width, max_neurons: int = _G.max_neurons,
                  weight_bound_mode: str = _G.weight_bound_mode,
-                 normalization: float = _G.normalization, leakage: float = _G.leakage,
-                 e_modification: float = _G.e_modification,
-                 center_bound: float = _G.center_bound, max_width: float = _G.max_width,
-                 dead_zone_p: float = _G.dead_zone_p, distance_decay: float = _G.distance_decay,
-                 distance_min: float = _G.distance_min,
-                 prune_threshold: float = _G.prune_threshold,
-                 prune_window: int = _G.prune_window, trim_anchor: bool = _G.trim_anchor,
-                 leakage_onset: float = _G.leakage_onset,
-                 dead_zone_leakage: float = _G.dead_zone_leakage):
+                 normalization: float = _G.normalization,
+                 e_modification: float = _G.e_modification):
         super().__init__(learning_rate=learning_rate, dead_zone=dead_zone,
                          weight_bound=weight_bound)
         self.center_gain = center_gain
@@ -522,36 +393,18 @@ class GrowingRBFN(RBFNetwork):
         self.max_neurons = max_neurons
         self.weight_bound_mode = weight_bound_mode
         self.normalization = normalization
-        self.leakage = leakage
         self.e_modification = e_modification
-        self.center_bound = center_bound
-        self.max_width = max_width
-        self.dead_zone_p = dead_zone_p
-        self.distance_decay = distance_decay
-        self.distance_min = distance_min
-        self.prune_threshold = prune_threshold
-        self.prune_window = prune_window
-        self.trim_anchor = trim_anchor
-        self.leakage_onset = leakage_onset
-        self.dead_zone_leakage = dead_zone_leakage
 
     def start(self, n_inputs: int, n_outputs: int) -> "GrowingRBFN":
         """Validate the hyper-parameters and begin with no units."""
         _check(GrbfSettings, self._params(set(GrbfSettings.model_fields) - CONTROLLER_OPTIONS))
         self._allocate(n_inputs, n_outputs, int(self.max_neurons))
-        self._hp[[_E1, _E2, _E3, _KAPPA, _W0, _WMIN, _NORM, _LEAK, _EMOD, _CBOX, _WMAX, _E0P,
-                  _E2_DECAY, _E2_MIN, _PRUNE]] = [
+        self._hp[[_E1, _E2, _E3, _KAPPA, _W0, _WMIN, _NORM, _EMOD]] = [
             self.error_threshold, self.distance_threshold, self.rms_threshold, self.overlap,
-            self.initial_width, self.min_width, self.normalization, self.leakage,
-            self.e_modification, self.center_bound, self.max_width, self.dead_zone_p,
-            self.distance_decay, self.distance_min, self.prune_threshold]
+            self.initial_width, self.min_width, self.normalization, self.e_modification]
         self._window = np.zeros(int(self.window))
         self._st[_WIN_LEN] = int(self.window)
         self._st[_FREEZE] = int(self.weight_bound_mode == "freeze")
-        self._st[_PRUNE_M] = int(self.prune_window)
-        self._hp[_ANCHOR] = float(self.trim_anchor)
-        self._hp[_LEAK_ON] = self.leakage_onset
-        self._hp[_LEAK_DZ] = self.dead_zone_leakage
         return self
 
 

@@ -87,84 +87,48 @@ class DesignSettings(_Settings):
 
 
 class GrbfSettings(_Settings):
-    """Hyper-parameters of :class:`~nfc.control.rbf.GrowingRBFN` and its NFC.
+    """Hyper-parameters of :class:`~nfc.control.rbf.GrowingRBFN` and its NFC; errors e in
+    [deg, deg/s], network inputs zeta scaled by ``input_scale`` [-].
 
-    Tuning (Eq. 32-34): ``learning_rate`` eta of the weights (0: learning frozen, ``grbf_frozen``), ``center_gain``
-    and ``width_gain`` scale eta for centres and widths, ``dead_zone`` e_0 on
-    ||e||, ``weight_bound`` N of ||W|| <= sqrt(h) N.  Growth (MRAN, section 2.7):
-    ``error_threshold`` E_1 on ||e||, ``distance_threshold`` E_2 on the
-    distance to the nearest centre, ``rms_threshold`` E_3 on the RMS of ||e||
-    over ``window`` frames; a new unit has width ``overlap`` (kappa) times that
-    distance (the first ``initial_width``), at least ``min_width``, and weight
-    ``growth_gain`` K_p e.
-
-    Robust adaptation (issue 10): the defaults (learning rate, the gains, the
-    growth thresholds, the weight bound, and normalisation, leakage,
-    e-modification, the dead zone on ||e||_P and the leakage inside it, the
-    q_bar-scaled direction, command limiting and the growth freeze on, the output
-    not anchored at trim) were chosen
-    by ``nfc tune`` on the tuning halves of the envelope suite, the extra tuning
-    rolls of ``suites/envelope_tuning2.yaml`` and the tuning doublets of
-    ``suites/doublets_tuning.yaml`` (README, "The envelope suite"; the sixteenth
-    search, with the tuning half of ``suites/learning_rate_band.yaml`` too, on the
-    inner loop of :class:`InnerLoopSettings` with its roll-rate limit, command-rate
-    saturation and departures failures), rounded to two digits, and the elevator's own
-    dead zone by the seventeenth (on the same data: its trial 1, the sixteenth's settings
-    with 0.5, which none of the other trials beat); the q_bar input's scale 0.25 after
-    the eighteenth, on the same data (of 0.1, 0.25, 0.5, 1 and 2 over its settings, the
-    lowest objective; README, "The envelope suite and honest tuning"); the step, the
-    growth gain and thresholds and the aileron's and rudder's gains by the twenty-third,
-    with the inner loop's roll feedforward (its trial 37, rounded);
-    ``weight_bound_mode`` ``project`` (W scaled back onto the bound after
-    every step) or ``freeze`` (Eq. 34 as written: no tuning step while
-    ||W|| > sqrt(h) N); ``normalization`` gamma of the normalised step
-    eta / (1 + gamma ||alpha||^2); ``leakage`` sigma and ``e_modification`` nu
-    of -eta (sigma + nu ||B^T P e||) W on the weights, ``leakage_onset`` M_0 of the
-    switching sigma-modification (that leakage off while ||W|| <= M_0 sqrt(h) N,
-    full at the bound; 0: always on), ``dead_zone_leakage`` sigma_0 of the leakage
-    W <- (1 - eta sigma_0) W in the frames a dead zone stops the step (0: W held);
-    ``center_bound``
-    (the box |mu_i| <= b of the scaled inputs) and ``max_width`` projections
-    (0: none); ``dead_zone_p`` e_0 on ||e||_P = sqrt(e^T P e); MRAN's decaying
-    distance threshold E_2(n) = max(E_2 ``distance_decay``^n, ``distance_min``)
-    and pruning of units whose normalised contribution stays below
-    ``prune_threshold`` for ``prune_window`` frames (0: none); ``trim_anchor`` the
-    output g(zeta) - g(0), zero at the trim input;
-    ``qbar_exponent`` m of the learning direction (q_bar / q_bar_design)^m B_0^T P e
-    (Case 1 of section 2.5 with k(t) from the dynamic pressure: m = 1; a step
-    inversely proportional to the control effectiveness: m = -1);
-    ``output_filter_radps`` a first-order lag on the network's output (0:
-    none); ``saturation`` ``freeze`` stops learning in the direction of a
-    surface command beyond its stop, ``clip`` also removes the network's
-    share of a command beyond a stop, ``limit`` also holds the whole command
-    within the stops (command limiting), ``rate`` also holds its change per frame
-    within the surface's rate limit (a command rate limiter), ``actuator`` instead
-    holds it within reach of the modelled actuator position (as near as the
-    actuator can follow at its full rate); ``growth_freeze`` (with a saturation
-    mode) zeroes a new unit's starting weight on a surface whose command it would
-    push further against a limit, as the learning step is (measured on the doublets
-    of ``suites/doublets_tuning.yaml`` and on the tuning rolls: README, "Doublets");
-    ``dead_zone_pitch`` e_0 of a dead zone of the elevator's own, on the (alpha, alpha')
-    block of ||e||_P: the elevator's step is also taken while that norm is at least
-    e_0, though ||e||_P is inside ``dead_zone_p`` (0: one dead zone for all three);
-    ``qbar_input`` s_q adds the measured dynamic pressure to the network's input,
-    ln(q_bar / q_bar(0)) / s_q (0: none, the paper's input of the commands alone),
-    low-passed with time constant ``qbar_input_tau_s`` [s] (0: unfiltered);
-    ``learning_rate_scale`` multiplies ``learning_rate`` (eta = learning_rate x scale, the
-    centre and width steps with it): a band of steps relative to whatever eta is, as
-    ``suites/learning_rate_band.yaml`` flies (1: eta as set);
-    ``elevator_gain``,
-    ``aileron_gain`` and ``rudder_gain`` a diagonal adaptation gain on the learning direction (1: the
-    paper's scalar eta).  The equations and references are in
-    :mod:`nfc.control.rbf` and :mod:`nfc.control.controller`.
+    * ``learning_rate`` eta: the weights' step, Eq. (32) [-]; 0: learning frozen
+      (``grbf_frozen``).
+    * ``learning_rate_scale``: eta = learning_rate x this, the centres' and widths'
+      steps with it [-]; 1: as set.
+    * ``center_gain``, ``width_gain``: the centres' and widths' steps relative to eta,
+      Eq. (30)-(31) [-]; 0: not tuned.
+    * ``dead_zone`` e_0: no tuning while ||e|| < e_0, Eq. (34) [deg, deg/s]; 0: none.
+    * ``weight_bound`` N: ||W|| <= sqrt(h) N, Eq. (34) [deg].
+    * ``error_threshold`` E_1: a unit grows only while ||e|| > E_1, section 2.7
+      criterion (a) [deg, deg/s]; 0: always.
+    * ``distance_threshold`` E_2: ... and zeta is farther than E_2 from every centre,
+      criterion (b) [-]; 0: always.
+    * ``rms_threshold`` E_3: ... and the RMS of ||e|| over ``window`` frames exceeds E_3,
+      criterion (c) [deg, deg/s]; 0: always.
+    * ``window`` N_w: the frames of that RMS [-].
+    * ``overlap`` kappa: a new unit's width, kappa times its distance to the nearest
+      centre [-].
+    * ``initial_width``: the first unit's width [-].
+    * ``min_width``: the widths kept at or above this [-].
+    * ``max_neurons``: the most units the network grows [-].
+    * ``growth_gain``: a new unit's weight, this times K_p e [-]; 0: zero.
+    * ``weight_bound_mode``: ``project`` scales W back onto the bound after every step;
+      ``freeze`` takes no step while ||W|| > sqrt(h) N (Eq. (34) as written).
+    * ``normalization`` gamma: the step eta / (1 + gamma ||alpha||^2), alpha of Eq. (33)
+      [-]; 0: none.
+    * ``e_modification`` nu: the weights leak by -eta nu ||B^T P e|| W [-]; 0: none.
+    * ``saturation``: ``rate`` holds each surface command within its stops and its change
+      per frame within its rate limit, cuts the network's share of a command beyond them
+      and freezes learning that pushes against them; ``ignore``: none of it.
+    * ``growth_freeze``: with ``rate``, a new unit's weight zeroed on a surface it would
+      push against a limit; False: kept.
     """
 
-    learning_rate: NonNegative = 0.018
+    learning_rate: NonNegative = 0.01
     learning_rate_scale: Positive = 1.0
     center_gain: NonNegative = 0.007
     width_gain: NonNegative = 0.0047
     dead_zone: NonNegative = 0.2
-    weight_bound: Positive = 2.5
+    weight_bound: Positive = 20.0
     error_threshold: NonNegative = 3.4
     distance_threshold: NonNegative = 0.47
     rms_threshold: NonNegative = 1.0
@@ -172,47 +136,19 @@ class GrbfSettings(_Settings):
     overlap: Positive = 0.8
     initial_width: Width = 0.5
     min_width: Width = 0.05
-    max_neurons: integer(ge=1, le=MAX_NEURONS) = 50
+    max_neurons: integer(ge=1, le=MAX_NEURONS) = 6
     growth_gain: Finite = 0.99
     weight_bound_mode: Literal["project", "freeze"] = "project"
-    normalization: NonNegative = 2.1
-    leakage: NonNegative = 0.097
-    e_modification: NonNegative = 0.031
-    leakage_onset: number(ge=0, lt=1) = 0.26
-    dead_zone_leakage: NonNegative = 0.69
-    center_bound: NonNegative = 0.0
-    max_width: NonNegative = 0.0
-    dead_zone_p: NonNegative = 2.1
-    distance_decay: number(gt=0, le=1) = 1.0
-    distance_min: NonNegative = 0.0
-    prune_threshold: number(ge=0, lt=1) = 0.0
-    prune_window: integer(ge=1, le=MAX_WINDOW) = 50
-    trim_anchor: bool = False
-    qbar_exponent: number(ge=-2, le=2) = 0.88
-    output_filter_radps: NonNegative = 0.0
-    saturation: Literal["ignore", "freeze", "clip", "limit", "rate", "actuator"] = "rate"
+    normalization: NonNegative = 0.0
+    e_modification: NonNegative = 0.0
+    saturation: Literal["ignore", "rate"] = "rate"
     growth_freeze: bool = True
-    elevator_gain: Positive = 1.5
-    aileron_gain: Positive = 0.85
-    rudder_gain: Positive = 0.91
-    dead_zone_pitch: NonNegative = 0.5
-    qbar_input: NonNegative = 0.25
-    qbar_input_tau_s: number(ge=0, le=100) = 0.0
 
     @model_validator(mode="after")
     def _width_floor(self) -> GrbfSettings:
         if self.min_width > self.initial_width:
             raise ValueError(f"min_width ({self.min_width:g}) must not exceed initial_width "
                              f"({self.initial_width:g})")
-        if self.max_width and self.max_width < self.initial_width:
-            raise ValueError(f"max_width ({self.max_width:g}) must be 0 (no bound) or at least "
-                             f"initial_width ({self.initial_width:g})")
-        if self.eta * self.dead_zone_leakage > 1.0:  # 1 - eta sigma_0 would flip W
-            raise ValueError(f"dead_zone_leakage ({self.dead_zone_leakage:g}) times the "
-                             f"learning rate ({self.eta:g}) must not exceed 1")
-        if self.distance_min > self.distance_threshold:
-            raise ValueError(f"distance_min ({self.distance_min:g}) must not exceed "
-                             f"distance_threshold ({self.distance_threshold:g})")
         return self
 
     @property
@@ -225,21 +161,14 @@ class GrbfSettings(_Settings):
         return self.model_copy(update=PAPER_RULE)
 
 
-#: What :meth:`GrbfSettings.paper` sets: the paper's rule as written -- the update
-#: frozen while ||W|| > sqrt(h) N (Eq. 34), a constant E_2, no modification, the
-#: command not limited -- with the step and gains searched for it on the paper's
-#: roll before the envelope suite existed (eta 0.015, centre and width gains 0.01,
-#: growth gain 0.4, E_1 2.0, E_2 0.3, N 10).
+#: What :meth:`GrbfSettings.paper` sets: the paper's rule as written -- the update frozen
+#: while ||W|| > sqrt(h) N (Eq. 34), no normalisation or e-modification, the command not
+#: limited -- with its own step, gains, thresholds, bound and network size.
 PAPER_RULE: dict[str, Any] = {
-    "normalization": 0.0, "leakage": 0.0, "e_modification": 0.0, "leakage_onset": 0.0,
-    "dead_zone_leakage": 0.0, "dead_zone_pitch": 0.0, "qbar_input": 0.0,
-    "qbar_input_tau_s": 0.0, "center_bound": 0.0,
-    "max_width": 0.0, "dead_zone_p": 0.0, "distance_decay": 1.0, "distance_min": 0.0,
-    "prune_threshold": 0.0, "qbar_exponent": 0.0, "output_filter_radps": 0.0,
-    "saturation": "ignore", "weight_bound_mode": "freeze", "learning_rate": 0.015,
-    "center_gain": 0.01, "width_gain": 0.01, "growth_gain": 0.4, "distance_threshold": 0.3,
-    "trim_anchor": False, "weight_bound": 10.0, "error_threshold": 2.0,
-    "elevator_gain": 1.0, "aileron_gain": 1.0, "rudder_gain": 1.0}
+    "normalization": 0.0, "e_modification": 0.0, "saturation": "ignore",
+    "weight_bound_mode": "freeze", "learning_rate": 0.015, "center_gain": 0.01,
+    "width_gain": 0.01, "growth_gain": 0.4, "distance_threshold": 0.3, "weight_bound": 10.0,
+    "error_threshold": 2.0, "max_neurons": 50}
 
 
 class RbfSettings(_Settings):

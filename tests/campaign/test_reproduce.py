@@ -54,15 +54,13 @@ def test_grbfn_beats_the_weights_only_rbfn_on_sideslip(summaries):
 
 
 def test_grbfn_beats_the_weights_only_rbfn_on_roll_rate(summaries):
-    """The paper's claim on the roll rate, on the shortened roll (a strict xfail from the
-    sixteenth search's defaults until the twenty-third's, with the inner loop's roll
-    feedforward)."""
+    """The paper's claim on the roll rate, on the shortened roll."""
     g, r = summaries["grbf"], summaries["rbf"]
     assert g["mu_dot_rms_err_dps"] < r["mu_dot_rms_err_dps"]
 
 
 def test_issue10_default_grbfn_ends_stable_and_never_commands_beyond_a_stop(summaries):
-    """The envelope-tuned default limits its commands to the stops (issue 10)."""
+    """The default's ``rate`` saturation holds its commands within the stops (issue 10)."""
     g = summaries["grbf"]
     assert g["unstable"] is False
     for surface in ("elevator", "aileron", "rudder"):

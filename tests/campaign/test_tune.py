@@ -87,7 +87,7 @@ def test_issue10_score_prices_hidden_units_above_the_paper_rolls_bound():
     assert parts["objective"] - small["objective"] == pytest.approx(0.1 * 1.0)
 
 
-def test_issue10_the_search_starts_from_the_shipped_settings_in_its_space():
+def test_issue10_the_search_starts_from_the_defaults_in_its_space():
     assert set(START) == set(DEFAULT_SPACE)
     assert settings_with(nest(START)) == settings_with({})  # the defaults
     for path, rng in DEFAULT_SPACE.items():
@@ -104,8 +104,8 @@ def test_issue10_nfc_tune_searches_the_tuning_half_and_writes_the_best(tmp_path,
     best = json.loads((out / "best.json").read_text())
     assert list(trials["trial"]) == [0, 1]
     assert trials.loc[0, "grbf.learning_rate"] == START["grbf.learning_rate"]  # trial 0
-    assert trials.loc[0, "grbf.dead_zone_leakage"] == START["grbf.dead_zone_leakage"]
-    assert trials.loc[0, "grbf.dead_zone_pitch"] == START["grbf.dead_zone_pitch"]
+    assert trials.loc[0, "grbf.weight_bound"] == START["grbf.weight_bound"]
+    assert trials.loc[0, "grbf.saturation"] == START["grbf.saturation"]
     assert best["samples"] == 3  # the tuning half of 6
     assert best["objective"] == pytest.approx(trials["objective"].min())
     assert {f"{part}.{key}" for part, keys in best["settings"].items()
@@ -175,11 +175,11 @@ def test_nfc_tune_only_searches_the_named_settings_and_refuses_others(tmp_path, 
     error and writes nothing."""
     out = tmp_path / "tune"
     assert main(["tune", str(SUITE), "--only", "inner.coordination", "--only",
-                 "grbf.qbar_input_tau_s", "--trials", "2", "--seed", "3", "--workers", "2",
+                 "grbf.e_modification", "--trials", "2", "--seed", "3", "--workers", "2",
                  "--out", str(out)]) == 0
     trials = pd.read_csv(out / "trials.csv")
     best = json.loads((out / "best.json").read_text())
-    searched = {"inner.coordination", "grbf.qbar_input_tau_s"}
+    searched = {"inner.coordination", "grbf.e_modification"}
     assert set(best["space"]) == searched
     assert {f"{part}.{key}" for part, keys in best["settings"].items()
             for key in keys} == searched

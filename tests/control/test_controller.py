@@ -21,8 +21,8 @@ import numpy as np
 import pytest
 from numpy.testing import assert_allclose
 
-from nfc.control.controller import EXTRA_COLUMNS, MEASURED, ProportionalController, network_inputs
-from nfc.control.controller import NeuroFlightController as _NeuroFlightController
+from nfc.control.controller import (EXTRA_COLUMNS, MEASURED, NeuroFlightController,
+                                    ProportionalController, network_inputs)
 from nfc.control.protocol import build_reference
 from nfc.control.design import GainSchedule, ProportionalDesign
 from nfc.control.factory import design_for, make_controller
@@ -35,14 +35,6 @@ from nfc.plant.sim import Simulation
 from nfc.resources import scenario_path
 from nfc.errors import ConfigError, DesignError, HyperParameterError
 from plain_rule import GrowingRBFN
-
-
-def NeuroFlightController(*args, **kwargs) -> _NeuroFlightController:  # noqa: N802
-    """The NFC with the q_bar-scaled direction off (the synthetic designs have no design
-    point), the scalar eta of Eq. 32 (no per-surface gains) and the paper's input (no
-    q_bar input), unless a test sets them."""
-    return _NeuroFlightController(*args, **{"qbar_exponent": 0.0, "qbar_input": 0.0,
-                                            "channel_gains": (1.0, 1.0, 1.0), **kwargs})
 
 
 DT = 0.01
@@ -223,8 +215,7 @@ def test_nfc_learning_direction_is_BT_P_e(gains):
     net = GrowingRBFN(learning_rate=eta, center_gain=gains[0], width_gain=gains[1],
                       dead_zone=0.0, weight_bound=1e9, error_threshold=0.0,
                       distance_threshold=0.0, rms_threshold=0.0, initial_width=0.5,
-                      overlap=100.0, min_width=1e-6, max_neurons=2,  # frames 0, 1 are close
-                      normalization=0.0, leakage=0.0, dead_zone_p=0.0)  # Eq. 32 alone
+                      overlap=100.0, min_width=1e-6, max_neurons=2)  # frames 0, 1 are close
     ctrl = NeuroFlightController(design, net, "grbf", SCALE, growth_gain=0.1)
     u0 = np.zeros(4)
     ctrl.start(build_reference(tracked, rates, tracked0, DT), u0, COLUMNS)
@@ -254,79 +245,18 @@ def test_nfc_learning_direction_is_BT_P_e(gains):
         assert np.array_equal(net.centers_, zetas[:2])
 
 
-def _pitch_norm(P, e):
-    """||(e_alpha, e_alpha')|| on the (alpha, alpha') block of P, from the definition."""
-    block = P[np.ix_([0, 3], [0, 3])]
-    return math.sqrt(e[[0, 3]] @ block @ e[[0, 3]])
-
-
-@pytest.mark.parametrize("e0,e0_pitch,learns", [
-    (1e9, 1e-6, (True, False, False)),   # the lateral dead zone holds: the elevator alone
-    (1e-6, 1e9, (True, True, True)),     # ||e||_P outside: all three, the elevator too
-    (1e9, 1e9, (False, False, False))],  # both inside: no step
-    ids=["pitch-only", "all", "none"])
-def test_issue10_dead_zone_pitch_gives_the_elevator_a_dead_zone_of_its_own(e0, e0_pitch,
-                                                                            learns):
-    """``dead_zone_pitch``: after one unit (max_neurons 1), each frame steps the weights
-    along s = B^T P e with s_elevator kept while ||e||_P >= dead_zone_p or the pitch
-    channel's norm >= dead_zone_pitch, s_aileron and s_rudder while ||e||_P >=
-    dead_zone_p, and no step while neither learns."""
-    n, eta = 12, 1e-3
-    design = synthetic_design(14)
-    rows, tracked, rates, tracked0 = synthetic_run(n, 15)
-    net = GrowingRBFN(learning_rate=eta, center_gain=0.0, width_gain=0.0, dead_zone=0.0,
-                      weight_bound=1e9, error_threshold=0.0, distance_threshold=0.0,
-                      rms_threshold=0.0, initial_width=50.0, max_neurons=1,
-                      dead_zone_p=e0)
-    ctrl = NeuroFlightController(design, net, "grbf", SCALE, growth_gain=0.1,
-                                 dead_zone_pitch=e0_pitch)
-    ctrl.start(build_reference(tracked, rates, tracked0, DT), np.zeros(4), COLUMNS)
-    E = expected_errors(rows, tracked, rates)
-    zetas = np.hstack([tracked - tracked0, rates]) / np.array(SCALE)
-    S = design.B.T @ design.P
-    ctrl.command(0, rows[0])  # grows the unit
-    for k in range(1, n):
-        assert (math.sqrt(E[k] @ design.P @ E[k]) < e0) == (not learns[1])
-        assert (_pitch_norm(design.P, E[k]) >= e0_pitch) == learns[0] or learns[1]
-        w = net.weights_.copy()
-        phi = math.exp(-float(np.sum((zetas[k] - net.centers_[0]) ** 2)) / 50.0 ** 2)
-        ctrl.command(k, rows[k])
-        step = -eta * phi * (S @ E[k]) * np.array(learns)
-        assert_allclose(net.weights_[0], w[0] + step, rtol=1e-10, atol=1e-14)
-
-
-@pytest.mark.parametrize("e_alpha,e_alpha_rate,e_beta", [(0.3, 0.0, 0.0), (0.1, 2.0, 0.5),
-                                                          (-0.4, 1.0, 3.0), (0.0, 0.0, 0.0)])
-def test_issue10_channel_dead_zones_mask_by_channel_and_report_the_norm_the_network_sees(
-        e_alpha, e_alpha_rate, e_beta):
-    """The kernel of ``dead_zone_pitch``, against its definition on a symmetric P."""
-    from nfc.control.controller import _channel_dead_zones
-    P = synthetic_design(16).P
-    e = np.array([e_alpha, e_beta, 0.7, e_alpha_rate, -0.2])
-    err_p = math.sqrt(e @ P @ e)
-    e0, e0_pitch = 1.5, 0.8
-    s = np.array([1.0, 2.0, 3.0])
-    seen = _channel_dead_zones(e, P, err_p, e0, e0_pitch, s)
-    lateral = err_p >= e0
-    pitch = lateral or _pitch_norm(P, e) >= e0_pitch
-    assert_allclose(s, [1.0 * pitch, 2.0 * lateral, 3.0 * lateral])
-    assert seen == (max(err_p, e0) if pitch else err_p)
-
-
-@pytest.mark.parametrize("gains", [(1.0, 1.0, 1.0), (2.0, 0.5, 1.3)])
-def test_nfc_with_fixed_network_tunes_weights_along_BT_P_e(gains):
-    """Eq. (28) along s = Gamma B^T P e; Gamma = diag(channel gains), the identity by
-    default (issue 10: a diagonal adaptation gain per surface)."""
+def test_nfc_with_fixed_network_tunes_weights_along_BT_P_e():
+    """Eq. (28) along s = B^T P e."""
     n, eta, width = 30, 0.01, 0.6
     design = synthetic_design(10)
     rows, tracked, rates, tracked0 = synthetic_run(n, 11)
     zetas = np.hstack([tracked - tracked0, rates]) / np.array(SCALE)
     centers = zetas[::6] + 0.05
     net = FixedRBFN(centers=centers, width=width, learning_rate=eta)
-    ctrl = NeuroFlightController(design, net, "rbf", SCALE, channel_gains=gains)
+    ctrl = NeuroFlightController(design, net, "rbf", SCALE)
     ctrl.start(build_reference(tracked, rates, tracked0, DT), np.zeros(4), COLUMNS)
     E = expected_errors(rows, tracked, rates)
-    S = np.diag(gains) @ design.B.T @ design.P
+    S = design.B.T @ design.P
     for k in range(n):
         w = net.weights_.copy()
         phi = np.exp(-np.sum((zetas[k] - centers) ** 2, axis=1) / width ** 2)
@@ -416,7 +346,7 @@ def test_closed_loop_run(scenario, default_design, name, settings):
     point, vt_mps = ctrl.design.design_point, r1.column("vt_mps")[0]
     ratio = (dynamic_pressure_pa(point["vt_mps"], point["alt_m"])
              / dynamic_pressure_pa(vt_mps, r1.column("alt_m")[0]))
-    exponents = np.array([0.0] + 2 * [ctrl.gain_qbar_exponent])
+    exponents = np.array([0.0] + 2 * [ctrl.qbar_exponent])
     K = ctrl.design.K
     if ctrl.schedule is not None:
         (v0, v1), (K0, K1) = ctrl.schedule.knots, ctrl.schedule.K
@@ -467,102 +397,16 @@ def rows_at(n, vt_mps, alt_m, seed=20):
     return rows, tracked, rates, tracked0
 
 
-@pytest.mark.parametrize("s_q", [0.5, 2.0])
-def test_qbar_input_adds_the_measured_dynamic_pressure_to_the_networks_input(s_q):
-    """``qbar_input`` s_q: zeta = [x_t,d - x_t,0, x_t,d', ln(q_bar / q_bar(0)) / s_q]; a
-    GRBFN growing a unit at every frame (thresholds 0) centres each on that frame's
-    input, the last coordinate the measured q_bar's."""
-    n = 4
-    rows, tracked, rates, tracked0 = rows_at(n, 100.0, 1000.0, seed=37)
-    vt_mps = np.array([100.0, 120.0, 80.0, 150.0])
-    rows[:, IDX5[3]] = vt_mps
-    net = GrowingRBFN(learning_rate=1e-3, dead_zone=0.0, weight_bound=1e9,
-                      error_threshold=0.0, distance_threshold=0.0, rms_threshold=0.0,
-                      max_neurons=n)
-    ctrl = NeuroFlightController(synthetic_design(37), net, "grbf", SCALE, qbar_input=s_q)
-    ctrl.start(build_reference(tracked, rates, tracked0, DT), np.zeros(4), COLUMNS)
-    for k in range(n):
-        ctrl.command(k, rows[k])
-    assert net.centers_.shape == (n, 7)
-    zetas = np.hstack([tracked - tracked0, rates]) / np.array(SCALE)
-    assert_allclose(net.centers_[:, :6], zetas, rtol=1e-12)
-    q = dynamic_pressure_pa(vt_mps, 1000.0)
-    assert_allclose(net.centers_[:, 6], np.log(q / q[0]) / s_q, rtol=1e-12, atol=1e-15)
-    rows[0, IDX5[3]] = 0.0  # no dynamic pressure in the first frame: q_bar(0) is the next
-    ctrl.start(build_reference(tracked, rates, tracked0, DT), np.zeros(4), COLUMNS)
-    for k in range(n):
-        ctrl.command(k, rows[k])
-    assert_allclose(net.centers_[:, 6], np.r_[0.0, np.log(q[1:] / q[1]) / s_q], atol=1e-15)
-
-
-@pytest.mark.parametrize("tau_s", [0.02, 0.5])
-def test_qbar_input_low_pass_follows_its_first_order_recursion(tau_s):
-    """``qbar_input_tau_s`` tau: the q_bar input is x_k / s_q with x_0 = 0 and
-    x_k = x_k-1 + (1 - exp(-dt / tau)) (ln(q_bar_k / q_bar(0)) - x_k-1), the exact
-    discretisation of tau x' = ln(q_bar / q_bar(0)) - x for a held input."""
-    n, s_q = 5, 0.5
-    rows, tracked, rates, tracked0 = rows_at(n, 100.0, 1000.0, seed=44)
-    vt_mps = np.array([100.0, 130.0, 130.0, 90.0, 160.0])
-    rows[:, IDX5[3]] = vt_mps
-    net = GrowingRBFN(learning_rate=1e-3, dead_zone=0.0, weight_bound=1e9,
-                      error_threshold=0.0, distance_threshold=0.0, rms_threshold=0.0,
-                      max_neurons=n)
-    ctrl = NeuroFlightController(synthetic_design(44), net, "grbf", SCALE, qbar_input=s_q,
-                                 qbar_input_tau_s=tau_s)
-    ctrl.start(build_reference(tracked, rates, tracked0, DT), np.zeros(4), COLUMNS)
-    for k in range(n):
-        ctrl.command(k, rows[k])
-    q = dynamic_pressure_pa(vt_mps, 1000.0)
-    x, a = [0.0], 1.0 - math.exp(-DT / tau_s)
-    for k in range(1, n):
-        x.append(x[-1] + a * (math.log(q[k] / q[0]) - x[-1]))
-    assert_allclose(net.centers_[:, 6], np.array(x) / s_q, rtol=1e-12, atol=1e-15)
-
-
-@pytest.mark.parametrize("m", [1.0, -1.0])
-def test_issue10_qbar_scales_the_learning_direction(m):
-    """Case 1 of section 2.5: s = (q_bar / q_bar_design)^m B_0^T P e, q_bar = rho V^2 / 2."""
-    design = dataclasses.replace(synthetic_design(21), design_point={"vt_mps": 70.0,
-                                                                      "alt_m": 1000.0})
-    rows, tracked, rates, tracked0 = rows_at(5, 140.0, 1000.0)
-    net = frozen_fixed_net()
-    ctrl = NeuroFlightController(design, net, "rbf", SCALE, qbar_exponent=m)
-    ctrl.start(build_reference(tracked, rates, tracked0, DT), np.zeros(4), COLUMNS)
-    E = expected_errors(rows, tracked, rates)
-    zetas = np.hstack([tracked - tracked0, rates]) / np.array(SCALE)
-    k = (140.0 / 70.0) ** 2  # same altitude: the density cancels
-    for j in range(5):
-        w = net.weights_.copy()
-        ctrl.command(j, rows[j])
-        phi = math.exp(-float(zetas[j] @ zetas[j]) / 50.0**2)
-        assert_allclose(net.weights_[0], w[0] - 0.05 * phi * k**m * (design.B.T @ design.P
-                                                                      @ E[j]), rtol=1e-10)
-
-
-def test_issue10_output_filter_is_a_first_order_lag():
-    """u_nn(n) = u_nn(n-1) + (1 - exp(-omega dt)) (g - u_nn(n-1)) from u_nn = 0."""
-    design = synthetic_design(22)
-    rows, tracked, rates, tracked0 = synthetic_run(30, 23)
-    tracked[:], rates[:] = tracked0, 0.0  # zeta = 0 every frame
-    net = frozen_fixed_net(dead_zone=1e9)  # no learning: g constant
-    omega = 8.0
-    ctrl = NeuroFlightController(design, net, "rbf", SCALE, output_filter_radps=omega)
-    ctrl.start(build_reference(tracked, rates, tracked0, DT), np.zeros(4), COLUMNS)
-    net._w[0] = [2.0, -1.0, 0.5]
-    for n in range(30):
-        ctrl.command(n, rows[n])
-        assert_allclose(ctrl.extra[3:6], net._w[0] * (1 - math.exp(-omega * DT) ** (n + 1)),
-                        rtol=1e-12)
-
-
 @pytest.mark.parametrize("mode,limits,rate_limits", [
-    ("freeze", [(-1.0, 1.0)] * 3, None), ("clip", [(-1.0, 1.0)] * 3, None),
-    ("limit", [(-1.0, 1.0)] * 3, None),
+    ("ignore", [(-1.0, 1.0)] * 3, None),
+    ("rate", [(-1.0, 1.0)] * 3, None),  # the stop at 1 deg
     ("rate", [(-30.0, 30.0)] * 3, [1.0 / DT] * 3)])  # the rate limit allows 1 deg from trim
-def test_issue10_no_learning_towards_a_stop_and_clipped_network_share(mode, limits, rate_limits):
-    """A command beyond a stop (``rate``: beyond what the rate limit allows in one frame
-    from the trim): s_i = 0 if the step would push it further; with ``clip`` the
-    network's share is cut back to the stop (never reversed)."""
+def test_issue10_no_learning_towards_a_limit_and_the_networks_share_cut_back(mode, limits,
+                                                                             rate_limits):
+    """``rate``: a command beyond a stop or beyond what the rate limit allows in one frame
+    from the trim has s_i = 0 where the step would push it further, and the network's
+    share cut back to the limit (never reversed); ``ignore``: Eq. (28) and the command
+    as the network asks."""
     design = dataclasses.replace(synthetic_design(24), K=np.zeros((3, 5)))  # u = u_0 + u_nn
     rows, tracked, rates, tracked0 = synthetic_run(1, 25)
     S = design.B.T @ design.P
@@ -572,82 +416,60 @@ def test_issue10_no_learning_towards_a_stop_and_clipped_network_share(mode, limi
     ctrl = NeuroFlightController(design, net, "rbf", SCALE, saturation=mode)
     ctrl.start(build_reference(tracked, rates, tracked0, DT, limits, rate_limits), np.zeros(4),
                COLUMNS)
-    # the network commands 5 deg on every surface, 4 beyond the upper stop: learning
-    # towards it (s_i < 0 raises u_nn) is off, away from it (s_i > 0) on
+    # the network commands 5 deg on every surface, 4 beyond the limit: learning towards
+    # it (s_i < 0 raises u_nn) is off, away from it (s_i > 0) on
     net._w[0] = 5.0
     phi = math.exp(-float(np.sum(ctrl._zeta[0] ** 2)) / 50.0**2)
     u = ctrl.command(0, rows[0]).copy()
-    step = np.where(s < 0, 0.0, -0.05 * phi * s)
+    step = -0.05 * phi * s
+    if mode == "rate":
+        step = np.where(s < 0, 0.0, step)
     assert_allclose(net.weights_[0], 5.0 + step, rtol=1e-12)
-    assert_allclose(u, 5.0 * phi if mode == "freeze" else 1.0, rtol=1e-12)
+    expected = 5.0 * phi if mode == "ignore" else 1.0
+    assert_allclose(u, expected, rtol=1e-12)
+    assert_allclose(ctrl.extra[3:6], expected, rtol=1e-12)  # the network's share
     assert (s < 0).any() and (s > 0).any()
 
 
-def test_issue10_limit_holds_the_whole_command_within_the_stops():
-    """``limit``: u = clip(u_0 + u_nn + K_p e, stops) even where K_p e alone is beyond
-    a stop (``clip`` then leaves the feedback's share as it is)."""
+def test_issue10_rate_holds_the_whole_command_within_the_stops():
+    """``rate``: u = clip(u_0 + u_nn + K_p e, stops) even where K_p e alone is beyond a
+    stop (``ignore`` leaves it there)."""
     design = dataclasses.replace(synthetic_design(24), K=np.full((3, 5), 50.0))
     rows, tracked, rates, tracked0 = synthetic_run(1, 25)
     fb = design.K @ expected_errors(rows, tracked, rates)[0]
     assert np.all(np.abs(fb) > 2.0)
     limits = [(-2.0, 2.0)] * 3
     u = {}
-    for mode in ("clip", "limit"):
+    for mode in ("ignore", "rate"):
         ctrl = NeuroFlightController(design, frozen_fixed_net(), "rbf", SCALE, saturation=mode)
         ctrl.start(build_reference(tracked, rates, tracked0, DT, limits), np.zeros(4), COLUMNS)
         u[mode] = ctrl.command(0, rows[0]).copy()
-    assert_allclose(u["limit"], np.clip(u["clip"], -2.0, 2.0), rtol=1e-12)
-    assert np.all(np.abs(u["clip"]) > 2.0)
+    assert_allclose(u["ignore"], fb, rtol=1e-12)
+    assert_allclose(u["rate"], np.clip(fb, -2.0, 2.0), rtol=1e-12)
 
 
 def test_issue10_rate_holds_each_command_change_within_the_rate_limit():
-    """``rate``: u(n) = clip(the ``limit`` command, u(n-1) -/+ r dt), u(-1) = u_0 the trim;
-    the network frozen, so both modes see the same u_nn and K_p e."""
+    """``rate``: u(n) = clip(u_0 + u_nn + K_p e, stops, u(n-1) -/+ r dt), u(-1) = u_0 the
+    trim; the network frozen at zero weights, so u_nn = 0 (``ignore``'s command is
+    u_0 + K_p e)."""
     design = dataclasses.replace(synthetic_design(26), K=np.full((3, 5), 5.0))
     n = 40
     rows, tracked, rates, tracked0 = synthetic_run(n, 27)
     u0 = np.array([1.0, -0.5, 0.2, 0.7])
     limits, rate_dps = [(-25.0, 25.0), (-21.5, 21.5), (-30.0, 30.0)], np.array([60.0, 80.0, 120.0])
     cmd = {}
-    for mode in ("limit", "rate"):
+    for mode in ("ignore", "rate"):
         ctrl = NeuroFlightController(design, frozen_fixed_net(dead_zone=1e9), "rbf", SCALE,
                                      saturation=mode)
         ctrl.start(build_reference(tracked, rates, tracked0, DT, limits, rate_dps), u0,
                    COLUMNS)
         cmd[mode] = np.array([ctrl.command(k, rows[k]).copy() for k in range(n)])
+    stops = np.clip(cmd["ignore"], *np.array(limits).T)
     prev = np.vstack([u0[:3], cmd["rate"][:-1]])
-    assert_allclose(cmd["rate"], np.clip(cmd["limit"], prev - rate_dps * DT,
-                                         prev + rate_dps * DT), rtol=1e-12)
-    moved = np.abs(np.diff(np.vstack([u0[:3], cmd["limit"]]), axis=0)) > rate_dps * DT
+    assert_allclose(cmd["rate"], np.clip(stops, prev - rate_dps * DT, prev + rate_dps * DT),
+                    rtol=1e-12)
+    moved = np.abs(np.diff(np.vstack([u0[:3], stops]), axis=0)) > rate_dps * DT
     assert moved.sum() > 10 and not moved.all()  # the limiter acted, and not on every frame
-
-
-def test_issue10_actuator_holds_each_command_within_reach_of_the_modelled_position():
-    """``actuator``: u(n) = clip(the ``limit`` command, x(n) -/+ (r / omega + r dt)) with
-    x(0) = u_0 and x(n+1) = x(n) + clip((u(n) - x(n)) (1 - exp(-omega dt)), +-r dt), the
-    plant's actuator (aircraft/f16_tp1538.xml) run in the controller."""
-    design = dataclasses.replace(synthetic_design(26), K=np.full((3, 5), 5.0))
-    n = 60
-    rows, tracked, rates, tracked0 = synthetic_run(n, 27)
-    u0 = np.array([1.0, -0.5, 0.2, 0.7])
-    limits = [(-25.0, 25.0), (-21.5, 21.5), (-30.0, 30.0)]
-    rate_dps, omega = np.array([60.0, 80.0, 120.0]), np.array([20.2, 10.0, 40.0])
-    cmd = {}
-    for mode in ("limit", "actuator"):
-        ctrl = NeuroFlightController(design, frozen_fixed_net(dead_zone=1e9), "rbf", SCALE,
-                                     saturation=mode)
-        ctrl.start(build_reference(tracked, rates, tracked0, DT, limits, rate_dps, omega), u0,
-                   COLUMNS)
-        cmd[mode] = np.array([ctrl.command(k, rows[k]).copy() for k in range(n)])
-    reach = rate_dps / omega + rate_dps * DT
-    x, expected = u0[:3].copy(), []
-    for wanted in cmd["limit"]:
-        u = np.clip(wanted, x - reach, x + reach)
-        expected.append(u)
-        x = x + np.clip((u - x) * (1 - np.exp(-omega * DT)), -rate_dps * DT, rate_dps * DT)
-    assert_allclose(cmd["actuator"], expected, rtol=1e-12, atol=1e-12)
-    cut = np.abs(cmd["actuator"] - cmd["limit"]) > 1e-9
-    assert cut.sum() > 10 and not cut.all()  # the reach acted, and not on every frame
 
 
 def test_issue10_no_growth_towards_a_limit():
@@ -660,8 +482,8 @@ def test_issue10_no_growth_towards_a_limit():
     fb = design.K @ expected_errors(rows, tracked, rates)[0]
     limits = [(-abs(f) / 2, abs(f) / 2) for f in fb]  # every command beyond a stop
     limits[0] = (-2 * abs(fb[0]), 2 * abs(fb[0]))  # but the first
-    for mode, freeze, kept in (("ignore", True, [1, 1, 1]), ("limit", False, [1, 1, 1]),
-                               ("limit", True, [1, 0, 0])):
+    for mode, freeze, kept in (("ignore", True, [1, 1, 1]), ("rate", False, [1, 1, 1]),
+                               ("rate", True, [1, 0, 0])):
         net = GrowingRBFN(learning_rate=0.01, error_threshold=0.0, distance_threshold=0.0,
                           rms_threshold=0.0, initial_width=0.7, max_neurons=5,
                           weight_bound=1e9)
@@ -671,13 +493,6 @@ def test_issue10_no_growth_towards_a_limit():
         ctrl.command(0, rows[0])
         assert net.n_neurons_ == 1
         assert_allclose(net.weights_[0], gain * fb * np.array(kept), rtol=1e-12)
-
-
-def test_build_reference_actuator_lags_default_to_none():
-    rows, tracked, rates, tracked0 = synthetic_run(3)
-    assert np.all(np.isinf(build_reference(tracked, rates, tracked0, DT).lags_radps))
-    ref = build_reference(tracked, rates, tracked0, DT, None, None, [20.2, None, 10.0])
-    assert_allclose(ref.lags_radps, [20.2, np.inf, 10.0])
 
 
 def test_build_reference_rate_limits_default_to_none():
@@ -763,8 +578,8 @@ def test_issue10_grbf_paper_freezes_at_the_bound_and_grbf_sched_schedules(defaul
 
 
 @pytest.mark.parametrize("overrides,message", [
-    ({"grbf": {"leakage": -0.1}},
-     "controller setting grbf.leakage: Input should be greater than or equal to 0"),
+    ({"grbf": {"e_modification": -0.1}},
+     "controller setting grbf.e_modification: Input should be greater than or equal to 0"),
     ({"schedule": {"vt_mps": [70.0]}},
      "controller setting schedule: a schedule needs at least two design points, got [70.0]"),
     ({"schedule": {"vt_mps": [100.0, 70.0]}},
@@ -772,16 +587,10 @@ def test_issue10_grbf_paper_freezes_at_the_bound_and_grbf_sched_schedules(defaul
     ({"grbf": {"min_width": 0.6}},
      "controller setting grbf: min_width (0.6) must not exceed initial_width (0.5)"),
     ({"grbf": {"saturation": "sometimes"}}, "controller setting grbf.saturation: Input should be"),
-    ({"grbf": {"leakage_onset": 1.0}},
-     "controller setting grbf.leakage_onset: Input should be less than 1"),
     ({"inner": {"speed_ratio": 0}},
      "controller setting inner.speed_ratio: Input should be greater than 0"),
     ({"inner": {"qbar_exponent": -0.5}},
      "controller setting inner.qbar_exponent: Input should be greater than or equal to 0"),
-    ({"grbf": {"qbar_input": -1}},
-     "controller setting grbf.qbar_input: Input should be greater than or equal to 0"),
-    ({"grbf": {"qbar_input_tau_s": -0.1}},
-     "controller setting grbf.qbar_input_tau_s: Input should be greater than or equal to 0"),
     ({"inner": {"speed": 0.8}}, "controller setting inner.speed: unknown key (expected one "
                                 "of: alpha_integral_max_deg, alpha_integral_radps, "
                                 "alpha_rate_limit_dps, beta_weight_fade_end, "
@@ -843,26 +652,15 @@ def test_issue10_paper_preset_is_the_rule_as_written_with_its_own_settings():
     assert GrbfSettings.model_validate(paper.model_dump()) == paper
 
 
-def test_issue10_paper_preset_switches_off_every_robust_option_even_one_added_later():
-    """The rule as written has no modification: the options of issue 10 that change the
-    step, listed here by hand, are all off in the preset (dead_zone_leakage, added after
-    PAPER_RULE, was first inherited from the defaults)."""
+def test_issue10_paper_preset_switches_off_every_option_beyond_the_rule():
+    """The rule as written has no modification, whatever the defaults: the options beyond
+    Eq. (32)-(34), listed here by hand, are all off in the preset, and it grows as many
+    units as it needs (50 at most, whatever the default network size)."""
     from nfc.control.settings import GrbfSettings
-    paper = GrbfSettings().paper()
-    robust = ("normalization", "leakage", "e_modification", "leakage_onset", "dead_zone_p",
-              "dead_zone_leakage", "dead_zone_pitch", "qbar_input", "center_bound",
-              "max_width",
-              "prune_threshold", "qbar_exponent", "output_filter_radps", "distance_min")
-    assert {k: getattr(paper, k) for k in robust} == dict.fromkeys(robust, 0.0)
-    assert (paper.distance_decay, paper.trim_anchor) == (1.0, False)
-
-
-def test_issue10_a_qbar_scaled_direction_without_a_design_point_is_a_named_error():
-    rows, tracked, rates, tracked0 = synthetic_run(1, 27)
-    ctrl = _NeuroFlightController(synthetic_design(27), frozen_fixed_net(), "rbf", SCALE,
-                                  qbar_exponent=0.5, qbar_input=0.0)
-    with pytest.raises(HyperParameterError, match="qbar_exponent needs the design point"):
-        ctrl.start(build_reference(tracked, rates, tracked0, DT), np.zeros(4), COLUMNS)
+    on = GrbfSettings(normalization=1.0, e_modification=0.1, saturation="rate", max_neurons=3)
+    paper = on.paper()
+    assert (paper.normalization, paper.e_modification) == (0.0, 0.0)
+    assert paper.saturation == "ignore" and paper.max_neurons == 50
 
 
 @pytest.mark.parametrize("m", [0.7, 0.3])
@@ -874,7 +672,7 @@ def test_issue10_inner_lateral_gains_are_scaled_down_by_the_qbar_ratio_above_the
     rho V^2 / 2; the elevator's row is K_p's (InnerLoopSettings)."""
     design = dataclasses.replace(synthetic_design(29), design_point={"vt_mps": 70.0,
                                                                       "alt_m": 1000.0})
-    ctrl = ProportionalController(design, SCALE, name="p_inner", gain_qbar_exponent=m)
+    ctrl = ProportionalController(design, SCALE, name="p_inner", qbar_exponent=m)
     rows, tracked, rates, tracked0 = rows_at(3, vt_mps, alt_m, seed=30)
     ctrl.start(build_reference(tracked, rates, tracked0, DT), np.zeros(4), COLUMNS)
     f = min(1.0, (dynamic_pressure_pa(70.0, 1000.0) / dynamic_pressure_pa(vt_mps, alt_m)) ** m)
@@ -967,8 +765,8 @@ def test_issue10_alpha_rate_limit_feeds_the_limited_alpha_to_k_p():
 def test_issue10_inner_gain_scaling_and_a_schedule_are_refused_together():
     design = synthetic_design(31)  # no design point: q_bar_d is unknown
     with pytest.raises(HyperParameterError, match="interpolates K_p itself"):
-        ProportionalController(design, SCALE, TRIMS, gain_qbar_exponent=0.5)
-    ctrl = ProportionalController(design, SCALE, gain_qbar_exponent=0.5)
+        ProportionalController(design, SCALE, TRIMS, qbar_exponent=0.5)
+    ctrl = ProportionalController(design, SCALE, qbar_exponent=0.5)
     rows, tracked, rates, tracked0 = synthetic_run(1, 32)
     with pytest.raises(HyperParameterError, match="inner.qbar_exponent needs the design point"):
         ctrl.start(build_reference(tracked, rates, tracked0, DT), np.zeros(4), COLUMNS)
@@ -1015,7 +813,7 @@ def test_coordination_rotates_the_qbar_scaled_gains():
     design = dataclasses.replace(synthetic_design(41), lateral_B=np.diag([4.0, 1.0]),
                                  design_point={"alpha_deg": 20.0, "vt_mps": 70.0,
                                                "alt_m": 1000.0})
-    ctrl = ProportionalController(design, SCALE, gain_qbar_exponent=0.5, coordination=1.0)
+    ctrl = ProportionalController(design, SCALE, qbar_exponent=0.5, coordination=1.0)
     rows, tracked, rates, tracked0 = rows_at(2, 140.0, 1000.0, seed=42)
     rows[:, IDX[0]] = 30.0
     ctrl.start(build_reference(tracked, rates, tracked0, DT), np.zeros(4), COLUMNS)
@@ -1039,7 +837,7 @@ def test_issue10_a_schedule_at_one_trim_is_scaled_and_rotated_from_this_frames_g
     high = dataclasses.replace(high, A=low.A, B=low.B)
     schedule = GainSchedule.at_one_trim([low, high], "vt_mps", [100.0, 160.0])
     assert schedule.one_trim
-    ctrl = ProportionalController(low, SCALE, schedule, gain_qbar_exponent=0.5,
+    ctrl = ProportionalController(low, SCALE, schedule, qbar_exponent=0.5,
                                   coordination=1.0)
     for vt, t in [(130.0, 0.5), (145.0, 0.75), (90.0, 0.0), (200.0, 1.0)]:
         rows, tracked, rates, tracked0 = rows_at(2, vt, 1000.0, seed=46)
@@ -1331,7 +1129,7 @@ def test_issue10_grbf_and_p_inner_fly_the_inner_loop_designed_at_the_speed_ratio
     assert grbf.design.design_point["vt_mps"] == pytest.approx(56.0)
     assert_allclose(grbf.design.K, slow.K, rtol=1e-9)
     assert_allclose(grbf.design.P, slow.P, rtol=1e-9)
-    assert grbf.gain_qbar_exponent == p_inner.gain_qbar_exponent == 0.25
+    assert grbf.qbar_exponent == p_inner.qbar_exponent == 0.25
     limited = settings_with({"inner": {"roll_rate_limit_dps": 35.0, "coordination": 1.5,
                                        "coordination_max_deg": 12.0,
                                        "alpha_rate_limit_dps": 12.0,
@@ -1346,7 +1144,7 @@ def test_issue10_grbf_and_p_inner_fly_the_inner_loop_designed_at_the_speed_ratio
         assert built.feedforward_max_dps2 == 90.0
     for name in ("p", "grbf_paper", "rbf"):
         built = make_controller(name, design, limited, sim=sim)
-        assert built.design is design and built.gain_qbar_exponent == 0.0
+        assert built.design is design and built.qbar_exponent == 0.0
         assert built.roll_rate_limit_dps == 0.0 and built.coordination == 0.0
         assert built.alpha_rate_limit_dps == 0.0 and built.roll_feedforward == 0.0
     assert len(factory._INNER) == 1

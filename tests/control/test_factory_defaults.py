@@ -49,22 +49,13 @@ def test_issue7_constructors_default_to_the_settings():
 
 
 def test_issue10_the_fixed_rbfn_takes_none_of_the_grbfns_options():
-    """The weights-only baseline is the paper's: the GRBFN's q_bar-scaled direction,
-    output lag and the elevator's dead zone (defaults of the NFC constructor) must not
-    reach it."""
+    """The weights-only baseline is the paper's: the GRBFN's saturation mode (a default of
+    the NFC constructor) must not reach it."""
     design = design_for(Simulation("f16_tp1538"), DEFAULTS.design)
-    assert DEFAULTS.grbf.qbar_exponent != 0.0  # else this test checks nothing
-    rbf = make_controller("rbf", design)
-    assert (rbf.qbar_exponent, rbf.output_filter_radps, rbf.saturation) == (0.0, 0.0, "ignore")
+    assert DEFAULTS.grbf.saturation != "ignore"  # else this test checks nothing
+    assert make_controller("rbf", design).saturation == "ignore"
     grbf = make_controller("grbf", design, sim=Simulation("f16_tp1538"))
-    assert grbf.qbar_exponent == DEFAULTS.grbf.qbar_exponent
-    pitch = settings_with({"grbf": {"dead_zone_pitch": 0.4}})
-    assert make_controller("rbf", design, pitch).dead_zone_pitch == 0.0
-    assert make_controller("grbf", design, pitch, sim=Simulation("f16_tp1538")
-                           ).dead_zone_pitch == 0.4
-    qbar = settings_with({"grbf": {"qbar_input": 1.5}})
-    assert make_controller("rbf", design, qbar).qbar_input == 0.0
-    assert make_controller("grbf", design, qbar, sim=Simulation("f16_tp1538")).qbar_input == 1.5
+    assert grbf.saturation == DEFAULTS.grbf.saturation
 
 
 def test_issue10_the_learning_rate_scale_multiplies_the_step_it_is_given():
@@ -83,8 +74,8 @@ def test_issue10_the_learning_rate_scale_multiplies_the_step_it_is_given():
 
 
 def test_every_inner_setting_reaches_the_controllers_of_the_inner_loop():
-    """Each ``inner:`` setting but the design's is a keyword of ``p_inner`` and ``grbf``
-    (``qbar_exponent`` as ``gain_qbar_exponent``); none is dropped on the way."""
+    """Each ``inner:`` setting but the design's is a keyword of ``p_inner`` and ``grbf``;
+    none is dropped on the way."""
     sim = Simulation("f16_tp1538")
     design = design_for(sim, DEFAULTS.design)
     fields = set(type(DEFAULTS.inner).model_fields) - DESIGN_OPTIONS
@@ -92,6 +83,5 @@ def test_every_inner_setting_reaches_the_controllers_of_the_inner_loop():
     settings = settings_with({"inner": changed})
     for name in ("p_inner", "grbf"):
         built = make_controller(name, design, settings, sim=sim)
-        got = {k: getattr(built, "gain_qbar_exponent" if k == "qbar_exponent" else k)
-               for k in fields}
+        got = {k: getattr(built, k) for k in fields}
         assert got == changed

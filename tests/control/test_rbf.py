@@ -20,8 +20,7 @@ import pytest
 from numpy.testing import assert_allclose
 
 from nfc.errors import HyperParameterError
-from nfc.control.rbf import (FixedRBFN, _leak_switch, network_output, pack_parameters,
-                             parameter_gradient)
+from nfc.control.rbf import FixedRBFN, network_output, pack_parameters, parameter_gradient
 from plain_rule import GrowingRBFN
 
 # --------------------------------------------------------------------------
@@ -107,7 +106,7 @@ def tuning_net(d, p, h, rng, *, center_gain=1.0, width_gain=1.0, learning_rate=0
                dead_zone=0.0, error_threshold=10.0, weight_bound=1e6, **options):
     """A GrowingRBFN with h units grown at random inputs; a later step with
     err_norm <= error_threshold cannot grow, so it only tunes.  ``options``: the
-    robust-adaptation hyper-parameters."""
+    other hyper-parameters (normalization, e_modification, weight_bound_mode)."""
     net = GrowingRBFN(learning_rate=learning_rate, center_gain=center_gain, width_gain=width_gain,
                       dead_zone=dead_zone, weight_bound=weight_bound,
                       error_threshold=error_threshold, distance_threshold=0.0, rms_threshold=0.0,
@@ -470,10 +469,9 @@ def test_growing_step_does_not_tune():
     assert np.array_equal(after[2][:3], before[2])
 
 
-@pytest.mark.parametrize("options", [{}, {"normalization": 2.0, "leakage": 0.1,
-                                      "e_modification": 0.1, "dead_zone_leakage": 0.5}])
+@pytest.mark.parametrize("options", [{}, {"normalization": 2.0, "e_modification": 0.1}])
 def test_issue32_frozen_learning_holds_every_parameter_and_still_grows(options):
-    """learning_rate 0 (grbf_frozen): no tuning step, no leakage, but MRAN growth."""
+    """learning_rate 0 (grbf_frozen): no tuning step, no e-modification, but MRAN growth."""
     rng = np.random.default_rng(320)
     net = tuning_net(2, 3, 3, rng, learning_rate=0.0, dead_zone=1.0, **options)
     before = snapshot(net)
@@ -705,121 +703,25 @@ def test_issue10_normalised_step(gamma):
         assert_allclose(pack(*snapshot(net)), expected, rtol=1e-12, atol=1e-14)
 
 
-@pytest.mark.parametrize("sigma,nu", [(0.3, 0.0), (0.0, 0.2), (0.1, 0.05)])
-def test_issue10_leakage_sigma_and_e_modification(sigma, nu):
-    """w(n+1) = w(n) - eta (phi s^T + (sigma + nu ||s||) w(n)); centres and widths
-    follow Eq. (32) unmodified."""
+@pytest.mark.parametrize("nu", [0.2, 0.05])
+def test_issue10_e_modification(nu):
+    """w(n+1) = w(n) - eta (phi s^T + nu ||s|| w(n)); centres and widths follow Eq. (32)
+    unmodified."""
     rng = np.random.default_rng(32)
     h, d, p, eta = 3, 2, 3, 0.05
-    net = tuning_net(d, p, h, rng, learning_rate=eta, leakage=sigma, e_modification=nu)
+    net = tuning_net(d, p, h, rng, learning_rate=eta, e_modification=nu)
     c, s, w = snapshot(net)
     zeta, s_dir = c[0] + 0.1, rng.normal(0.0, 1.0, p)
     phi = np.exp(-np.sum((zeta - c) ** 2, axis=1) / s ** 2)
     grad = ref_gradient(zeta, c, s, w) @ s_dir
     plain = pack(c, s, w) - eta * grad
     net.step(zeta, s_dir, 1.0)
-    leak = sigma + nu * np.linalg.norm(s_dir)
+    leak = nu * np.linalg.norm(s_dir)
     assert_allclose(net.weights_, w - eta * (np.outer(phi, s_dir) + leak * w), rtol=1e-12)
     c1, s1, _ = snapshot(net)
     _, c_plain, s_plain = unpack(plain, d, p)[0], *unpack(plain, d, p)[:2]
     assert_allclose(c1, c_plain, rtol=1e-12)
     assert_allclose(s1, s_plain, rtol=1e-12)
-
-
-@pytest.mark.parametrize("ratio,expected", [(0.1, 0.0), (0.4, 0.0), (0.7, 0.5), (1.0, 1.0),
-                                            (1.3, 1.0)])
-def test_issue10_switching_leakage_factor(ratio, expected):
-    """Switching sigma: f = 0 up to M_0 = onset sqrt(h) N, then linear to 1 at the bound."""
-    assert _leak_switch(ratio * 8.0, 8.0, 0.4) == pytest.approx(expected, abs=1e-15)
-
-
-@pytest.mark.parametrize("scale,expected_f", [(0.01, 0.0), (30.0, 1.0)])
-def test_issue10_leakage_onset_switches_sigma_and_e_modification(scale, expected_f):
-    """w(n+1) = w(n) - eta (phi s^T + f (sigma + nu ||s||) w(n)) with f of the switching
-    sigma-modification: no leakage while ||W|| is small against the bound, full leakage at
-    it (the weight bound is large enough here not to project)."""
-    rng = np.random.default_rng(34)
-    h, d, p, eta, sigma, nu, bound = 3, 2, 3, 0.05, 0.3, 0.2, 10.0
-    net = tuning_net(d, p, h, rng, learning_rate=eta, leakage=sigma, e_modification=nu,
-                     leakage_onset=0.5, weight_bound=bound)
-    net._w[:h] *= scale / np.linalg.norm(net._w[:h])
-    c, s, w = snapshot(net)
-    assert (np.linalg.norm(w) >= math.sqrt(h) * bound) == bool(expected_f)
-    zeta, s_dir = c[0] + 0.1, rng.normal(0.0, 1.0, p)
-    phi = np.exp(-np.sum((zeta - c) ** 2, axis=1) / s ** 2)
-    net.step(zeta, s_dir, 1.0)
-    leak = expected_f * (sigma + nu * np.linalg.norm(s_dir))
-    expected = w - eta * (np.outer(phi, s_dir) + leak * w)
-    if expected_f:  # then projected back onto ||W|| <= sqrt(h) N
-        expected *= min(1.0, math.sqrt(h) * bound / np.linalg.norm(expected))
-    assert_allclose(net.weights_, expected, rtol=1e-12)
-
-
-def test_issue10_leakage_onset_must_be_below_one():
-    with pytest.raises(HyperParameterError, match="leakage_onset"):
-        GrowingRBFN(leakage_onset=1.0).start(2, 1)
-    with pytest.raises(HyperParameterError, match="leakage_onset"):
-        GrowingRBFN(leakage_onset=-0.1).start(2, 1)
-
-
-def test_issue10_centres_projected_on_the_input_box_and_widths_on_their_interval():
-    rng = np.random.default_rng(33)
-    d, p, box, wmax = 2, 1, 0.8, 1.0
-    net = tuning_net(d, p, 4, rng, learning_rate=5.0, center_bound=box, max_width=wmax)
-    for _ in range(200):
-        net.step(rng.uniform(-3, 3, d), rng.normal(0.0, 50.0, p), 1.0)
-        assert np.all(np.abs(net.centers_) <= box)
-        assert np.all((net.widths_ >= 1e-3) & (net.widths_ <= wmax))
-    assert np.any(np.isclose(np.abs(net.centers_), box))  # the box acted
-    assert np.any(np.isclose(net.widths_, wmax)) or np.any(np.isclose(net.widths_, 1e-3))
-
-
-def test_issue10_dead_zone_on_the_p_norm():
-    """No tuning while err_p < dead_zone_p, whatever ||e||; tuning from err_p = e0."""
-    rng = np.random.default_rng(34)
-    net = tuning_net(2, 2, 3, rng, dead_zone_p=0.7)
-    before = pack(*snapshot(net))
-    net.step(np.zeros(2), np.ones(2), 5.0, err_p=0.6999)
-    assert np.array_equal(pack(*snapshot(net)), before)
-    net.step(np.zeros(2), np.ones(2), 5.0, err_p=0.7)
-    assert not np.array_equal(pack(*snapshot(net)), before)
-
-
-@pytest.mark.parametrize("zone", ["dead_zone", "dead_zone_p"])
-def test_issue10_leakage_inside_the_dead_zone(zone):
-    """Inside either dead zone W(n+1) = (1 - eta sigma_0) W(n), centres and widths held;
-    outside it the ordinary step (sigma_0 plays no part)."""
-    rng = np.random.default_rng(35)
-    eta, sigma0, e0 = 0.05, 2.0, 0.7
-    net = tuning_net(2, 2, 3, rng, learning_rate=eta, dead_zone_leakage=sigma0, **{zone: e0})
-    plain = tuning_net(2, 2, 3, np.random.default_rng(35), learning_rate=eta, **{zone: e0})
-    c, s, w = snapshot(net)
-    inside = {"err_norm": 0.5, "err_p": 5.0} if zone == "dead_zone" else {"err_norm": 5.0,
-                                                                        "err_p": 0.5}
-    net.step(np.zeros(2), np.ones(2), inside["err_norm"], err_p=inside["err_p"])
-    assert_allclose(net.weights_, (1.0 - eta * sigma0) * w, rtol=1e-15)
-    assert np.array_equal(net.centers_, c) and np.array_equal(net.widths_, s)
-    plain._w[:] = net._w
-    for n in (net, plain):
-        n.step(np.zeros(2), np.ones(2), 5.0, err_p=5.0)  # outside both
-    assert np.array_equal(pack(*snapshot(net)), pack(*snapshot(plain)))
-
-
-def test_issue10_without_dead_zone_leakage_the_weights_are_held_in_the_dead_zone():
-    rng = np.random.default_rng(36)
-    net = tuning_net(2, 2, 3, rng, dead_zone_p=0.7, dead_zone_leakage=0.0)
-    before = pack(*snapshot(net))
-    for _ in range(50):
-        net.step(np.zeros(2), np.ones(2), 5.0, err_p=0.1)
-    assert np.array_equal(pack(*snapshot(net)), before)
-
-
-def test_issue10_dead_zone_leakage_must_not_be_negative():
-    with pytest.raises(HyperParameterError, match="dead_zone_leakage"):
-        GrowingRBFN(dead_zone_leakage=-0.1).start(2, 1)
-    with pytest.raises(HyperParameterError, match="must not exceed 1"):
-        GrowingRBFN(learning_rate=0.2, dead_zone_leakage=5.5).start(2, 1)  # 1 - 1.1 < 0
-    GrowingRBFN(learning_rate=0.2, dead_zone_leakage=5.0).start(2, 1)  # W -> 0: allowed
 
 
 def test_issue10_freeze_at_the_weight_bound_is_eq34_as_written():
@@ -843,41 +745,6 @@ def test_issue10_freeze_at_the_weight_bound_is_eq34_as_written():
     assert_allclose(np.linalg.norm(projected.weights_), math.sqrt(h) * bound, rtol=1e-12)
 
 
-def test_issue10_decaying_distance_threshold():
-    """MRAN: E_2(n) = max(E_2 gamma^n, E_2,min), n counting the steps from 0."""
-    e2, gamma, e2min = 1.0, 0.5, 0.3
-    net = mran(distance_threshold=e2, distance_decay=gamma, distance_min=e2min).start(1, 1)
-    grow_units(net, [[0.0]], [[1.0]])  # step 0 (no unit yet: any distance)
-    # step 1: E_2 = 0.5, a distance of 0.45 is too close; step 2: E_2 = 0.3
-    for n, (zeta, grows) in enumerate([(0.45, False), (0.31, True), (0.31 + 0.299, False),
-                                       (0.31 + 0.301, True)], start=1):
-        assert max(e2 * gamma**n, e2min) == (0.5 if n == 1 else 0.3)
-        units = net.n_neurons_
-        net.step(np.array([zeta]), np.zeros(1), 100.0, np.ones(1))
-        assert net.n_neurons_ == units + grows, n
-
-
-def test_issue10_pruning_of_inactive_units():
-    """A unit whose phi ||w|| / max_j phi_j ||w_j|| < delta for M consecutive steps goes."""
-    M, delta = 4, 0.01
-    net = mran(learning_rate=1e-12, distance_threshold=0.2, error_threshold=1.0,
-               prune_threshold=delta, prune_window=M, initial_width=0.3,
-               overlap=1.0).start(1, 1)
-    grow_units(net, [[0.0], [3.0]], [[1.0], [2.0]])
-    assert net.n_neurons_ == 2
-    far = np.array([2.9])  # the unit at 0 contributes exp(-2.9^2/0.3^2) ~ 0 there
-    for i in range(M - 1):
-        net.step(far, np.zeros(1), 0.0)
-        assert net.n_neurons_ == 2, i
-    net.step(np.array([0.0]), np.zeros(1), 0.0)  # unit 0 active again: its count restarts
-    for i in range(M):
-        assert net.n_neurons_ == 2, i
-        net.step(far, np.zeros(1), 0.0)
-    assert net.n_neurons_ == 1
-    assert_allclose(net.centers_, [[3.0]])
-    assert_allclose(net.weights_, [[2.0]], rtol=1e-9)
-
-
 @pytest.mark.parametrize("width", [1e-300, 5e-324])
 def test_issue8_a_width_whose_square_underflows_is_refused(width, tmp_path):
     """``controller: {rbf: {width: 1e-300}}`` passed (> 0) and divided by zero in the
@@ -895,30 +762,3 @@ def test_issue8_a_width_whose_square_underflows_is_refused(width, tmp_path):
                     f"duration_s: 1\ncontroller:\n  rbf: {{width: {width!r}}}\n")
     with pytest.raises(ScenarioError, match=rf":6: 'controller.rbf.width' must be >= {MIN_WIDTH:g}"):
         load_scenario(path)
-
-
-# --------------------------------------------------------------------------
-# trim_anchor: g(zeta) - g(0) (issue 10)
-
-
-@pytest.mark.parametrize("h,d,p", [(1, 2, 1), (3, 6, 3)])
-def test_issue10_trim_anchor_is_zero_at_trim_and_tunes_along_its_own_gradient(h, d, p):
-    """Anchored, the output is g(zeta) - g(0) and the step Eq. (32) follows its gradient
-    alpha(zeta) - alpha(0), for weights, centres and widths; at zeta = 0 the output is 0."""
-    rng = np.random.default_rng(40 + h + d)
-    eta = 0.05
-    net = tuning_net(d, p, h, rng, learning_rate=eta, trim_anchor=True, normalization=0.5)
-    zero = np.zeros(d)
-    for _ in range(3):
-        c, s, w = snapshot(net)
-        zeta = c[rng.integers(h)] + rng.normal(0.0, 0.3, d)
-        s_dir = rng.normal(0.0, 1.0, p)
-        grad = ref_gradient(zeta, c, s, w) - ref_gradient(zero, c, s, w)
-        m2 = 1.0 + 0.5 * float(np.sum(grad ** 2))  # all gains 1: ||alpha||^2 unweighted
-        out = net.step(zeta, s_dir, 1.0, rng.normal(size=p)).copy()
-        assert_allclose(out, ref_output(zeta, c, s, w) - ref_output(zero, c, s, w),
-                        rtol=1e-12, atol=1e-14)
-        assert_allclose(pack(*snapshot(net)), pack(c, s, w) - eta / m2 * grad @ s_dir,
-                        rtol=1e-12, atol=1e-14)
-    assert_allclose(net.predict(zero), np.zeros(p), atol=1e-15)
-    assert_allclose(net.step(zero, np.ones(p), 1.0).copy(), np.zeros(p), atol=1e-15)
