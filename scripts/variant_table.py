@@ -7,7 +7,9 @@ variant is instead a copy of the file whose base scenario carries the variant's
 per variant, how often it beats P and ``p_inner`` on alpha RMS, mu_dot RMS and max |beta|,
 the runs unstable or stopped early where P completes without being flagged itself, the
 runs commanding faster than a rate limit, and those with a surface moving at its rate
-limit, in more than 1 % of their frames, and the medians.  The README's table of the disturbed tuning rolls comes from::
+limit, in more than 1 % of their frames, and the medians.  The README's table of the
+disturbed tuning rolls came from (its rows of options issue 32 deleted are not in the
+default set any more)::
 
     .venv/bin/python scripts/variant_table.py suites/envelope_disturbed_tuning out/variants
 
