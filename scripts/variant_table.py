@@ -7,7 +7,9 @@ variant is instead a copy of the file whose base scenario carries the variant's
 per variant, how often it beats P and ``p_inner`` on alpha RMS, mu_dot RMS and max |beta|,
 the runs unstable or stopped early where P completes without being flagged itself, the
 runs commanding faster than a rate limit, and those with a surface moving at its rate
-limit, in more than 1 % of their frames, and the medians.  The README's table of the disturbed tuning rolls comes from::
+limit, in more than 1 % of their frames, and the medians.  The README's table of the
+disturbed tuning rolls came from (its rows of options issue 32 deleted are not in the
+default set any more)::
 
     .venv/bin/python scripts/variant_table.py suites/envelope_disturbed_tuning out/variants
 
@@ -31,16 +33,9 @@ from suite_table import METRICS, fails_where_p_calm, wins  # scripts/, on the pa
 
 VARIANTS = {
     "default": {},
-    "dead_zone_p 1.5": {"dead_zone_p": 1.5},
-    "dead_zone_p 2.5": {"dead_zone_p": 2.5},
     "learning_rate / 2": {"learning_rate_scale": 0.5},
-    "saturation limit": {"saturation": "limit"},
-    "saturation actuator": {"saturation": "actuator"},
+    "saturation ignore": {"saturation": "ignore"},
     "network off, saturation rate": {"learning_rate": 1e-4, "error_threshold": 100.0},
-    "network off, saturation limit": {"learning_rate": 1e-4, "error_threshold": 100.0,
-                                      "saturation": "limit"},
-    "network off, saturation actuator": {"learning_rate": 1e-4, "error_threshold": 100.0,
-                                         "saturation": "actuator"},
 }
 
 

@@ -15,8 +15,7 @@ set of settings flies every shipped maneuver.
 from __future__ import annotations
 
 from .controller import NeuroFlightController, ProportionalController
-from .design import (GainSchedule, ProportionalDesign, decoupled_model, design_on,
-                     design_proportional, lateral_body_B)
+from .design import GainSchedule, ProportionalDesign, design_proportional
 from ..errors import ConfigError, DesignError, TrimError
 from ..plant.linearize import LinearModel, linearize
 from .rbf import FixedRBFN, GrowingRBFN, grid_centers
@@ -29,12 +28,8 @@ from ..plant.trim import trim
 
 #: ``inner:`` settings that shape the inner loop's design (:func:`inner_design_for`),
 #: not keywords of the controller.
-DESIGN_OPTIONS = frozenset({"speed_ratio", "pitch_speed_ratio", "beta_weight_scale",
-                            "beta_weight_fade_start", "beta_weight_fade_end",
-                            "elevator_weight_scale"})
-#: ``inner:`` settings whose controller keyword differs (the network has a
-#: ``qbar_exponent`` of its own).
-_KEYWORDS = {"qbar_exponent": "gain_qbar_exponent"}
+DESIGN_OPTIONS = frozenset({"speed_ratio", "beta_weight_scale", "beta_weight_fade_start",
+                            "beta_weight_fade_end"})
 
 
 def _linear_model(sim: Simulation, vt_mps: float, alt_m: float) -> tuple[LinearModel, dict]:
@@ -51,19 +46,6 @@ def design_for(sim: Simulation, settings: DesignSettings) -> ProportionalDesign:
     model, point = _linear_model(sim, settings.vt_mps, settings.alt_m)
     return design_proportional(model, settings.Q, settings.R, settings.Q_lyapunov,
                                design_point=point)
-
-
-def decoupled_design_for(sim: Simulation, settings: DesignSettings,
-                         pitch_vt_mps: float) -> ProportionalDesign:
-    """K_p and P on :func:`~nfc.control.design.decoupled_model`: the lateral-directional
-    loop at ``settings``' point, the longitudinal one at ``pitch_vt_mps`` (same altitude),
-    each trimmed on a fresh copy of ``sim``'s aircraft.  The design point recorded (the
-    q_bar of the roll-rate limit) is the lateral one's, with ``pitch_vt_mps``."""
-    lateral, point = _linear_model(_fresh(sim), settings.vt_mps, settings.alt_m)
-    pitch, _ = _linear_model(_fresh(sim), pitch_vt_mps, settings.alt_m)
-    return design_on(*decoupled_model(pitch, lateral), settings.Q, settings.R,
-                     settings.Q_lyapunov, design_point={**point, "pitch_vt_mps": pitch_vt_mps},
-                     lateral_B=lateral_body_B(lateral))
 
 
 #: Schedules and inner loops designed in this process, by aircraft, integration and
@@ -109,40 +91,26 @@ def schedule_for(sim: Simulation, settings: ControllerSettings) -> GainSchedule:
 def inner_design_for(design: ProportionalDesign, settings: ControllerSettings,
                      sim: Simulation | None) -> ProportionalDesign:
     """The inner loop of ``grbf`` and ``p_inner`` (:class:`~nfc.control.settings.
-    InnerLoopSettings`): ``design`` itself at ``speed_ratio`` 1 and both weight scales
+    InnerLoopSettings`): ``design`` itself at ``speed_ratio`` 1 and ``beta_weight_scale``
     1, else K_p, B_0 and P designed at ``speed_ratio`` times the design speed, with the
     inner loop's weights, on a fresh copy of ``sim``'s aircraft (memoised per process,
     as :func:`schedule_for`)."""
     inner = settings.inner
-    ratio, pitch = inner.speed_ratio, inner.pitch_speed_ratio
-    elevator = inner.elevator_weight_scale
-    if ratio == 1.0 and inner.beta_weight_scale == 1.0 and not pitch and elevator == 1.0:
+    ratio = inner.speed_ratio
+    if ratio == 1.0 and inner.beta_weight_scale == 1.0:
         return design
-    pitch_text = f"pitch_speed_ratio: {pitch:g}, " if pitch else ""
-    elevator_text = f", elevator_weight_scale: {elevator:g}" if elevator != 1.0 else ""
     if sim is None:
-        raise ConfigError(f"inner: {{speed_ratio: {ratio:g}, {pitch_text}beta_weight_scale: "
-                          f"{inner.beta_weight_scale:g}{elevator_text}}} designs the inner "
-                          "loop on the aircraft: make_controller needs sim")
+        raise ConfigError(f"inner: {{speed_ratio: {ratio:g}, beta_weight_scale: "
+                          f"{inner.beta_weight_scale:g}}} designs the inner loop on the "
+                          "aircraft: make_controller needs sim")
     point = settings.design.model_copy(update={"vt_mps": ratio * settings.design.vt_mps,
-                                               "Q": inner.weights(settings.design),
-                                               "R": inner.input_weights(settings.design)})
-    pitch_vt_mps = pitch * settings.design.vt_mps
-
-    def build() -> ProportionalDesign:
-        if pitch:
-            return decoupled_design_for(sim, point, pitch_vt_mps)
-        return design_for(_fresh(sim), point)
-
+                                               "Q": inner.weights(settings.design)})
     try:
-        return _memo(_INNER, (repr(sim.profile), sim.dt_s, sim.substeps, point, pitch), build)
+        return _memo(_INNER, (repr(sim.profile), sim.dt_s, sim.substeps, point),
+                     lambda: design_for(_fresh(sim), point))
     except DesignError as exc:
-        where, fix = "", "speed_ratio: 1"
-        if pitch:
-            where = f", pitch_speed_ratio {pitch:g} ({pitch_vt_mps:g} m/s)"
-            fix += ", pitch_speed_ratio: 0"
-        raise DesignError(f"inner.speed_ratio {ratio:g} ({point.vt_mps:g} m/s){where}: {exc}; "
-                          f"inner: {{{fix}}} flies the design point's K_p") from exc
+        raise DesignError(f"inner.speed_ratio {ratio:g} ({point.vt_mps:g} m/s): {exc}; "
+                          "inner: {speed_ratio: 1} flies the design point's K_p") from exc
 
 
 def inner_schedule_for(design: ProportionalDesign, settings: ControllerSettings,
@@ -151,7 +119,7 @@ def inner_schedule_for(design: ProportionalDesign, settings: ControllerSettings,
     ``_end``, :class:`~nfc.control.settings.InnerLoopSettings`), or None: the inner
     loop's design from ``design``, the design point's (:func:`inner_design_for`), held
     up to V_t = start x the design speed, its design with ``beta_weight_scale`` 1 from
-    end x that speed, K_p, B^T P and P interpolated linearly in V_t between them (a gain
+    end x that speed, K_p and B^T P interpolated linearly in V_t between them (a gain
     schedule over the weights at one trim; Rugh & Shamma 2000, Automatica 36(10))."""
     inner = settings.inner
     if not inner.fades_beta_weight:
@@ -168,8 +136,7 @@ def inner_schedule_for(design: ProportionalDesign, settings: ControllerSettings,
 def inner_options(settings: ControllerSettings) -> dict:
     """The controller keywords of ``settings.inner``: every ``inner:`` setting but the
     design's (:data:`DESIGN_OPTIONS`)."""
-    return {_KEYWORDS.get(k, k): v
-            for k, v in settings.inner.model_dump(exclude=DESIGN_OPTIONS).items()}
+    return settings.inner.model_dump(exclude=DESIGN_OPTIONS)
 
 
 def make_controller(name: str, design: ProportionalDesign,
@@ -192,7 +159,7 @@ def make_controller(name: str, design: ProportionalDesign,
             raise ConfigError(f"controller '{name}' designs its gain schedule on the aircraft: "
                               "make_controller needs sim")
         schedule = schedule_for(sim, settings)
-    inner = {"gain_qbar_exponent": 0.0, "roll_rate_limit_dps": 0.0}
+    inner: dict = {}  # the design point's constant K_p (Controller's defaults)
     if name in ("grbf", "grbf_frozen", "p_inner"):
         schedule = inner_schedule_for(design, settings, sim)
         design = inner_design_for(design, settings, sim)
@@ -207,23 +174,11 @@ def make_controller(name: str, design: ProportionalDesign,
         net = GrowingRBFN(**{**g.model_dump(exclude=CONTROLLER_OPTIONS),
                              "learning_rate": g.eta})
         return NeuroFlightController(design, net, name, settings.input_scale, g.growth_gain,
-                                     schedule=schedule, **inner,
-                                     qbar_exponent=g.qbar_exponent,
-                                     output_filter_radps=g.output_filter_radps,
-                                     saturation=g.saturation, growth_freeze=g.growth_freeze,
-                                     channel_gains=(g.elevator_gain, g.aileron_gain,
-                                                    g.rudder_gain),
-                                     dead_zone_pitch=g.dead_zone_pitch,
-                                     qbar_input=g.qbar_input,
-                                     qbar_input_tau_s=g.qbar_input_tau_s)
-    else:
-        r = settings.rbf
-        centers = grid_centers({0: r.alpha_levels, 2: r.mu_dot_levels}, len(settings.input_scale))
-        net = FixedRBFN(centers=centers, width=r.width, learning_rate=r.learning_rate,
-                        dead_zone=r.dead_zone, weight_bound=r.weight_bound)
-    # The paper's weights-only baseline: no growth, no saturation awareness, none of the
-    # GRBFN's options (its defaults are the NFC constructor's).
-    return NeuroFlightController(design, net, name, settings.input_scale, saturation="ignore",
-                                 qbar_exponent=0.0, output_filter_radps=0.0,
-                                 channel_gains=(1.0, 1.0, 1.0), dead_zone_pitch=0.0,
-                                 qbar_input=0.0, qbar_input_tau_s=0.0)
+                                     schedule=schedule, **inner, saturation=g.saturation,
+                                     growth_freeze=g.growth_freeze)
+    r = settings.rbf
+    centers = grid_centers({0: r.alpha_levels, 2: r.mu_dot_levels}, len(settings.input_scale))
+    net = FixedRBFN(centers=centers, width=r.width, learning_rate=r.learning_rate,
+                    dead_zone=r.dead_zone, weight_bound=r.weight_bound)
+    # The paper's weights-only baseline: no growth, no saturation awareness.
+    return NeuroFlightController(design, net, name, settings.input_scale, saturation="ignore")

@@ -54,15 +54,13 @@ def test_grbfn_beats_the_weights_only_rbfn_on_sideslip(summaries):
 
 
 def test_grbfn_beats_the_weights_only_rbfn_on_roll_rate(summaries):
-    """The paper's claim on the roll rate, on the shortened roll (a strict xfail from the
-    sixteenth search's defaults until the twenty-third's, with the inner loop's roll
-    feedforward)."""
+    """The paper's claim on the roll rate, on the shortened roll."""
     g, r = summaries["grbf"], summaries["rbf"]
     assert g["mu_dot_rms_err_dps"] < r["mu_dot_rms_err_dps"]
 
 
 def test_issue10_default_grbfn_ends_stable_and_never_commands_beyond_a_stop(summaries):
-    """The envelope-tuned default limits its commands to the stops (issue 10)."""
+    """The default's ``rate`` saturation holds its commands within the stops (issue 10)."""
     g = summaries["grbf"]
     assert g["unstable"] is False
     for surface in ("elevator", "aileron", "rudder"):
@@ -206,17 +204,6 @@ def test_issue8_reproduce_writes_its_tree_as_one_set(tmp_path, capsys):
     assert sorted(p.name for p in (out / "p").iterdir()) == ["summary.json", "timeseries.csv"]
     assert sorted(p.name for p in tmp_path.iterdir()) == ["results"]
     assert "after a warm-up" in (out / "report.md").read_text()
-
-
-def test_issue10_the_report_names_a_pitch_loop_designed_apart():
-    from nfc.campaign.reproduce import _inner_text
-
-    inner = {"speed_ratio": 0.79, "pitch_speed_ratio": 1.0, "qbar_exponent": 0.0,
-             "roll_rate_limit_dps": 55.0}
-    text = _inner_text({"grbf": {"design_vt_mps": 55.3}}, {"inner": inner})
-    assert "designed at V_t = 55.3 m/s" in text
-    assert "the elevator's loop apart, at `inner.pitch_speed_ratio` = 1.0 of it" in text
-    assert "apart" not in _inner_text({}, {"inner": {**inner, "pitch_speed_ratio": 0.0}})
 
 
 def test_issue10_the_report_names_the_beta_weight_and_its_fade():
