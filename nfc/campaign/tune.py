@@ -40,7 +40,7 @@ from pathlib import Path
 from typing import Any
 
 from ..config.sweepfile import Sample, load_sweep
-from ..control.settings import settings_with
+from ..control.settings import DEFAULTS, settings_with
 from ..errors import ConfigError
 from ..io.output import Layout, write_csv, write_json
 from .compare import (EXCURSIONS, MAX_CMD_LIMIT_FRAC, SURFACES, beats, completed,  # noqa: F401
@@ -105,6 +105,8 @@ DEFAULT_SPACE: dict[str, Range] = {
     "grbf.weight_bound": Range(1.0, 40.0, log=True),
     "grbf.e_modification": Range(0.0, 0.1),
     "grbf.growth_freeze": Range(choices=(False, True)),
+    "grbf.grow_elevator": Range(choices=(False, True)),
+    "grbf.max_neurons": Range(choices=(4, 6, 8, 10, 15, 25, 50)),
     "inner.coordination": Range(0.0, 3.0),
     "inner.coordination_max_deg": Range(2.0, 30.0),
     "inner.alpha_rate_limit_dps": Range(0.0, 40.0),
@@ -117,18 +119,8 @@ DEFAULT_SPACE: dict[str, Range] = {
 
 #: Trial 0 of :func:`tune`: the defaults (:mod:`nfc.control.settings`), so that the search
 #: starts from them and can only improve on them.
-START: dict[str, Any] = {
-    "inner.beta_weight_scale": 2.5, "inner.beta_weight_fade_start": 1.8,
-    "inner.beta_weight_fade_end": 2.2, "inner.qbar_exponent": 0.046,
-    "inner.roll_rate_limit_dps": 51.0, "inner.coordination": 0.15,
-    "inner.coordination_max_deg": 28.0, "inner.alpha_rate_limit_dps": 13.0,
-    "inner.roll_feedforward": 0.64, "inner.feedforward_rotation": 1.2,
-    "inner.feedforward_max_dps2": 30.0, "inner.alpha_integral_radps": 2.0,
-    "inner.alpha_integral_max_deg": 0.15, "grbf.learning_rate": 0.01,
-    "grbf.center_gain": 0.007, "grbf.width_gain": 0.0047, "grbf.growth_gain": 0.99,
-    "grbf.error_threshold": 3.4, "grbf.distance_threshold": 0.47, "grbf.weight_bound": 20.0,
-    "grbf.normalization": 0.0, "grbf.e_modification": 0.0, "grbf.saturation": "rate",
-    "grbf.growth_freeze": True}
+START: dict[str, Any] = {path: getattr(getattr(DEFAULTS, path.partition(".")[0]),
+                                       path.partition(".")[2]) for path in DEFAULT_SPACE}
 
 
 def subspace(paths: Sequence[str], space: Mapping[str, Range] = DEFAULT_SPACE

@@ -89,8 +89,8 @@ _qbar_pa = njit(cache=True)(dynamic_pressure_pa)
 #: Layout of the NFC's option vector: saturation mode (0 ignore, 1 rate), growth gain,
 #: 1 to freeze growth against a limit, lower and upper stops [deg] and the largest change
 #: of each command in one frame [deg] (rate limit x dt).
-_SAT, _GROWTH, _GFRZ, _LO, _HI, _STEP = 0, 1, 2, 3, 6, 9
-_N_OPT = 12
+_SAT, _GROWTH, _GFRZ, _LO, _HI, _STEP, _GROWE = 0, 1, 2, 3, 6, 9, 12
+_N_OPT = 13
 SATURATION_MODES = ("ignore", "rate")
 #: What a gain schedule interpolates on, by its index in the kernels.
 SCHEDULE_VARIABLES = ("qbar_pa", "vt_mps", "alpha_deg")
@@ -347,7 +347,8 @@ class NeuroFlightController(Controller):
     def __init__(self, design: ProportionalDesign, network: RBFNetwork, name: str,
                  input_scale=DEFAULT_INPUT_SCALE, growth_gain: float = _G.growth_gain, *,
                  schedule: GainSchedule | None = None, saturation: str = _G.saturation,
-                 growth_freeze: bool = _G.growth_freeze, **inner):
+                 growth_freeze: bool = _G.growth_freeze,
+                 grow_elevator: bool = _G.grow_elevator, **inner):
         """``inner``: the inner loop's keywords of :class:`Controller`."""
         super().__init__(design, input_scale, schedule, **inner)
         self.network = network
@@ -355,6 +356,7 @@ class NeuroFlightController(Controller):
         self.growth_gain = float(growth_gain)
         self.saturation = saturation
         self.growth_freeze = bool(growth_freeze)
+        self.grow_elevator = bool(grow_elevator)
 
     def start(self, reference: Reference, u0, columns) -> None:
         super().start(reference, u0, columns)
@@ -365,8 +367,9 @@ class NeuroFlightController(Controller):
         self._new_w = np.zeros(3)
         self._unn = np.zeros(3)
         self._opt = np.zeros(_N_OPT)
-        self._opt[[_SAT, _GROWTH, _GFRZ]] = [SATURATION_MODES.index(self.saturation),
-                                            self.growth_gain, float(self.growth_freeze)]
+        self._opt[[_SAT, _GROWTH, _GFRZ, _GROWE]] = [
+            SATURATION_MODES.index(self.saturation), self.growth_gain,
+            float(self.growth_freeze), float(self.grow_elevator)]
         self._opt[_LO:_LO + 3], self._opt[_HI:_HI + 3] = self._limits[:, 0], self._limits[:, 1]
         self._opt[_STEP:_STEP + 3] = reference.rate_limits_dps * reference.dt_s
         self._u[:] = self.u0  # the command of the frame before the first: trim
@@ -573,7 +576,7 @@ def _nfc_frame(y, idx, xd, xd_dot, lim, prev, dt, zeta, K, S, u0, opt, e, u, ext
             acc_s += S[i, j] * e[j]
         fb[i] = acc_fb
         s[i] = acc_s  # B^T P e
-        new_w[i] = opt[_GROWTH] * acc_fb
+        new_w[i] = opt[_GROWTH] * acc_fb * (opt[_GROWE] if i == 0 else 1.0)
     dmin = _forward(zeta, c, sig, w, work, st, out)
     _command(u0, fb, out, unn, s, new_w, opt, u)
     _learn(zeta, s, math.sqrt(norm2), new_w, dmin, c, sig, w, work, window, hp, st)

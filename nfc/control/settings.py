@@ -121,6 +121,11 @@ class GrbfSettings(_Settings):
       and freezes learning that pushes against them; ``ignore``: none of it.
     * ``growth_freeze``: with ``rate``, a new unit's weight zeroed on a surface it would
       push against a limit; False: kept.
+    * ``grow_elevator``: a new unit's starting weight includes the elevator's share of
+      growth_gain K_p e; False: its elevator weight starts at 0 and is learned.  The pitch
+      loop's effort when a unit is recruited is mostly the transient of an alpha command
+      step, which a unit that keeps it as feedforward turns into an overshoot; the lateral
+      loops' is mostly the steady effort of holding the roll rate.
     """
 
     learning_rate: NonNegative = 0.01
@@ -143,6 +148,7 @@ class GrbfSettings(_Settings):
     e_modification: NonNegative = 0.0
     saturation: Literal["ignore", "rate"] = "rate"
     growth_freeze: bool = True
+    grow_elevator: bool = False
 
     @model_validator(mode="after")
     def _width_floor(self) -> GrbfSettings:
@@ -168,7 +174,7 @@ PAPER_RULE: dict[str, Any] = {
     "normalization": 0.0, "e_modification": 0.0, "saturation": "ignore",
     "weight_bound_mode": "freeze", "learning_rate": 0.015, "center_gain": 0.01,
     "width_gain": 0.01, "growth_gain": 0.4, "distance_threshold": 0.3, "weight_bound": 10.0,
-    "error_threshold": 2.0, "max_neurons": 50}
+    "error_threshold": 2.0, "max_neurons": 50, "grow_elevator": True}
 
 
 class RbfSettings(_Settings):
@@ -241,7 +247,7 @@ class InnerLoopSettings(_Settings):
     beta_weight_scale: number(gt=0, le=100) = 2.5
     beta_weight_fade_start: number(ge=0, le=10) = 1.8
     beta_weight_fade_end: number(ge=0, le=10) = 2.2
-    roll_rate_limit_dps: number(ge=0, le=1000) = 51.0
+    roll_rate_limit_dps: number(ge=0, le=1000) = 42.0
     coordination: number(ge=0, le=10) = 0.15
     coordination_max_deg: number(gt=0, le=90) = 28.0
     alpha_rate_limit_dps: number(ge=0, le=1000) = 13.0

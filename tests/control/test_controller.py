@@ -180,7 +180,8 @@ def test_nfc_growth_weight_and_output():
     net = GrowingRBFN(learning_rate=0.01, error_threshold=0.0, distance_threshold=0.0,
                       rms_threshold=0.0, initial_width=0.7, overlap=0.9, max_neurons=50,
                       weight_bound=1e9)
-    ctrl = NeuroFlightController(design, net, "grbf", SCALE, growth_gain=gain)
+    ctrl = NeuroFlightController(design, net, "grbf", SCALE, growth_gain=gain,
+                                 grow_elevator=True)
     u0 = np.array([1.0, -2.0, 0.5, 0.9])
     ctrl.start(build_reference(tracked, rates, tracked0, DT), u0, COLUMNS)
     assert net.n_neurons_ == 0 and net.n_inputs_ == 6 and net.n_outputs_ == 3
@@ -488,11 +489,30 @@ def test_issue10_no_growth_towards_a_limit():
                           rms_threshold=0.0, initial_width=0.7, max_neurons=5,
                           weight_bound=1e9)
         ctrl = NeuroFlightController(design, net, "grbf", SCALE, growth_gain=gain,
-                                     saturation=mode, growth_freeze=freeze)
+                                     saturation=mode, growth_freeze=freeze,
+                                     grow_elevator=True)
         ctrl.start(build_reference(tracked, rates, tracked0, DT, limits), np.zeros(4), COLUMNS)
         ctrl.command(0, rows[0])
         assert net.n_neurons_ == 1
         assert_allclose(net.weights_[0], gain * fb * np.array(kept), rtol=1e-12)
+
+
+@pytest.mark.parametrize("grow, kept", [(True, [1, 1, 1]), (False, [0, 1, 1])])
+def test_issue32_a_new_units_elevator_weight_starts_at_zero_unless_the_elevator_grows(
+        grow, kept):
+    """``grow_elevator`` False: growth_gain K_p e on the aileron and rudder, 0 on the
+    elevator, whose share the tuning rule learns."""
+    gain = 0.7
+    design = synthetic_design(6)
+    rows, tracked, rates, tracked0 = synthetic_run(1, 7)
+    fb = design.K @ expected_errors(rows, tracked, rates)[0]
+    net = GrowingRBFN(learning_rate=0.01, error_threshold=0.0, distance_threshold=0.0,
+                      rms_threshold=0.0, initial_width=0.7, max_neurons=5, weight_bound=1e9)
+    ctrl = NeuroFlightController(design, net, "grbf", SCALE, growth_gain=gain,
+                                 grow_elevator=grow)
+    ctrl.start(build_reference(tracked, rates, tracked0, DT), np.zeros(4), COLUMNS)
+    ctrl.command(0, rows[0])
+    assert_allclose(net.weights_[0], gain * fb * np.array(kept), rtol=1e-12)
 
 
 def test_build_reference_rate_limits_default_to_none():
