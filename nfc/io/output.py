@@ -32,7 +32,11 @@ directory's outputs one set:
   the file when it ends.  A second process is refused with
   :class:`~nfc.errors.OutputError` ``DIR is in use by another nfc process (pid
   N)``.  The lock dies with its process: the file a killed nfc leaves locks
-  nothing;
+  nothing.  The lock file is opened without following a symbolic link
+  (``O_NOFOLLOW``; a new one is created with ``O_EXCL``) and must be a regular
+  file of one link: a link, a hard link, a FIFO or a directory there is refused
+  before anything is written, so nothing outside ``DIR`` is written through it.
+  nfc writes no symbolic links; one among its files is refused too;
 * **whole**: :meth:`OutputDirectory.replace` yields an empty staging directory,
   the sibling ``.DIR.nfc-new-XXXXXXXX``, to write the new set into (optionally
   with entries of ``DIR`` to keep, hard-linked in); when the block ends
@@ -64,6 +68,7 @@ import json
 import math
 import os
 import shutil
+import stat
 import uuid
 from collections.abc import Callable, Iterator, Mapping, Sequence
 from pathlib import Path
@@ -205,6 +210,8 @@ class Layout:
                 if entry.is_dir(follow_symlinks=False) and entry.name in self.dirs:
                     out += [f"{entry.name}/{name}"
                             for name in self.dirs[entry.name].foreign(Path(entry.path))]
+                elif entry.is_symlink():  # nfc writes no links: nothing is written through one
+                    out.append(f"{entry.name} (a symbolic link)")
                 elif not (entry.is_file(follow_symlinks=False) and self._owns(entry.name)):
                     out.append(entry.name)
         return sorted(out)
@@ -265,7 +272,7 @@ class OutputDirectory:
             return
         with contextlib.suppress(OSError):  # a contender that opened it retries (_lock)
             lock = self.path / LOCK_FILE
-            if os.stat(lock).st_ino == os.fstat(self._fd).st_ino:
+            if os.lstat(lock).st_ino == os.fstat(self._fd).st_ino:
                 lock.unlink()
             if self._created:
                 self.path.rmdir()  # only if nothing was written: rmdir refuses otherwise
@@ -319,9 +326,11 @@ def _resolve(given: str) -> Path:
 
 def _lock(path: Path, given: str) -> int:
     """An exclusive lock on the file ``path`` (created if missing) with this
-    process's pid in it: the open file descriptor."""
+    process's pid in it: the open file descriptor.  The file is opened without
+    following a symbolic link and must be a regular file of one link
+    (:func:`_open_lock`): nothing outside the directory is written through it."""
     while True:
-        fd = os.open(path, os.O_RDWR | os.O_CREAT, 0o666)
+        fd = _open_lock(path, given)
         try:
             fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
         except BlockingIOError:
@@ -334,7 +343,7 @@ def _lock(path: Path, given: str) -> int:
         # The file may have been replaced since it was opened (its directory
         # exchanged, or removed by an exiting holder): then lock the new one.
         try:
-            same = os.stat(path).st_ino == os.fstat(fd).st_ino
+            same = os.stat(path, follow_symlinks=False).st_ino == os.fstat(fd).st_ino
         except FileNotFoundError:
             same = False
         if same:
@@ -343,6 +352,52 @@ def _lock(path: Path, given: str) -> int:
             return fd
         os.close(fd)
         path.parent.mkdir(parents=True, exist_ok=True)
+
+
+_LOCK_FLAGS = os.O_RDWR | os.O_NOFOLLOW | os.O_NONBLOCK | os.O_CLOEXEC
+
+
+def _open_lock(path: Path, given: str) -> int:
+    """The lock file ``path`` opened for writing: an existing regular file with one link,
+    opened without following a symbolic link (``O_NOFOLLOW``), or a new one created
+    exclusively (``O_EXCL``).  Anything else there -- a link to a file elsewhere, a
+    hard link, a directory, a FIFO, a device -- is refused, not written to."""
+    while True:
+        try:
+            fd = os.open(path, _LOCK_FLAGS)
+        except FileNotFoundError:
+            try:
+                fd = os.open(path, _LOCK_FLAGS | os.O_CREAT | os.O_EXCL, 0o666)
+            except FileExistsError:  # created meanwhile by a contender: open that one
+                continue
+        except OSError as exc:
+            # ELOOP: a symbolic link (O_NOFOLLOW); EISDIR: a directory; ENXIO: a socket
+            if exc.errno not in (errno.ELOOP, errno.EISDIR, errno.ENXIO):
+                raise
+            raise OutputError(f"{given}: {LOCK_FILE} is {_kind(path)}, not nfc's lock file; "
+                              "nfc does not write through it: remove it, or give another "
+                              "--out") from None
+        info = os.fstat(fd)
+        if stat.S_ISREG(info.st_mode) and info.st_nlink == 1:
+            return fd
+        os.close(fd)
+        raise OutputError(f"{given}: {LOCK_FILE} is {_kind(path)}, not nfc's lock file; nfc "
+                          "does not write through it: remove it, or give another --out")
+
+
+def _kind(path: Path) -> str:
+    """What ``path`` is, for a message: a symbolic link, a hard link, a directory, ..."""
+    try:
+        info = os.lstat(path)
+    except OSError:
+        return "not a regular file"
+    if stat.S_ISLNK(info.st_mode):
+        return "a symbolic link"
+    if stat.S_ISREG(info.st_mode):
+        return f"a file with {info.st_nlink} hard links" if info.st_nlink > 1 else "a file"
+    return {stat.S_IFDIR: "a directory", stat.S_IFIFO: "a FIFO", stat.S_IFSOCK: "a socket",
+            stat.S_IFCHR: "a device", stat.S_IFBLK: "a device"}.get(
+        stat.S_IFMT(info.st_mode), "not a regular file")
 
 
 def _link_tree(source: Path, target: Path) -> None:
