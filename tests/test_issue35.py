@@ -66,3 +66,77 @@ def test_issue35_1_a_symlinked_lock_file_overwrites_nothing_outside_out(nfc, tmp
     one_line_error(code, err, "o: .nfc.lock is a symbolic link")
     assert Path("victim.txt").read_text() == "the user's text\n"
     assert os.readlink("o/.nfc.lock") == "../victim.txt"
+
+
+# ------------------------------------- 2. files saved into --out during a run survive
+SAVING_CONTROLLER = '''
+import os
+from pathlib import Path
+
+import numpy as np
+
+
+class SavesNotes:
+    """Holds the trim; at frame 10 saves what a user would into $NFC_TEST_OUT."""
+
+    name = "saves-notes"
+    extra_columns = ()
+    extra = ()
+
+    def __init__(self, design, settings):
+        pass
+
+    def start(self, reference, u0, columns):
+        self.u = np.array(u0)
+
+    def command(self, k, y):
+        out = Path(os.environ["NFC_TEST_OUT"])
+        if k == 10 and out.is_dir() and not (out / "notes.md").exists():
+            (out / "notes.md").write_text("my notes\\n")
+            (out / "analysis").mkdir()
+            (out / "analysis" / "fit.py").write_text("print(1)\\n")
+        return self.u
+
+    def summary(self):
+        return {}
+'''
+
+
+def saving_controller(tmp_path: Path) -> str:
+    path = tmp_path / "saving_controller.py"
+    path.write_text(SAVING_CONTROLLER, encoding="utf-8")
+    return f"{path}:SavesNotes"
+
+
+def assert_saved_files(out: Path) -> None:
+    assert (out / "notes.md").read_text() == "my notes\n"
+    assert (out / "analysis" / "fit.py").read_text() == "print(1)\n"
+
+
+def test_issue35_2_files_saved_during_a_run_survive_its_end(nfc, tmp_path, monkeypatch):
+    out = tmp_path / "o"
+    monkeypatch.setenv("NFC_TEST_OUT", str(out))
+    scenario = short_scenario(tmp_path)
+    assert nfc("run", scenario, "--out", out, "--controller", "p", "--plots")[0] == 0
+    code, stdout, err = nfc("run", scenario, "--out", out, "--controller",
+                            saving_controller(tmp_path))
+    assert code == 0, err
+    assert_saved_files(out)
+    assert sorted(os.listdir(out)) == ["analysis", "notes.md", "summary.json",
+                                       "timeseries.csv"]  # the old plot gone
+    assert sorted(os.listdir(tmp_path)) == ["o", "saving_controller.py", "short.yaml"]
+
+
+def test_issue35_2_files_saved_during_a_sweep_survive_its_end(nfc, tmp_path, monkeypatch):
+    out = tmp_path / "o"
+    monkeypatch.setenv("NFC_TEST_OUT", str(out))
+    short_scenario(tmp_path, "base")
+    sweep = tmp_path / "sweep.yaml"
+    sweep.write_text(f"name: saving\nbase: base.yaml\ncontrollers: "
+                     f"['{saving_controller(tmp_path)}']\nparameters:\n"
+                     "  initial.vt_mps: {values: [150, 152]}\n", encoding="utf-8")
+    code, stdout, err = nfc("sweep", sweep, "--out", out, "--workers", "1", "--quiet",
+                            "--no-plots")
+    assert code == 0, err
+    assert_saved_files(out)
+    assert {"results.csv", "results.parquet", "runs", "sweep.json"} <= set(os.listdir(out))

@@ -46,6 +46,18 @@ directory's outputs one set:
   failure or an interrupt before the exchange leaves ``DIR`` as it was.
   Leftovers of a killed process (``.DIR.nfc-new-*``) are removed by the next
   holder of ``DIR``;
+* **never deleted**: what nfc holds in ``DIR`` is the set it found there on
+  entry (checked to be nfc's, below) and what this process wrote there since
+  (:func:`write_bytes` in place, as a sweep writes its run files).  Anything
+  else found at the exchange -- a file or directory a user saved into ``DIR``
+  while nfc ran, also inside nfc's subdirectories -- is moved into the new set;
+  one whose name the new set has (or an output of the old set edited meanwhile)
+  stops the exchange with an :class:`~nfc.errors.OutputError` naming it, ``DIR``
+  left as it is.  Only nfc's files of the old set are then removed (by name and
+  identity, never ``rmtree``); an entry saved during the exchange itself that
+  cannot be moved stays in the old set, kept beside ``DIR`` as
+  ``DIR.nfc-kept-XXXXXXXX``.  A ``DIR`` moved away or replaced meanwhile is not
+  swapped;
 * **ours only**: ``DIR`` is replaced only while everything in it is something
   nfc writes there (its :class:`Layout`: the set's files, the lock, temporary
   files of the writers); a directory that holds anything else -- a user's
@@ -65,6 +77,7 @@ import errno
 import fcntl
 import fnmatch
 import json
+import logging
 import math
 import os
 import shutil
@@ -76,6 +89,8 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import OutputError
+
+_LOG = logging.getLogger("nfc")
 
 #: Renders a run's plot: (time histories frame, summary, position limits) -> PNG bytes.
 RunPlot = Callable[..., bytes]
@@ -97,7 +112,10 @@ def write_bytes(path: str | os.PathLike[str], data: bytes) -> None:
             handle.write(data)
             handle.flush()
             os.fsync(handle.fileno())  # the rename must not overtake the data
+            info = os.fstat(handle.fileno())
         os.replace(temp, path)
+        if _HOLDERS:
+            _written_in_place(path, info)
     except OSError as exc:
         temp.unlink(missing_ok=True)
         if exc.filename is None:  # a failed write (a full disk) names no file: name it
@@ -234,6 +252,19 @@ def _make_directory(path: Path, given: str) -> None:
     path.mkdir(parents=True, exist_ok=True)
 
 
+#: The output directories this process holds (entered, not yet left).
+_HOLDERS: list[OutputDirectory] = []
+
+
+def _written_in_place(path: Path, info: os.stat_result) -> None:
+    """Count the file ``path`` (:func:`write_bytes` wrote it, ``info``) as nfc's in the
+    output directory that holds it, if any (a sweep's run files are written in place)."""
+    where = Path(os.path.realpath(path.parent)) / path.name
+    for holder in _HOLDERS:
+        if holder.path in where.parents:
+            holder._ours[where.relative_to(holder.path).as_posix()] = _identity(info)
+
+
 class OutputDirectory:
     """An output directory held exclusively, whose outputs are replaced whole
     (module docstring): ``with OutputDirectory(path, layout) as out:`` ...
@@ -248,6 +279,10 @@ class OutputDirectory:
         self.path = _resolve(self.given)
         self._fd: int | None = None
         self._created = False
+        #: The entries nfc holds in the directory (relative path -> identity): the set
+        #: found on entry (nothing but nfc's, or it is refused), then each set written.
+        self._ours: dict[str, tuple] = {}
+        self._identity: tuple | None = None
 
     def __enter__(self) -> OutputDirectory:
         self._created = not self.path.exists()
@@ -262,12 +297,18 @@ class OutputDirectory:
                                   "another --out, or move them")
             for leftover in self.path.parent.glob(f".{_glob_escape(self.path.name)}{_STAGE_TAG}*"):
                 shutil.rmtree(leftover, ignore_errors=True)
+            info = os.lstat(self.path)
+            self._identity = (info.st_dev, info.st_ino)
+            self._ours = _snapshot(self.path)
+            _HOLDERS.append(self)
         except BaseException:
             self.__exit__(None, None, None)
             raise
         return self
 
     def __exit__(self, *exc_info) -> None:
+        if self in _HOLDERS:
+            _HOLDERS.remove(self)
         if self._fd is None:
             return
         with contextlib.suppress(OSError):  # a contender that opened it retries (_lock)
@@ -283,26 +324,176 @@ class OutputDirectory:
     def replace(self, keep: Sequence[str] = ()) -> Iterator[Path]:
         """Yield an empty staging directory (with the entries ``keep`` of the
         directory hard-linked in) and, when the block succeeds, put it in the
-        directory's place atomically; the old outputs are removed."""
+        directory's place atomically; the old outputs are removed, and what was
+        saved into the directory meanwhile is moved into the new set (module
+        docstring, "never deleted")."""
         stage = self.path.parent / f".{self.path.name}{_STAGE_TAG}{uuid.uuid4().hex[:8]}"
         stage.mkdir()
+        exchanged = False
         try:
             for name in keep:
-                if (self.path / name).exists():
+                if os.path.lexists(self.path / name):
                     _link_tree(self.path / name, stage / name)
             yield stage
+            written = _snapshot(stage)  # what nfc wrote: the new set
+            self._check_held()
+            theirs = self._theirs(self.path, written)
+            clash = [name for name in theirs if name in written]
+            if clash:
+                shown = ", ".join(clash[:5]) + (", ..." if len(clash) > 5 else "")
+                raise OutputError(
+                    f"{self.given}: {shown} appeared or changed while nfc ran, and the new "
+                    "outputs have entries of that name: nfc does not replace them, and did "
+                    "not write its outputs; move them away and run again")
             fd = _lock(stage / LOCK_FILE, self.given)  # nobody else can see it yet
             _exchange(stage, self.path)
+            exchanged = True
             os.close(self._fd)
             self._fd = fd
+            self._settle(stage, theirs, written)
+            self._ours = written
         except OSError as exc:  # name the file as the user knows it, not the staging one
             name = os.fsdecode(exc.filename) if exc.filename is not None else ""
-            if exc.errno is None or not name.startswith(os.fspath(stage)):
+            if exchanged or exc.errno is None or not name.startswith(os.fspath(stage)):
                 raise
             raise OSError(exc.errno, exc.strerror,
                           os.path.join(self.given, os.path.relpath(name, stage))) from exc
         finally:
-            shutil.rmtree(stage, ignore_errors=True)
+            if not exchanged:  # nfc's new set only: nothing else was ever put there
+                shutil.rmtree(stage, ignore_errors=True)
+
+    def _check_held(self) -> None:
+        """Refuse to swap if ``DIR`` is no longer the directory held (moved away and
+        replaced, by a link or another directory, while nfc ran)."""
+        try:
+            info = os.lstat(self.path)
+            lock = os.lstat(self.path / LOCK_FILE)
+        except OSError:
+            info = lock = None
+        if (info is None or (info.st_dev, info.st_ino) != self._identity
+                or lock.st_ino != os.fstat(self._fd).st_ino):
+            raise OutputError(f"{self.given} was moved or replaced while nfc ran; nfc did not "
+                              "write its outputs there: run again")
+
+    def _theirs(self, directory: Path, written: Mapping[str, tuple], prefix: str = ""
+                ) -> list[str]:
+        """The entries under ``directory`` (relative paths, the topmost of each
+        subtree) that are not nfc's: neither of the set nfc held since it entered
+        (the same file, unchanged) nor of the new set ``written`` (a kept entry,
+        linked or copied in).  Directories of either set are looked into."""
+        out = []
+        with os.scandir(directory) as entries:
+            for entry in sorted(entries, key=lambda e: e.name):
+                name = prefix + entry.name
+                if not prefix and entry.name in _OWN_FILES:
+                    continue
+                identity = _identity(entry.stat(follow_symlinks=False))
+                staged = written.get(name)
+                if identity[2] == stat.S_IFDIR and (self._ours.get(name) == identity or (
+                        staged is not None and staged[2] == stat.S_IFDIR)):
+                    out += self._theirs(Path(entry.path), written, name + "/")
+                elif self._ours.get(name) != identity and not _same_file(identity, staged):
+                    out.append(name)
+        return out
+
+    def _settle(self, old: Path, theirs: Sequence[str], written: Mapping[str, tuple]) -> None:
+        """After the exchange: move the entries ``theirs`` (and any that arrived since
+        they were listed) from the previous set ``old`` into the new one, then remove
+        the previous set's files -- nfc's only.  Whatever cannot be moved stays, in
+        the previous set kept beside ``DIR`` (never deleted)."""
+        try:
+            late = [name for name in self._theirs(old, written) if name not in theirs]
+            for name in (*theirs, *late):
+                target = self.path / name
+                with contextlib.suppress(OSError):  # e.g. a name the new set has: kept
+                    target.parent.mkdir(parents=True, exist_ok=True)
+                    _move(old / name, target)
+            self._remove_ours(old, written)
+            old.rmdir()
+        except OSError:
+            if not os.path.lexists(old):
+                return
+            kept = self.path.with_name(f"{self.path.name}.nfc-kept-{uuid.uuid4().hex[:8]}")
+            with contextlib.suppress(OSError):
+                os.rename(old, kept)
+                old = kept
+            _LOG.warning("nfc: note: %s: entries saved into it while nfc ran could not all be "
+                         "moved into the new outputs; they are kept in %s", self.given, old)
+
+    def _remove_ours(self, directory: Path, written: Mapping[str, tuple], prefix: str = ""
+                     ) -> None:
+        """Remove nfc's files under ``directory`` (the previous set, moved aside), and
+        the directories they leave empty; anything else stays."""
+        with os.scandir(directory) as entries:
+            for entry in list(entries):
+                name = prefix + entry.name
+                identity = _identity(entry.stat(follow_symlinks=False))
+                if identity[2] == stat.S_IFDIR:
+                    self._remove_ours(Path(entry.path), written, name + "/")
+                    with contextlib.suppress(OSError):
+                        os.rmdir(entry.path)
+                elif ((not prefix and entry.name in _OWN_FILES)
+                      or self._ours.get(name) == identity or _same_file(identity,
+                                                                       written.get(name))):
+                    os.unlink(entry.path)
+
+
+#: Files at the top of an output directory that belong to the holder, not to a set.
+_OWN_FILES = frozenset({LOCK_FILE})
+
+
+def _identity(info: os.stat_result) -> tuple:
+    """What tells an entry from another: device, inode and type, and for anything but
+    a directory (whose times change as entries come and go) size and mtime."""
+    kind = stat.S_IFMT(info.st_mode)
+    if kind == stat.S_IFDIR:
+        return (info.st_dev, info.st_ino, kind)
+    return (info.st_dev, info.st_ino, kind, info.st_size, info.st_mtime_ns)
+
+
+def _same_file(identity: tuple, staged: tuple | None) -> bool:
+    """Whether the entry ``identity`` is the new set's ``staged`` one: a hard link of
+    it, or the copy :func:`_link_tree` made (same size and mtime)."""
+    if staged is None or identity[2] != stat.S_IFREG or staged[2] != stat.S_IFREG:
+        return False
+    return identity[:2] == staged[:2] or identity[3:] == staged[3:]
+
+
+def _snapshot(root: Path) -> dict[str, tuple]:
+    """Every entry under ``root`` by relative path (``/``-separated), symbolic links
+    not followed: its :func:`_identity`; the holder's own files at the top left out."""
+    out: dict[str, tuple] = {}
+    pending = [(root, "")]
+    while pending:
+        directory, prefix = pending.pop()
+        with os.scandir(directory) as entries:
+            for entry in entries:
+                if not prefix and entry.name in _OWN_FILES:
+                    continue
+                identity = _identity(entry.stat(follow_symlinks=False))
+                out[prefix + entry.name] = identity
+                if identity[2] == stat.S_IFDIR:
+                    pending.append((Path(entry.path), f"{prefix}{entry.name}/"))
+    return out
+
+
+_RENAME_NOREPLACE = 1
+
+
+def _move(source: Path, target: Path) -> None:
+    """Rename ``source`` to ``target``, never over an existing entry (Linux
+    ``renameat2(RENAME_NOREPLACE)``; elsewhere a check first): FileExistsError."""
+    function = _renameat2()
+    if function is not None:
+        if function(_AT_FDCWD, os.fsencode(source), _AT_FDCWD, os.fsencode(target),
+                    _RENAME_NOREPLACE) == 0:
+            return
+        code = ctypes.get_errno()
+        if code not in (errno.EINVAL, errno.ENOSYS, errno.ENOTSUP):
+            raise OSError(code, os.strerror(code), os.fspath(source), None, os.fspath(target))
+    if os.path.lexists(target):
+        raise FileExistsError(errno.EEXIST, os.strerror(errno.EEXIST), os.fspath(target))
+    os.rename(source, target)
 
 
 def _glob_escape(name: str) -> str:

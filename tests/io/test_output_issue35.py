@@ -3,6 +3,7 @@ survive, and only nfc's own staging directories are removed (nfc.io.output)."""
 from __future__ import annotations
 
 import os
+import time
 from pathlib import Path
 
 import pytest
@@ -77,3 +78,116 @@ def test_issue35_symlinks_among_nfcs_files_are_refused_not_followed(tmp_path):
             write_text(stage / "summary.json", "{}\n")
     assert (tmp_path / "victim.txt").read_text() == VICTIM
     assert (out / "summary.json").is_symlink()
+
+
+# ------------------------------------------- 2. files saved during a run survive
+SWEEPISH = output.Layout(frozenset({"results.csv", "sweep.json"}),
+                         {"runs": output.Layout(patterns=("*.json",))})
+
+
+def first_set(out: Path, layout=RUN_LAYOUT, files=None) -> None:
+    with OutputDirectory(out, layout) as held, held.replace() as stage:
+        for name, text in (files or {"summary.json": "old\n", "timeseries.png": "old"}).items():
+            (stage / name).parent.mkdir(parents=True, exist_ok=True)
+            write_text(stage / name, text)
+
+
+def save_like_a_user(out: Path) -> None:
+    """What a user saves into an output directory while nfc runs."""
+    (out / "notes.md").write_text("my notes\n")
+    (out / "analysis").mkdir()
+    (out / "analysis" / "fit.py").write_text("print(1)\n")
+    (out / "shortcut").symlink_to("/etc/hostname")
+
+
+def test_issue35_2_files_saved_into_out_while_nfc_runs_are_moved_into_the_new_set(tmp_path):
+    out = tmp_path / "o"
+    first_set(out)
+    with OutputDirectory(out, RUN_LAYOUT) as held:
+        save_like_a_user(out)
+        with held.replace() as stage:
+            write_text(stage / "summary.json", "new\n")
+    assert tree(out) == {"analysis": "dir", "analysis/fit.py": "print(1)\n",
+                         "notes.md": "my notes\n", "shortcut": "-> /etc/hostname",
+                         "summary.json": "new\n"}  # the old plot is gone, the user's kept
+    assert sorted(os.listdir(tmp_path)) == ["o"]
+
+
+def test_issue35_2_files_saved_into_a_kept_directory_survive(tmp_path):
+    out = tmp_path / "o"
+    with OutputDirectory(out, SWEEPISH) as held:
+        (out / "runs").mkdir()
+        write_text(out / "runs" / "0.json", "{}\n")  # written in place, as a sweep does
+        write_text(out / "sweep.json", "{}\n")
+        (out / "runs" / "notes.txt").write_text("mine\n")
+        (out / "runs" / "mine.json").write_text("mine too\n")
+        with held.replace(keep=("sweep.json", "runs")) as stage:
+            write_text(stage / "results.csv", "table\n")
+    assert tree(out) == {"results.csv": "table\n", "runs": "dir", "runs/0.json": "{}\n",
+                         "runs/mine.json": "mine too\n", "runs/notes.txt": "mine\n",
+                         "sweep.json": "{}\n"}
+
+
+def test_issue35_2_a_saved_file_in_a_directory_the_new_set_drops_survives(tmp_path):
+    layout = output.Layout(frozenset({"report.md"}), {"a": RUN_LAYOUT, "b": RUN_LAYOUT})
+    out = tmp_path / "o"
+    first_set(out, layout, {"report.md": "old\n", "a/summary.json": "a\n"})
+    with OutputDirectory(out, layout) as held:
+        (out / "a" / "notes.md").write_text("about a\n")
+        with held.replace() as stage:
+            (stage / "b").mkdir()
+            write_text(stage / "b" / "summary.json", "b\n")
+    assert tree(out) == {"a": "dir", "a/notes.md": "about a\n", "b": "dir",
+                         "b/summary.json": "b\n"}
+
+
+@pytest.mark.parametrize("change", ["new file", "edited output"])
+def test_issue35_2_a_saved_file_named_like_a_new_output_stops_the_swap(tmp_path, change):
+    out = tmp_path / "o"
+    first_set(out, files={"timeseries.png": "old plot"})
+    name = "summary.json" if change == "new file" else "timeseries.png"
+    with pytest.raises(OutputError, match=rf"^{out}: {name} appeared or changed while nfc "
+                                          "ran, and the new outputs have entries of that name"):
+        with OutputDirectory(out, RUN_LAYOUT) as held:
+            time.sleep(0.01)  # a later mtime, whatever the file system's resolution
+            (out / name).write_text("the user's\n")
+            with held.replace() as stage:
+                write_text(stage / "summary.json", "new\n")
+                write_text(stage / "timeseries.png", "new plot")
+    assert (out / name).read_text() == "the user's\n"
+    assert sorted(os.listdir(tmp_path)) == ["o"]
+
+
+def test_issue35_2_a_file_saved_during_the_exchange_is_moved_or_kept(tmp_path, monkeypatch):
+    out = tmp_path / "o"
+    first_set(out)
+    exchange = output._exchange
+
+    def late(a, b):  # saved after the check, just before the exchange
+        (out / "late.md").write_text("late\n")
+        (out / "summary.json").unlink()
+        (out / "summary.json").write_text("clashing\n")
+        exchange(a, b)
+
+    monkeypatch.setattr(output, "_exchange", late)
+    with OutputDirectory(out, RUN_LAYOUT) as held, held.replace() as stage:
+        write_text(stage / "summary.json", "new\n")
+    kept = [p for p in tmp_path.iterdir() if p.name.startswith("o.nfc-kept-")]
+    assert tree(out) == {"late.md": "late\n", "summary.json": "new\n"}
+    assert len(kept) == 1 and tree(kept[0]) == {"summary.json": "clashing\n"}
+
+
+def test_issue35_2_an_out_moved_away_and_replaced_while_nfc_runs_is_not_swapped(tmp_path):
+    out = tmp_path / "o"
+    first_set(out)
+    (tmp_path / "elsewhere").mkdir()
+    with pytest.raises(OutputError, match="was moved or replaced while nfc ran"):
+        with OutputDirectory(out, RUN_LAYOUT) as held:
+            out.rename(tmp_path / "moved")
+            out.symlink_to(tmp_path / "elsewhere")
+            with held.replace() as stage:
+                write_text(stage / "summary.json", "new\n")
+    assert tree(tmp_path / "elsewhere") == {}
+    moved = tree(tmp_path / "moved")
+    moved.pop(LOCK_FILE)  # this process's: it locks nothing once it has ended
+    assert moved == {"summary.json": "old\n", "timeseries.png": "old"}
