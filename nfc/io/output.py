@@ -44,8 +44,11 @@ directory's outputs one set:
   atomically (Linux ``renameat2(RENAME_EXCHANGE)``; elsewhere three renames,
   with a moment in which ``DIR`` is missing) and the old set is removed.  A
   failure or an interrupt before the exchange leaves ``DIR`` as it was.
-  Leftovers of a killed process (``.DIR.nfc-new-*``) are removed by the next
-  holder of ``DIR``;
+  The staging directory carries nfc's marker :data:`STAGE_MARKER` (naming
+  ``DIR``, and before the exchange the entries written into it); leftovers of a
+  killed process (``.DIR.nfc-new-*`` with that marker) are removed by the next
+  holder of ``DIR``, nfc's files in them only.  A directory of that name without
+  the marker, or a symbolic link, is not nfc's and is never touched;
 * **never deleted**: what nfc holds in ``DIR`` is the set it found there on
   entry (checked to be nfc's, below) and what this process wrote there since
   (:func:`write_bytes` in place, as a sweep writes its run files).  Anything
@@ -199,6 +202,12 @@ def write_run(result, out_dir: str | os.PathLike[str], *, plot: RunPlot | None =
 
 # ------------------------------------------------------------ directories
 LOCK_FILE = ".nfc.lock"
+#: The marker of a staging directory (a JSON object naming the directory it is the new
+#: set of, and before the exchange the entries nfc wrote into it): only a directory
+#: that carries it is ever removed as a leftover.
+STAGE_MARKER = ".nfc-staging"
+#: Largest marker read [bytes] (its list of entries: a sweep's run files).
+_MAX_MARKER_BYTES = 64 << 20
 #: Longest name (last path component, UTF-8 bytes) of an output directory: the
 #: staging sibling ``.NAME.nfc-new-XXXXXXXX`` must fit the usual 255.
 MAX_NAME_BYTES = 200
@@ -235,7 +244,7 @@ class Layout:
         return sorted(out)
 
     def _owns(self, name: str) -> bool:
-        return (name in self.files or name == LOCK_FILE
+        return (name in self.files or name in (LOCK_FILE, STAGE_MARKER)
                 or any(fnmatch.fnmatchcase(name, p) for p in (*self.patterns, _TEMP_PATTERN)))
 
 
@@ -296,7 +305,9 @@ class OutputDirectory:
                                   f"({shown}); nfc replaces its output directory whole: give "
                                   "another --out, or move them")
             for leftover in self.path.parent.glob(f".{_glob_escape(self.path.name)}{_STAGE_TAG}*"):
-                shutil.rmtree(leftover, ignore_errors=True)
+                self._remove_leftover(leftover)
+            with contextlib.suppress(FileNotFoundError):  # of one killed after an exchange
+                os.unlink(self.path / STAGE_MARKER)
             info = os.lstat(self.path)
             self._identity = (info.st_dev, info.st_ino)
             self._ours = _snapshot(self.path)
@@ -331,6 +342,7 @@ class OutputDirectory:
         stage.mkdir()
         exchanged = False
         try:
+            self._mark(stage)
             for name in keep:
                 if os.path.lexists(self.path / name):
                     _link_tree(self.path / name, stage / name)
@@ -345,11 +357,14 @@ class OutputDirectory:
                     f"{self.given}: {shown} appeared or changed while nfc ran, and the new "
                     "outputs have entries of that name: nfc does not replace them, and did "
                     "not write its outputs; move them away and run again")
+            self._mark(stage, written)
             fd = _lock(stage / LOCK_FILE, self.given)  # nobody else can see it yet
             _exchange(stage, self.path)
             exchanged = True
             os.close(self._fd)
             self._fd = fd
+            with contextlib.suppress(OSError):  # a stale one is removed on entry
+                os.unlink(self.path / STAGE_MARKER)
             self._settle(stage, theirs, written)
             self._ours = written
         except OSError as exc:  # name the file as the user knows it, not the staging one
@@ -361,6 +376,39 @@ class OutputDirectory:
         finally:
             if not exchanged:  # nfc's new set only: nothing else was ever put there
                 shutil.rmtree(stage, ignore_errors=True)
+
+    def _mark(self, stage: Path, written: Mapping[str, tuple] | None = None) -> None:
+        """Write the staging directory's marker (:data:`STAGE_MARKER`), with the entries
+        nfc wrote into it once they are known."""
+        record = {"nfc": "staging directory", "of": os.fspath(self.path)}
+        if written is None:
+            _write_new(stage / STAGE_MARKER, json_text(record).encode("utf-8"))
+            return
+        record["written"] = sorted(written)
+        temp = stage / f"{STAGE_MARKER}.{uuid.uuid4().hex[:8]}"
+        try:  # a marker is no output: not synced, and without its list it still marks
+            _write_new(temp, json_text(record).encode("utf-8"))
+            os.replace(temp, stage / STAGE_MARKER)
+        except OSError:
+            with contextlib.suppress(OSError):
+                os.unlink(temp)
+
+    def _remove_leftover(self, leftover: Path) -> None:
+        """Remove the staging directory ``leftover`` of a killed holder of this
+        directory: only a real directory whose marker names this one, and in it only
+        nfc's files (of the layout, or listed by the marker); what else it holds stays."""
+        try:
+            info = os.lstat(leftover)
+            marker = _read_marker(leftover / STAGE_MARKER) if stat.S_ISDIR(info.st_mode) else None
+        except OSError:
+            return
+        if not isinstance(marker, dict) or marker.get("of") != os.fspath(self.path):
+            return
+        listed = marker.get("written", [])
+        listed = set(listed) if isinstance(listed, list) else set()
+        with contextlib.suppress(OSError):
+            _remove_owned(leftover, self.layout, listed)
+            os.rmdir(leftover)
 
     def _check_held(self) -> None:
         """Refuse to swap if ``DIR`` is no longer the directory held (moved away and
@@ -439,7 +487,50 @@ class OutputDirectory:
 
 
 #: Files at the top of an output directory that belong to the holder, not to a set.
-_OWN_FILES = frozenset({LOCK_FILE})
+_OWN_FILES = frozenset({LOCK_FILE, STAGE_MARKER})
+
+
+def _write_new(path: Path, data: bytes) -> None:
+    """Create the file ``path`` (it must not exist; no link is followed) holding ``data``."""
+    fd = os.open(path, os.O_WRONLY | os.O_CREAT | os.O_EXCL | os.O_NOFOLLOW | os.O_CLOEXEC,
+                 0o666)
+    with os.fdopen(fd, "wb") as handle:
+        handle.write(data)
+
+
+def _read_marker(path: Path):
+    """The JSON of the marker ``path`` (a regular file, not followed if a link), or None."""
+    try:
+        fd = os.open(path, os.O_RDONLY | os.O_NOFOLLOW | os.O_NONBLOCK | os.O_CLOEXEC)
+    except OSError:
+        return None
+    with os.fdopen(fd, "rb") as handle:
+        info = os.fstat(handle.fileno())
+        if not stat.S_ISREG(info.st_mode) or info.st_size > _MAX_MARKER_BYTES:
+            return None
+        data = handle.read(_MAX_MARKER_BYTES + 1)
+    try:
+        return json.loads(data.decode("utf-8"))
+    except (ValueError, RecursionError):
+        return None
+
+
+def _remove_owned(directory: Path, layout: Layout, listed: set[str], prefix: str = "") -> None:
+    """Remove the files under ``directory`` that are nfc's -- of ``layout``, or in
+    ``listed`` (relative paths) -- and the directories they leave empty; symbolic
+    links and anything else stay."""
+    with os.scandir(directory) as entries:
+        for entry in list(entries):
+            name = prefix + entry.name
+            if entry.is_dir(follow_symlinks=False):
+                sub = layout.dirs.get(entry.name, Layout())
+                _remove_owned(Path(entry.path), sub, listed, name + "/")
+                with contextlib.suppress(OSError):
+                    os.rmdir(entry.path)
+            elif entry.is_file(follow_symlinks=False) and (
+                    name in listed or layout._owns(entry.name)
+                    or (not prefix and entry.name in _OWN_FILES)):
+                os.unlink(entry.path)
 
 
 def _identity(info: os.stat_result) -> tuple:

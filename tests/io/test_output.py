@@ -317,6 +317,9 @@ def test_issue8_leftovers_of_a_killed_writer_are_removed_by_the_next_holder(tmp_
     (out_dir / ".summary.json.0123456789ab.tmp").write_text("half")
     leftover = tmp_path / ".out.nfc-new-deadbeef"
     leftover.mkdir()
+    write_text(leftover / output.STAGE_MARKER,  # what a killed writer leaves (issue 35)
+               json.dumps({"nfc": "staging directory", "of": str(out_dir)}))
+    write_text(leftover / "summary.json", "half\n")
     (tmp_path / ".other.nfc-new-deadbeef").mkdir()  # another directory's: kept
     with output.OutputDirectory(out_dir, output.RUN_LAYOUT) as out:
         assert not leftover.exists()

@@ -2,6 +2,7 @@
 survive, and only nfc's own staging directories are removed (nfc.io.output)."""
 from __future__ import annotations
 
+import json
 import os
 import time
 from pathlib import Path
@@ -191,3 +192,66 @@ def test_issue35_2_an_out_moved_away_and_replaced_while_nfc_runs_is_not_swapped(
     moved = tree(tmp_path / "moved")
     moved.pop(LOCK_FILE)  # this process's: it locks nothing once it has ended
     assert moved == {"summary.json": "old\n", "timeseries.png": "old"}
+
+
+# ----------------------------- 3. only staging directories with nfc's marker are touched
+def mark(directory: Path, of: Path, **more) -> None:
+    write_text(directory / output.STAGE_MARKER,
+               json.dumps({"nfc": "staging directory", "of": str(of), **more}))
+
+
+def test_issue35_3_a_directory_of_the_staging_pattern_without_the_marker_is_kept(tmp_path):
+    mine = tmp_path / ".o.nfc-new-backup"
+    mine.mkdir()
+    (mine / "notes.txt").write_text("mine\n")
+    other = tmp_path / ".o.nfc-new-other"  # marked, but for another directory
+    other.mkdir()
+    mark(other, tmp_path / "elsewhere")
+    first_set(tmp_path / "o")
+    first_set(tmp_path / "o")
+    assert tree(mine) == {"notes.txt": "mine\n"}
+    assert sorted(os.listdir(other)) == [output.STAGE_MARKER]
+
+
+def test_issue35_3_a_symlink_of_the_staging_pattern_is_not_followed(tmp_path):
+    target = tmp_path / "victim_dir"
+    target.mkdir()
+    mark(target, tmp_path / "o")  # even a marked directory behind the link
+    (target / "summary.json").write_text("the user's\n")
+    (tmp_path / ".o.nfc-new-linked").symlink_to(target)
+    first_set(tmp_path / "o")
+    assert (target / "summary.json").read_text() == "the user's\n"
+    assert (tmp_path / ".o.nfc-new-linked").is_symlink()
+
+
+def test_issue35_3_a_marked_leftover_loses_nfcs_files_only(tmp_path):
+    out = tmp_path / "o"
+    first_set(out)
+    leftover = tmp_path / ".o.nfc-new-0123abcd"
+    (leftover / "deep").mkdir(parents=True)
+    mark(leftover, out, written=["deep/listed.bin"])
+    for name in ("summary.json", "timeseries.csv", "deep/listed.bin", "notes.txt"):
+        (leftover / name).write_text("x")
+    (leftover / "link.png").symlink_to(tmp_path / "o" / "summary.json")
+    first_set(out)
+    assert tree(leftover) == {"link.png": f"-> {tmp_path / 'o' / 'summary.json'}",
+                              "notes.txt": "x"}
+    assert tree(out) == {"summary.json": "old\n", "timeseries.png": "old"}
+
+
+@pytest.mark.parametrize("marker", [b"[" * 100_000, b"\xff", b"{\"of\": 3}", b"null"])
+def test_issue35_3_a_damaged_marker_marks_nothing(tmp_path, marker):
+    leftover = tmp_path / ".o.nfc-new-0123abcd"
+    leftover.mkdir()
+    (leftover / output.STAGE_MARKER).write_bytes(marker)
+    first_set(tmp_path / "o")
+    assert sorted(os.listdir(leftover)) == [output.STAGE_MARKER]
+
+
+def test_issue35_3_the_staging_directory_is_marked_and_the_marker_does_not_stay(tmp_path):
+    seen = {}
+    with OutputDirectory(tmp_path / "o", RUN_LAYOUT) as held, held.replace() as stage:
+        seen = json.loads((stage / output.STAGE_MARKER).read_text())
+        write_text(stage / "summary.json", "{}\n")
+    assert seen == {"nfc": "staging directory", "of": str(tmp_path / "o")}
+    assert sorted(os.listdir(tmp_path / "o")) == ["summary.json"]
