@@ -659,8 +659,12 @@ def _sweeps_of(args: argparse.Namespace) -> list:
 def _sweep(args: argparse.Namespace) -> int:
     from .campaign.sweep import executor, format_summary, prepare, run_sweep
 
+    from .io.output import check_output_directory
+
     plans = [prepare(sweep) for sweep in _sweeps_of(args)]
     outs = _sweep_dirs(Path(args.out), [Path(p.sweep.source) for p in plans])
+    for out in outs:  # each, before any flies (a mount point would fail only at its end)
+        check_output_directory(out)
     plot = None if args.no_plots else _sweep_plot()
     with executor(args.workers, args.scheduler,
                   runs=sum(len(p.runs) for p in plans)) as pool:

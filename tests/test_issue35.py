@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import os
+import shutil
 import signal
 import subprocess
 import sys
@@ -71,6 +72,7 @@ def test_issue35_1_a_symlinked_lock_file_overwrites_nothing_outside_out(nfc, tmp
 # ------------------------------------- 2. files saved into --out during a run survive
 SAVING_CONTROLLER = '''
 import os
+import shutil
 from pathlib import Path
 
 import numpy as np
@@ -140,3 +142,36 @@ def test_issue35_2_files_saved_during_a_sweep_survive_its_end(nfc, tmp_path, mon
     assert code == 0, err
     assert_saved_files(out)
     assert {"results.csv", "results.parquet", "runs", "sweep.json"} <= set(os.listdir(out))
+
+
+# ------------------------------------------------------- 9. a mount point as --out
+def _in_private_mount(tmp_path: Path, *argv) -> subprocess.CompletedProcess:
+    """``nfc ARGV`` with an empty tmpfs mounted at ``tmp_path/mnt`` in a mount namespace
+    of its own (``unshare -m``): the real thing, seen by nobody else."""
+    mnt = tmp_path / "mnt"
+    mnt.mkdir(exist_ok=True)
+    script = 'mount -t tmpfs -o size=1m tmpfs "$0" && exec "$@"'
+    return subprocess.run(["unshare", "-m", "sh", "-c", script, str(mnt), sys.executable, "-m",
+                           "nfc.cli", *map(str, argv)], capture_output=True, text=True,
+                          timeout=300, cwd=tmp_path)
+
+
+@pytest.fixture
+def private_mounts(tmp_path):
+    probe = subprocess.run(["unshare", "-m", "sh", "-c", f'mount -t tmpfs tmpfs "{tmp_path}"'],
+                           capture_output=True, timeout=30) if shutil.which("unshare") else None
+    if probe is None or probe.returncode != 0:
+        pytest.skip("needs unshare -m and mount (root)")
+
+
+@pytest.mark.parametrize("command", ["run", "sweep"])
+def test_issue35_9_an_empty_mount_point_as_out_is_refused_before_flying(tmp_path,
+                                                                       private_mounts, command):
+    args = ((OPEN_LOOP,) if command == "run" else
+            (DATA / "sweeps" / "tiny.yaml", "--workers", "1", "--quiet"))
+    proc = _in_private_mount(tmp_path, command, *args, "--out", tmp_path / "mnt")
+    assert proc.returncode == 2, proc.stderr
+    assert proc.stderr == (f"nfc: error: {tmp_path / 'mnt'} is a mount point: nfc replaces its "
+                           "output directory by renaming a new one into its place, which a "
+                           "mount point refuses: give a directory inside it\n")
+    assert proc.stdout == ""  # nothing was flown (a sweep prints its table)

@@ -34,7 +34,8 @@ import numpy as np
 import pandas as pd
 
 from ..config.evaluation import BASELINE, Evaluation
-from ..io.output import Layout, OutputDirectory, write_json, write_text
+from ..io.output import (Layout, OutputDirectory, check_output_directory, write_json,
+                         write_text)
 from .compare import METRICS, beats, beats_on, completed, failed, flew
 from .sweep import executor, prepare, run_sweep
 
@@ -262,6 +263,8 @@ def run_evaluation(evaluation: Evaluation, out_dir, *, workers: int | None = Non
     ``out_dir/tables/`` (module docstring); returns the tables' files by name."""
     out = Path(out_dir)
     plans = [prepare(sweep) for sweep in evaluation.sweeps]
+    for directory in [out / SETS_DIR / p.sweep.name for p in plans] + [out / TABLES_DIR]:
+        check_output_directory(directory)  # before any set flies
     results = []
     with executor(workers, runs=sum(len(p.runs) for p in plans)) as pool:
         for plan in plans:

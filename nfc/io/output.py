@@ -83,6 +83,7 @@ import json
 import logging
 import math
 import os
+import re
 import shutil
 import stat
 import uuid
@@ -295,6 +296,7 @@ class OutputDirectory:
 
     def __enter__(self) -> OutputDirectory:
         self._created = not self.path.exists()
+        _check_renamable(self.path, self.given)
         _make_directory(self.path, self.given)
         try:
             self._fd = _lock(self.path / LOCK_FILE, self.given)
@@ -585,6 +587,55 @@ def _move(source: Path, target: Path) -> None:
     if os.path.lexists(target):
         raise FileExistsError(errno.EEXIST, os.strerror(errno.EEXIST), os.fspath(target))
     os.rename(source, target)
+
+
+def check_output_directory(path: str | os.PathLike[str]) -> None:
+    """Refuse the output directory ``path`` now, before anything is flown, where
+    :class:`OutputDirectory` would refuse it or could not replace it (the current
+    directory, a mount point, a directory whose parent is not writable); nothing is
+    created."""
+    given = os.fspath(path)
+    _check_renamable(_resolve(given), given)
+
+
+def _check_renamable(path: Path, given: str) -> None:
+    """Refuse ``path`` if its new set could not be renamed into its place: a mount point
+    (rename gives EBUSY: a run would be flown, then fail), or an existing directory in
+    a directory this process cannot write (the staging sibling is made there)."""
+    if _is_mount_point(path):
+        raise OutputError(f"{given} is a mount point: nfc replaces its output directory by "
+                          "renaming a new one into its place, which a mount point refuses: "
+                          "give a directory inside it")
+    parent = next((p for p in path.parents if os.path.lexists(p)), None)
+    if os.path.isdir(path) and parent is not None and not os.access(parent, os.W_OK | os.X_OK):
+        raise OutputError(f"{given}: the directory it is in ({parent}) is not writable: nfc "
+                          "writes the new outputs beside it and renames them into its place")
+
+
+def _is_mount_point(path: Path) -> bool:
+    """Whether ``path`` is a mount point: :func:`os.path.ismount`, or listed in
+    ``/proc/self/mountinfo`` (a bind mount of the same file system, which
+    ``ismount`` does not see)."""
+    if not os.path.isdir(path):
+        return False
+    if os.path.ismount(path):
+        return True
+    try:
+        with open("/proc/self/mountinfo", "rb") as handle:
+            table = handle.read()
+    except OSError:
+        return False
+    target = os.fsencode(path)
+    for line in table.splitlines():
+        fields = line.split(b" ")
+        if len(fields) > 4 and _unescape_mount(fields[4]) == target:
+            return True
+    return False
+
+
+def _unescape_mount(field: bytes) -> bytes:
+    """A path of ``mountinfo``, its octal escapes (``\\040`` a space) decoded."""
+    return re.sub(rb"\\([0-7]{3})", lambda m: bytes([int(m.group(1), 8)]), field)
 
 
 def _glob_escape(name: str) -> str:

@@ -255,3 +255,27 @@ def test_issue35_3_the_staging_directory_is_marked_and_the_marker_does_not_stay(
         write_text(stage / "summary.json", "{}\n")
     assert seen == {"nfc": "staging directory", "of": str(tmp_path / "o")}
     assert sorted(os.listdir(tmp_path / "o")) == ["summary.json"]
+
+
+# ------------------------------------------------- 9. an --out that cannot be renamed
+def test_issue35_9_a_mount_point_is_refused_before_anything(tmp_path, monkeypatch):
+    out = tmp_path / "mnt"
+    out.mkdir()
+    monkeypatch.setattr(output, "_is_mount_point", lambda path: path == out)
+    for check in (output.check_output_directory,
+                  lambda p: OutputDirectory(p, RUN_LAYOUT).__enter__()):
+        with pytest.raises(OutputError, match=rf"^{out} is a mount point: nfc replaces its "
+                                              "output directory by renaming"):
+            check(out)
+    assert os.listdir(out) == []
+
+
+def test_issue35_9_a_bind_mount_is_found_in_mountinfo(tmp_path, monkeypatch):
+    out = tmp_path / "with space"
+    out.mkdir()
+    escaped = str(out).replace(" ", "\\040").encode()
+    table = b"36 35 98:0 / " + escaped + b" rw,relatime shared:1 - ext4 /dev/x rw\n"
+    real_open = open
+    monkeypatch.setattr("builtins.open", lambda path, *a, **k: __import__("io").BytesIO(table)
+                        if path == "/proc/self/mountinfo" else real_open(path, *a, **k))
+    assert output._is_mount_point(out) and not output._is_mount_point(tmp_path)
