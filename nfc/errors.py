@@ -71,3 +71,10 @@ class OutputError(NfcError, OSError):
 class WorkerError(NfcError, RuntimeError):
     """Workers of a sweep were lost (a process killed, a cluster gone); the runs
     finished before are kept."""
+
+
+class ControllerError(NfcError, RuntimeError):
+    """A user's controller broke its contract (:mod:`nfc.control.protocol`): one of
+    its calls raised (``SystemExit`` included), or it returned a command or a summary
+    that is not what the contract asks for.  The message names the controller, the
+    call and the frame."""

@@ -3,6 +3,7 @@ code, never a traceback, a file touched outside ``--out`` or a user's file lost.
 from __future__ import annotations
 
 import json
+import math
 import os
 import shutil
 import signal
@@ -175,3 +176,144 @@ def test_issue35_9_an_empty_mount_point_as_out_is_refused_before_flying(tmp_path
                            "output directory by renaming a new one into its place, which a "
                            "mount point refuses: give a directory inside it\n")
     assert proc.stdout == ""  # nothing was flown (a sweep prints its table)
+
+
+# --------------------------------- 4, 6. the controller boundary, through the CLI
+BAD_CONTROLLERS = '''
+import math
+import sys
+
+import numpy as np
+
+
+class Base:
+    name = "bad"
+    extra_columns = ()
+    extra = ()
+
+    def __init__(self, design, settings):
+        pass
+
+    def start(self, reference, u0, columns):
+        self.u = np.array(u0)
+
+    def command(self, k, y):
+        return self.u
+
+    def summary(self):
+        return {}
+
+
+class Exits(Base):
+    def command(self, k, y):
+        if k == 5:
+            sys.exit(0)
+        return self.u
+
+
+class TwoValues(Base):
+    def command(self, k, y):
+        return self.u[:2]
+
+
+class Text(Base):
+    def command(self, k, y):
+        return "abc"
+
+
+class Raises(Base):
+    def command(self, k, y):
+        raise ValueError("gains file gone")
+
+
+class NanNeurons(Base):
+    def summary(self):
+        return {"neurons_final": math.nan}
+
+
+class NotJson(Base):
+    def summary(self):
+        return {"thing": object()}
+
+
+class NanValue(Base):
+    def summary(self):
+        return {"score": math.nan}
+
+
+class Interrupted(Base):
+    def command(self, k, y):
+        raise KeyboardInterrupt
+
+
+class ExitsOnImport(Base):
+    pass
+
+
+if "NFC_TEST_EXIT_ON_IMPORT" in __import__("os").environ:
+    sys.exit(0)
+'''
+
+
+@pytest.fixture
+def bad(tmp_path):
+    path = tmp_path / "bad_controllers.py"
+    path.write_text(BAD_CONTROLLERS, encoding="utf-8")
+    return lambda cls: f"{path}:{cls}"
+
+
+@pytest.mark.parametrize("cls, fragment", [
+    ("Exits", "command(k=5, y) at t = 0.05 s raised SystemExit(0) (sys.exit"),
+    ("TwoValues", "command(k=0, y) at t = 0.00 s returned array(["),
+    ("Text", "command(k=0, y) at t = 0.00 s returned 'abc'"),
+    ("Raises", "command(k=0, y) at t = 0.00 s raised ValueError: gains file gone"),
+    ("NanNeurons", "summary() key 'neurons_final' must be an integer from 0"),
+    ("NotJson", "summary() key 'thing': <object object> is not a JSON value"),
+])
+def test_issue35_4_6_a_controller_that_breaks_the_contract_is_exit_2_and_no_outputs(
+        nfc, tmp_path, bad, cls, fragment):
+    code, out, err = nfc("run", short_scenario(tmp_path), "--out", tmp_path / "o",
+                         "--controller", bad(cls))
+    one_line_error(code, err, f"nfc: error: controller 'bad': {fragment}")
+    assert out == "" and not (tmp_path / "o").exists()
+
+
+def test_issue35_4_sys_exit_while_importing_a_controller_is_exit_2(nfc, tmp_path, bad,
+                                                                  monkeypatch):
+    monkeypatch.setenv("NFC_TEST_EXIT_ON_IMPORT", "1")
+    code, out, err = nfc("run", short_scenario(tmp_path), "--out", tmp_path / "o",
+                         "--controller", bad("ExitsOnImport"))
+    one_line_error(code, err, "cannot import", "SystemExit(0)")
+
+
+def test_issue35_4_a_controller_raising_keyboardinterrupt_is_an_interrupt(nfc, tmp_path, bad):
+    code, out, err = nfc("run", short_scenario(tmp_path), "--out", tmp_path / "o",
+                         "--controller", bad("Interrupted"))
+    assert (code, err) == (130, "nfc: interrupted\n")
+    assert not (tmp_path / "o").exists()
+
+
+def test_issue35_4_6_in_a_sweep_a_failing_controller_is_an_error_row_with_its_reason(
+        nfc, tmp_path, bad):
+    import pandas as pd
+
+    short_scenario(tmp_path, "base")
+    controllers = ["Exits", "NanNeurons", "NotJson", "NanValue", "Raises", "Interrupted"]
+    sweep = tmp_path / "sweep.yaml"
+    sweep.write_text("name: bad\nbase: base.yaml\ncontrollers: ["
+                     + ", ".join(f"'{bad(c)}'" for c in controllers) + ", p]\nparameters:\n"
+                     "  initial.vt_mps: {values: [152.4]}\n", encoding="utf-8")
+    code, out, err = nfc("sweep", sweep, "--out", tmp_path / "o", "--workers", "2", "--quiet",
+                         "--no-plots")
+    assert code == 0, err
+    table = pd.read_csv(tmp_path / "o" / "results.csv").set_index("controller")
+    assert "bad: 7 runs (7 flown now" in out
+    status = table["status"].to_dict()
+    assert status == {**{bad(c): "error" for c in controllers if c != "NanValue"},
+                      bad("NanValue"): "ok", "p": "ok"}
+    error = table["error"].to_dict()
+    assert "raised SystemExit(0)" in error[bad("Exits")]
+    assert "'neurons_final' must be an integer" in error[bad("NanNeurons")]
+    assert "is not a JSON value" in error[bad("NotJson")]
+    assert error[bad("Interrupted")] == "controller raised KeyboardInterrupt"
+    assert math.isnan(table.loc[bad("NanValue"), "score"])  # NaN is a value (null in JSON)

@@ -37,7 +37,8 @@ import numpy as np
 
 from ..control.commands import CommandProfile
 from ..control.protocol import (SURFACES, ControllerProtocol, Reference, build_reference,
-                                check_controller)
+                                check_command, check_controller, is_builtin_controller,
+                                plugin_call, read_only_reference, validate_summary)
 from ..errors import ConfigError, EnvelopeError, HyperParameterError, ProfileError, ScenarioError
 from ..plant.faults import FaultSchedule
 from ..plant.linearize import linearize
@@ -185,15 +186,22 @@ def _fly(scenario: Scenario, controller: ControllerProtocol | None, sim: Simulat
     if closed_loop or scenario.commands:
         cmd_values, cmd_rates = tracked_commands(scenario, point, times)
         columns += COMMAND_COLUMNS
+    builtin = closed_loop and is_builtin_controller(controller)
+    name = "none"
     if closed_loop:
         surfaces = [sim.profile.surfaces[s.removesuffix("_deg")] for s in SURFACES]
-        columns = _start(scenario, controller, point, build_reference(
+        columns, name = _start(scenario, controller, point, build_reference(
             cmd_values, cmd_rates, [point.state.alpha_deg, point.state.beta_deg, 0.0],
             plant.dt_s, [s.limits_deg for s in surfaces],
             [s.rate_limit_dps for s in surfaces]),
-            names, columns)
+            names, columns, builtin)
+    what = f"controller {name!r}"
     data = np.full((len(times), len(columns)), np.nan)
     outputs = data[:, :n_out]
+    rows = outputs  # what the controller reads: a user's, read-only (no copy per frame)
+    if closed_loop and not builtin:
+        rows = outputs.view()
+        rows.flags.writeable = False
     commanded = np.full((len(times), 3), np.nan)  # what the controller returned
     if len(columns) > n_out:
         data[:, n_out:n_out + 3] = cmd_values
@@ -206,10 +214,13 @@ def _fly(scenario: Scenario, controller: ControllerProtocol | None, sim: Simulat
     loop_start = time.perf_counter()
     try:
         for k in range(len(times)):
-            if closed_loop:
-                u = controller.command(k, outputs[k])
+            if builtin:
+                u = controller.command(k, rows[k])
                 commanded[k] = u
                 data[k, extra] = controller.extra
+                e, a, r = u[0], u[1], u[2]
+            elif closed_loop:
+                u = _user_frame(controller, what, k, rows[k], times[k], commanded, data, extra)
                 e, a, r = u[0], u[1], u[2]
             else:
                 e, a, r = (inputs["elevator_deg"][k], inputs["aileron_deg"][k],
@@ -231,8 +242,12 @@ def _fly(scenario: Scenario, controller: ControllerProtocol | None, sim: Simulat
         complete, reason = False, str(exc)
         data = data[:k + 2]
     loop_time_s = time.perf_counter() - loop_start
-    name = controller.name if closed_loop else "none"
-    controller_summary = dict(controller.summary()) if closed_loop else {}
+    controller_summary = {}
+    if builtin:
+        controller_summary = dict(controller.summary())
+    elif closed_loop:
+        controller_summary = validate_summary(
+            plugin_call(what, "summary()", controller.summary), what)
     # what was commanded (the time series has the positions only)
     flown = commanded[:len(data)].T if closed_loop else [inputs[s][:len(data)] for s in SURFACES]
     info = {"closed_loop": closed_loop, "substeps": None if linear else sim.substeps,
@@ -245,22 +260,46 @@ def _fly(scenario: Scenario, controller: ControllerProtocol | None, sim: Simulat
                      controller_summary)
 
 
+def _user_frame(controller: ControllerProtocol, what: str, k: int, y: np.ndarray, t_s: float,
+                commanded: np.ndarray, data: np.ndarray, extra: slice) -> np.ndarray:
+    """Frame ``k`` of a user's controller, guarded (:mod:`nfc.control.protocol`): its
+    command, checked, into ``commanded[k]``, its ``extra`` into ``data[k, extra]``."""
+    u = check_command(plugin_call(what, f"command(k={k}, y) at t = {t_s:.2f} s",
+                                  controller.command, k, y), what, k, t_s)
+    commanded[k] = u
+    plugin_call(what, f"extra at frame {k} (t = {t_s:.2f} s)", _set_extra, controller, data,
+                k, extra)
+    return u
+
+
+def _set_extra(controller: ControllerProtocol, data: np.ndarray, k: int, extra: slice) -> None:
+    data[k, extra] = controller.extra
+
+
 def _start(scenario: Scenario, controller: ControllerProtocol, point: TrimResult,
-           reference: Reference, names: tuple[str, ...], columns: tuple[str, ...]
-           ) -> tuple[str, ...]:
+           reference: Reference, names: tuple[str, ...], columns: tuple[str, ...],
+           builtin: bool) -> tuple[tuple[str, ...], str]:
     """Check and start ``controller`` on the run's ``reference`` (``names``: the
-    plant's outputs); ``columns`` with the controller's extra columns appended."""
-    what = f"controller {type(controller).__name__}"
-    check_controller(controller, what)
+    plant's outputs): ``columns`` with the controller's extra columns appended, and
+    its name.  A user's controller gets a read-only copy of the reference, and every
+    call into it is guarded."""
+    name, extra_columns = check_controller(controller,
+                                           f"controller {type(controller).__name__}")
+    what = f"controller {name!r}"
+    u0 = point.controls.as_array()[:3]
     try:
-        controller.start(reference, point.controls.as_array()[:3], names)
+        if builtin:
+            controller.start(reference, u0, names)
+        else:
+            plugin_call(what, "start(reference, u0, columns)", controller.start,
+                        read_only_reference(reference), u0, names)
     except HyperParameterError as exc:
         raise HyperParameterError(f"{scenario.where('controller')}: {exc}") from exc
-    extra_columns = controller.extra_columns
-    if len(controller.extra) != len(extra_columns):
-        raise ConfigError(f"{what}: extra has {len(controller.extra)} values for the "
+    count = plugin_call(what, "extra (after start)", lambda: len(controller.extra))
+    if count != len(extra_columns):
+        raise ConfigError(f"{what}: extra has {count} values for the "
                           f"{len(extra_columns)} extra_columns")
     if set(extra_columns) & set(columns):
         raise ConfigError(f"{what}: extra_columns {sorted(set(extra_columns) & set(columns))} "
                           "repeat columns of the run")
-    return columns + extra_columns
+    return columns + extra_columns, name

@@ -93,6 +93,7 @@ from ..control.controller import NeuroFlightController
 from ..control.design import ProportionalDesign
 from ..errors import ConfigError, NfcError, WorkerError, one_line
 from ..control.factory import design_for, make_controller
+from ..control.protocol import described
 from ..control.settings import DesignSettings
 from ..io.output import Layout, OutputDirectory, json_text, write_bytes, write_csv, write_json
 from ..plant.faults import FaultSchedule
@@ -242,13 +243,20 @@ def fly(run: Run, design: ProportionalDesign) -> dict:
         sim = scenario_simulation(scenario)
         result = run_scenario(scenario, make_controller(run.controller, design,
                                                         scenario.controller, sim=sim), sim=sim)
-    except Exception as exc:  # a failed run is a result of the sweep, not its end
-        return {**row, "status": "error",
-                "error": one_line(f"{type(exc).__name__}: {exc}")}
-    summary = {key: value for key, value in result.summary().items()
-               if key not in row and not isinstance(value, (Mapping, list, tuple))}
+        summary = {key: value for key, value in result.summary().items()
+                   if key not in row and not isinstance(value, (Mapping, list, tuple))}
+    except KeyboardInterrupt:
+        if multiprocessing.parent_process() is None:  # Ctrl-C in this process: the sweep's
+            raise
+        return _error_row(row, "controller raised KeyboardInterrupt")  # a worker ignores SIGINT
+    except BaseException as exc:  # noqa: BLE001 - a failed run is a row, not the sweep's end
+        return _error_row(row, described(exc))
     return {**row, "status": "ok" if result.complete else "incomplete",
             "error": result.stop_reason, **summary}
+
+
+def _error_row(row: dict, reason: str) -> dict:
+    return {**row, "status": "error", "error": one_line(reason)}
 
 
 def results_table(rows: Sequence[Mapping], success: Mapping[str, float]) -> pd.DataFrame:
@@ -404,10 +412,10 @@ def _fly_all(plan: Plan, todo: Sequence[Run], out: Path, pool: concurrent.future
         try:
             for future in concurrent.futures.as_completed(futures):
                 run = futures[future]
-                try:
-                    row = future.result()
-                except Exception as exc:  # fly() returns a run's failure: this is the workers'
-                    raise _lost(exc, plan, todo, rows, out) from exc
+                failure = future.exception()  # fly() returns a run's failure: the workers'
+                if failure is not None:
+                    raise _lost(failure, plan, todo, rows, out) from failure
+                row = future.result()
                 write_json(_row_path(out, run), row)
                 rows[run.run_id] = json.loads(json_text(row))
                 bar.update()
@@ -417,7 +425,7 @@ def _fly_all(plan: Plan, todo: Sequence[Run], out: Path, pool: concurrent.future
     return rows
 
 
-def _lost(exc: Exception, plan: Plan, todo: Sequence[Run], rows: Mapping[str, dict],
+def _lost(exc: BaseException, plan: Plan, todo: Sequence[Run], rows: Mapping[str, dict],
           out: Path) -> WorkerError:
     """The error of workers lost while flying ``todo``, ``rows`` finished."""
     lost = [run.run_id for run in todo if run.run_id not in rows]

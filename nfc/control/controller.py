@@ -79,7 +79,7 @@ from numba import njit
 from ..errors import HyperParameterError
 from ..plant.atmosphere import dynamic_pressure_pa
 from .design import GainSchedule, ProportionalDesign
-from .protocol import TRACKED, Reference
+from .protocol import TRACKED, Reference, builtin
 from .rbf import RBFNetwork, _forward, _learn
 from .settings import DEFAULTS
 
@@ -321,6 +321,7 @@ class Controller:
         return out
 
 
+@builtin
 class ProportionalController(Controller):
     """u = u_0 + K_p (x - x_d): the conventional controller alone (``p``), or with
     K_p(t) from a gain schedule (``p_sched``)."""
@@ -341,6 +342,7 @@ class ProportionalController(Controller):
                                   self._extra)
 
 
+@builtin
 class NeuroFlightController(Controller):
     """u = u_0 + g(zeta) + K_p e with the network learning on-line (Fig. 1)."""
 

@@ -31,7 +31,7 @@ import sys
 from pathlib import Path
 
 from ..errors import ConfigError
-from .protocol import check_class, check_controller
+from .protocol import check_class, check_controller, described, raised
 from .settings import CONTROLLERS
 
 _IDENTIFIER = r"[A-Za-z_][A-Za-z0-9_]*"
@@ -75,9 +75,11 @@ def build_controller(spec: str, design, settings):
     cls = resolve_controller(spec)
     try:
         controller = cls(design, settings)
-    except Exception as exc:  # the user's constructor: any error is a bad controller
-        raise ConfigError(f"controller {spec!r}: {cls.__name__}(design, settings) raised "
-                          f"{type(exc).__name__}: {exc}") from exc
+    except KeyboardInterrupt:
+        raise
+    except BaseException as exc:  # the user's constructor, sys.exit() too: a bad controller
+        raise ConfigError(str(raised(f"controller {spec!r}",
+                                     f"{cls.__name__}(design, settings)", exc))) from exc
     check_controller(controller, f"controller {spec!r}")
     return controller
 
@@ -89,11 +91,11 @@ def _import(spec: str, module_text: str):
             return _import_file(spec, Path(module_text))
         with _current_directory_importable():
             return importlib.import_module(module_text)
-    except ConfigError:
+    except (ConfigError, KeyboardInterrupt):
         raise
-    except Exception as exc:  # whatever the user's module raises while it is imported
+    except BaseException as exc:  # whatever the user's module raises, sys.exit() too
         raise ConfigError(f"controller {spec!r}: cannot import {module_text}: "
-                          f"{type(exc).__name__}: {exc}") from exc
+                          f"{described(exc)}") from exc
 
 
 def _import_file(spec: str, path: Path):
