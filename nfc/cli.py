@@ -670,8 +670,8 @@ def _sweep(args: argparse.Namespace) -> int:
                   runs=sum(len(p.runs) for p in plans)) as pool:
         for plan, out in zip(plans, outs):
             outcome = run_sweep(plan, out, plot=plot, quiet=args.quiet, pool=pool)
-            for path in outcome.unreadable:
-                note(f"{path} was not a readable run record; its run was flown again")
+            for text in outcome.notes:  # run files flown again, a sweep record rewritten
+                note(text)
             for path in outcome.files:
                 print(f"wrote {path}")
             print(f"{plan.sweep.name}: {len(plan.runs)} runs ({outcome.flown} flown now, "

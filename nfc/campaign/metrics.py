@@ -427,6 +427,37 @@ def summarize(result, limits: dict | None = None) -> dict:
     return out
 
 
+_LIMIT_KEYS = ("max_abs_deg", "position_limit_frac", "rate_limit_frac", "limit_frac")
+#: Metrics whose values are text, flags and counts (or null); every other is a number.
+TEXT_METRICS = ("scenario", "aircraft", "controller", "stop_reason", "settling_basis",
+                "unstable_reason")
+FLAG_METRICS = ("complete", "diverged", "settled", "unstable", "roll_flown")
+COUNT_METRICS = ("neurons_final", "frames", "substeps")
+
+
+def metric_keys() -> tuple[str, ...]:
+    """Every key :func:`summarize` writes besides the controller's, in order."""
+    return (("scenario", "aircraft", "controller", "complete", "stop_reason", "diverged",
+             "alpha_rms_err_deg", "alpha_max_err_deg", "mu_dot_rms_err_dps",
+             "mu_dot_max_err_dps", "beta_rms_err_deg", "beta_max_abs_deg", "neurons_final")
+            + tuple(f"{s}_{k}" for s in SURFACES for k in _LIMIT_KEYS)
+            + tuple(f"{s}_cmd_{k}" for s in SURFACES for k in _LIMIT_KEYS)
+            + settling_keys() + completion.KEYS
+            + ("sim_time_s", "frames", "substeps", "wall_time_s"))
+
+
+def metric_kind(key: str) -> str:
+    """What the metric ``key`` holds besides null: ``text``, ``flag``, ``count`` (an
+    integer) or ``number``."""
+    if key in TEXT_METRICS:
+        return "text"
+    if key in FLAG_METRICS:
+        return "flag"
+    if key in COUNT_METRICS or key.endswith("_swings"):
+        return "count"
+    return "number"
+
+
 def _completion(result, t: np.ndarray) -> dict:
     """The maneuver-completion keys of :mod:`nfc.campaign.completion` (the roll keys
     null without a mu_dot command, the path keys without the Euler angles)."""

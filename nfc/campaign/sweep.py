@@ -31,13 +31,20 @@ every run.  :func:`run_sweep` flies the runs that ``DIR`` does not hold yet:
   is named in ``run_id`` with every character but letters, digits, ``_``, ``.``
   and ``-`` as ``_``; its code is not hashed, so a changed class reuses the runs
   of the old one: use another ``DIR``;
-  A file that is not a readable row of its run (not UTF-8 JSON,
-  another run's row: damaged by something other than nfc, which writes each
-  whole) counts as not flown: the run is flown again and the file replaced
-  (:attr:`Outcome.unreadable` lists them);
+  A run file is data: it is read with a size and a depth limit
+  (:func:`~nfc.io.output.read_json`) and checked against :data:`RunRow` (every
+  metric of its kind, JSON scalars elsewhere) and the run (its sample,
+  controller and parameter values) before it is used.  One that is not valid
+  -- not UTF-8 JSON, nested 100,000 deep, a metric set to text or an object,
+  another run's row: damaged or edited by something other than nfc, which
+  writes each whole -- counts as not flown: the run is flown again and the file
+  replaced (:attr:`Outcome.unreadable` lists them, :attr:`Outcome.notes` says
+  why, one line each);
 * ``DIR/sweep.json`` records the sweep's name, file, contents and their
   SHA-256, and for a drawn sweep (:class:`~nfc.config.sweepfile.Draw`) the
   seed and samples drawn; a ``DIR`` that holds another sweep (by name) is refused;
+  a ``sweep.json`` that is not a valid record (:class:`SweepRecord`) is written
+  again, with a note;
 * ``DIR`` is held by this process for the whole sweep
   (:class:`~nfc.io.output.OutputDirectory`): a second nfc process is refused;
 * a progress bar on stderr (tqdm), unless ``quiet`` or stderr is not a terminal;
@@ -85,8 +92,11 @@ import sys
 from collections.abc import Callable, Iterator, Mapping, Sequence
 from pathlib import Path
 
+from typing import Annotated, Literal, Union
+
 import pandas as pd
-from pydantic import BaseModel
+from pydantic import (BaseModel, ConfigDict, Field, StrictBool, StrictFloat, StrictInt,
+                      StrictStr, ValidationError, create_model)
 from tqdm import tqdm
 
 from ..control.controller import NeuroFlightController
@@ -95,7 +105,9 @@ from ..errors import ConfigError, NfcError, WorkerError, one_line
 from ..control.factory import design_for, make_controller
 from ..control.protocol import described
 from ..control.settings import DesignSettings
-from ..io.output import Layout, OutputDirectory, json_text, write_bytes, write_csv, write_json
+from ..io.output import (Layout, OutputDirectory, json_text, read_json, write_bytes, write_csv,
+                         write_json)
+from .metrics import metric_keys, metric_kind
 from ..plant.faults import FaultSchedule
 from .runner import run_scenario, scenario_simulation
 from ..config.sweepfile import Sample, Sweep
@@ -148,6 +160,8 @@ class Outcome:
     reused: int
     files: tuple[Path, ...]
     unreadable: tuple[Path, ...] = ()
+    #: One line for each file that was not valid: a run file (flown again), sweep.json.
+    notes: tuple[str, ...] = ()
 
 
 def _canonical(obj):
@@ -259,10 +273,21 @@ def _error_row(row: dict, reason: str) -> dict:
     return {**row, "status": "error", "error": one_line(reason)}
 
 
+def _kinds(values) -> set[str]:
+    """The kinds of the values of a column (null and NaN aside): a table column holds
+    one (Parquet refuses a mix)."""
+    return {"flag" if isinstance(v, bool) else "text" if isinstance(v, str) else "number"
+            for v in values if v is not None and v == v}
+
+
 def results_table(rows: Sequence[Mapping], success: Mapping[str, float]) -> pd.DataFrame:
     """The table of ``rows`` (in order) with ``success`` inserted after ``error``: status
     ``ok`` and every metric of ``success`` at most its bound."""
     table = pd.DataFrame(list(rows))
+    for column in table.columns:  # a controller's key: text in one run, a number in another
+        if table[column].dtype == object and len(_kinds(table[column])) > 1:
+            table[column] = [v if v is None or isinstance(v, str) else json.dumps(v)
+                             for v in table[column]]
     ok = table["status"] == "ok"
     for metric, bound in success.items():
         # A metric no run has (every run failed) is no success; a flag (unstable)
@@ -291,30 +316,94 @@ def _row_path(out: Path, run: Run) -> Path:
     return out / RUNS_DIR / f"{run.run_id}.json"
 
 
-def _stored_row(path: Path, run: Run) -> dict | None:
-    """The row of ``run`` in ``path``; None if ``path`` is not a readable row of it."""
+#: Largest run file read back [bytes] (nfc writes a few KiB).
+MAX_ROW_BYTES = 1 << 20
+_Int64 = Annotated[StrictInt, Field(ge=-2**63, le=2**63 - 1)]
+_Text = Annotated[StrictStr, Field(max_length=100_000)]
+_Scalar = Union[None, StrictBool, _Int64, StrictFloat, _Text]
+_KINDS = {"text": _Text | None, "flag": StrictBool | None, "count": _Int64 | None,
+          "number": Union[_Int64, StrictFloat, None]}
+
+
+class _RowBase(BaseModel):
+    model_config = ConfigDict(extra="allow", strict=True)
+    __pydantic_extra__: dict[str, _Scalar]
+
+
+#: A row of a sweep as its run file holds it (:func:`fly`): the run, its status, every
+#: metric of its kind (:func:`nfc.campaign.metrics.metric_kind`), and JSON scalars under
+#: the other keys (parameters, the controller's keys).
+RunRow = create_model(
+    "RunRow", __base__=_RowBase, sample=(StrictInt, ...), controller=(StrictStr, ...),
+    status=(Literal["ok", "incomplete", "error"], ...), error=(_Text | None, None),
+    **{key: (_KINDS[metric_kind(key)], None) for key in metric_keys() if key != "controller"})
+
+
+def row_problem(row, run: Run) -> str | None:
+    """Why ``row`` is not a row of ``run`` (:data:`RunRow`, and the run's sample,
+    controller and parameter values), or None if it is."""
+    if not isinstance(row, dict):
+        return f"not a JSON object but {type(row).__name__}"
+    big = next((k for k, v in row.items() if type(v) is int and not -2**63 <= v < 2**63), None)
+    if big is not None:  # pydantic would take it as a float; the table cannot hold it
+        return f"{big!r} is {one_line(repr(row[big]))[:60]}: an integer beyond 64 bits"
     try:
-        row = json.loads(path.read_bytes().decode("utf-8"))
-    except ValueError:  # not UTF-8, not JSON
-        return None
-    ok = (isinstance(row, dict) and row.get("sample") == run.sample.index
-          and row.get("controller") == run.controller and "status" in row)
-    return row if ok else None
+        RunRow.model_validate(row)
+    except ValidationError as exc:
+        error = exc.errors()[0]
+        key = error["loc"][0] if error["loc"] else "?"
+        value = row.get(key, "missing") if isinstance(key, str) else "?"
+        return f"{key!r} is {one_line(repr(value))[:60]}: {error['msg'].lower()}"
+    if row["sample"] != run.sample.index or row["controller"] != run.controller:
+        return (f"the row of sample {row['sample']} flown by {row['controller']!r}, not of "
+                f"this run")
+    values = json.loads(json_text(run.sample.values))
+    changed = [key for key, value in values.items() if row.get(key, ...) != value]
+    if changed:
+        return f"its parameter {changed[0]!r} is not the sample's"
+    return None
 
 
-def _check_claim(out: Path, sweep: Sweep) -> None:
-    """Refuse ``out`` if it holds another sweep."""
+def _stored_row(path: Path, run: Run) -> tuple[dict | None, str | None]:
+    """The row of ``run`` in ``path``, or None and why ``path`` is not a valid row of
+    it (read with a size and a depth limit, checked by :func:`row_problem`)."""
+    try:
+        row = read_json(path, max_bytes=MAX_ROW_BYTES)
+    except (ValueError, OSError) as exc:
+        return None, str(exc) if isinstance(exc, ValueError) else one_line(exc)
+    problem = row_problem(row, run)
+    return (None, problem) if problem else (row, None)
+
+
+class SweepRecord(BaseModel):
+    """``sweep.json`` (:func:`_claim`): the sweep's name, file, contents and their
+    SHA-256, and for a drawn sweep its seed and samples."""
+
+    model_config = ConfigDict(extra="allow", strict=True)
+
+    name: Annotated[StrictStr, Field(min_length=1)]
+    source: StrictStr
+    sha256: Annotated[StrictStr, Field(pattern="^[0-9a-f]{64}$")]
+    text: StrictStr
+    draw: dict[StrictStr, _Int64] | None = None
+
+
+def _check_claim(out: Path, sweep: Sweep, shown: Path) -> str | None:
+    """Refuse ``out`` if it holds another sweep; a note if its record (``shown``, as
+    the user named it) is not valid (:class:`SweepRecord`): it is written again."""
     record = out / SWEEP_JSON
-    if record.is_file():
+    if os.path.lexists(record):
         try:
-            name = json.loads(record.read_text(encoding="utf-8"))["name"]
-        except (ValueError, KeyError, TypeError) as exc:
-            raise ConfigError(f"{record}: not a sweep record ({exc}); use another output "
-                              "directory") from exc
+            name = SweepRecord.model_validate(read_json(record)).name
+        except (ValueError, OSError) as exc:  # ValidationError is a ValueError
+            reason = (f"{exc.errors()[0]['loc']}: {exc.errors()[0]['msg']}"
+                      if isinstance(exc, ValidationError) else one_line(exc))
+            return f"{shown} was not a valid sweep record ({reason}); it is written again"
         if name != sweep.name:
             raise ConfigError(f"{record}: {out} holds the results of sweep {name!r}, not of "
                               f"{sweep.name!r} ({sweep.where('name')}); use another output "
                               "directory")
+    return None
 
 
 def _claim(out: Path, sweep: Sweep) -> None:
@@ -415,9 +504,14 @@ def _fly_all(plan: Plan, todo: Sequence[Run], out: Path, pool: concurrent.future
                 failure = future.exception()  # fly() returns a run's failure: the workers'
                 if failure is not None:
                     raise _lost(failure, plan, todo, rows, out) from failure
-                row = future.result()
+                row = json.loads(json_text(future.result()))
+                problem = row_problem(row, run)
+                if problem:  # e.g. a controller's key of another kind in another run
+                    row = _error_row({"sample": run.sample.index, "controller": run.controller,
+                                      **json.loads(json_text(run.sample.values))},
+                                     f"its row was not valid: {problem}")
                 write_json(_row_path(out, run), row)
-                rows[run.run_id] = json.loads(json_text(row))
+                rows[run.run_id] = row
                 bar.update()
         finally:  # interrupted: the runs not flown are left to a re-run
             for future in futures:
@@ -465,14 +559,17 @@ def run_sweep(plan: Plan, out_dir: str | os.PathLike[str], *, workers: int | Non
     ``pool`` (:func:`executor`) if given."""
     with OutputDirectory(out_dir, SWEEP_LAYOUT) as held:
         out = held.path
-        _check_claim(out, plan.sweep)
+        record_note = _check_claim(out, plan.sweep, Path(out_dir) / SWEEP_JSON)
+        notes = [record_note] if record_note else []
         rows, unreadable = {}, []
         for run in plan.runs:
             path = _row_path(out, run)
-            if path.is_file():
-                row = _stored_row(path, run)
+            if os.path.lexists(path):
+                row, problem = _stored_row(path, run)
                 if row is None:
                     unreadable.append(Path(out_dir) / RUNS_DIR / path.name)
+                    notes.append(f"{unreadable[-1]} was not a valid run record ({problem}); "
+                                 "its run was flown again")
                 else:
                     rows[run.run_id] = row
         todo = [run for run in plan.runs if run.run_id not in rows]
@@ -486,4 +583,5 @@ def run_sweep(plan: Plan, out_dir: str | os.PathLike[str], *, workers: int | Non
         with held.replace(keep=(SWEEP_JSON, RUNS_DIR)) as stage:
             names = _write_results(table, plan.sweep, stage, plot)
     return Outcome(table, len(todo), len(plan.runs) - len(todo),
-                   tuple(Path(out_dir) / name for name in names), tuple(unreadable))
+                   tuple(Path(out_dir) / name for name in names), tuple(unreadable),
+                   tuple(notes))

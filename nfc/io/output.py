@@ -154,6 +154,52 @@ def json_text(obj) -> str:
     return json.dumps(jsonable(obj), indent=2, allow_nan=False) + "\n"
 
 
+#: Deepest nesting :func:`read_json` reads (nfc writes at most a few levels).
+MAX_JSON_DEPTH = 32
+#: Largest file :func:`read_json` reads by default [bytes].
+MAX_JSON_BYTES = 16 << 20
+_JSON_STRING = re.compile(rb'"(?:[^"\\]|\\.)*"')
+_BRACKETS = bytes(range(256)).translate(None, b"[]{}")
+
+
+def json_depth(data: bytes) -> int:
+    """How deep the arrays and objects of the JSON text ``data`` nest (brackets in
+    strings not counted), without parsing it: the parser recurses."""
+    depth = deepest = 0
+    for byte in _JSON_STRING.sub(b"", data).translate(None, _BRACKETS):
+        depth += 1 if byte in b"[{" else -1
+        deepest = max(deepest, depth)
+    return deepest
+
+
+def read_json(path: str | os.PathLike[str], *, max_bytes: int = MAX_JSON_BYTES,
+              max_depth: int = MAX_JSON_DEPTH):
+    """The JSON value of the file ``path`` -- UTF-8, at most ``max_bytes``, nested at
+    most ``max_depth`` deep, NaN and infinities refused -- or a ValueError saying why
+    not (an OSError if it cannot be read).  A symbolic link is not followed."""
+    fd = os.open(path, os.O_RDONLY | os.O_NOFOLLOW | os.O_NONBLOCK | os.O_CLOEXEC)
+    with os.fdopen(fd, "rb") as handle:
+        info = os.fstat(handle.fileno())
+        if not stat.S_ISREG(info.st_mode):
+            raise ValueError("not a regular file")
+        data = handle.read(max_bytes + 1)
+    if len(data) > max_bytes:
+        raise ValueError(f"larger than {max_bytes} bytes")
+    if json_depth(data) > max_depth:
+        raise ValueError(f"nested deeper than {max_depth} levels")
+    try:
+        return json.loads(data.decode("utf-8"), parse_constant=_no_constant)
+    except UnicodeDecodeError:
+        raise ValueError("not UTF-8 text") from None
+    except json.JSONDecodeError as exc:
+        raise ValueError(f"not JSON ({exc.msg} at line {exc.lineno} column {exc.colno})"
+                         ) from None
+
+
+def _no_constant(name: str):
+    raise ValueError(f"not JSON (the constant {name})")
+
+
 def write_json(path: str | os.PathLike[str], obj) -> None:
     """Write ``obj`` as JSON (:func:`json_text`) to ``path`` atomically."""
     write_text(path, json_text(obj))
