@@ -317,3 +317,47 @@ def test_issue35_4_6_in_a_sweep_a_failing_controller_is_an_error_row_with_its_re
     assert "is not a JSON value" in error[bad("NotJson")]
     assert error[bad("Interrupted")] == "controller raised KeyboardInterrupt"
     assert math.isnan(table.loc[bad("NanValue"), "score"])  # NaN is a value (null in JSON)
+
+
+# ------------------------------------------------------------ 7. JSBSim's messages
+def nfc_process(*argv, cwd=None) -> subprocess.CompletedProcess:
+    """``python -m nfc.cli ARGV`` in a fresh process: JSBSim's own output counts."""
+    return subprocess.run([sys.executable, "-m", "nfc.cli", *map(str, argv)],
+                          capture_output=True, text=True, timeout=300, cwd=cwd)
+
+
+def broken_model(tmp_path: Path, text: str) -> Path:
+    """A copy of the F-16's profile whose model XML is ``text``."""
+    model = tmp_path / "models" / "f16_tp1538"
+    model.mkdir(parents=True)
+    (model / "f16_tp1538.xml").write_text(text, encoding="utf-8")
+    profile = (ROOT / "aircraft" / "f16_tp1538.yaml").read_text(encoding="utf-8")
+    path = tmp_path / "broken.yaml"
+    path.write_text(profile.replace("aircraft_dir: .", "aircraft_dir: models"),
+                    encoding="utf-8")
+    return path
+
+
+@pytest.mark.parametrize("cut, line, message", [
+    (5000, 143, "XML parse error: unclosed token"),
+    (0, 1, "XML parse error: no element found"),
+])
+def test_issue35_7_a_truncated_model_xml_is_one_line_naming_file_and_line(tmp_path, cut, line,
+                                                                         message):
+    xml = (ROOT / "aircraft" / "f16_tp1538" / "f16_tp1538.xml").read_text(encoding="utf-8")
+    profile = broken_model(tmp_path, xml[:cut])
+    proc = nfc_process("trim", "--aircraft", profile, "--vt-mps", 150, "--alt-m", 1000)
+    model = tmp_path / "models" / "f16_tp1538" / "f16_tp1538.xml"
+    assert proc.returncode == 2 and proc.stdout == ""
+    assert proc.stderr.startswith(f"nfc: error: {model}:{line}: {message} (model 'f16_tp1538' "
+                                  f"of the aircraft profile {profile}")
+    assert proc.stderr.count("\n") == 1, proc.stderr
+
+
+def test_issue35_7_jsbsims_complaints_come_in_the_error_not_before_it(tmp_path):
+    profile = broken_model(tmp_path, "<foo/>")
+    proc = nfc_process("trim", "--aircraft", profile, "--vt-mps", 150, "--alt-m", 1000)
+    assert proc.returncode == 2 and proc.stderr.count("\n") == 1, proc.stderr
+    assert proc.stderr.startswith("nfc: error: YOU HAVE AN INCOMPATIBLE CFG FILE")
+    assert "No metrics element was found" in proc.stderr
+

@@ -10,10 +10,17 @@ trimming runs hundreds of them --; and every FATAL message,
 which by JSBSim's contract (``LogLevel::FATAL`` in FGLog.h: "an exception will be
 thrown") is the text of an exception -- a LogException logs its text again when
 it is destroyed -- that nfc reports itself, as the one line of its error.
+
+While a model loads, its messages are collected (:func:`captured`) rather than
+logged: a model that fails to load is one error naming them (and they go to the
+logger at debug level after it), never lines printed ahead of the error; one that
+loads has them logged as usual (:func:`log`).
 """
 from __future__ import annotations
 
+import contextlib
 import logging
+from collections.abc import Iterator
 
 import jsbsim
 
@@ -50,9 +57,37 @@ class ForwardingLogger(jsbsim.FGLogger):
         if not text:
             return
         level = _LEVELS.get(self.log_level, logging.INFO)
+        if _capture is not None:
+            _capture.append((level, f"{self._where}{text}"))
+            return
         if level == logging.CRITICAL or any(h in text for h in _HARMLESS):
             level = logging.DEBUG
         LOGGER.log(level, "%s%s", self._where, text)
+
+
+#: The messages of the innermost :func:`captured` block, else None.
+_capture: list[tuple[int, str]] | None = None
+
+
+@contextlib.contextmanager
+def captured() -> Iterator[list[tuple[int, str]]]:
+    """JSBSim's messages while the block runs, as (logging level, text), collected
+    instead of logged."""
+    global _capture
+    outer, _capture = _capture, []
+    try:
+        yield _capture
+    finally:
+        _capture = outer
+
+
+def log(messages: list[tuple[int, str]], level: int | None = None) -> None:
+    """Log ``messages`` of :func:`captured` (at ``level``, else each at its own, as
+    :class:`ForwardingLogger` would have)."""
+    for own, text in messages:
+        if level is None and (own == logging.CRITICAL or any(h in text for h in _HARMLESS)):
+            own = logging.DEBUG
+        LOGGER.log(own if level is None else level, "%s", text)
 
 
 _installed = False

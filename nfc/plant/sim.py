@@ -33,8 +33,10 @@ where values cross into Python, and nowhere else: angles [deg], rates
 """
 from __future__ import annotations
 
+import logging
 import math
 import os
+import re
 from dataclasses import astuple, dataclass, fields, replace
 from pathlib import Path
 
@@ -183,8 +185,21 @@ class Simulation:
         engines = str(Path(jsbsim.get_default_root_dir()) / "engine")
         # JSBSim also searches the aircraft's own Systems/ directory.
         systems = str(Path(jsbsim.get_default_root_dir()) / "systems")
-        if not fdm.load_model_with_paths(p.model, root, engines, systems):
-            raise ProfileError(f"{p.source or p.name}: JSBSim could not load model '{p.model}'")
+        with jsbsim_log.captured() as messages:
+            try:
+                loaded = fdm.load_model_with_paths(p.model, root, engines, systems)
+            except jsbsim.BaseError as exc:  # e.g. an XML parse error: names file and line
+                loaded, failure = False, _load_error(str(exc))
+            else:
+                failure = ""
+        if not loaded:
+            jsbsim_log.log(messages, logging.DEBUG)  # they are in the message
+            said = [text for level, text in messages if level >= logging.WARNING
+                    and not (failure and level == logging.CRITICAL)]  # its text again
+            why = "; ".join(dict.fromkeys(([failure] if failure else []) + said))
+            raise ProfileError(f"{why or 'JSBSim could not load it'} (model '{p.model}' of "
+                               f"the aircraft profile {p.source or p.name}, {model_xml})")
+        jsbsim_log.log(messages)
         _silence_outputs(fdm)
         return fdm
 
@@ -432,6 +447,14 @@ class Simulation:
         if not blo <= beta_deg <= bhi:
             raise EnvelopeError(f"t = {time_s:.2f} s: sideslip {beta_deg:.1f} deg left the range "
                                 f"of the aerodynamic data [{blo:g}, {bhi:g}] deg", time_s)
+
+
+def _load_error(text: str) -> str:
+    """JSBSim's exception text as one line, ``In file F: line N <message>`` as
+    ``F:N: <message>``."""
+    text = " ".join(text.split())
+    match = re.fullmatch(r"In file (.+?): line (\d+):? ?(.*)", text)
+    return f"{match[1]}:{match[2]}: {match[3]}" if match else text
 
 
 def _silence_outputs(fdm: jsbsim.FGFDMExec) -> None:
