@@ -361,3 +361,36 @@ def test_issue35_7_jsbsims_complaints_come_in_the_error_not_before_it(tmp_path):
     assert proc.stderr.startswith("nfc: error: YOU HAVE AN INCOMPATIBLE CFG FILE")
     assert "No metrics element was found" in proc.stderr
 
+
+# ------------------------------------------- 8. SIGHUP to the whole process group
+def _group_gone(pgid: int, timeout_s: float = 20.0) -> bool:
+    deadline = time.monotonic() + timeout_s
+    while time.monotonic() < deadline:
+        try:
+            os.killpg(pgid, 0)
+        except ProcessLookupError:
+            return True
+        time.sleep(0.1)
+    return False
+
+
+@pytest.mark.parametrize("signum", [signal.SIGHUP, signal.SIGTERM, signal.SIGINT],
+                         ids=lambda s: s.name)
+def test_issue35_8_a_signal_to_the_process_group_of_a_sweep_is_one_line(tmp_path, signum):
+    out = tmp_path / "o"
+    proc = subprocess.Popen([sys.executable, "-m", "nfc.cli", "sweep",
+                             DATA / "sweeps" / "tiny.yaml", "--out", out, "--workers", "2",
+                             "--quiet", "--no-plots"], stdout=subprocess.DEVNULL,
+                            stderr=subprocess.PIPE, text=True, start_new_session=True)
+    try:
+        deadline = time.monotonic() + 120
+        while not (out / "runs").is_dir() and time.monotonic() < deadline:  # workers started
+            time.sleep(0.05)
+        time.sleep(2.0)  # the workers loading JSBSim, or flying
+        os.killpg(proc.pid, signum)  # as a closed terminal (SIGHUP) or Ctrl-C does
+        _, stderr = proc.communicate(timeout=120)
+    finally:
+        if proc.poll() is None:
+            os.killpg(proc.pid, signal.SIGKILL)
+    assert (proc.returncode, stderr) == (130, "nfc: interrupted\n")
+    assert _group_gone(proc.pid), "a process of the sweep outlived it"

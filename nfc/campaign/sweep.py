@@ -90,8 +90,8 @@ import re
 import signal
 import sys
 from collections.abc import Callable, Iterator, Mapping, Sequence
+from multiprocessing import resource_tracker
 from pathlib import Path
-
 from typing import Annotated, Literal, Union
 
 import pandas as pd
@@ -417,10 +417,16 @@ def _claim(out: Path, sweep: Sweep) -> None:
     write_json(out / SWEEP_JSON, record)
 
 
+#: Signals a worker (and the pool's resource tracker) ignores from birth: Ctrl-C and a
+#: closed terminal reach the whole process group, and the parent decides.
+WORKER_IGNORED = (signal.SIGINT, signal.SIGHUP)
+
+
 def _worker_start(parent_pid: int) -> None:
-    """Initializer of a local worker: ignore Ctrl-C (it reaches the whole process
-    group; the parent stops the sweep) and die with the parent (Linux)."""
-    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    """Initializer of a local worker: ignore Ctrl-C and SIGHUP (they reach the whole
+    process group; the parent stops the sweep) and die with the parent (Linux)."""
+    for signum in WORKER_IGNORED:
+        signal.signal(signum, signal.SIG_IGN)
     with contextlib.suppress(AttributeError, OSError):  # prctl is Linux's
         libc = ctypes.CDLL(ctypes.util.find_library("c"), use_errno=True)
         libc.prctl(_PR_SET_PDEATHSIG, signal.SIGTERM)
@@ -430,19 +436,23 @@ def _worker_start(parent_pid: int) -> None:
 
 @contextlib.contextmanager
 def born_ignoring_sigint() -> Iterator[None]:
-    """Processes started in the block ignore SIGINT from their start (an ignored
-    signal stays ignored across exec, and Python then installs no handler), so a
-    Ctrl-C while they load prints no traceback of theirs.  A Ctrl-C within the
-    block itself is lost; the block only starts processes."""
+    """Processes started in the block ignore SIGINT and SIGHUP (:data:`WORKER_IGNORED`)
+    from their start (an ignored signal stays ignored across exec, and Python then
+    installs no handler), so a Ctrl-C or a closed terminal while they load prints no
+    traceback of theirs, and kills neither them nor multiprocessing's resource tracker
+    (which ignores SIGINT and SIGTERM itself, not SIGHUP: killed, it relaunches with a
+    warning and its clients print KeyError tracebacks).  A signal within the block
+    itself is lost; the block only starts processes."""
     try:
-        previous = signal.signal(signal.SIGINT, signal.SIG_IGN)
-    except ValueError:  # not the main thread: no Ctrl-C handling to keep
+        previous = {signum: signal.signal(signum, signal.SIG_IGN) for signum in WORKER_IGNORED}
+    except ValueError:  # not the main thread: no signal handling to keep
         yield
         return
     try:
         yield
     finally:
-        signal.signal(signal.SIGINT, previous)
+        for signum, handler in previous.items():
+            signal.signal(signum, handler)
 
 
 def _terminate(pool: concurrent.futures.ProcessPoolExecutor) -> None:
@@ -457,9 +467,13 @@ def _executor(workers: int, scheduler: str | None) -> Iterator[concurrent.future
     """``workers`` local worker processes, or the Dask cluster at ``scheduler``."""
     if scheduler is None:
         # spawn: workers start clean, with no copy of this process's JSBSim or threads.
-        pool = concurrent.futures.ProcessPoolExecutor(
-            workers, mp_context=multiprocessing.get_context("spawn"),
-            initializer=_worker_start, initargs=(os.getpid(),))
+        with born_ignoring_sigint():
+            # multiprocessing's resource tracker is started here, ignoring SIGHUP, not
+            # wherever the first semaphore happens to be made.
+            resource_tracker.ensure_running()
+            pool = concurrent.futures.ProcessPoolExecutor(
+                workers, mp_context=multiprocessing.get_context("spawn"),
+                initializer=_worker_start, initargs=(os.getpid(),))
         try:
             yield pool
         except BaseException:  # interrupted or broken: stop the workers now
