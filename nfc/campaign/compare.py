@@ -8,7 +8,8 @@ then **stability** (:func:`failed`), then **accuracy** (every tracking metric of
 its sideslip; a run that flies it beats one that does not.  :func:`beats_on` is accuracy
 alone, for the per-metric columns of the tables, still refusing a run that did not fly.
 
-A *failure* of a run against a baseline that completed (:func:`failed`): the run did not
+A *failure* of a run against a baseline that flew the case to its end without being
+flagged ``unstable`` (:func:`failed`; "where the baseline completes"): the run did not
 complete, was flagged ``unstable`` (:mod:`nfc.campaign.metrics`), departed at any time
 where the baseline did not (an alpha error or a sideslip beyond :data:`EXCURSION_FACTOR`
 times the metrics' departure bound, 10 deg: ``unstable`` judges the final seconds only,
@@ -51,8 +52,8 @@ def flew(row: Mapping) -> bool:
 
 
 def failed(row: Mapping, baseline: Mapping) -> bool:
-    """True if ``row`` fails where ``baseline`` completed (module docstring)."""
-    if not completed(baseline):
+    """True if ``row`` fails where ``baseline`` completed, stable (module docstring)."""
+    if not completed(baseline) or baseline.get("unstable"):
         return False
     if not completed(row) or row.get("unstable"):
         return True

@@ -188,8 +188,8 @@ def targets(rolls: Cases | None, doublets: Cases | None) -> list[tuple[str, str,
     out = []
     if rolls is not None:
         g, inner = rolls.of(CANDIDATE), rolls.of(BASELINE)
-        broke = sum(completed(b) and (not completed(r) or bool(r.get("unstable")))
-                    for r, b in zip(g, inner))
+        broke = sum(completed(b) and not b.get("unstable")
+                    and (not completed(r) or bool(r.get("unstable"))) for r, b in zip(g, inner))
         out.append(("never unstable, diverged or stopped where p_inner completes (rolls)",
                     f"{broke} of {len(g)}", broke == 0))
         s = controller_summary(rolls, CANDIDATE)

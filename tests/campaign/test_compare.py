@@ -44,6 +44,7 @@ def test_issue10_a_departure_recovered_from_is_a_failure_where_the_baseline_did_
     assert not failed(row(alpha_max_err_deg=10.0), calm)
     assert not failed(row(alpha_max_err_deg=34.0), row(alpha_max_err_deg=35.0))  # both depart
     assert not failed(row(unstable=True), row(status="incomplete"))  # the baseline failed too
+    assert not failed(row(status="incomplete"), row(unstable=True))  # so it did here
 
 
 def test_issue32_a_run_flies_its_command_if_it_completes_and_ends_its_roll():
