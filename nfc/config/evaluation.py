@@ -32,23 +32,13 @@ from typing import Annotated
 
 from pydantic import AfterValidator, Field, model_validator
 
-from ..control.plugins import check_controller_spec
 from ..errors import ConfigError
 from ..io.schema import Model, integer, invalid, validate
 from ..io.yamlio import load_yaml, located
-from .sweepfile import HALVES, Sweep, load_sweep
+from .sweepfile import HALVES, Sweep, closed_loop_controller, load_sweep
 
 #: The baseline of every comparison in an evaluation's tables.
 BASELINE = "p_inner"
-
-
-def _controller(text: str) -> str:
-    if text == "none":
-        raise ValueError("'none' flies open loop: an evaluation has nothing to compare")
-    try:
-        return check_controller_spec(text)
-    except ConfigError as exc:
-        raise ValueError(str(exc)) from None
 
 
 class _Set(Model):
@@ -71,7 +61,7 @@ class _Set(Model):
 class _EvaluationFile(Model):
     name: Annotated[str, Field(min_length=1)]
     description: str = ""
-    controllers: Annotated[tuple[Annotated[str, AfterValidator(_controller)], ...],
+    controllers: Annotated[tuple[Annotated[str, AfterValidator(closed_loop_controller)], ...],
                            Field(min_length=1)]
     sets: Annotated[tuple[_Set, ...], Field(min_length=1)]
 

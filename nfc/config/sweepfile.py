@@ -491,10 +491,11 @@ _Success = create_model("_Success", __base__=Model,
                         **{flag: (StrictBool | None, None) for flag in SUCCESS_FLAGS})
 
 
-def _controller_spec(text: str) -> str:
-    """A built-in controller name (not ``none``) or a user's ``module:Class`` spec."""
+def closed_loop_controller(text: str) -> str:
+    """A built-in controller name (not ``none``) or a user's ``module:Class`` spec: the
+    controllers a sweep or an evaluation compares."""
     if text == "none":
-        raise ValueError("'none' flies open loop: a sweep has nothing to compare")
+        raise ValueError("'none' flies open loop: there is nothing to compare")
     try:
         return check_controller_spec(text)
     except ConfigError as exc:
@@ -507,7 +508,7 @@ class _SweepFile(Model):
     name: str
     description: str = ""
     base: str
-    controllers: Annotated[tuple[Annotated[str, AfterValidator(_controller_spec)], ...],
+    controllers: Annotated[tuple[Annotated[str, AfterValidator(closed_loop_controller)], ...],
                            Field(min_length=1)]
     faults: list = []
     sampling: Annotated[_RandomSampling | None, BeforeValidator(_grid_or_random)] = None

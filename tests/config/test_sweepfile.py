@@ -230,7 +230,7 @@ INVALID_CASES = {
     "base_missing_file.yaml": f"base scenario: {INVALID}/../no_such_scenario.yaml: cannot "
     "read file",
     "unknown_controller.yaml": "controllers[1]: unknown controller 'lqr' (expected one of:",
-    "controller_none.yaml": "controllers[0]: 'none' flies open loop: a sweep has nothing",
+    "controller_none.yaml": "controllers[0]: 'none' flies open loop: there is nothing to compare",
     "duplicate_controller.yaml": "'controllers[1]' is 'p' again: list each controller once",
     "bad_sampling.yaml": "'sampling' must be 'grid' or {random: {samples: n, seed: s}}, "
     "got 'latin-hypercube'",
