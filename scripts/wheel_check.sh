@@ -22,4 +22,16 @@ test -s results/report.md && test -s results/grbf/timeseries.csv
 "$nfc" run suites/envelope --draw 44683 --sample 0 --controller p --out run-drawn
 "$nfc" draw suites/envelope --seed 46703 --purpose "wheel check" --ledger draws.yaml
 test -s draws.yaml
-echo "wheel check passed: installed nfc ran trim, run, reproduce and draw from $work"
+# The example controllers are not in the wheel: asked for by module, one line says where
+# they are; given by path, the repository's example flies with the installed nfc.
+set +e
+"$nfc" run pid_doublet --controller examples.pid_controller:PidController --out run-example \
+    2> example.err
+code=$?
+set -e
+test "$code" = 2
+test "$(wc -l < example.err)" = 1
+grep -q "path/to/pid_controller.py:PidController" example.err
+"$nfc" run pid_doublet --controller "$repo/examples/pid_controller.py:PidController" \
+    --out run-example
+echo "wheel check passed: installed nfc ran trim, run, reproduce, draw and the example controller from $work"

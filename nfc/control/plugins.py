@@ -7,7 +7,8 @@ A controller spec is one of
 * ``package.module:Class`` -- a class imported with :mod:`importlib`, the
   current directory first on the import path while it is imported (as
   ``python -m`` has it), so ``examples.pid_controller:PidController`` works
-  from the repository's root;
+  from the repository's root (elsewhere, e.g. with an installed wheel, the
+  error says so: ``examples/`` is not part of the package);
 * ``path/to/file.py:Class`` -- a class of a Python file (relative to the
   current directory), loaded as a module of its own.
 
@@ -91,9 +92,37 @@ def _import(spec: str, module_text: str):
             return importlib.import_module(module_text)
     except ConfigError:
         raise
+    except ModuleNotFoundError as exc:
+        if _is_missing_example(module_text, exc):
+            raise ConfigError(_missing_example(spec, module_text)) from None
+        raise ConfigError(f"controller {spec!r}: cannot import {module_text}: "
+                          f"{type(exc).__name__}: {exc}") from exc
     except Exception as exc:  # whatever the user's module raises while it is imported
         raise ConfigError(f"controller {spec!r}: cannot import {module_text}: "
                           f"{type(exc).__name__}: {exc}") from exc
+
+
+#: The package of the repository's example controllers (``examples/``, not shipped).
+EXAMPLES_PACKAGE = "examples"
+
+
+def _is_missing_example(module_text: str, exc: ModuleNotFoundError) -> bool:
+    """Whether ``exc`` says that the example module ``module_text`` itself (or its
+    package ``examples``) is not on the import path, rather than a module it imports."""
+    parts = module_text.split(".")
+    prefixes = {".".join(parts[:i]) for i in range(1, len(parts) + 1)}
+    return parts[0] == EXAMPLES_PACKAGE and exc.name in prefixes
+
+
+def _missing_example(spec: str, module_text: str) -> str:
+    """The one line for an example controller asked for where ``examples/`` is not (an
+    installed wheel run from another directory)."""
+    cls = spec.rsplit(":", 1)[1]
+    file = "/".join(module_text.split(".")[1:]) or "FILE"
+    return (f"controller {spec!r}: the example controllers are in the nfc repository's "
+            f"{EXAMPLES_PACKAGE}/ directory, not in the installed package: run nfc from the "
+            f"repository's root, or give the file's path, --controller "
+            f"path/to/{file}.py:{cls}")
 
 
 def _import_file(spec: str, path: Path):

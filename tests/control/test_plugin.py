@@ -279,6 +279,44 @@ def test_an_error_while_importing_the_users_module_is_one_line(tmp_path, design,
     assert "broken_issue7" not in sys.modules
 
 
+def _without_the_repository(monkeypatch, tmp_path):
+    """The current directory ``tmp_path`` and an import path without the repository's
+    root, as an installed wheel run elsewhere has it; no examples module imported."""
+    monkeypatch.chdir(tmp_path)
+    monkeypatch.setattr(sys, "path", [p for p in sys.path
+                                      if Path(p or ".").resolve() != ROOT])
+    for name in [m for m in sys.modules if m == "examples" or m.startswith("examples.")]:
+        monkeypatch.delitem(sys.modules, name)
+
+
+def test_issue34_the_example_controller_outside_the_repository_is_one_line(tmp_path,
+                                                                           monkeypatch):
+    _without_the_repository(monkeypatch, tmp_path)
+    with pytest.raises(ConfigError) as info:
+        resolve_controller("examples.pid_controller:PidController")
+    message = str(info.value)
+    assert "\n" not in message and "ModuleNotFoundError" not in message
+    assert "controller 'examples.pid_controller:PidController'" in message
+    assert "repository's examples/" in message and "repository's root" in message
+    assert "--controller path/to/pid_controller.py:PidController" in message
+
+
+def test_issue34_an_example_missing_a_module_of_its_own_says_which(tmp_path, monkeypatch):
+    _without_the_repository(monkeypatch, tmp_path)
+    (tmp_path / "examples").mkdir()
+    (tmp_path / "examples" / "needs_more.py").write_text("import no_such_dependency_34\n")
+    with pytest.raises(ConfigError, match="cannot import examples.needs_more: "
+                                          "ModuleNotFoundError: No module named "
+                                          "'no_such_dependency_34'"):
+        resolve_controller("examples.needs_more:Cls")
+
+
+def test_issue34_the_example_runs_by_its_path_from_anywhere(tmp_path, monkeypatch):
+    _without_the_repository(monkeypatch, tmp_path)
+    cls = resolve_controller(f"{ROOT / 'examples' / 'pid_controller.py'}:PidController")
+    assert cls.__name__ == "PidController"
+
+
 # --------------------------------------------------------------------------
 # The runner drives a user controller by the protocol
 
