@@ -133,6 +133,26 @@ def test_help_exits_zero(nfc):
     assert "--controller" in out and "exit" in out
 
 
+def test_issue34_reproduce_help_counts_the_runs_it_flies(nfc, monkeypatch):
+    """nfc reproduce --help builds its text from RUNS: no fixed number of runs."""
+    from nfc.campaign import reproduce
+
+    def help_text():
+        code, out, _ = nfc("reproduce", "--help")
+        assert code == 0
+        return " ".join(out.split())
+
+    text = help_text()
+    assert f"roll {len(reproduce.RUNS)} times (" in text
+    for key, run in reproduce.RUNS.items():
+        assert f"{key}: {run.title}" in text
+    two = dict(list(reproduce.RUNS.items())[:2])
+    monkeypatch.setattr(reproduce, "RUNS", two)
+    text = help_text()
+    assert "roll 2 times (" in text
+    assert all(key not in text for key in ("grbf_frozen", "grbf_eta_x3", "p_sched"))
+
+
 def test_keyboard_interrupt_exits_130(nfc, monkeypatch):
     def interrupted(*args, **kwargs):
         raise KeyboardInterrupt
