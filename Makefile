@@ -34,6 +34,6 @@ xml: $(STAMP)
 clean:
 	rm -rf $(VENV) results out
 
-# numba's cached kernels (README, "Reproducibility"): drop them after editing a kernel.
+# numba's cached kernels (docs/guide.md, "Reproducibility"): drop them after editing a kernel.
 clean-cache:
 	find nfc -name '*.nbi' -delete -o -name '*.nbc' -delete

@@ -1,8 +1,8 @@
 """A user-written controller for nfc: PID on the alpha, beta and mu_dot errors.
 
 Nothing here is part of the ``nfc`` package: this file only follows the
-controller protocol of :mod:`nfc.control.protocol` (README, "Bring your own
-controller").  Fly it from the repository's root::
+controller protocol of :mod:`nfc.control.protocol` (docs/controller.md, "Bring
+your own controller").  Fly it from the repository's root::
 
     nfc run scenarios/pid_doublet.yaml --out results/pid \\
         --controller examples.pid_controller:PidController

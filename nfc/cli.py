@@ -9,6 +9,7 @@ Implemented subcommands (``nfc <command> --help`` for each)::
     nfc run SCENARIO --out DIR [--controller none|p|rbf|grbf|module:Class|file.py:Class]
             [--substeps N] [--plots] [--sample N [--draw SEED [--ledger PATH]]]
     nfc reproduce --out DIR [--scenario SCENARIO] [--substeps N] [--no-plots]
+    nfc evaluate FILE --out DIR [--workers N] [--quiet]
     nfc bench [--scenario SCENARIO] [--repeat N] [--substeps N] [--json]
     nfc sweep SWEEP [SWEEP ...] --out DIR [--workers N | --scheduler ADDRESS]
               [--half HALF | --draw SEED [--samples N] [--ledger PATH]] [--no-plots] [--quiet]
@@ -28,7 +29,7 @@ valid JSON document (NaN as null).
 
 ``--substeps N`` is the number of JSBSim integration steps per controller frame
 (1 to :data:`~nfc.plant.profile.MAX_SUBSTEPS`); it overrides a scenario's
-``substeps:``, which overrides the aircraft profile's ``substeps`` (README,
+``substeps:``, which overrides the aircraft profile's ``substeps`` (docs/model.md,
 "Integration").  Trim and linearization evaluate derivatives, so their answers
 do not depend on it.
 
@@ -41,7 +42,7 @@ such function.  SCENARIO and SWEEP are files or the names of shipped ones
 (:mod:`nfc.resources`, ``nfc list``).  ``--controller`` takes a built-in name or
 the user's own controller class, ``package.module:Class`` (imported with the
 current directory on the import path) or ``path/to/file.py:Class``, following
-:mod:`nfc.control.protocol` (README, "Bring your own controller").
+:mod:`nfc.control.protocol` (docs/controller.md, "Bring your own controller").
 """
 from __future__ import annotations
 
@@ -68,7 +69,7 @@ EXIT_INCOMPLETE = 3
 EXIT_INTERRUPTED = 130
 EXIT_BROKEN_PIPE = 141  # 128 + SIGPIPE, as a shell reports a process killed by it
 
-# Limits of the arguments (README, "Limits").
+# Limits of the arguments (docs/guide.md, "Limits of the command line").
 VT_MAX_MPS = 1000.0
 ALT_MAX_M = 20000.0
 PSI_MAX_DEG = 360.0
@@ -407,9 +408,9 @@ def add_run(commands) -> None:
         description="Trim at the scenario's initial condition and fly it, open loop (surface "
                     "offsets; --controller none) or closed loop: with a built-in controller "
                     "designed at the scenario's design point, or with your own controller "
-                    "class (README, 'Bring your own controller').  Writes DIR/timeseries.csv "
-                    "(one row per frame) and DIR/summary.json, with --plots also "
-                    "DIR/timeseries.png, as one set: DIR is replaced whole, and refused if it "
+                    "class (docs/controller.md, 'Bring your own controller').  Writes "
+                    "DIR/timeseries.csv (one row per frame) and DIR/summary.json, with "
+                    "--plots also DIR/timeseries.png, as one set: DIR is replaced whole, and refused if it "
                     "holds other files.  A run that leaves the range of the aerodynamic data "
                     "is still written; it exits with code 3 and prints the stop reason on "
                     "stderr.",

@@ -1,5 +1,5 @@
 # Closed-loop doublets for a controller that is not the paper's: the example
-# PID of examples/pid_controller.py (README, "Bring your own controller").
+# PID of examples/pid_controller.py (docs/controller.md, "Bring your own controller").
 # doublet.yaml is open loop (surface offsets, no commands), so this scenario
 # gives the PID something to track at the same 152.4 m/s, 1000 m trim: an
 # alpha doublet (trim 2.56 deg -> 6 -> 0 -> trim, over 1..4.5 s) and a small

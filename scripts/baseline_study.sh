@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Issue 10's diagnosis of max |beta| on the envelope and the choice of the GRBFN's inner
-# loop (README, "What sets max |beta|"): fly the tuning half of the envelope suite with
+# loop (docs/decisions.md, "The inner loop at 0.86 of the design speed"): fly the tuning half of the envelope suite with
 # other baselines under the shipped GRBFN settings -- K_p, B_0 and P designed at 0.79,
 # 0.82 and 0.86 times the 70 m/s design speed (inner.speed_ratio; 55, 57.5 and 60 m/s),
 # scaled on q_bar or not (inner.qbar_exponent), gain schedules on alpha, and the paper's

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Fly scenarios with every controller and print a Markdown table of the metrics.
 
-The README's table of single maneuvers comes from::
+A table of single maneuvers (docs/guide.md, "Shipped scenarios")::
 
     .venv/bin/python scripts/maneuver_table.py scenarios/roll_alpha20.yaml \
         scenarios/roll_fast_alpha25.yaml scenarios/c172x_coordinated_roll.yaml

@@ -6,7 +6,7 @@ Two uses, both on the tuning halves of the suites ``nfc tune`` searches:
 * ``--trials trials.csv --top N``: a search's N best trials with their settings rounded
   to two significant digits, as the defaults are shipped.  From the eighth search on,
   the default is the best-ranked trial whose rounded settings still have no failure
-  (README, "The envelope suite and honest tuning"): that search's own best lost a
+  (commit ``cf26c13``): that search's own best lost a
   gentle roll to rounding.
 * ``--variant JSON`` (repeatable): the defaults with these settings, by path, e.g.
   ``'{"inner.speed_ratio": 1.0, "inner.beta_weight_scale": 3.0}'``.

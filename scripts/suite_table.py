@@ -10,7 +10,7 @@ often the GRBFN beats P and p_sched on all three metrics;
 then each target of the issue with the measured figure, the failures by ``nfc tune``'s
 criterion, those where P completes without being flagged unstable itself (in
 turbulence no error settles, so P is flagged too) and how many runs the
-roll-rate limiter acted in.  The README's suite tables come from
+roll-rate limiter acted in.  The suite tables come from
 ``bash scripts/suite.sh validation`` (and ``tuning``), that is::
 
     .venv/bin/nfc sweep suites/envelope suites/paper_roll suites/faults suites/delta_b \

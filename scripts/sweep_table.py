@@ -3,8 +3,8 @@
 
 For every value of the first swept parameter and every controller: the worst
 max |beta|, the worst alpha and mu_dot RMS errors over the other parameters,
-and how many runs succeeded (the sweep file's thresholds).  The README's
-robustness tables come from::
+and how many runs succeeded (the sweep file's thresholds).  The robustness
+tables come from::
 
     nfc sweep scenarios/sweeps/elevator_effectiveness.yaml --out out/sweeps/elevator
     python scripts/sweep_table.py out/sweeps/elevator

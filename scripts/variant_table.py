@@ -7,14 +7,14 @@ variant is instead a copy of the file whose base scenario carries the variant's
 per variant, how often it beats P and ``p_inner`` on alpha RMS, mu_dot RMS and max |beta|,
 the runs unstable or stopped early where P completes without being flagged itself, the
 runs commanding faster than a rate limit, and those with a surface moving at its rate
-limit, in more than 1 % of their frames, and the medians.  The README's table of the
+limit, in more than 1 % of their frames, and the medians.  Its table of the
 disturbed tuning rolls came from (its rows of options issue 32 deleted are not in the
 default set any more)::
 
     .venv/bin/python scripts/variant_table.py suites/envelope_disturbed_tuning out/variants
 
 Variants are ``name=JSON`` (the ``grbf`` settings to override), flown after the
-defaults; without any, the README's set.
+defaults; without any, those of :data:`VARIANTS`.
 """
 from __future__ import annotations
 

@@ -97,8 +97,8 @@ command (tolerance :data:`COMMAND_CHANGE_TOL` per frame).  If at least
 threshold (:data:`ERROR_THRESHOLDS`: 1 deg on alpha and beta -- the paper's
 bound on beta -- and 3 deg/s on mu_dot, 10 % of its 30 deg/s roll) within
 ``SETTLE_TIME_S`` = 3 s and stay below it to the end: three time constants of
-the slowest closed-loop eigenvalue of the design (real part -1.05 /s, see
-the README), i.e. a linear error down to 5 %.  If the commands never
+the slowest closed-loop eigenvalue of the design (real part -1.05 /s, in
+``nfc reproduce``'s design.json), i.e. a linear error down to 5 %.  If the commands never
 go quiet, or too late for that (the paper's roll returns alpha to trim 2 s
 before its end), ``settling_basis`` is ``final_window`` and each error must
 stay below its threshold throughout the final window.  ``settled`` is true if

@@ -35,7 +35,7 @@ q_bar)^m_i): the control effectiveness is proportional to q_bar, so the loop gai
 high-alpha design stays that of its trim where the aircraft flies faster.  The aileron's
 and rudder's rows take m (``inner.qbar_exponent``), the elevator's is not scaled (m_e = 0):
 lowering the elevator's gains with q_bar as the lateral ones costs alpha tracking where
-the aircraft flies fast (README, "The NFC's inner loop").  That inner loop may also limit the roll-rate command it tracks at low dynamic pressure
+the aircraft flies fast (commit ``7d259e2``).  That inner loop may also limit the roll-rate command it tracks at low dynamic pressure
 (``inner.roll_rate_limit_dps`` L),
 
     |mu_dot_d(t)| <= L sqrt(q_bar / q_bar_d),
@@ -52,7 +52,7 @@ a command faster than the pitch loop can follow with the elevator inside its rat
 drives the elevator into that limit, and the rate-limited loop then overshoots (the
 mechanism of a category II pilot-induced oscillation, the rate limit's phase lag;
 McRuer et al. 1997, Aviation Safety and Pilot Control, National Academy Press, ch. 2),
-as the doublets of ``suites/doublets_tuning.yaml`` showed (README, "Doublets").  The
+as the doublets of ``suites/doublets_tuning.yaml`` showed (docs/decisions.md, "The α-rate limit").  The
 metrics still compare mu_dot and alpha with the pilot's commands, so a limited command
 counts as tracking error; the network's input stays the pilot's command.  The loop may
 also feed the commanded roll acceleration forward (``inner.roll_feedforward``,

@@ -9,7 +9,7 @@ the gain schedule; :func:`make_controller` builds the controllers of
 :data:`~nfc.control.settings.CONTROLLERS` from them, or a user's controller class
 named ``module:Class`` (:mod:`nfc.control.plugins`, :mod:`nfc.control.protocol`):
 the one place that resolves controllers, for the CLI, sweeps and the
-reproduction.  The defaults are the settings of the reproduction (README); one
+reproduction.  The defaults are the settings of the reproduction (docs/controller.md); one
 set of settings flies every shipped maneuver.
 """
 from __future__ import annotations

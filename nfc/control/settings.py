@@ -214,8 +214,8 @@ class ScheduleSettings(_Settings):
 
 
 class InnerLoopSettings(_Settings):
-    """The inner loop of ``grbf``, ``grbf_frozen`` and ``p_inner`` (README, "The NFC's inner
-    loop"); every other controller flies the design point's constant K_p.
+    """The inner loop of ``grbf``, ``grbf_frozen`` and ``p_inner`` (docs/controller.md,
+    "The inner loop"); every other controller flies the design point's constant K_p.
 
     * ``speed_ratio``: K_p, B_0 and P designed at this times the design speed (same
       altitude) [-]; 1: the design point.

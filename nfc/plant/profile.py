@@ -39,7 +39,7 @@ value of their placeholders) may be one of :data:`EXECUTIVE_PROPERTIES`.
 aircraft's default integration: JSBSim integrates that many steps of
 ``dt_s / substeps`` per controller frame (:class:`~nfc.plant.sim.Simulation`).  A
 scenario's ``substeps:`` overrides it, and ``--substeps`` on the command line
-overrides both (README, "Integration").
+overrides both (docs/model.md, "Integration").
 
 The file is read by :func:`nfc.io.yamlio.load_yaml` and checked by the pydantic
 model ``_ProfileFile``; every problem is a :class:`~nfc.errors.ProfileError`

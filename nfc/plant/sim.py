@@ -13,7 +13,7 @@ Sub-steps.  The controller's frame and JSBSim's integration step are
 separate: JSBSim integrates ``substeps`` steps of ``dt_s / substeps`` per
 frame, with the commands held over the frame (a zero-order hold, as a
 digital flight computer would).  The default is the profile's ``substeps``
-(1 for the shipped aircraft: scripts/convergence.py, README "Integration").
+(1 for the shipped aircraft: scripts/convergence.py, docs/model.md, "Integration").
 The aircraft's actuators and filters take the integration step when the
 model is loaded, so both are fixed for the life of a :class:`Simulation`.
 

@@ -46,7 +46,7 @@ class TrimResult:
         return max(abs(r) for r in self.residuals)
 
     def to_dict(self) -> dict:
-        """Plain JSON: the state, controls and residuals (keys documented in the README)."""
+        """Plain JSON: the state, controls and residuals (the keys of ``nfc trim --json``)."""
         s, c = self.state, self.controls
         return {
             "aircraft": self.aircraft, "vt_mps": s.vt_mps, "alt_m": s.alt_m,

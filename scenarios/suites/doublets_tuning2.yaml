@@ -1,7 +1,7 @@
 # More doublets to choose settings on (issue 10): the ranges of doublets_tuning.yaml,
 # 240 new draws (a seed of their own). doublets_tuning.yaml's 120 had one failure of
 # the GRBFN where the held-out sets had 0-6 each, and did not see the departures a
-# doubled LQR weight on beta added there (README, "The β weight"). Settings may be
+# doubled LQR weight on beta added there (docs/decisions.md, "The β weight faded with speed"). Settings may be
 # chosen on them, so they are never reported as held-out.
 name: doublets-tuning2
 description: >-

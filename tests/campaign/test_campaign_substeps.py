@@ -75,7 +75,7 @@ def test_issue9_the_linear_plant_records_no_substeps(tmp_path):
 
 def test_issue9_sub_steps_change_the_flight_and_one_step_is_close(tmp_path):
     """N reaches JSBSim (the runs differ) and N = 1 is within the convergence
-    tolerance of N = 4 (README "Integration": 0.02 deg in alpha and beta)."""
+    tolerance of N = 4 (docs/model.md "Integration": 0.02 deg in alpha and beta)."""
     coarse = run_scenario(load_scenario(tiny(tmp_path, "", name="a.yaml")))
     fine = run_scenario(load_scenario(tiny(tmp_path, "substeps: 4\n", name="b.yaml")))
     for name in ("alpha_deg", "beta_deg"):

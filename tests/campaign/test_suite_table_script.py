@@ -1,4 +1,4 @@
-"""scripts/suite_table.py on sweeps of its own making (README, "The envelope suite")."""
+"""scripts/suite_table.py on sweeps of its own making (docs/guide.md, "Suites and their halves")."""
 from __future__ import annotations
 
 import subprocess

@@ -4,7 +4,7 @@ Open-loop elevator, aileron and rudder doublets that drive the actuators onto
 their rate limits, flown at the profile's default integration (one JSBSim
 step per 1/100 s frame, second-order rotational integration) and at four
 times as many steps, agree within the tolerances the default was chosen for
-(scripts/convergence.py, README "Integration").
+(scripts/convergence.py, docs/model.md "Integration").
 """
 from __future__ import annotations
 
