@@ -49,6 +49,7 @@ from __future__ import annotations
 import _thread
 import argparse
 import contextlib
+import logging
 import math
 import os
 import signal
@@ -59,6 +60,7 @@ from collections.abc import Callable, Iterator, Sequence
 from pathlib import Path
 
 from .errors import ConfigError, DesignError, NfcError, TrimError, one_line
+from .io.terminal import install_terminal_handler, printable
 
 # The library (JSBSim, numba, SciPy, pandas) is imported by the handlers, inside
 # main(): an interrupt while it loads is "nfc: interrupted", not a traceback.
@@ -96,7 +98,7 @@ class ArgumentParser(argparse.ArgumentParser):
     """An argparse parser whose usage errors are one line ``nfc: error: ...``, exit 2."""
 
     def error(self, message: str):
-        print(f"nfc: error: {one_line(message)} (see '{self.prog} --help')", file=sys.stderr)
+        say(f"nfc: error: {one_line(message)} (see '{self.prog} --help')", file=sys.stderr)
         self.exit(EXIT_ERROR)
 
 
@@ -236,9 +238,16 @@ def format_run(summary: dict) -> str:
     return text
 
 
+def say(text: str, *, file=None, flush: bool = False) -> None:
+    """Print ``text`` and a newline to ``file`` (default stdout) through
+    :func:`~nfc.io.terminal.printable`: every line the command line prints passes
+    here, so a scenario's name, a path or a key cannot drive the terminal."""
+    print(printable(text), file=sys.stdout if file is None else file, flush=flush)
+
+
 def note(message: str) -> None:
     """A one-line note on stderr (the command goes on)."""
-    print(f"nfc: note: {one_line(message)}", file=sys.stderr)
+    say(f"nfc: note: {one_line(message)}", file=sys.stderr)
 
 
 # ------------------------------------------------------------------ plots
@@ -308,7 +317,7 @@ def _print(as_json: bool, result: dict, text: Callable[[], str]) -> None:
     """Print ``result`` as JSON, or else the readable ``text()``."""
     from .io.output import json_text
 
-    sys.stdout.write(json_text(result) if as_json else text() + "\n")
+    say(json_text(result).rstrip("\n") if as_json else text())
 
 
 def _trimmed(args: argparse.Namespace, **options):
@@ -504,10 +513,10 @@ def _run(args: argparse.Namespace) -> int:
             summary = write_run(result, stage, plot=_run_plot(args.plots),
                                 settings=settings.to_dict() if settings else None)
     for path in run_files(args.out, plots=args.plots):
-        print(f"wrote {path}")
-    print(format_run(summary))
+        say(f"wrote {path}")
+    say(format_run(summary))
     if not result.complete:
-        print(f"nfc: run incomplete: {one_line(result.stop_reason)}", file=sys.stderr)
+        say(f"nfc: run incomplete: {one_line(result.stop_reason)}", file=sys.stderr)
         return EXIT_INCOMPLETE
     return EXIT_OK
 
@@ -548,14 +557,14 @@ def _reproduce(args: argparse.Namespace) -> int:
     scenario = _with_substeps(load_scenario(scenario_path(args.scenario)), args)
     plots = not args.no_plots
     with OutputDirectory(args.out, REPRODUCTION_LAYOUT) as out:
-        rep = run_all(scenario, progress=lambda key: print(f"flying {RUN_TITLES[key]} ...",
+        rep = run_all(scenario, progress=lambda key: say(f"flying {RUN_TITLES[key]} ...",
                                                            flush=True))
         with out.replace() as stage:
             summaries = write_reproduction(rep, stage, plot_run=_run_plot(plots),
                                            plot_figures=_paper_figures() if plots else None)
-    print(f"wrote {Path(args.out) / 'report.md'} and the runs under {args.out}/")
+    say(f"wrote {Path(args.out) / 'report.md'} and the runs under {args.out}/")
     for target, measured, met in targets(summaries):
-        print(f"  [{'met ' if met else 'MISS'}] {target}: {measured}")
+        say(f"  [{'met ' if met else 'MISS'}] {target}: {measured}")
     return EXIT_OK if all(s["complete"] for s in summaries.values()) else EXIT_INCOMPLETE
 
 
@@ -674,10 +683,10 @@ def _sweep(args: argparse.Namespace) -> int:
             for text in outcome.notes:  # run files flown again, a sweep record rewritten
                 note(text)
             for path in outcome.files:
-                print(f"wrote {path}")
-            print(f"{plan.sweep.name}: {len(plan.runs)} runs ({outcome.flown} flown now, "
+                say(f"wrote {path}")
+            say(f"{plan.sweep.name}: {len(plan.runs)} runs ({outcome.flown} flown now, "
                   f"{outcome.reused} already in {out})")
-            print(format_summary(outcome.table))
+            say(format_summary(outcome.table))
     return EXIT_OK
 
 
@@ -731,9 +740,9 @@ def _evaluate(args: argparse.Namespace) -> int:
 
     evaluation = load_evaluation(scenario_path(args.evaluation))
     files = run_evaluation(evaluation, args.out, workers=args.workers, quiet=args.quiet,
-                           progress=lambda name: print(f"flying {name} ...", flush=True))
+                           progress=lambda name: say(f"flying {name} ...", flush=True))
     for name in files:
-        print(f"wrote {Path(args.out) / TABLES_DIR / name}")
+        say(f"wrote {Path(args.out) / TABLES_DIR / name}")
     return EXIT_OK
 
 
@@ -769,7 +778,7 @@ def _draw(args: argparse.Namespace) -> int:
     path = scenario_path(args.suite)
     entry = record_draw(path, args.seed, args.purpose, samples=args.samples,
                         ledger=args.ledger)
-    print(f"{entry.where}: drew seed {entry.seed} of {entry.suite} ({entry.samples} samples, "
+    say(f"{entry.where}: drew seed {entry.seed} of {entry.suite} ({entry.samples} samples, "
           f"{entry.date.isoformat()}, commit {entry.commit}, for {entry.purpose!r}); fly it "
           f"with: nfc sweep {args.suite} --draw {entry.seed} --out DIR"
           f"{'' if args.ledger is None else f' --ledger {args.ledger}'}")
@@ -844,7 +853,7 @@ def _tune(args: argparse.Namespace) -> int:
     records: list[dict] = []
     with OutputDirectory(args.out, TUNING_LAYOUT) as out, executor(args.workers) as pool:
         def progress(trial: int, record: dict) -> None:
-            print(f"trial {trial}: objective {record['objective']:.4f} (failures "
+            say(f"trial {trial}: objective {record['objective']:.4f} (failures "
                   f"{record['failures']}, unflown {record['unflown_frac']:.0%}, tracking {record['tracking']:+.4f}, size "
                   f"{record['size']:.3f})", flush=True)
 
@@ -860,17 +869,17 @@ def _tune(args: argparse.Namespace) -> int:
             if not any(math.isfinite(r["objective"]) for r in records):
                 raise
             write()
-            print(f"nfc: interrupted after {len(records)} of {args.trials} trials; wrote "
+            say(f"nfc: interrupted after {len(records)} of {args.trials} trials; wrote "
                   f"them to {Path(args.out) / 'trials.csv'} (rerun with --trials "
                   f"{len(records)} for the same trials)", file=sys.stderr)
             return EXIT_INTERRUPTED
         top = write()
-    print(f"best: trial {top['trial']}, objective {top['objective']:.4f}, failure fraction "
+    say(f"best: trial {top['trial']}, objective {top['objective']:.4f}, failure fraction "
           f"{top['failure_frac']:.3f}, beats p_inner in {top['beats_baseline_frac']:.0%} of "
           f"the samples")
     from .io.output import json_text
 
-    print(f"wrote {Path(args.out) / 'best.json'}: {json_text(top['settings']).strip()}")
+    say(f"wrote {Path(args.out) / 'best.json'}: {json_text(top['settings']).strip()}")
     return EXIT_OK
 
 
@@ -954,6 +963,7 @@ def main(argv: Sequence[str] | None = None) -> int:
 
 
 def _main(argv: Sequence[str] | None) -> int:
+    handler = install_terminal_handler()  # log records, too, print through printable()
     try:
         with _stop_signals_interrupt():
             try:
@@ -976,10 +986,12 @@ def _main(argv: Sequence[str] | None) -> int:
         raise
     finally:
         _forget_nested_interrupt()
+        if handler is not None:
+            logging.getLogger().removeHandler(handler)
 
 
 def _interrupted() -> int:
-    print("nfc: interrupted", file=sys.stderr)
+    say("nfc: interrupted", file=sys.stderr)
     return EXIT_INTERRUPTED
 
 
@@ -1018,7 +1030,7 @@ def _os_error(exc: OSError) -> str:
 
 
 def _fail(message: str) -> int:
-    print(f"nfc: error: {one_line(message)}", file=sys.stderr)
+    say(f"nfc: error: {one_line(message)}", file=sys.stderr)
     return EXIT_ERROR
 
 

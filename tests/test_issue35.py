@@ -14,6 +14,8 @@ import time
 from pathlib import Path
 
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from nfc.cli import main
 
@@ -394,3 +396,113 @@ def test_issue35_8_a_signal_to_the_process_group_of_a_sweep_is_one_line(tmp_path
             os.killpg(proc.pid, signal.SIGKILL)
     assert (proc.returncode, stderr) == (130, "nfc: interrupted\n")
     assert _group_gone(proc.pid), "a process of the sweep outlived it"
+
+
+# ------------------------------------------------ 10. names are data, not terminal codes
+#: What a hostile name holds: clear the screen, set the window title (OSC ... BEL), a
+#: carriage return, a C1 CSI, a right-to-left override, a tag character beyond the BMP.
+HOSTILE = "\x1b[2J\x1b]0;pwned\x07\rx\x9b31m\u202eevil\U000e0041"
+ACTED_ON = ("\x1b", "\x07", "\r", "\x9b", "\u202e", "\U000e0041")
+
+
+def assert_inert(text: str) -> None:
+    assert not [ch for ch in ACTED_ON if ch in text], repr(text)
+
+
+def test_issue35_10_printable_escapes_what_a_terminal_acts_on():
+    from nfc.io.terminal import printable
+
+    shown = printable(HOSTILE)
+    assert shown == ("\\u001b[2J\\u001b]0;pwned\\u0007\\u000dx\\u009b31m\\u202eevil"
+                     "\\udb40\\udc41")
+    assert json.loads(f'"{shown}"') == HOSTILE  # the escapes are JSON's
+    assert printable("α = 20°, −3 dB\n\tβ") == "α = 20°, −3 dB\n\tβ"  # kept as is
+    assert printable("undecodable \udcff byte") == "undecodable \\udcff byte"
+    assert printable(shown) == shown
+
+
+@settings(max_examples=300, deadline=None, derandomize=True)
+@given(st.text(alphabet=st.characters(codec=None), max_size=40))
+def test_issue35_10_printable_leaves_nothing_a_terminal_acts_on(text):
+    import unicodedata
+
+    from nfc.io.terminal import printable
+
+    shown = printable(text)
+    assert not [ch for ch in shown if ch not in "\n\t"
+                and unicodedata.category(ch) in ("Cc", "Cf", "Cs", "Zl", "Zp")]
+    assert printable(shown) == shown
+    if "\\" not in text:  # the escapes are JSON's: they decode back
+        assert json.loads(json.dumps(shown).replace("\\\\u", "\\u")) == text
+
+
+def test_issue35_10_a_hostile_scenario_name_and_out_path_print_escaped(nfc, tmp_path):
+    out = tmp_path / "o\x1b[31m"
+    code, stdout, err = nfc("run", short_scenario(tmp_path, HOSTILE), "--out", out,
+                            "--controller", "p")
+    assert code == 0, err
+    assert_inert(stdout + err)
+    assert "\\u001b[2J\\u001b]0;pwned" in stdout and "o\\u001b[31m/summary.json" in stdout
+    assert json.loads((out / "summary.json").read_text())["scenario"] == HOSTILE  # data kept
+
+
+def test_issue35_10_a_hostile_key_or_path_in_an_error_is_escaped(nfc, tmp_path):
+    scenario = short_scenario(tmp_path)
+    scenario.write_text(scenario.read_text() + f"{json.dumps(HOSTILE)}: 1\n")
+    code, stdout, err = nfc("run", scenario, "--out", tmp_path / "o")
+    one_line_error(code, err, "unknown key")
+    assert_inert(err)
+    code, stdout, err = nfc("run", tmp_path / f"{HOSTILE}.yaml", "--out", tmp_path / "o")
+    one_line_error(code, err, "\\u001b[2J")
+    assert_inert(err)
+    code, stdout, err = nfc("run", scenario, "--out", tmp_path / "o", "--controller", HOSTILE)
+    one_line_error(code, err, "--controller")
+    assert_inert(err)
+
+
+def test_issue35_10_a_hostile_sweep_name_prints_escaped(nfc, tmp_path):
+    short_scenario(tmp_path, "base")
+    sweep = tmp_path / "sweep.yaml"
+    sweep.write_text(f"name: {json.dumps(HOSTILE)}\nbase: base.yaml\ncontrollers: [p]\n"
+                     "parameters:\n  initial.vt_mps: {values: [152.4]}\n", encoding="utf-8")
+    code, stdout, err = nfc("sweep", sweep, "--out", tmp_path / "o", "--workers", "1",
+                            "--quiet", "--no-plots")
+    assert code == 0, err
+    assert_inert(stdout + err)
+    assert "\\u001b[2J" in stdout
+
+
+def test_issue35_10_log_records_print_escaped(capsys):
+    import logging
+
+    from nfc.io.terminal import TerminalHandler
+
+    logger = logging.getLogger("jsbsim.test_issue35")
+    handler = TerminalHandler()
+    logger.addHandler(handler)
+    try:
+        logger.warning("model %s", HOSTILE)
+        logger.info("below the handler's level")
+    finally:
+        logger.removeHandler(handler)
+    err = capsys.readouterr().err
+    assert err.startswith("model \\u001b[2J") and err.count("\n") == 1
+    assert_inert(err)
+
+
+def test_issue35_10_every_line_the_command_line_prints_passes_say():
+    """The print boundary is one function: nothing else in nfc/cli.py prints."""
+    import ast
+
+    import nfc.cli
+
+    tree = ast.parse(Path(nfc.cli.__file__).read_text(encoding="utf-8"))
+    say = next(node for node in ast.walk(tree)
+               if isinstance(node, ast.FunctionDef) and node.name == "say")
+    inside = {id(node) for node in ast.walk(say)}
+    printing = [node.lineno for node in ast.walk(tree)
+                if isinstance(node, ast.Call) and id(node) not in inside
+                and (isinstance(node.func, ast.Name) and node.func.id == "print"
+                     or isinstance(node.func, ast.Attribute) and node.func.attr == "write"
+                     and ast.unparse(node.func.value) in ("sys.stdout", "sys.stderr"))]
+    assert not printing, f"nfc/cli.py prints outside say() at lines {printing}"

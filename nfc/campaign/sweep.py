@@ -107,6 +107,7 @@ from ..control.protocol import described
 from ..control.settings import DesignSettings
 from ..io.output import (Layout, OutputDirectory, json_text, read_json, write_bytes, write_csv,
                          write_json)
+from ..io.terminal import install_terminal_handler, printable
 from .metrics import metric_keys, metric_kind
 from ..plant.faults import FaultSchedule
 from .runner import run_scenario, scenario_simulation
@@ -427,6 +428,7 @@ def _worker_start(parent_pid: int) -> None:
     process group; the parent stops the sweep) and die with the parent (Linux)."""
     for signum in WORKER_IGNORED:
         signal.signal(signum, signal.SIG_IGN)
+    install_terminal_handler()  # the worker's log records reach the terminal too
     with contextlib.suppress(AttributeError, OSError):  # prctl is Linux's
         libc = ctypes.CDLL(ctypes.util.find_library("c"), use_errno=True)
         libc.prctl(_PR_SET_PDEATHSIG, signal.SIGTERM)
@@ -508,7 +510,7 @@ def _fly_all(plan: Plan, todo: Sequence[Run], out: Path, pool: concurrent.future
     read back)."""
     rows: dict[str, dict] = {}
     bar = tqdm(total=len(plan.runs), initial=len(plan.runs) - len(todo), unit="run",
-               desc=plan.sweep.name, file=sys.stderr, disable=quiet or not sys.stderr.isatty())
+               desc=printable(plan.sweep.name), file=sys.stderr, disable=quiet or not sys.stderr.isatty())
     with bar:
         with born_ignoring_sigint():
             futures = {pool.submit(fly, run, plan.design(run)): run for run in todo}
