@@ -506,3 +506,46 @@ def test_issue35_10_every_line_the_command_line_prints_passes_say():
                      or isinstance(node.func, ast.Attribute) and node.func.attr == "write"
                      and ast.unparse(node.func.value) in ("sys.stdout", "sys.stderr"))]
     assert not printing, f"nfc/cli.py prints outside say() at lines {printing}"
+
+
+# ---------------------------------------- 11. physical bounds, refused before the run
+def test_issue35_11_a_mass_fault_leaving_no_positive_mass_is_refused(nfc, tmp_path):
+    for time_s in (0, 0.3):  # before the trim, and during the run
+        scenario = short_scenario(tmp_path)
+        scenario.write_text(scenario.read_text() + "faults:\n  - {type: mass, delta_kg: "
+                            f"-100000, time_s: {time_s}}}\n", encoding="utf-8")
+        code, out, err = nfc("run", scenario, "--out", tmp_path / "o", "--controller", "p")
+        one_line_error(code, err, "short.yaml:10: 'delta_kg' -100000 kg leaves aircraft "
+                                  "f16_tp1538 a total mass of", "must stay above 0")
+        assert not (tmp_path / "o").exists() and out == ""
+
+
+@pytest.mark.parametrize("command, value, shown", [
+    ("alpha_deg", "1e300", "1e+300 deg"), ("alpha_deg", "-21", "-21 deg"),
+    ("alpha_deg", "90.5", "90.5 deg"), ("beta_deg", "31", "31 deg")])
+def test_issue35_11_a_command_beyond_the_aircrafts_data_is_refused(nfc, tmp_path, command,
+                                                                   value, shown):
+    scenario = short_scenario(tmp_path)
+    text = scenario.read_text()
+    text = (text.replace("[0.5, 4]", f"[0.5, {value}]") if command == "alpha_deg"
+            else text.replace("beta_deg: 0", f"beta_deg: {value}"))
+    scenario.write_text(text, encoding="utf-8")
+    code, out, err = nfc("run", scenario, "--out", tmp_path / "o", "--controller", "p")
+    one_line_error(code, err, f"short.yaml:", f"commands.{command}: {shown} is outside the "
+                   "range of aircraft f16_tp1538's aerodynamic data")
+    assert not (tmp_path / "o").exists() and out == ""
+
+
+def test_issue35_11_in_a_sweep_a_command_beyond_the_data_is_an_error_row(nfc, tmp_path):
+    import pandas as pd
+
+    short_scenario(tmp_path, "base")
+    sweep = tmp_path / "sweep.yaml"
+    sweep.write_text("name: scaled\nbase: base.yaml\ncontrollers: [p]\nparameters:\n"
+                     "  commands.alpha_deg.scale: {values: [1, 100]}\n", encoding="utf-8")
+    code, out, err = nfc("sweep", sweep, "--out", tmp_path / "o", "--workers", "1",
+                         "--quiet", "--no-plots")
+    assert code == 0, err
+    table = pd.read_csv(tmp_path / "o" / "results.csv")
+    assert table["status"].tolist() == ["ok", "error"]
+    assert "commands.alpha_deg: 400 deg is outside the range" in table["error"][1]

@@ -44,7 +44,7 @@ from ..plant.faults import FaultSchedule
 from ..plant.linearize import linearize
 from ..plant.linsim import LinearPlant
 from .metrics import summarize
-from ..config.scenario import Scenario
+from ..config.scenario import TRIM, Scenario
 from ..plant.sim import Simulation
 from ..plant.trim import TrimResult, trim
 
@@ -140,6 +140,23 @@ def scenario_simulation(scenario: Scenario) -> Simulation:
         raise ScenarioError(f"{scenario.where('aircraft')}: {exc}") from exc
 
 
+def check_commands_in_data(scenario: Scenario, profile) -> None:
+    """Refuse, before anything flies, an α or β command beyond the range of the
+    aircraft's aerodynamic data (its profile's ``envelope``): flown, it could only end
+    in a departure from the tables (exit 3) that says nothing of the controller.  A
+    knot's value is checked; interpolation between two knots stays between them."""
+    ranges = {"alpha_deg": profile.alpha_range_deg, "beta_deg": profile.beta_range_deg}
+    for name, (low, high) in ranges.items():
+        spec = scenario.commands.get(name)
+        for value in spec.values if spec else ():
+            if value is not TRIM and not low <= value <= high:
+                raise ScenarioError(
+                    f"{spec.location or scenario.where('commands')}: commands.{name}: "
+                    f"{value:g} deg is outside the range of aircraft {profile.name}'s "
+                    f"aerodynamic data, [{low:g}, {high:g}] deg", source=scenario.source,
+                    line=scenario.key_lines.get("commands"), key=f"commands.{name}")
+
+
 def run_scenario(scenario: Scenario, controller: ControllerProtocol | None = None, *,
                  sim: Simulation | None = None, linear: bool = False) -> RunResult:
     """Fly ``scenario``; ``controller=None`` flies the surface profiles open loop, else
@@ -164,6 +181,7 @@ def run_scenario(scenario: Scenario, controller: ControllerProtocol | None = Non
     except ScenarioError as exc:
         raise ScenarioError(f"{scenario.where('duration_s')}: {exc}", source=scenario.source,
                             line=scenario.key_lines.get("duration_s"), key="duration_s") from exc
+    check_commands_in_data(scenario, sim.profile)
     faults = FaultSchedule(scenario.faults, sim)
     try:
         faults.apply_initial()

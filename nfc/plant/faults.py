@@ -78,6 +78,8 @@ MAX_SCALE = 10.0
 MAX_WIND_MPS = 100.0
 #: Largest mass added or removed [kg].
 MAX_MASS_KG = 100_000.0
+#: JSBSim's total weight of the aircraft [lbf], its point masses included.
+TOTAL_WEIGHT = "inertia/weight-lbs"
 #: Largest turbulence seed (JSBSim takes an int).
 MAX_SEED = 2**31 - 1
 
@@ -310,6 +312,18 @@ class MassFault(Fault):
     def writes(self, profile, position_deg=None):
         return [(self.hook(profile, "payload_lbs"), self.delta_kg / LB_KG)]
 
+    def check_mass(self, sim) -> None:
+        """Refuse the fault if it leaves the aircraft ``sim`` loaded no positive mass
+        (JSBSim would trim and fly it).  The fault replaces the payload point mass,
+        so the total is the loaded weight without it, plus ``delta_kg``."""
+        payload_lbs = sim.node(self.hook(sim.profile, "payload_lbs")).get_double_value()
+        loaded_kg = (sim.node(TOTAL_WEIGHT).get_double_value() - payload_lbs) * LB_KG
+        if loaded_kg + self.delta_kg <= 0.0:
+            raise self.fail(f"'delta_kg' {self.delta_kg:g} kg leaves aircraft "
+                            f"{sim.profile.name} a total mass of "
+                            f"{loaded_kg + self.delta_kg:g} kg: it must stay above 0 "
+                            f"(the aircraft is {loaded_kg:g} kg)")
+
 
 WindMps = number(ge=-MAX_WIND_MPS, le=MAX_WIND_MPS)
 
@@ -434,6 +448,8 @@ class FaultSchedule:
                     self._saved[prop] = sim.node(prop).get_double_value()
                 except ProfileError as exc:
                     raise fault.fail(f"{fault.describe()}: {exc}") from exc
+            if isinstance(fault, MassFault):
+                fault.check_mass(sim)
         self._next()
 
     def _next(self) -> None:
