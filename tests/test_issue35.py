@@ -549,3 +549,62 @@ def test_issue35_11_in_a_sweep_a_command_beyond_the_data_is_an_error_row(nfc, tm
     table = pd.read_csv(tmp_path / "o" / "results.csv")
     assert table["status"].tolist() == ["ok", "error"]
     assert "commands.alpha_deg: 400 deg is outside the range" in table["error"][1]
+
+
+# ------------------------------------------- symbolic links: the lock, staging, DIR itself
+def test_issue35_symlinked_out_is_replaced_through_the_link_keeping_the_users_files(
+        nfc, tmp_path, monkeypatch):
+    """DIR a link to a directory: the set is replaced in the target, the link stays a
+    link, and what the user saves through the link while nfc runs survives."""
+    (tmp_path / "real").mkdir()
+    link = tmp_path / "o"
+    link.symlink_to("real")
+    monkeypatch.setenv("NFC_TEST_OUT", str(link))
+    scenario = short_scenario(tmp_path)
+    assert nfc("run", scenario, "--out", link, "--controller", "p", "--plots")[0] == 0
+    code, out, err = nfc("run", scenario, "--out", link, "--controller",
+                         saving_controller(tmp_path))
+    assert code == 0, err
+    assert os.readlink(link) == "real"
+    assert_saved_files(tmp_path / "real")
+    assert sorted(os.listdir(tmp_path / "real")) == ["analysis", "notes.md", "summary.json",
+                                                      "timeseries.csv"]
+    assert sorted(os.listdir(tmp_path)) == ["o", "real", "saving_controller.py", "short.yaml"]
+
+
+def test_issue35_a_dangling_or_file_link_as_out_is_refused_and_nothing_is_made(nfc, tmp_path,
+                                                                               monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    Path("dangling").symlink_to("../victim_dir")
+    code, out, err = nfc("run", OPEN_LOOP, "--out", "dangling")
+    one_line_error(code, err, "dangling is a symbolic link to ../victim_dir, which does not "
+                              "exist")
+    assert not (tmp_path.parent / "victim_dir").exists()
+    Path("victim.txt").write_text("the user's text\n")
+    Path("file_link").symlink_to("victim.txt")
+    code, out, err = nfc("run", OPEN_LOOP, "--out", "file_link")
+    one_line_error(code, err, "is a file, not a directory")
+    assert Path("victim.txt").read_text() == "the user's text\n"
+    assert sorted(os.listdir()) == ["dangling", "file_link", "victim.txt"]
+
+
+def test_issue35_symlinks_to_a_victim_as_lock_or_staging_directory_are_left_alone(
+        nfc, tmp_path, monkeypatch):
+    """Through the command line: a link named like nfc's staging directory, and a link
+    as the lock of a directory given through a link, touch no file behind them."""
+    monkeypatch.chdir(tmp_path)
+    victim = Path("victim_dir")
+    victim.mkdir()
+    (victim / "summary.json").write_text("the user's\n")
+    (victim / ".nfc-staging").write_text("{}")
+    Path(".o.nfc-new-linked").symlink_to("victim_dir")
+    code, out, err = nfc("run", OPEN_LOOP, "--out", "o")
+    assert code == 0, err
+    assert os.readlink(".o.nfc-new-linked") == "victim_dir"
+    assert sorted(os.listdir(victim)) == [".nfc-staging", "summary.json"]
+    assert (victim / "summary.json").read_text() == "the user's\n"
+    Path("o/.nfc.lock").symlink_to("../victim_dir/summary.json")
+    Path("via").symlink_to("o")
+    code, out, err = nfc("run", OPEN_LOOP, "--out", "via")
+    one_line_error(code, err, ".nfc.lock is a symbolic link")
+    assert (victim / "summary.json").read_text() == "the user's\n"

@@ -692,7 +692,12 @@ def _resolve(given: str) -> Path:
     """The output directory ``given``, resolved, refused where nfc may not replace it."""
     if not given.strip():
         raise OutputError("the output directory is empty text; give a directory")
-    path = Path(os.path.realpath(given, strict=os.path.lexists(given)))
+    try:
+        path = Path(os.path.realpath(given, strict=os.path.lexists(given)))
+    except FileNotFoundError:  # a dangling link: its target, made, would be outside it
+        raise OutputError(f"{given} is a symbolic link to {os.readlink(given)}, which does "
+                          "not exist: give a directory, or make the link's target "
+                          "first") from None
     cwd = Path.cwd().resolve()
     if path == cwd or path in cwd.parents:
         raise OutputError(f"{given} is the current directory or contains it; nfc replaces its "
