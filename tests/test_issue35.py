@@ -608,3 +608,16 @@ def test_issue35_symlinks_to_a_victim_as_lock_or_staging_directory_are_left_alon
     code, out, err = nfc("run", OPEN_LOOP, "--out", "via")
     one_line_error(code, err, ".nfc.lock is a symbolic link")
     assert (victim / "summary.json").read_text() == "the user's\n"
+
+
+# ------------------------------------------------------ the contract, in the docs
+def test_issue35_the_controller_contract_is_documented_with_its_exit_codes():
+    page = ROOT / "docs" / "controller_contract.md"
+    text = page.read_text(encoding="utf-8")
+    for call in ("start(reference, u0, columns)", "command(k, y)", "summary()"):
+        assert call in text, call
+    for code in ("**2**", "**3**", "**130**", "exit code 0", "SystemExit"):
+        assert code in text, code
+    assert "controller_contract.md" in (ROOT / "mkdocs.yml").read_text(encoding="utf-8")
+    assert "controller_contract.md" in (ROOT / "docs" / "controller.md").read_text(
+        encoding="utf-8")
