@@ -826,7 +826,7 @@ def add_tune(commands) -> None:
                    help="local worker processes (default: the number of CPUs)")
     p.add_argument("--only", action="append", default=[], metavar="SETTING",
                    help="search only this setting of the space (repeatable, e.g. "
-                        "inner.coordination); the others fly at their defaults")
+                        "inner.roll_feedforward); the others fly at their defaults")
     p.set_defaults(handler=_tune)
 
 

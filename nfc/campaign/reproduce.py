@@ -336,9 +336,7 @@ def _inner_text(summaries: dict[str, dict], settings: dict) -> str:
               if weight != 1.0 else "")
     return (f"The GRBFN and p_inner fly K_p, B_0 and P designed at {where} "
             f"(`inner.speed_ratio` = {inner.get('speed_ratio')} of the design speed, same "
-            f"altitude and weights{priced}), the aileron's and rudder's rows scaled by min(1, "
-            f"(q_bar_d / q_bar)^m), m = `inner.qbar_exponent` = {inner.get('qbar_exponent')}, "
-            f"the elevator's not, and track a roll-rate "
+            f"altitude and weights{priced}), and track a roll-rate "
             f"command limited to L sqrt(q_bar / q_bar_d), L = `inner.roll_rate_limit_dps` = "
             f"{inner.get('roll_rate_limit_dps')} deg/s (0: none), and an alpha command "
             f"rate-limited to `inner.alpha_rate_limit_dps` = "

@@ -83,16 +83,15 @@ class Range:
 
 
 #: What :func:`tune` searches by default: the inner loop's design weight on beta (on a
-#: few values, so that each worker designs each inner loop once) and its fade, q_bar
-#: exponent, command limits, coordination, roll feedforward and alpha integral; the
+#: few values, so that each worker designs each inner loop once) and its fade, command
+#: limits, roll feedforward and alpha integral; the
 #: GRBFN's step, tuning and growth gains, growth thresholds E_1 and E_2, weight bound,
-#: normalisation, e-modification, saturation mode and growth freeze.
+#: normalisation, e-modification and saturation mode.
 DEFAULT_SPACE: dict[str, Range] = {
     "inner.beta_weight_scale": Range(choices=(1.0, 1.5, 2.0, 2.5, 3.0, 4.0)),
     # disjoint, so that every draw fades (start < end); the designs stay the two
     "inner.beta_weight_fade_start": Range(1.2, 1.95),
     "inner.beta_weight_fade_end": Range(2.0, 3.0),
-    "inner.qbar_exponent": Range(0.0, 1.0),
     "inner.roll_rate_limit_dps": Range(30.0, 100.0),
     "grbf.learning_rate": Range(0.005, 0.2, log=True),
     "grbf.normalization": Range(0.0, 6.0),
@@ -104,11 +103,8 @@ DEFAULT_SPACE: dict[str, Range] = {
     "grbf.distance_threshold": Range(0.1, 0.6),
     "grbf.weight_bound": Range(1.0, 40.0, log=True),
     "grbf.e_modification": Range(0.0, 0.1),
-    "grbf.growth_freeze": Range(choices=(False, True)),
     "grbf.grow_elevator": Range(choices=(False, True)),
     "grbf.max_neurons": Range(choices=(4, 6, 8, 10, 15, 25, 50)),
-    "inner.coordination": Range(0.0, 3.0),
-    "inner.coordination_max_deg": Range(2.0, 30.0),
     "inner.alpha_rate_limit_dps": Range(0.0, 40.0),
     "inner.roll_feedforward": Range(0.0, 1.5),
     "inner.feedforward_rotation": Range(0.0, 3.0),

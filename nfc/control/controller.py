@@ -29,13 +29,8 @@ q_bar = rho(h) V_t^2 / 2 (or V_t) between LQR designs at several trims --
 K_p(t) and P(t) of Eq. (10)-(13) -- and held at the end points outside them.
 
 The inner loop of ``grbf`` and ``p_inner`` (:class:`~nfc.control.settings.InnerLoopSettings`)
-may be designed at a slower, higher-alpha trim than the design point, and its gain
-scaled on the dynamic pressure, each surface's row K_p,i(t) = K_p,i min(1, (q_bar_d /
-q_bar)^m_i): the control effectiveness is proportional to q_bar, so the loop gain of the
-high-alpha design stays that of its trim where the aircraft flies faster.  The aileron's
-and rudder's rows take m (``inner.qbar_exponent``), the elevator's is not scaled (m_e = 0):
-lowering the elevator's gains with q_bar as the lateral ones costs alpha tracking where
-the aircraft flies fast (commit ``7d259e2``).  That inner loop may also limit the roll-rate command it tracks at low dynamic pressure
+may be designed at a slower, higher-alpha trim than the design point
+(``inner.speed_ratio``).  That inner loop may also limit the roll-rate command it tracks at low dynamic pressure
 (``inner.roll_rate_limit_dps`` L),
 
     |mu_dot_d(t)| <= L sqrt(q_bar / q_bar_d),
@@ -66,8 +61,7 @@ each command within the surface's stops and its change per frame within the rate
 its actuators), cuts the network's share of a command beyond those limits back to them
 (never reversing its sign), and zeroes s_i while surface i's command is at a limit and
 the step would push it further (anti-windup of the adaptation: the network output moves
-by -eta phi^2 s); with ``growth_freeze`` a new unit's weight K_p e is zeroed likewise
-(MRAN's growth is learning too).  ``ignore`` does none of it (the paper's).
+by -eta phi^2 s).  ``ignore`` does none of it (the paper's).
 """
 from __future__ import annotations
 
@@ -87,10 +81,10 @@ from .settings import DEFAULTS
 MEASURED = TRACKED + ("vt_mps", "alt_m")
 _qbar_pa = njit(cache=True)(dynamic_pressure_pa)
 #: Layout of the NFC's option vector: saturation mode (0 ignore, 1 rate), growth gain,
-#: 1 to freeze growth against a limit, lower and upper stops [deg] and the largest change
-#: of each command in one frame [deg] (rate limit x dt).
-_SAT, _GROWTH, _GFRZ, _LO, _HI, _STEP, _GROWE = 0, 1, 2, 3, 6, 9, 12
-_N_OPT = 13
+#: lower and upper stops [deg], the largest change of each command in one frame [deg]
+#: (rate limit x dt) and the elevator's share of a new unit's weight (1 or 0).
+_SAT, _GROWTH, _LO, _HI, _STEP, _GROWE = 0, 1, 2, 5, 8, 11
+_N_OPT = 12
 SATURATION_MODES = ("ignore", "rate")
 #: What a gain schedule interpolates on, by its index in the kernels.
 SCHEDULE_VARIABLES = ("qbar_pa", "vt_mps", "alpha_deg")
@@ -143,9 +137,8 @@ class Controller:
     extra_columns = EXTRA_COLUMNS
 
     def __init__(self, design: ProportionalDesign, input_scale=DEFAULT_INPUT_SCALE,
-                 schedule: GainSchedule | None = None, *, qbar_exponent: float = 0.0,
-                 roll_rate_limit_dps: float = 0.0, coordination: float = 0.0,
-                 coordination_max_deg: float = 30.0, alpha_rate_limit_dps: float = 0.0,
+                 schedule: GainSchedule | None = None, *,
+                 roll_rate_limit_dps: float = 0.0, alpha_rate_limit_dps: float = 0.0,
                  roll_feedforward: float = 0.0, feedforward_rotation: float = 1.0,
                  feedforward_max_dps2: float = 0.0, alpha_integral_radps: float = 0.0,
                  alpha_integral_max_deg: float = 0.0):
@@ -156,17 +149,9 @@ class Controller:
         self.feedforward_rotation = float(feedforward_rotation)
         self.feedforward_max_dps2 = float(feedforward_max_dps2)
         self.alpha_rate_limit_dps = float(alpha_rate_limit_dps)
-        self.coordination = float(coordination)
-        self.coordination_max_deg = float(coordination_max_deg)
         self.input_scale = tuple(float(s) for s in input_scale)
         self.schedule = schedule
-        self.qbar_exponent = float(qbar_exponent)
         self.roll_rate_limit_dps = float(roll_rate_limit_dps)
-        if self.qbar_exponent and self._schedules_trims:
-            raise HyperParameterError("a gain schedule interpolates K_p itself: "
-                                      "inner.qbar_exponent needs a controller without one")
-        if self.coordination:
-            self._check_rotation("inner.coordination", self.coordination, "rotate K_p")
         if self.roll_feedforward:
             what = "feed the roll acceleration forward"
             self._check_rotation("inner.roll_feedforward", self.roll_feedforward, what)
@@ -210,24 +195,11 @@ class Controller:
         self._Ks = sch.K if sch else d.K[None]
         self._Ss = sch.S if sch else np.ascontiguousarray(d.B.T @ d.P)[None]
         self._K, self._S = self._Ks[0].copy(), self._Ss[0].copy()
-        # m and q_bar_d of K_p,i(t) = K_p,i min(1, (q_bar_d/q_bar)^m), i aileron and rudder
-        self._gain_q = np.zeros(2)
-        self._scaled = bool(self.qbar_exponent)  # read once: _gains runs every frame
-        if self._scaled:
-            self._gain_q[:] = (self.qbar_exponent,
-                               self._design_qbar_pa("inner.qbar_exponent"))
         self._limited = 0  # frames whose roll-rate command was limited
         self._roll_lim = np.zeros(2)  # L and q_bar_d of |mu_dot_d| <= L sqrt(q_bar / q_bar_d)
         if self.roll_rate_limit_dps:
             self._roll_lim[:] = (self.roll_rate_limit_dps,
                                  self._design_qbar_pa("inner.roll_rate_limit_dps"))
-        # c, alpha_d, the largest angle [rad], B and B^-1 of the coordination on alpha
-        self._coord = np.zeros(11)
-        if self.coordination:
-            self._coord[:3] = (self.coordination, math.radians(d.design_point["alpha_deg"]),
-                               math.radians(self.coordination_max_deg))
-            self._coord[3:7] = d.lateral_B.ravel()
-            self._coord[7:11] = np.linalg.inv(d.lateral_B).ravel()
         self._ub = self.u0.copy()  # u_0 + u_ff (u_0 without the feedforward)
         # omega_I [rad/s], dt [s], z_I the integral of the alpha error [deg s] and the
         # largest |z_I|, z_max / omega_I (0: any)
@@ -249,7 +221,7 @@ class Controller:
     @property
     def _schedules_trims(self) -> bool:
         """A schedule over trims (``p_sched``), whose design point is not every frame's:
-        the q_bar scaling and the rotations on alpha need one trim (a schedule of
+        the feedforward's rotation on alpha needs one trim (a schedule of
         weights at one trim, :meth:`GainSchedule.at_one_trim`, is one)."""
         return self.schedule is not None and not self.schedule.one_trim
 
@@ -263,16 +235,8 @@ class Controller:
         return dynamic_pressure_pa(dp["vt_mps"], dp["alt_m"])
 
     def _gains(self, y) -> None:
-        """K_p(t) of this frame: scheduled, and scaled on q_bar (both optional)."""
+        """K_p(t) of this frame: scheduled (a constant K_p without a schedule)."""
         _schedule(y, self._idx, self._var, self._knots, self._Ks, self._K)
-        # each step from this frame's K_p: scheduled, then scaled, then rotated; from
-        # the constant K_p where nothing before it rewrote _K
-        if self._scaled:
-            _scale_gain(y, self._idx, self._gain_q, self._K if self.schedule else self._Ks[0],
-                        self._K)
-        if self.coordination:
-            _coordinate(y, self._idx, self._coord,
-                        self._K if self._scaled or self.schedule else self._Ks[0], self._K)
 
     def command(self, k: int, y) -> np.ndarray:
         """Surface commands [deg] at frame ``k`` from the output row ``y``."""
@@ -347,7 +311,6 @@ class NeuroFlightController(Controller):
     def __init__(self, design: ProportionalDesign, network: RBFNetwork, name: str,
                  input_scale=DEFAULT_INPUT_SCALE, growth_gain: float = _G.growth_gain, *,
                  schedule: GainSchedule | None = None, saturation: str = _G.saturation,
-                 growth_freeze: bool = _G.growth_freeze,
                  grow_elevator: bool = _G.grow_elevator, **inner):
         """``inner``: the inner loop's keywords of :class:`Controller`."""
         super().__init__(design, input_scale, schedule, **inner)
@@ -355,7 +318,6 @@ class NeuroFlightController(Controller):
         self.name = name
         self.growth_gain = float(growth_gain)
         self.saturation = saturation
-        self.growth_freeze = bool(growth_freeze)
         self.grow_elevator = bool(grow_elevator)
 
     def start(self, reference: Reference, u0, columns) -> None:
@@ -367,9 +329,8 @@ class NeuroFlightController(Controller):
         self._new_w = np.zeros(3)
         self._unn = np.zeros(3)
         self._opt = np.zeros(_N_OPT)
-        self._opt[[_SAT, _GROWTH, _GFRZ, _GROWE]] = [
-            SATURATION_MODES.index(self.saturation), self.growth_gain,
-            float(self.growth_freeze), float(self.grow_elevator)]
+        self._opt[[_SAT, _GROWTH, _GROWE]] = [SATURATION_MODES.index(self.saturation),
+                                              self.growth_gain, float(self.grow_elevator)]
         self._opt[_LO:_LO + 3], self._opt[_HI:_HI + 3] = self._limits[:, 0], self._limits[:, 1]
         self._opt[_STEP:_STEP + 3] = reference.rate_limits_dps * reference.dt_s
         self._u[:] = self.u0  # the command of the frame before the first: trim
@@ -457,46 +418,6 @@ def _schedule(y, idx, var, knots, stack, out):  # pragma: no cover - compiled
 
 
 @njit(cache=True)
-def _scale_gain(y, idx, gain_q, K0, K):  # pragma: no cover - compiled
-    """K = K0 with the aileron's and rudder's rows times min(1, (q_bar_d / q_bar)^m),
-    gain_q = [m, q_bar_d] (``inner.qbar_exponent``); the elevator's row not scaled."""
-    f = min(1.0, (gain_q[1] / _qbar_pa(y[idx[3]], y[idx[4]])) ** gain_q[0])
-    for b in range(K.shape[1]):
-        K[0, b] = K0[0, b]
-        K[1, b] = f * K0[1, b]
-        K[2, b] = f * K0[2, b]
-
-
-@njit(cache=True)
-def _coordinate(y, idx, co, src, K):  # pragma: no cover - compiled
-    """K's aileron and rudder rows = M src's, M = B^-1 R(a) B (``inner.coordination``).
-
-    R(x) = [[cos x, sin x], [-sin x, cos x]] takes body (p, r) to stability axes at
-    alpha x (mu_dot = p cos x + r sin x, Eq. 43).  K_p asks for the stability-axis
-    accelerations R(alpha_d) B u of its design trim; at the measured alpha the same
-    accelerations need u' = B^-1 R(alpha)^-1 R(alpha_d) B u = B^-1 R(alpha_d - alpha) B u,
-    with B the body-axis [p', r'] per [aileron, rudder] of the design.  a =
-    c (alpha_d - alpha), taken only above the design alpha and no larger than the
-    cap: co = [c, alpha_d, cap [rad], B (row-major), B^-1 (row-major)].
-    """
-    a = co[0] * (co[1] - math.radians(y[idx[0]]))
-    a = min(max(a, -co[2]), 0.0)
-    ca, sa = math.cos(a), math.sin(a)
-    r00 = ca * co[3] + sa * co[5]  # R(a) B
-    r01 = ca * co[4] + sa * co[6]
-    r10 = -sa * co[3] + ca * co[5]
-    r11 = -sa * co[4] + ca * co[6]
-    m00 = co[7] * r00 + co[8] * r10
-    m01 = co[7] * r01 + co[8] * r11
-    m10 = co[9] * r00 + co[10] * r10
-    m11 = co[9] * r01 + co[10] * r11
-    for b in range(K.shape[1]):
-        x1, x2 = src[1, b], src[2, b]
-        K[1, b] = m00 * x1 + m01 * x2
-        K[2, b] = m10 * x1 + m11 * x2
-
-
-@njit(cache=True)
 def _feedforward(y, idx, xd, xd_dot, lim, ff, u0, ub):  # pragma: no cover - compiled
     """ub = u_0 + u_ff, the roll acceleration fed forward (``inner.roll_feedforward``).
 
@@ -506,8 +427,10 @@ def _feedforward(y, idx, xd, xd_dot, lim, ff, u0, ub):  # pragma: no cover - com
     with no sideslip or alpha acceleration at the design trim, scaled as the control
     effectiveness (proportional to q_bar) rises above it.  Its lateral part is then
     rotated with the measured alpha, u_lat = B^-1 R(a) B u_lat, a = c_ff (alpha_d -
-    alpha), as ``inner.coordination`` rotates K_p: at c_ff = 1 it asks at alpha for the
-    stability-axis accelerations it asks for at alpha_d (:func:`_coordinate`).  While
+    alpha), R(x) = [[cos x, sin x], [-sin x, cos x]] taking body (p, r) to stability axes
+    at alpha x (mu_dot = p cos x + r sin x, Eq. 43), B the body-axis [p', r'] per
+    [aileron, rudder] of the design: at c_ff = 1 it asks at alpha for the stability-axis
+    accelerations it asks for at alpha_d.  While
     the roll-rate limit cuts mu_dot_d (the tracked command's rate is then not the
     pilot's) u_ff is 0.  mu_dot_d'' is clipped to +-A first (``inner.feedforward_max_dps2``;
     0: not), the acceleration of a fast roll-rate reversal being many times a roll's
@@ -578,7 +501,7 @@ def _nfc_frame(y, idx, xd, xd_dot, lim, prev, dt, zeta, K, S, u0, opt, e, u, ext
         s[i] = acc_s  # B^T P e
         new_w[i] = opt[_GROWTH] * acc_fb * (opt[_GROWE] if i == 0 else 1.0)
     dmin = _forward(zeta, c, sig, w, work, st, out)
-    _command(u0, fb, out, unn, s, new_w, opt, u)
+    _command(u0, fb, out, unn, s, opt, u)
     _learn(zeta, s, math.sqrt(norm2), new_w, dmin, c, sig, w, work, window, hp, st)
     for i in range(3):
         extra[i] = u[i]
@@ -588,11 +511,10 @@ def _nfc_frame(y, idx, xd, xd_dot, lim, prev, dt, zeta, K, S, u0, opt, e, u, ext
 
 
 @njit(cache=True)
-def _command(u0, fb, g, unn, s, new_w, opt, u):  # pragma: no cover - compiled
+def _command(u0, fb, g, unn, s, opt, u):  # pragma: no cover - compiled
     """u = u_0 + u_nn + K_p e with u_nn = g.  With ``rate`` (opt[_SAT] 1), against the
     limits lo, hi of each surface -- its stops, and within r dt of its previous command,
-    still in ``u``: s_i (and with ``growth_freeze`` the new unit's weight) is zeroed where
-    it would push the command further beyond them, the network's share of a command
+    still in ``u``: s_i is zeroed where it would push the command further beyond them, the network's share of a command
     beyond them is cut back, and the command is held within them."""
     for i in range(3):
         v = g[i]
@@ -602,9 +524,6 @@ def _command(u0, fb, g, unn, s, new_w, opt, u):  # pragma: no cover - compiled
             hi = min(opt[_HI + i], u[i] + opt[_STEP + i])
             if (ui >= hi and s[i] < 0.0) or (ui <= lo and s[i] > 0.0):
                 s[i] = 0.0
-            if opt[_GFRZ] > 0.0 and ((ui >= hi and new_w[i] > 0.0)
-                                     or (ui <= lo and new_w[i] < 0.0)):
-                new_w[i] = 0.0
             if ui > hi and v > 0.0:
                 v = max(hi - u0[i] - fb[i], 0.0)
             elif ui < lo and v < 0.0:

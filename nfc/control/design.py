@@ -87,7 +87,7 @@ class ProportionalDesign:
     Q_lyapunov: tuple[float, ...]
     design_point: dict = field(default_factory=dict)
     #: Body-axis [p', r'] per [aileron, rudder] at the design point [(deg/s^2)/deg], for
-    #: the inner loop's coordination on alpha (None: a design without a linear model).
+    #: the roll feedforward's rotation on alpha (None: a design without a linear model).
     lateral_B: np.ndarray | None = None
 
     @property
@@ -206,8 +206,8 @@ class GainSchedule:
     @property
     def one_trim(self) -> bool:
         """True if every design is at the same trim (the same design point and B): the
-        trim's alpha, B and q_bar hold for every frame, as the inner loop's coordination,
-        feedforward and q_bar scaling assume."""
+        trim's alpha, B and q_bar hold for every frame, as the inner loop's feedforward
+        assumes."""
         first = self.designs[0]
         return all(d.design_point == first.design_point and np.array_equal(d.B, first.B)
                    for d in self.designs)

@@ -175,7 +175,6 @@ def make_controller(name: str, design: ProportionalDesign,
                              "learning_rate": g.eta})
         return NeuroFlightController(design, net, name, settings.input_scale, g.growth_gain,
                                      schedule=schedule, **inner, saturation=g.saturation,
-                                     growth_freeze=g.growth_freeze,
                                      grow_elevator=g.grow_elevator)
     r = settings.rbf
     centers = grid_centers({0: r.alpha_levels, 2: r.mu_dot_levels}, len(settings.input_scale))

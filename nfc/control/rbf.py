@@ -62,7 +62,7 @@ _G, _R = DEFAULTS.grbf, DEFAULTS.rbf
 #: Settings of :class:`~nfc.control.settings.GrbfSettings` that the controller, not the
 #: network, applies (:class:`~nfc.control.controller.NeuroFlightController`; the
 #: learning-rate scale by :func:`~nfc.control.factory.make_controller`, into eta).
-CONTROLLER_OPTIONS = frozenset({"growth_gain", "saturation", "growth_freeze", "grow_elevator",
+CONTROLLER_OPTIONS = frozenset({"growth_gain", "saturation", "grow_elevator",
                                 "learning_rate_scale"})
 
 # Layout of the float hyper-parameter vector handed to the kernel.

@@ -119,8 +119,6 @@ class GrbfSettings(_Settings):
     * ``saturation``: ``rate`` holds each surface command within its stops and its change
       per frame within its rate limit, cuts the network's share of a command beyond them
       and freezes learning that pushes against them; ``ignore``: none of it.
-    * ``growth_freeze``: with ``rate``, a new unit's weight zeroed on a surface it would
-      push against a limit; False: kept.
     * ``grow_elevator``: a new unit's starting weight includes the elevator's share of
       growth_gain K_p e; False: its elevator weight starts at 0 and is learned.  The pitch
       loop's effort when a unit is recruited is mostly the transient of an alpha command
@@ -147,7 +145,6 @@ class GrbfSettings(_Settings):
     normalization: NonNegative = 0.0
     e_modification: NonNegative = 0.0
     saturation: Literal["ignore", "rate"] = "rate"
-    growth_freeze: bool = True
     grow_elevator: bool = False
 
     @model_validator(mode="after")
@@ -219,22 +216,17 @@ class InnerLoopSettings(_Settings):
 
     * ``speed_ratio``: K_p, B_0 and P designed at this times the design speed (same
       altitude) [-]; 1: the design point.
-    * ``qbar_exponent`` m: the aileron's and rudder's rows of K_p scaled by
-      min(1, (q_bar_d / q_bar)^m), the elevator's not [-]; 0: none.
     * ``beta_weight_scale``: the LQR weight on beta (Q[1]) times this in the inner
       design [-]; 1: the design's.
     * ``beta_weight_fade_start``, ``beta_weight_fade_end``: that weight faded to the
       design's, K_p linear in V_t between these times the design speed [-]; 0: not faded.
     * ``roll_rate_limit_dps`` L: the tracked roll-rate command held to
       |mu_dot_d| <= L sqrt(q_bar / q_bar_d) [deg/s]; 0: none.
-    * ``coordination`` c: the aileron's and rudder's rows of K_p rotated with the
-      measured alpha above the trim's, by c (alpha_d - alpha) [-]; 0: none.
-    * ``coordination_max_deg``: the largest angle of that rotation [deg].
     * ``alpha_rate_limit_dps``: the tracked alpha command's rate limit [deg/s]; 0: none.
     * ``roll_feedforward`` f: the commanded roll acceleration fed forward through the
       design model's inverse, scaled by min(1, q_bar_d / q_bar) [-]; 0: none.
     * ``feedforward_rotation``: the angle factor of that feedforward's rotation with
-      alpha, as ``coordination``'s [-]; 0: not rotated.
+      alpha, by c_ff (alpha_d - alpha) [-]; 0: not rotated.
     * ``feedforward_max_dps2``: the roll acceleration fed forward clipped to this
       [deg/s^2]; 0: not clipped.
     * ``alpha_integral_radps`` omega_I: u = u_0 + K_p (e + omega_I [z_I, 0, 0, 0, 0]), z_I
@@ -243,13 +235,10 @@ class InnerLoopSettings(_Settings):
     """
 
     speed_ratio: number(gt=0, le=2) = 0.86
-    qbar_exponent: number(ge=0, le=2) = 0.046
     beta_weight_scale: number(gt=0, le=100) = 2.5
     beta_weight_fade_start: number(ge=0, le=10) = 1.8
     beta_weight_fade_end: number(ge=0, le=10) = 2.2
     roll_rate_limit_dps: number(ge=0, le=1000) = 42.0
-    coordination: number(ge=0, le=10) = 0.15
-    coordination_max_deg: number(gt=0, le=90) = 28.0
     alpha_rate_limit_dps: number(ge=0, le=1000) = 13.0
     roll_feedforward: number(ge=0, le=10) = 0.64
     feedforward_rotation: number(ge=0, le=10) = 1.2

@@ -174,17 +174,17 @@ def test_nfc_tune_only_searches_the_named_settings_and_refuses_others(tmp_path, 
     best's settings and space name only them; a setting outside the space is a one-line
     error and writes nothing."""
     out = tmp_path / "tune"
-    assert main(["tune", str(SUITE), "--only", "inner.coordination", "--only",
+    assert main(["tune", str(SUITE), "--only", "inner.feedforward_rotation", "--only",
                  "grbf.e_modification", "--trials", "2", "--seed", "3", "--workers", "2",
                  "--out", str(out)]) == 0
     trials = pd.read_csv(out / "trials.csv")
     best = json.loads((out / "best.json").read_text())
-    searched = {"inner.coordination", "grbf.e_modification"}
+    searched = {"inner.feedforward_rotation", "grbf.e_modification"}
     assert set(best["space"]) == searched
     assert {f"{part}.{key}" for part, keys in best["settings"].items()
             for key in keys} == searched
     assert "grbf.learning_rate" not in trials.columns
-    assert trials.loc[0, "inner.coordination"] == START["inner.coordination"]
+    assert trials.loc[0, "inner.feedforward_rotation"] == START["inner.feedforward_rotation"]
     capsys.readouterr()
     assert main(["tune", str(SUITE), "--only", "grbf.eta", "--trials", "1",
                  "--out", str(tmp_path / "no")]) == 2

@@ -341,19 +341,14 @@ def test_closed_loop_run(scenario, default_design, name, settings):
                                                  "rudder_nn_deg")])
     u0 = r1.trim.controls.as_array()[:3]
     ctrl = controllers[0]
-    # grbf: its inner loop (InnerLoopSettings), the aileron's and rudder's rows of K_p(t)
-    # times min(1, (q_bar_d / q_bar)^m), K_p faded in V_t from the beta weight's design to
-    # the design weight's
-    point, vt_mps = ctrl.design.design_point, r1.column("vt_mps")[0]
-    ratio = (dynamic_pressure_pa(point["vt_mps"], point["alt_m"])
-             / dynamic_pressure_pa(vt_mps, r1.column("alt_m")[0]))
-    exponents = np.array([0.0] + 2 * [ctrl.qbar_exponent])
+    # grbf: its inner loop (InnerLoopSettings), K_p faded in V_t from the beta weight's
+    # design to the design weight's
+    vt_mps = r1.column("vt_mps")[0]
     K = ctrl.design.K
     if ctrl.schedule is not None:
         (v0, v1), (K0, K1) = ctrl.schedule.knots, ctrl.schedule.K
         t = min(max((vt_mps - v0) / (v1 - v0), 0.0), 1.0)
         K = (1.0 - t) * K0 + t * K1
-    K = K * np.minimum(1.0, ratio ** exponents)[:, None]
     assert_allclose(cmd[0] - nn[0], u0 + K @ _frame0_error(r1), atol=1e-9)
     if name == "p":
         assert np.all(nn == 0)
@@ -473,28 +468,24 @@ def test_issue10_rate_holds_each_command_change_within_the_rate_limit():
     assert moved.sum() > 10 and not moved.all()  # the limiter acted, and not on every frame
 
 
-def test_issue10_no_growth_towards_a_limit():
-    """``growth_freeze``: a new unit's weight growth_gain K_p e is zeroed on a surface
-    whose command is at or beyond a stop in the direction it would push, and kept on
-    the others (and everywhere without it, or without a saturation mode)."""
+@pytest.mark.parametrize("mode", ["ignore", "rate"])
+def test_issue32_a_new_units_weight_is_kept_at_a_limit(mode):
+    """A new unit's weight is growth_gain K_p e on every surface, at a stop or not, in
+    either saturation mode: ``rate`` limits the command and the tuning step, not growth
+    (the growth freeze of issue 10 was deleted: it changed nothing in the ablation)."""
     gain = 0.4
     design = synthetic_design(6)
     rows, tracked, rates, tracked0 = synthetic_run(1, 7)
     fb = design.K @ expected_errors(rows, tracked, rates)[0]
     limits = [(-abs(f) / 2, abs(f) / 2) for f in fb]  # every command beyond a stop
-    limits[0] = (-2 * abs(fb[0]), 2 * abs(fb[0]))  # but the first
-    for mode, freeze, kept in (("ignore", True, [1, 1, 1]), ("rate", False, [1, 1, 1]),
-                               ("rate", True, [1, 0, 0])):
-        net = GrowingRBFN(learning_rate=0.01, error_threshold=0.0, distance_threshold=0.0,
-                          rms_threshold=0.0, initial_width=0.7, max_neurons=5,
-                          weight_bound=1e9)
-        ctrl = NeuroFlightController(design, net, "grbf", SCALE, growth_gain=gain,
-                                     saturation=mode, growth_freeze=freeze,
-                                     grow_elevator=True)
-        ctrl.start(build_reference(tracked, rates, tracked0, DT, limits), np.zeros(4), COLUMNS)
-        ctrl.command(0, rows[0])
-        assert net.n_neurons_ == 1
-        assert_allclose(net.weights_[0], gain * fb * np.array(kept), rtol=1e-12)
+    net = GrowingRBFN(learning_rate=0.01, error_threshold=0.0, distance_threshold=0.0,
+                      rms_threshold=0.0, initial_width=0.7, max_neurons=5, weight_bound=1e9)
+    ctrl = NeuroFlightController(design, net, "grbf", SCALE, growth_gain=gain,
+                                 saturation=mode, grow_elevator=True)
+    ctrl.start(build_reference(tracked, rates, tracked0, DT, limits), np.zeros(4), COLUMNS)
+    ctrl.command(0, rows[0])
+    assert net.n_neurons_ == 1
+    assert_allclose(net.weights_[0], gain * fb, rtol=1e-12)
 
 
 @pytest.mark.parametrize("grow, kept", [(True, [1, 1, 1]), (False, [0, 1, 1])])
@@ -609,15 +600,12 @@ def test_issue10_grbf_paper_freezes_at_the_bound_and_grbf_sched_schedules(defaul
     ({"grbf": {"saturation": "sometimes"}}, "controller setting grbf.saturation: Input should be"),
     ({"inner": {"speed_ratio": 0}},
      "controller setting inner.speed_ratio: Input should be greater than 0"),
-    ({"inner": {"qbar_exponent": -0.5}},
-     "controller setting inner.qbar_exponent: Input should be greater than or equal to 0"),
     ({"inner": {"speed": 0.8}}, "controller setting inner.speed: unknown key (expected one "
                                 "of: alpha_integral_max_deg, alpha_integral_radps, "
                                 "alpha_rate_limit_dps, beta_weight_fade_end, "
-                                "beta_weight_fade_start, beta_weight_scale, coordination, "
-                                "coordination_max_deg, feedforward_max_dps2, "
-                                "feedforward_rotation, qbar_exponent, roll_feedforward, "
-                                "roll_rate_limit_dps, speed_ratio)"),
+                                "beta_weight_fade_start, beta_weight_scale, "
+                                "feedforward_max_dps2, feedforward_rotation, "
+                                "roll_feedforward, roll_rate_limit_dps, speed_ratio)"),
     ({"inner": {"alpha_integral_radps": -0.5}},
      "controller setting inner.alpha_integral_radps: Input should be greater than or equal "
      "to 0"),
@@ -635,10 +623,6 @@ def test_issue10_grbf_paper_freezes_at_the_bound_and_grbf_sched_schedules(defaul
     ({"inner": {"alpha_rate_limit_dps": -1}},
      "controller setting inner.alpha_rate_limit_dps: Input should be greater than or equal "
      "to 0"),
-    ({"inner": {"coordination": -0.5}},
-     "controller setting inner.coordination: Input should be greater than or equal to 0"),
-    ({"inner": {"coordination_max_deg": 0}},
-     "controller setting inner.coordination_max_deg: Input should be greater than 0"),
     ({"inner": {"roll_rate_limit_dps": -5}},
      "controller setting inner.roll_rate_limit_dps: Input should be greater than or equal to 0"),
     ({"inner": {"beta_weight_scale": 0}},
@@ -683,53 +667,6 @@ def test_issue10_paper_preset_switches_off_every_option_beyond_the_rule():
     assert paper.saturation == "ignore" and paper.max_neurons == 50
 
 
-@pytest.mark.parametrize("m", [0.7, 0.3])
-@pytest.mark.parametrize("vt_mps,alt_m", [(50.0, 1000.0), (70.0, 1000.0), (140.0, 1000.0),
-                                          (200.0, 3000.0)])
-def test_issue10_inner_lateral_gains_are_scaled_down_by_the_qbar_ratio_above_the_design(
-        vt_mps, alt_m, m):
-    """The aileron's and rudder's rows K_p,i(t) = K_p,i min(1, (q_bar_d / q_bar)^m), q_bar =
-    rho V^2 / 2; the elevator's row is K_p's (InnerLoopSettings)."""
-    design = dataclasses.replace(synthetic_design(29), design_point={"vt_mps": 70.0,
-                                                                      "alt_m": 1000.0})
-    ctrl = ProportionalController(design, SCALE, name="p_inner", qbar_exponent=m)
-    rows, tracked, rates, tracked0 = rows_at(3, vt_mps, alt_m, seed=30)
-    ctrl.start(build_reference(tracked, rates, tracked0, DT), np.zeros(4), COLUMNS)
-    f = min(1.0, (dynamic_pressure_pa(70.0, 1000.0) / dynamic_pressure_pa(vt_mps, alt_m)) ** m)
-    E = expected_errors(rows, tracked, rates)
-    for n in range(3):
-        assert_allclose(ctrl.command(n, rows[n]), np.array([1.0, f, f]) * (design.K @ E[n]),
-                        rtol=1e-12, atol=1e-12)
-    assert ctrl.name == "p_inner" and ctrl.summary()["design_vt_mps"] == 70.0
-
-
-@pytest.mark.parametrize("vt_mps,alt_m", [(30.0, 1000.0), (70.0, 1000.0), (140.0, 4000.0)])
-def test_issue10_roll_rate_limit_bounds_the_tracked_roll_rate_by_sqrt_qbar(vt_mps, alt_m):
-    """|mu_dot_d| <= L sqrt(q_bar / q_bar_d): the error fed to K_p is against the limited
-    roll-rate command (alpha and beta commands untouched); the pilot's command stays the
-    reference."""
-    from nfc.plant.atmosphere import dynamic_pressure_pa
-
-    design = dataclasses.replace(synthetic_design(33), design_point={"vt_mps": 70.0,
-                                                                      "alt_m": 1000.0})
-    L = 40.0
-    ctrl = ProportionalController(design, SCALE, name="p_inner", roll_rate_limit_dps=L)
-    rows, tracked, rates, tracked0 = rows_at(4, vt_mps, alt_m, seed=34)
-    tracked[:, 2] = [0.0, 25.0, -90.0, 90.0]
-    ctrl.start(build_reference(tracked, rates, tracked0, DT), np.zeros(4), COLUMNS)
-    top = L * math.sqrt(dynamic_pressure_pa(vt_mps, alt_m) / dynamic_pressure_pa(70.0, 1000.0))
-    limited = tracked.copy()
-    limited[:, 2] = np.clip(tracked[:, 2], -top, top)
-    E = expected_errors(rows, limited, rates)
-    for n in range(4):
-        assert_allclose(ctrl.command(n, rows[n]), design.K @ E[n], rtol=1e-12, atol=1e-12)
-    assert ctrl.reference.tracked[2, 2] == -90.0
-    cut = int(np.sum(np.abs(tracked[:, 2]) > top))
-    assert ctrl.summary()["roll_rate_limited_frac"] == cut / 4
-    unlimited = ProportionalController(design, SCALE)
-    unlimited.start(build_reference(tracked, rates, tracked0, DT), np.zeros(4), COLUMNS)
-    assert_allclose(unlimited.command(0, rows[0]), design.K @ expected_errors(
-        rows, tracked, rates)[0], rtol=1e-12)
 
 
 def test_issue10_alpha_rate_limit_ramps_a_step_at_the_limit_and_leaves_slow_commands():
@@ -782,97 +719,30 @@ def test_issue10_alpha_rate_limit_feeds_the_limited_alpha_to_k_p():
     assert ctrl.summary()["alpha_rate_limited_frac"] == cut / 4
 
 
-def test_issue10_inner_gain_scaling_and_a_schedule_are_refused_together():
-    design = synthetic_design(31)  # no design point: q_bar_d is unknown
-    with pytest.raises(HyperParameterError, match="interpolates K_p itself"):
-        ProportionalController(design, SCALE, TRIMS, qbar_exponent=0.5)
-    ctrl = ProportionalController(design, SCALE, qbar_exponent=0.5)
-    rows, tracked, rates, tracked0 = synthetic_run(1, 32)
-    with pytest.raises(HyperParameterError, match="inner.qbar_exponent needs the design point"):
-        ctrl.start(build_reference(tracked, rates, tracked0, DT), np.zeros(4), COLUMNS)
-
-
 def stability_rotation(alpha_deg):
     """(p, r) -> (mu_dot, r_stab) at alpha (Eq. 43 and its yaw companion)."""
     a = math.radians(alpha_deg)
     return np.array([[math.cos(a), math.sin(a)], [-math.sin(a), math.cos(a)]])
 
 
-@pytest.mark.parametrize("c,alpha_deg,cap_deg,alpha_eff_deg", [
-    (1.0, 27.0, 30.0, 27.0),   # at c 1 the loop asks at alpha what it asked at alpha_d
-    (2.0, 27.0, 30.0, 32.0),   # c 2: as if alpha were alpha_d + 2 (alpha - alpha_d)
-    (1.0, 60.0, 8.0, 30.0),    # the angle capped
-    (1.0, 15.0, 30.0, 22.0),   # below alpha_d: K_p as designed
-])
-def test_coordination_keeps_the_stability_axis_accelerations_of_the_design(
-        c, alpha_deg, cap_deg, alpha_eff_deg):
-    """``inner.coordination`` c: the aileron's and rudder's commands u' of a frame at alpha
-    ask for the stability-axis accelerations R(alpha) B u' that K_p asks for at its trim,
-    R(alpha_d) B u, with alpha the effective c (alpha - alpha_d) + alpha_d above the trim
-    alpha (at most the cap) and alpha_d below it; the elevator's command is K_p's."""
-    alpha_d = 22.0
-    rng = np.random.default_rng(38)
-    lateral_B = rng.normal(size=(2, 2)) + 3.0 * np.eye(2)
-    design = dataclasses.replace(synthetic_design(39), design_point={"alpha_deg": alpha_d},
-                                 lateral_B=lateral_B)
-    ctrl = ProportionalController(design, SCALE, coordination=c, coordination_max_deg=cap_deg)
-    rows, tracked, rates, tracked0 = synthetic_run(3, 40)
-    rows[:, IDX[0]] = alpha_deg
-    ctrl.start(build_reference(tracked, rates, tracked0, DT), np.zeros(4), COLUMNS)
-    E = expected_errors(rows, tracked, rates)
-    for n in range(3):
-        u, u_design = ctrl.command(n, rows[n]).copy(), design.K @ E[n]
-        assert_allclose(u[0], u_design[0], rtol=1e-12)
-        assert_allclose(stability_rotation(alpha_eff_deg) @ lateral_B @ u[1:],
-                        stability_rotation(alpha_d) @ lateral_B @ u_design[1:],
-                        rtol=1e-10, atol=1e-10)
-
-
-def test_coordination_rotates_the_qbar_scaled_gains():
-    """With the rows scaled on q_bar too, the rotation acts on this frame's scaled K_p."""
-    design = dataclasses.replace(synthetic_design(41), lateral_B=np.diag([4.0, 1.0]),
-                                 design_point={"alpha_deg": 20.0, "vt_mps": 70.0,
-                                               "alt_m": 1000.0})
-    ctrl = ProportionalController(design, SCALE, qbar_exponent=0.5, coordination=1.0)
-    rows, tracked, rates, tracked0 = rows_at(2, 140.0, 1000.0, seed=42)
-    rows[:, IDX[0]] = 30.0
-    ctrl.start(build_reference(tracked, rates, tracked0, DT), np.zeros(4), COLUMNS)
-    f = math.sqrt(dynamic_pressure_pa(70.0, 1000.0) / dynamic_pressure_pa(140.0, 1000.0))
-    E = expected_errors(rows, tracked, rates)
-    for n in range(2):
-        u = ctrl.command(n, rows[n])
-        assert_allclose(stability_rotation(30.0) @ design.lateral_B @ u[1:],
-                        stability_rotation(20.0) @ design.lateral_B @ (f * design.K[1:] @ E[n]),
-                        rtol=1e-10, atol=1e-10)
-
-
-def test_issue10_a_schedule_at_one_trim_is_scaled_and_rotated_from_this_frames_gains():
+def test_issue10_a_schedule_at_one_trim_interpolates_this_frames_gains():
     """A schedule of weights at one trim (:meth:`GainSchedule.at_one_trim`, the faded
-    beta weight): K_p(t) interpolated linearly in V_t between the knots, then scaled on
-    q_bar (the aileron's and rudder's rows) and rotated on alpha as a constant K_p is (the
-    trim's alpha, B and q_bar_d)."""
+    beta weight): K_p(t) interpolated linearly in V_t between the knots, held at the
+    end points."""
     point = {"alpha_deg": 20.0, "vt_mps": 70.0, "alt_m": 1000.0}
     low, high = (dataclasses.replace(synthetic_design(seed), lateral_B=np.diag([4.0, 1.0]),
                                      design_point=point) for seed in (44, 45))
     high = dataclasses.replace(high, A=low.A, B=low.B)
     schedule = GainSchedule.at_one_trim([low, high], "vt_mps", [100.0, 160.0])
     assert schedule.one_trim
-    ctrl = ProportionalController(low, SCALE, schedule, qbar_exponent=0.5,
-                                  coordination=1.0)
+    ctrl = ProportionalController(low, SCALE, schedule)
     for vt, t in [(130.0, 0.5), (145.0, 0.75), (90.0, 0.0), (200.0, 1.0)]:
         rows, tracked, rates, tracked0 = rows_at(2, vt, 1000.0, seed=46)
-        rows[:, IDX[0]] = 30.0
         ctrl.start(build_reference(tracked, rates, tracked0, DT), np.zeros(4), COLUMNS)
-        f = math.sqrt(dynamic_pressure_pa(70.0, 1000.0) / dynamic_pressure_pa(vt, 1000.0))
         K = (1.0 - t) * low.K + t * high.K
-        K[1:] *= f
         E = expected_errors(rows, tracked, rates)
         for n in range(2):
-            u = ctrl.command(n, rows[n])
-            assert_allclose(u[0], K[0] @ E[n], rtol=1e-10)
-            assert_allclose(stability_rotation(30.0) @ low.lateral_B @ u[1:],
-                            stability_rotation(20.0) @ low.lateral_B @ (K[1:] @ E[n]),
-                            rtol=1e-10, atol=1e-10)
+            assert_allclose(ctrl.command(n, rows[n]), K @ E[n], rtol=1e-10, atol=1e-12)
 
 
 @pytest.mark.parametrize("change,knots,message", [
@@ -894,12 +764,13 @@ def test_issue10_a_schedule_at_one_trim_refuses_two_trims_and_bad_knots(change, 
     ({"lateral_B": None}, None, "the design has no lateral_B"),
     ({"lateral_B": np.ones((2, 2))}, None, "the design's lateral_B is singular"),
 ])
-def test_coordination_without_its_design_data_is_refused(change, schedule, message):
+def test_roll_feedforward_without_its_design_data_is_refused(change, schedule, message):
     design = dataclasses.replace(synthetic_design(43), **{
         "design_point": {"alpha_deg": 22.0}, "lateral_B": np.eye(2), **change})
     with pytest.raises(HyperParameterError) as info:
-        ProportionalController(design, SCALE, schedule, coordination=1.0)
-    assert str(info.value).startswith(f"inner.coordination 1 cannot rotate K_p here: {message}")
+        ProportionalController(design, SCALE, schedule, roll_feedforward=1.0)
+    assert str(info.value).startswith("inner.roll_feedforward 1 cannot feed the roll "
+                                      f"acceleration forward here: {message}")
     assert str(info.value).endswith("; set it 0") and "\n" not in str(info.value)
 
 
@@ -1138,8 +1009,7 @@ def test_issue10_grbf_and_p_inner_fly_the_inner_loop_designed_at_the_speed_ratio
 
     monkeypatch.setattr(factory, "_INNER", {})
     sim = Simulation("f16_tp1538")
-    settings = settings_with({"inner": {"speed_ratio": 0.8, "qbar_exponent": 0.25,
-                                        "beta_weight_scale": 1.0}})  # the design's Q
+    settings = settings_with({"inner": {"speed_ratio": 0.8, "beta_weight_scale": 1.0}})  # the design's Q
     design = design_for(sim, settings.design)
     slow = design_for(Simulation("f16_tp1538"), settings.design.model_copy(
         update={"vt_mps": 56.0}))
@@ -1149,9 +1019,7 @@ def test_issue10_grbf_and_p_inner_fly_the_inner_loop_designed_at_the_speed_ratio
     assert grbf.design.design_point["vt_mps"] == pytest.approx(56.0)
     assert_allclose(grbf.design.K, slow.K, rtol=1e-9)
     assert_allclose(grbf.design.P, slow.P, rtol=1e-9)
-    assert grbf.qbar_exponent == p_inner.qbar_exponent == 0.25
-    limited = settings_with({"inner": {"roll_rate_limit_dps": 35.0, "coordination": 1.5,
-                                       "coordination_max_deg": 12.0,
+    limited = settings_with({"inner": {"roll_rate_limit_dps": 35.0,
                                        "alpha_rate_limit_dps": 12.0,
                                        "roll_feedforward": 0.6,
                                        "feedforward_rotation": 2.0,
@@ -1159,13 +1027,11 @@ def test_issue10_grbf_and_p_inner_fly_the_inner_loop_designed_at_the_speed_ratio
     for name in ("grbf", "p_inner"):
         built = make_controller(name, design, limited, sim=sim)
         assert built.roll_rate_limit_dps == 35.0 and built.alpha_rate_limit_dps == 12.0
-        assert (built.coordination, built.coordination_max_deg) == (1.5, 12.0)
         assert (built.roll_feedforward, built.feedforward_rotation) == (0.6, 2.0)
         assert built.feedforward_max_dps2 == 90.0
     for name in ("p", "grbf_paper", "rbf"):
         built = make_controller(name, design, limited, sim=sim)
-        assert built.design is design and built.qbar_exponent == 0.0
-        assert built.roll_rate_limit_dps == 0.0 and built.coordination == 0.0
+        assert built.design is design and built.roll_rate_limit_dps == 0.0
         assert built.alpha_rate_limit_dps == 0.0 and built.roll_feedforward == 0.0
     assert len(factory._INNER) == 1
     with pytest.raises(ConfigError, match=r"inner: \{speed_ratio: 0.8, beta_weight_scale: 1\} "
@@ -1201,8 +1067,7 @@ def test_issue10_the_faded_beta_weight_schedules_the_inner_designs_on_vt(monkeyp
     from nfc.control import factory
 
     monkeypatch.setattr(factory, "_INNER", {})
-    off = {"speed_ratio": 1, "qbar_exponent": 0, "roll_rate_limit_dps": 0, "coordination": 0,
-           "alpha_rate_limit_dps": 0, "roll_feedforward": 0, "alpha_integral_radps": 0}
+    off = {"speed_ratio": 1, "roll_rate_limit_dps": 0, "alpha_rate_limit_dps": 0, "roll_feedforward": 0, "alpha_integral_radps": 0}
     sim = Simulation("f16_tp1538")
     settings = settings_with({"inner": {**off, "beta_weight_scale": 2.0,
                                         "beta_weight_fade_start": 1.5,
