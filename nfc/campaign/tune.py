@@ -84,9 +84,9 @@ class Range:
 
 #: What :func:`tune` searches by default: the inner loop's design weight on beta (on a
 #: few values, so that each worker designs each inner loop once) and its fade, command
-#: limits, roll feedforward and alpha integral; the
-#: GRBFN's step, tuning and growth gains, growth thresholds E_1 and E_2, weight bound,
-#: normalisation, e-modification and saturation mode.
+#: limits, roll feedforward and alpha integral; the GRBFN's step, tuning and growth
+#: gains, growth thresholds E_1 and E_2, weight bound, saturation mode, elevator growth
+#: and size.
 DEFAULT_SPACE: dict[str, Range] = {
     "inner.beta_weight_scale": Range(choices=(1.0, 1.5, 2.0, 2.5, 3.0, 4.0)),
     # disjoint, so that every draw fades (start < end); the designs stay the two
@@ -94,7 +94,6 @@ DEFAULT_SPACE: dict[str, Range] = {
     "inner.beta_weight_fade_end": Range(2.0, 3.0),
     "inner.roll_rate_limit_dps": Range(30.0, 100.0),
     "grbf.learning_rate": Range(0.005, 0.2, log=True),
-    "grbf.normalization": Range(0.0, 6.0),
     "grbf.saturation": Range(choices=("ignore", "rate")),
     "grbf.center_gain": Range(0.001, 0.1, log=True),
     "grbf.width_gain": Range(0.001, 0.03, log=True),
@@ -102,7 +101,6 @@ DEFAULT_SPACE: dict[str, Range] = {
     "grbf.error_threshold": Range(0.2, 4.0),
     "grbf.distance_threshold": Range(0.1, 0.6),
     "grbf.weight_bound": Range(1.0, 40.0, log=True),
-    "grbf.e_modification": Range(0.0, 0.1),
     "grbf.grow_elevator": Range(choices=(False, True)),
     "grbf.max_neurons": Range(choices=(4, 6, 8, 10, 15, 25, 50)),
     "inner.alpha_rate_limit_dps": Range(0.0, 40.0),

@@ -26,9 +26,6 @@ or growth (rather than freezing the network there), so it holds at every
 step; ``weight_bound_mode="freeze"`` is Eq. (34) as written instead.  Widths,
 the first unit's included, are kept at or above ``min_width``.
 
-Two options of :class:`GrowingRBFN` beyond the paper's rule, both off by default
-(see its parameters): the normalised step and e-modification of the weights.
-
 A step that recruits a unit does not also tune (MRAN: grow or adapt).  The
 new unit gets mu = zeta(n), sigma = kappa d(n) (the first unit
 ``initial_width``) and the weight supplied by the caller (the controller
@@ -66,8 +63,8 @@ CONTROLLER_OPTIONS = frozenset({"growth_gain", "saturation", "grow_elevator",
                                 "learning_rate_scale"})
 
 # Layout of the float hyper-parameter vector handed to the kernel.
-_ETA, _ETA_C, _ETA_S, _E0, _BOUND, _E1, _E2, _E3, _KAPPA, _W0, _WMIN, _NORM, _EMOD = range(13)
-_N_HP = 13
+_ETA, _ETA_C, _ETA_S, _E0, _BOUND, _E1, _E2, _E3, _KAPPA, _W0, _WMIN = range(11)
+_N_HP = 11
 # Layout of the integer state vector.
 _N, _GROW, _TUNE_ALL, _WIN_POS, _WIN_LEN, _MAX, _FREEZE = range(7)
 _N_ST = 7
@@ -191,46 +188,13 @@ def _weight_norm2(w, n):  # pragma: no cover
 
 
 @njit(cache=True, fastmath=False)
-def _regressor_norm2(zeta, c, sig, w, work, hp, st):  # pragma: no cover
-    """||alpha(n)||^2 of Eq. (33), the centre and width blocks weighted by their gains
-    relative to the weights' (the norm of the step actually taken)."""
-    n, p, d = st[_N], w.shape[1], zeta.shape[0]
-    gc, gs = hp[_ETA_C] / hp[_ETA], hp[_ETA_S] / hp[_ETA]
-    total = 0.0
-    for k in range(n):
-        d2, phi = work[k, 0], work[k, 1]
-        total += p * phi * phi
-        if st[_TUNE_ALL] == 1:
-            wk2 = 0.0
-            for j in range(p):
-                wk2 += w[k, j] * w[k, j]
-            sk2 = sig[k] * sig[k]
-            dc2 = 0.0  # ||phi (zeta - mu)||^2: d/d mu of phi, over 2 / sk2
-            for i in range(d):
-                g = phi * (zeta[i] - c[k, i])
-                dc2 += g * g
-            ds = phi * d2 / sig[k]
-            total += wk2 * 4.0 / (sk2 * sk2) * (gc * dc2 + gs * ds * ds)
-    return total
-
-
-@njit(cache=True, fastmath=False)
 def _tune(zeta, s_dir, c, sig, w, work, hp, st):  # pragma: no cover
-    """chi(n+1) = chi(n) - eta/m^2 alpha(n) s - eta nu ||s|| [W, 0, 0] (Eq. 32), m^2 = 1 +
-    gamma ||alpha||^2, the widths kept at or above ``min_width``."""
+    """chi(n+1) = chi(n) - eta alpha(n) s (Eq. 32), the widths kept at or above
+    ``min_width``."""
     n = st[_N]
     d = zeta.shape[0]
     p = w.shape[1]
     eta = hp[_ETA]
-    m2 = 1.0
-    if hp[_NORM] > 0.0:
-        m2 = 1.0 + hp[_NORM] * _regressor_norm2(zeta, c, sig, w, work, hp, st)
-    leak = 0.0
-    if hp[_EMOD] > 0.0:
-        snorm2 = 0.0
-        for j in range(p):
-            snorm2 += s_dir[j] * s_dir[j]
-        leak = hp[_EMOD] * math.sqrt(snorm2)
     for k in range(n):
         phi = work[k, 1]
         ws = 0.0
@@ -238,16 +202,13 @@ def _tune(zeta, s_dir, c, sig, w, work, hp, st):  # pragma: no cover
             ws += w[k, j] * s_dir[j]
         if st[_TUNE_ALL] == 1:
             sk = sig[k]
-            gc = hp[_ETA_C] * 2.0 * ws / (sk * sk) / m2
+            gc = hp[_ETA_C] * 2.0 * ws / (sk * sk)
             for i in range(d):
                 c[k, i] -= gc * (phi * (zeta[i] - c[k, i]))
             grad_s = 2.0 * ws * (phi * work[k, 0]) / (sk * sk * sk)
-            sig[k] = max(sk - hp[_ETA_S] * grad_s / m2, hp[_WMIN])
+            sig[k] = max(sk - hp[_ETA_S] * grad_s, hp[_WMIN])
         for j in range(p):
-            wkj = w[k, j]
-            w[k, j] -= eta * phi * s_dir[j] / m2
-            if leak > 0.0:
-                w[k, j] -= eta * leak * wkj
+            w[k, j] -= eta * phi * s_dir[j]
 
 
 def _check(settings_class, values: dict) -> None:
@@ -357,12 +318,6 @@ class GrowingRBFN(RBFNetwork):
     weight_bound_mode
         ``project``: W scaled back onto ||W|| <= sqrt(h) N after every step;
         ``freeze``: Eq. (34) as written, no tuning step while ||W|| > sqrt(h) N.
-    normalization
-        gamma of the normalised step eta / m^2, m^2 = 1 + gamma ||alpha(n)||^2
-        (Ioannou & Sun 1996, normalised gradient laws, section 4.3); 0: none.
-    e_modification
-        nu of the leakage -eta nu ||s|| W added to the weight step (e-modification,
-        Narendra & Annaswamy 1987), ||s|| = ||B^T P e|| the signal driving the law; 0: none.
     """
 
     _tune_all = True
@@ -376,9 +331,7 @@ class GrowingRBFN(RBFNetwork):
                  rms_threshold: float = _G.rms_threshold, window: int = _G.window,
                  overlap: float = _G.overlap, initial_width: float = _G.initial_width,
                  min_width: float = _G.min_width, max_neurons: int = _G.max_neurons,
-                 weight_bound_mode: str = _G.weight_bound_mode,
-                 normalization: float = _G.normalization,
-                 e_modification: float = _G.e_modification):
+                 weight_bound_mode: str = _G.weight_bound_mode):
         super().__init__(learning_rate=learning_rate, dead_zone=dead_zone,
                          weight_bound=weight_bound)
         self.center_gain = center_gain
@@ -392,16 +345,14 @@ class GrowingRBFN(RBFNetwork):
         self.min_width = min_width
         self.max_neurons = max_neurons
         self.weight_bound_mode = weight_bound_mode
-        self.normalization = normalization
-        self.e_modification = e_modification
 
     def start(self, n_inputs: int, n_outputs: int) -> "GrowingRBFN":
         """Validate the hyper-parameters and begin with no units."""
         _check(GrbfSettings, self._params(set(GrbfSettings.model_fields) - CONTROLLER_OPTIONS))
         self._allocate(n_inputs, n_outputs, int(self.max_neurons))
-        self._hp[[_E1, _E2, _E3, _KAPPA, _W0, _WMIN, _NORM, _EMOD]] = [
+        self._hp[[_E1, _E2, _E3, _KAPPA, _W0, _WMIN]] = [
             self.error_threshold, self.distance_threshold, self.rms_threshold, self.overlap,
-            self.initial_width, self.min_width, self.normalization, self.e_modification]
+            self.initial_width, self.min_width]
         self._window = np.zeros(int(self.window))
         self._st[_WIN_LEN] = int(self.window)
         self._st[_FREEZE] = int(self.weight_bound_mode == "freeze")

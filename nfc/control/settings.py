@@ -113,9 +113,6 @@ class GrbfSettings(_Settings):
     * ``growth_gain``: a new unit's weight, this times K_p e [-]; 0: zero.
     * ``weight_bound_mode``: ``project`` scales W back onto the bound after every step;
       ``freeze`` takes no step while ||W|| > sqrt(h) N (Eq. (34) as written).
-    * ``normalization`` gamma: the step eta / (1 + gamma ||alpha||^2), alpha of Eq. (33)
-      [-]; 0: none.
-    * ``e_modification`` nu: the weights leak by -eta nu ||B^T P e|| W [-]; 0: none.
     * ``saturation``: ``rate`` holds each surface command within its stops and its change
       per frame within its rate limit, cuts the network's share of a command beyond them
       and freezes learning that pushes against them; ``ignore``: none of it.
@@ -142,8 +139,6 @@ class GrbfSettings(_Settings):
     max_neurons: integer(ge=1, le=MAX_NEURONS) = 6
     growth_gain: Finite = 0.99
     weight_bound_mode: Literal["project", "freeze"] = "project"
-    normalization: NonNegative = 0.0
-    e_modification: NonNegative = 0.0
     saturation: Literal["ignore", "rate"] = "rate"
     grow_elevator: bool = False
 
@@ -165,10 +160,10 @@ class GrbfSettings(_Settings):
 
 
 #: What :meth:`GrbfSettings.paper` sets: the paper's rule as written -- the update frozen
-#: while ||W|| > sqrt(h) N (Eq. 34), no normalisation or e-modification, the command not
-#: limited -- with its own step, gains, thresholds, bound and network size.
+#: while ||W|| > sqrt(h) N (Eq. 34), the command not limited -- with its own step, gains,
+#: thresholds, bound and network size.
 PAPER_RULE: dict[str, Any] = {
-    "normalization": 0.0, "e_modification": 0.0, "saturation": "ignore",
+    "saturation": "ignore",
     "weight_bound_mode": "freeze", "learning_rate": 0.015, "center_gain": 0.01,
     "width_gain": 0.01, "growth_gain": 0.4, "distance_threshold": 0.3, "weight_bound": 10.0,
     "error_threshold": 2.0, "max_neurons": 50, "grow_elevator": True}

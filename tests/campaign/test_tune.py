@@ -175,11 +175,11 @@ def test_nfc_tune_only_searches_the_named_settings_and_refuses_others(tmp_path, 
     error and writes nothing."""
     out = tmp_path / "tune"
     assert main(["tune", str(SUITE), "--only", "inner.feedforward_rotation", "--only",
-                 "grbf.e_modification", "--trials", "2", "--seed", "3", "--workers", "2",
+                 "grbf.weight_bound", "--trials", "2", "--seed", "3", "--workers", "2",
                  "--out", str(out)]) == 0
     trials = pd.read_csv(out / "trials.csv")
     best = json.loads((out / "best.json").read_text())
-    searched = {"inner.feedforward_rotation", "grbf.e_modification"}
+    searched = {"inner.feedforward_rotation", "grbf.weight_bound"}
     assert set(best["space"]) == searched
     assert {f"{part}.{key}" for part, keys in best["settings"].items()
             for key in keys} == searched

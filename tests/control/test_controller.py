@@ -27,14 +27,13 @@ from nfc.control.protocol import build_reference
 from nfc.control.design import GainSchedule, ProportionalDesign
 from nfc.control.factory import design_for, make_controller
 from nfc.control.settings import ControllerSettings, settings_with
-from nfc.control.rbf import FixedRBFN
+from nfc.control.rbf import FixedRBFN, GrowingRBFN
 from nfc.campaign.runner import run_scenario
 from nfc.config.scenario import load_scenario
 from nfc.plant.atmosphere import dynamic_pressure_pa
 from nfc.plant.sim import Simulation
 from nfc.resources import scenario_path
 from nfc.errors import ConfigError, DesignError, HyperParameterError
-from plain_rule import GrowingRBFN
 
 
 DT = 0.01
@@ -589,8 +588,8 @@ def test_issue10_grbf_paper_freezes_at_the_bound_and_grbf_sched_schedules(defaul
 
 
 @pytest.mark.parametrize("overrides,message", [
-    ({"grbf": {"e_modification": -0.1}},
-     "controller setting grbf.e_modification: Input should be greater than or equal to 0"),
+    ({"grbf": {"dead_zone": -0.1}},
+     "controller setting grbf.dead_zone: Input should be greater than or equal to 0"),
     ({"schedule": {"vt_mps": [70.0]}},
      "controller setting schedule: a schedule needs at least two design points, got [70.0]"),
     ({"schedule": {"vt_mps": [100.0, 70.0]}},
@@ -661,10 +660,11 @@ def test_issue10_paper_preset_switches_off_every_option_beyond_the_rule():
     Eq. (32)-(34), listed here by hand, are all off in the preset, and it grows as many
     units as it needs (50 at most, whatever the default network size)."""
     from nfc.control.settings import GrbfSettings
-    on = GrbfSettings(normalization=1.0, e_modification=0.1, saturation="rate", max_neurons=3)
+    on = GrbfSettings(saturation="rate", weight_bound_mode="project", max_neurons=3,
+                      grow_elevator=False)
     paper = on.paper()
-    assert (paper.normalization, paper.e_modification) == (0.0, 0.0)
-    assert paper.saturation == "ignore" and paper.max_neurons == 50
+    assert paper.saturation == "ignore" and paper.weight_bound_mode == "freeze"
+    assert paper.grow_elevator and paper.max_neurons == 50
 
 
 

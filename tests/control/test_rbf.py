@@ -20,8 +20,8 @@ import pytest
 from numpy.testing import assert_allclose
 
 from nfc.errors import HyperParameterError
-from nfc.control.rbf import FixedRBFN, network_output, pack_parameters, parameter_gradient
-from plain_rule import GrowingRBFN
+from nfc.control.rbf import (FixedRBFN, GrowingRBFN, network_output, pack_parameters,
+                             parameter_gradient)
 
 # --------------------------------------------------------------------------
 # Independent reference implementations
@@ -106,7 +106,7 @@ def tuning_net(d, p, h, rng, *, center_gain=1.0, width_gain=1.0, learning_rate=0
                dead_zone=0.0, error_threshold=10.0, weight_bound=1e6, **options):
     """A GrowingRBFN with h units grown at random inputs; a later step with
     err_norm <= error_threshold cannot grow, so it only tunes.  ``options``: the
-    other hyper-parameters (normalization, e_modification, weight_bound_mode)."""
+    other hyper-parameters (weight_bound_mode)."""
     net = GrowingRBFN(learning_rate=learning_rate, center_gain=center_gain, width_gain=width_gain,
                       dead_zone=dead_zone, weight_bound=weight_bound,
                       error_threshold=error_threshold, distance_threshold=0.0, rms_threshold=0.0,
@@ -469,9 +469,9 @@ def test_growing_step_does_not_tune():
     assert np.array_equal(after[2][:3], before[2])
 
 
-@pytest.mark.parametrize("options", [{}, {"normalization": 2.0, "e_modification": 0.1}])
+@pytest.mark.parametrize("options", [{}, {"weight_bound_mode": "freeze"}])
 def test_issue32_frozen_learning_holds_every_parameter_and_still_grows(options):
-    """learning_rate 0 (grbf_frozen): no tuning step, no e-modification, but MRAN growth."""
+    """learning_rate 0 (grbf_frozen): no tuning step, but MRAN growth."""
     rng = np.random.default_rng(320)
     net = tuning_net(2, 3, 3, rng, learning_rate=0.0, dead_zone=1.0, **options)
     before = snapshot(net)
@@ -675,53 +675,6 @@ def test_first_unit_width_respects_min_width():
 
 # --------------------------------------------------------------------------
 # Robust adaptation (issue 10): each option against its equation
-
-
-def weighted_regressor_norm2(zeta, c, s, w, gc, gs):
-    """||alpha||^2 with the centre rows weighted by gc and the width rows by gs."""
-    d, p = c.shape[1], w.shape[1]
-    rows = ref_gradient(zeta, c, s, w).reshape(len(s), p + d + 1, p)
-    gains = np.r_[np.ones(p), np.full(d, gc), gs]
-    return float(np.sum(gains[None, :, None] * rows ** 2))
-
-
-@pytest.mark.parametrize("gamma", [0.5, 20.0])
-def test_issue10_normalised_step(gamma):
-    """chi(n+1) = chi(n) - eta / (1 + gamma ||alpha||^2) Gamma alpha s (Ioannou & Sun)."""
-    rng = np.random.default_rng(31)
-    h, d, p, eta, gc, gs = 3, 4, 3, 0.05, 0.3, 0.6
-    net = tuning_net(d, p, h, rng, learning_rate=eta, center_gain=gc, width_gain=gs,
-                     normalization=gamma)
-    rate = np.tile(np.r_[np.full(p, eta), np.full(d, eta * gc), eta * gs], h)
-    for _ in range(3):
-        c, s, w = snapshot(net)
-        zeta = c[rng.integers(h)] + rng.normal(0.0, 0.3, d)
-        s_dir = rng.normal(0.0, 1.0, p)
-        m2 = 1.0 + gamma * weighted_regressor_norm2(zeta, c, s, w, gc, gs)
-        expected = pack(c, s, w) - rate / m2 * (ref_gradient(zeta, c, s, w) @ s_dir)
-        net.step(zeta, s_dir, 1.0)
-        assert_allclose(pack(*snapshot(net)), expected, rtol=1e-12, atol=1e-14)
-
-
-@pytest.mark.parametrize("nu", [0.2, 0.05])
-def test_issue10_e_modification(nu):
-    """w(n+1) = w(n) - eta (phi s^T + nu ||s|| w(n)); centres and widths follow Eq. (32)
-    unmodified."""
-    rng = np.random.default_rng(32)
-    h, d, p, eta = 3, 2, 3, 0.05
-    net = tuning_net(d, p, h, rng, learning_rate=eta, e_modification=nu)
-    c, s, w = snapshot(net)
-    zeta, s_dir = c[0] + 0.1, rng.normal(0.0, 1.0, p)
-    phi = np.exp(-np.sum((zeta - c) ** 2, axis=1) / s ** 2)
-    grad = ref_gradient(zeta, c, s, w) @ s_dir
-    plain = pack(c, s, w) - eta * grad
-    net.step(zeta, s_dir, 1.0)
-    leak = nu * np.linalg.norm(s_dir)
-    assert_allclose(net.weights_, w - eta * (np.outer(phi, s_dir) + leak * w), rtol=1e-12)
-    c1, s1, _ = snapshot(net)
-    _, c_plain, s_plain = unpack(plain, d, p)[0], *unpack(plain, d, p)[:2]
-    assert_allclose(c1, c_plain, rtol=1e-12)
-    assert_allclose(s1, s_plain, rtol=1e-12)
 
 
 def test_issue10_freeze_at_the_weight_bound_is_eq34_as_written():

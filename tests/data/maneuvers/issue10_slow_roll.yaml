@@ -20,6 +20,6 @@ commands:
   mu_dot_dps: {interp: smooth, points: [[5, 0], [6, 40], [9.5, 40], [10.5, 0]]}
 controller:
   inner: {speed_ratio: 1}   # the design point's K_p, as before issue 10
-  grbf: {learning_rate: 0.06, normalization: 0, saturation: ignore, center_gain: 0.01,
-         width_gain: 0.01, growth_gain: 0.4, distance_threshold: 0.3, e_modification: 0,
-         weight_bound: 10, error_threshold: 2.0, max_neurons: 50}
+  grbf: {learning_rate: 0.06, saturation: ignore, center_gain: 0.01, width_gain: 0.01,
+         growth_gain: 0.4, distance_threshold: 0.3, weight_bound: 10, error_threshold: 2.0,
+         max_neurons: 50}
