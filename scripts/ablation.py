@@ -3,7 +3,7 @@
 
 For every entry of :data:`ABLATIONS` the GRBFN is flown with that option at its neutral
 value (the value that switches it off) on every sample of an evaluation file (default
-``evaluations/validation``), beside the default GRBFN and ``p_inner`` (each flown once).
+``evaluations/ablation``, a part of the validation data), beside the default GRBFN and ``p_inner`` (each flown once).
 The table gives, per entry, the failures where p_inner completes, the command flown and
 the median roll reached, then the change of each tracking metric from the default: the
 mean over samples of the paired difference (variant - default) with its 95 % bootstrap
@@ -36,11 +36,15 @@ from nfc.resources import scenario_path
 
 #: (name, overrides by path, what the option is): each flown with its option neutral.
 ABLATIONS = (
+    ("learning frozen", {"grbf.learning_rate": 0.0},
+     "the tuning rule itself: eta 0 (grbf_frozen), units still grow"),
     ("centres and widths fixed", {"grbf.center_gain": 0.0, "grbf.width_gain": 0.0},
      "the paper's full tuning of centres and widths (Eq. 30-31)"),
     ("no dead zone", {"grbf.dead_zone": 0.0}, "the dead zone e_0 of Eq. (34)"),
     ("no weight bound", {"grbf.weight_bound": 1e6}, "the projection onto ||W|| <= sqrt(h) N"),
-    ("units unbounded", {"grbf.max_neurons": 10_000}, "the network's capacity"),
+    ("update frozen at the bound", {"grbf.weight_bound_mode": "freeze"},
+     "W projected onto the bound, not Eq. (34)'s update frozen there"),
+    ("the paper's 50 units", {"grbf.max_neurons": 50}, "the network's capacity of 6 units"),
     ("new units start at 0", {"grbf.growth_gain": 0.0},
      "MRAN's starting weight, growth_gain K_p e (tuning alone)"),
     ("elevator grows too", {"grbf.grow_elevator": True},
@@ -51,14 +55,23 @@ ABLATIONS = (
      "the inner loop designed at 0.86 of the design speed"),
     ("beta weight 1", {"inner.beta_weight_scale": 1.0, "inner.beta_weight_fade_start": 0.0,
                        "inner.beta_weight_fade_end": 0.0}, "the LQR weight on beta, faded"),
+    ("beta weight not faded", {"inner.beta_weight_fade_start": 0.0,
+                               "inner.beta_weight_fade_end": 0.0},
+     "the weight on beta faded to the design's at speed"),
     ("no roll-rate limit", {"inner.roll_rate_limit_dps": 0.0},
      "the envelope limit of the roll-rate command on q_bar"),
     ("no alpha-rate limit", {"inner.alpha_rate_limit_dps": 0.0},
      "the rate limit of the alpha command"),
     ("no roll feedforward", {"inner.roll_feedforward": 0.0},
      "the commanded roll acceleration fed forward"),
+    ("feedforward not rotated", {"inner.feedforward_rotation": 0.0},
+     "the feedforward's rotation with alpha"),
+    ("feedforward not clipped", {"inner.feedforward_max_dps2": 0.0},
+     "the roll acceleration fed forward clipped"),
     ("no alpha integral", {"inner.alpha_integral_radps": 0.0,
                            "inner.alpha_integral_max_deg": 0.0}, "the clamped alpha integral"),
+    ("alpha integral not clamped", {"inner.alpha_integral_max_deg": 0.0},
+     "the clamp of the alpha integral"),
 )
 RESAMPLES = 2000
 SEED = 32
@@ -104,7 +117,7 @@ def table(results: list[tuple[str, str, dict]], default: dict) -> str:
 
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    parser.add_argument("--evaluation", default="evaluations/validation")
+    parser.add_argument("--evaluation", default="evaluations/ablation")
     parser.add_argument("--out", type=Path, help="write the markdown table here")
     parser.add_argument("--workers", type=int)
     parser.add_argument("--only", action="append", default=[], help="an entry's name")

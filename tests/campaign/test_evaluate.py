@@ -57,7 +57,9 @@ def test_issue32_a_set_flown_twice_is_refused(tmp_path):
         load_evaluation(write(tmp_path, text))
 
 
-def test_issue32_the_shipped_validation_evaluation_flies_the_recorded_validation_draws():
+def test_issue32_the_shipped_validation_evaluations_fly_the_recorded_validation_draws():
+    """evaluations/validation flies validation data only, and evaluations/ablation (the
+    ablation table's) a part of it."""
     from nfc.config.ledger import default_ledger, load_ledger
     from nfc.resources import scenario_path
 
@@ -68,6 +70,10 @@ def test_issue32_the_shipped_validation_evaluation_flies_the_recorded_validation
         assert sweep.controllers == evaluation.controllers
         if sweep.draw is not None:
             assert ledger.find(sweep.draw.seed).purpose.startswith("validation")
+        else:
+            assert sweep.name.endswith("-validation")
+    ablation = load_evaluation(scenario_path("evaluations/ablation"))
+    assert {s.name for s in ablation.sweeps} <= {s.name for s in evaluation.sweeps}
 
 
 def test_issue32_rolls_and_doublets_are_told_apart_by_the_roll_commanded():
