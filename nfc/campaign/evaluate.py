@@ -183,8 +183,10 @@ def attribution_markdown(groups: Sequence[Cases], controllers: Sequence[str]
     return "\n".join(lines), figures
 
 
-def targets(rolls: Cases | None, doublets: Cases | None) -> list[tuple[str, str, bool]]:
-    """Issue 32's targets for a fresh test set: (target, measured, met)."""
+def targets(rolls: Cases | None, doublets: Cases | None,
+            faults: Cases | None = None) -> list[tuple[str, str, bool]]:
+    """Issue 32's targets for a fresh test set: (target, measured, met); ``faults`` the
+    samples of the sets with a fault (issue 10's: never unstable, whatever p_inner does)."""
     out = []
     if rolls is not None:
         g, inner = rolls.of(CANDIDATE), rolls.of(BASELINE)
@@ -220,6 +222,11 @@ def targets(rolls: Cases | None, doublets: Cases | None) -> list[tuple[str, str,
         departed = sum(failed(r, b) for r, b in zip(g, inner))
         out.append(("0 doublet departures (failures) where p_inner completes",
                     f"{departed} of {len(g)}", departed == 0))
+    if faults is not None:
+        g = faults.of(CANDIDATE)
+        broke = sum(not completed(r) or bool(r.get("unstable")) for r in g)
+        out.append(("the fault cases never unstable, diverged or stopped",
+                    f"{broke} of {len(g)}", broke == 0))
     return out
 
 
@@ -242,6 +249,9 @@ def evaluation_tables(evaluation: Evaluation, tables: Sequence[pd.DataFrame]
                        for g in split_kinds(sweep.name, rows)]
     summary, summary_figures = summary_markdown(groups, controllers)
     by_kind = {g.name.removeprefix("all "): g for g in pooled}
+    faulted = [rows for sweep, rows in zip(evaluation.sweeps, per_set)
+               if any(sample.scenario.faults for sample in sweep.samples)]
+    faults = Cases("faults", _pooled(faulted, controllers)) if faulted else None
     header = f"Evaluation `{evaluation.name}` ({evaluation.source}). "
     files = {SUMMARY_MD: header + "Failures are judged against p_inner.\n\n" + summary}
     figures = {"summary": summary_figures}
@@ -249,7 +259,7 @@ def evaluation_tables(evaluation: Evaluation, tables: Sequence[pd.DataFrame]
         text, figures["attribution"] = attribution_markdown(groups, controllers)
         files[ATTRIBUTION_MD] = header + f"{CANDIDATE} against each controller on the same " \
             "samples.\n\n" + text
-        goals = targets(by_kind.get("rolls"), by_kind.get("doublets"))
+        goals = targets(by_kind.get("rolls"), by_kind.get("doublets"), faults)
         files[TARGETS_MD] = header + "Issue 32's targets for a fresh test set.\n\n" \
             + targets_markdown(goals) + "\n"
         figures["targets"] = [{"target": t, "measured": m, "met": ok} for t, m, ok in goals]

@@ -96,7 +96,9 @@ def test_issue32_the_targets_are_judged_from_the_rows():
     rolls = Cases("rolls", {"grbf": g, "p_inner": inner, "grbf_frozen": frozen})
     doublets = Cases("doublets", {"grbf": [row("grbf", 4, reached=None, unstable=True)],
                                   "p_inner": [row("p_inner", 4, reached=None)]})
-    got = {t.split(" (")[0]: (m, ok) for t, m, ok in targets(rolls, doublets)}
+    faults = Cases("faults", {"grbf": [g[0], row("grbf", 5, status="diverged")],
+                              "p_inner": [inner[0], row("p_inner", 5, status="diverged")]})
+    got = {t.split(" (")[0]: (m, ok) for t, m, ok in targets(rolls, doublets, faults)}
     assert got["never unstable, diverged or stopped where p_inner completes"] == ("0 of 4", True)
     assert got[">= 90% of the commanded roll in >= 90% of the rolls"] == ("75 %", False)
     assert got["median roll reached >= 95%"] == ("98 %", True)
@@ -108,6 +110,7 @@ def test_issue32_the_targets_are_judged_from_the_rows():
         "25 % (wins: 25 %)", False)
     assert got["median max abs beta < 1 deg"] == ("0.50 deg", True)
     assert got["0 doublet departures"] == ("1 of 1", False)
+    assert got["the fault cases never unstable, diverged or stopped"] == ("1 of 2", False)
 
 
 def test_issue32_nfc_evaluate_writes_the_tables_and_resumes(tmp_path, capsys):
