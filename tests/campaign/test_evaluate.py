@@ -57,7 +57,9 @@ def test_issue32_a_set_flown_twice_is_refused(tmp_path):
         load_evaluation(write(tmp_path, text))
 
 
-def test_issue32_the_shipped_validation_evaluation_flies_the_recorded_validation_draws():
+def test_issue32_the_shipped_validation_evaluations_fly_the_recorded_validation_draws():
+    """evaluations/validation flies validation data only, and evaluations/ablation (the
+    ablation table's) a part of it."""
     from nfc.config.ledger import default_ledger, load_ledger
     from nfc.resources import scenario_path
 
@@ -68,6 +70,10 @@ def test_issue32_the_shipped_validation_evaluation_flies_the_recorded_validation
         assert sweep.controllers == evaluation.controllers
         if sweep.draw is not None:
             assert ledger.find(sweep.draw.seed).purpose.startswith("validation")
+        else:
+            assert sweep.name.endswith("-validation")
+    ablation = load_evaluation(scenario_path("evaluations/ablation"))
+    assert {s.name for s in ablation.sweeps} <= {s.name for s in evaluation.sweeps}
 
 
 def test_issue32_rolls_and_doublets_are_told_apart_by_the_roll_commanded():
@@ -90,7 +96,9 @@ def test_issue32_the_targets_are_judged_from_the_rows():
     rolls = Cases("rolls", {"grbf": g, "p_inner": inner, "grbf_frozen": frozen})
     doublets = Cases("doublets", {"grbf": [row("grbf", 4, reached=None, unstable=True)],
                                   "p_inner": [row("p_inner", 4, reached=None)]})
-    got = {t.split(" (")[0]: (m, ok) for t, m, ok in targets(rolls, doublets)}
+    faults = Cases("faults", {"grbf": [g[0], row("grbf", 5, status="diverged")],
+                              "p_inner": [inner[0], row("p_inner", 5, status="diverged")]})
+    got = {t.split(" (")[0]: (m, ok) for t, m, ok in targets(rolls, doublets, faults)}
     assert got["never unstable, diverged or stopped where p_inner completes"] == ("0 of 4", True)
     assert got[">= 90% of the commanded roll in >= 90% of the rolls"] == ("75 %", False)
     assert got["median roll reached >= 95%"] == ("98 %", True)
@@ -102,6 +110,7 @@ def test_issue32_the_targets_are_judged_from_the_rows():
         "25 % (wins: 25 %)", False)
     assert got["median max abs beta < 1 deg"] == ("0.50 deg", True)
     assert got["0 doublet departures"] == ("1 of 1", False)
+    assert got["the fault cases never unstable, diverged or stopped"] == ("1 of 2", False)
 
 
 def test_issue32_nfc_evaluate_writes_the_tables_and_resumes(tmp_path, capsys):
