@@ -41,3 +41,7 @@ draws:
   - {suite: "envelope", seed: 42661, samples: 120, date: "2026-12-21", commit: "ba30d30", purpose: "validation (was envelope_unseen20.yaml)"}
   - {suite: "doublets-tuning", seed: 45691, samples: 120, date: "2026-12-21", commit: "17cac21", purpose: "validation (was doublets_unseen15.yaml)"}
   - {suite: "envelope", seed: 44683, samples: 120, date: "2026-12-21", commit: "17cac21", purpose: "validation (was envelope_unseen21.yaml)"}
+  - {suite: "envelope", seed: 320201, samples: 200, date: "2026-12-21", commit: "e0a2bc0", purpose: "test (issue 32): drawn once after the defaults were frozen at e0a2bc0, flown once, never used to choose"}
+  - {suite: "doublets-tuning", seed: 320202, samples: 100, date: "2026-12-21", commit: "e0a2bc0", purpose: "test (issue 32): drawn once after the defaults were frozen at e0a2bc0, flown once, never used to choose"}
+  - {suite: "envelope-effectiveness", seed: 320203, samples: 40, date: "2026-12-21", commit: "e0a2bc0", purpose: "test (issue 32): drawn once after the defaults were frozen at e0a2bc0, flown once, never used to choose"}
+  - {suite: "envelope-mixing", seed: 320204, samples: 40, date: "2026-12-21", commit: "e0a2bc0", purpose: "test (issue 32): drawn once after the defaults were frozen at e0a2bc0, flown once, never used to choose"}

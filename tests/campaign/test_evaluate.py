@@ -76,6 +76,27 @@ def test_issue32_the_shipped_validation_evaluations_fly_the_recorded_validation_
     assert {s.name for s in ablation.sweeps} <= {s.name for s in evaluation.sweeps}
 
 
+def test_issue32_the_test_evaluation_flies_draws_recorded_for_the_test_alone():
+    """evaluations/test: at least 200 rolls, 100 doublets and the two fault families, every
+    set a draw the ledger records as a test draw, none of them shared with validation."""
+    from nfc.config.ledger import default_ledger, load_ledger
+    from nfc.resources import scenario_path
+
+    test = load_evaluation(scenario_path("evaluations/test"))
+    validation = load_evaluation(scenario_path("evaluations/validation"))
+    ledger = load_ledger(default_ledger(scenario_path("suites/envelope")))
+    assert {"p", "p_inner", "p_sched", "rbf", "grbf", "grbf_frozen",
+            "grbf_paper"} <= set(test.controllers)
+    sizes = {}
+    for sweep in test.sweeps:
+        assert ledger.find(sweep.draw.seed).purpose.startswith("test")
+        sizes[sweep.name.split("-draw")[0]] = len(sweep.samples)
+    assert sizes["envelope"] >= 200 and sizes["doublets-tuning"] >= 100
+    assert sizes["envelope-effectiveness"] > 0 and sizes["envelope-mixing"] > 0
+    seeds = {s.draw.seed for s in validation.sweeps if s.draw is not None}
+    assert seeds.isdisjoint(s.draw.seed for s in test.sweeps)
+
+
 def test_issue32_rolls_and_doublets_are_told_apart_by_the_roll_commanded():
     rows = {"p_inner": [row("p_inner", 0), row("p_inner", 1, reached=None)],
             "grbf": [row("grbf", 0), row("grbf", 1, reached=None)]}
