@@ -36,6 +36,7 @@ import pandas as pd
 from ..config.evaluation import BASELINE, Evaluation
 from ..io.output import (Layout, OutputDirectory, check_output_directory, write_json,
                          write_text)
+from ..resources import SCENARIO_ROOT
 from .compare import METRICS, beats, beats_on, completed, failed, flew
 from .sweep import executor, prepare, run_sweep
 
@@ -240,6 +241,13 @@ def _pooled(per_set: Sequence[Mapping[str, list[dict]]], controllers) -> dict[st
     return {c: [r for rows in per_set for r in rows[c]] for c in controllers}
 
 
+def _shown(source) -> str:
+    """A shipped evaluation file by its name under the scenarios (no machine's path in a
+    table the docs include); any other file as given."""
+    path, root = Path(source).resolve(), SCENARIO_ROOT.resolve()
+    return path.relative_to(root).as_posix() if path.is_relative_to(root) else str(source)
+
+
 def evaluation_tables(evaluation: Evaluation, tables: Sequence[pd.DataFrame]
                       ) -> tuple[dict[str, str], dict]:
     """The markdown files of :data:`TABLES_LAYOUT` by name, and the figures behind them."""
@@ -253,7 +261,7 @@ def evaluation_tables(evaluation: Evaluation, tables: Sequence[pd.DataFrame]
     faulted = [rows for sweep, rows in zip(evaluation.sweeps, per_set)
                if any(sample.scenario.faults for sample in sweep.samples)]
     faults = Cases("faults", _pooled(faulted, controllers)) if faulted else None
-    header = f"Evaluation `{evaluation.name}` ({evaluation.source}). "
+    header = f"Evaluation `{evaluation.name}` ({_shown(evaluation.source)}). "
     files = {SUMMARY_MD: header + "Failures are judged against p_inner.\n\n" + summary}
     figures = {"summary": summary_figures}
     if CANDIDATE in controllers:

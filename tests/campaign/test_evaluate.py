@@ -151,3 +151,13 @@ def test_issue32_nfc_evaluate_writes_the_tables_and_resumes(tmp_path, capsys):
     capsys.readouterr()
     assert main(["evaluate", str(SHORT), "--out", str(out), "--quiet"]) == 0  # all reused
     assert (tables / "summary.md").read_bytes() == before
+
+
+def test_issue32_the_tables_name_a_shipped_evaluation_by_its_place_in_the_scenarios(tmp_path):
+    """No machine's path in a table the docs include: a shipped file is shown as
+    ``evaluations/NAME.yaml``, any other file as given."""
+    from nfc.campaign.evaluate import _shown
+    from nfc.resources import scenario_path
+
+    assert _shown(scenario_path("evaluations/validation")) == "evaluations/validation.yaml"
+    assert _shown(tmp_path / "mine.yaml") == str(tmp_path / "mine.yaml")
