@@ -60,6 +60,8 @@ BEATS_FROZEN_FRAC = 0.6
 BETA_MEDIAN_DEG = 1.0
 METRIC_NAMES = {"alpha_rms_err_deg": "alpha RMS", "mu_dot_rms_err_dps": "mu_dot RMS",
                 "beta_max_abs_deg": "max abs beta"}
+METRIC_UNITS = {"alpha_rms_err_deg": "deg", "mu_dot_rms_err_dps": "deg/s",
+                "beta_max_abs_deg": "deg"}
 
 
 @dataclass(frozen=True)
@@ -125,11 +127,16 @@ def controller_summary(cases: Cases, controller: str) -> dict:
 
 
 def attribution(cases: Cases, other: str) -> dict:
-    """The GRBFN against ``other`` on ``cases`` (``attribution.md``)."""
+    """The GRBFN against ``other`` on ``cases`` (``attribution.md``): the shares it wins
+    and is more accurate, and per metric the median paired difference (GRBFN - other)
+    over the samples both complete, which tells a near tie from a clear loss."""
     pairs = list(zip(cases.of(CANDIDATE), cases.of(other)))
+    both = [(a, b) for a, b in pairs if completed(a) and completed(b)]
     return {"wins": _share([beats(a, b) for a, b in pairs]),
             "more_accurate": _share([beats_on(a, b) for a, b in pairs]),
-            **{m: _share([beats_on(a, b, (m,)) for a, b in pairs]) for m in METRICS}}
+            **{m: _share([beats_on(a, b, (m,)) for a, b in pairs]) for m in METRICS},
+            **{f"median_difference_{m}": _median(float(a[m]) - float(b[m]) for a, b in both)
+               for m in METRICS}}
 
 
 def _pct(value: float) -> str:
@@ -173,14 +180,18 @@ def attribution_markdown(groups: Sequence[Cases], controllers: Sequence[str]
     for cases in groups:
         lines += [f"### {cases.name} ({cases.size} samples)", "",
                   f"| {CANDIDATE} against | wins | more accurate on all three | "
-                  + " | ".join(METRIC_NAMES[m] for m in METRICS) + " |",
-                  "|---|---|---|" + "---|" * len(METRICS)]
+                  + " | ".join(METRIC_NAMES[m] for m in METRICS) + " | "
+                  + " | ".join(f"median d {METRIC_NAMES[m]} [{METRIC_UNITS[m]}]" for m in METRICS)
+                  + " |",
+                  "|---|---|---|" + "---|" * 2 * len(METRICS)]
         figures[cases.name] = {}
         for other in others:
             a = attribution(cases, other)
             figures[cases.name][other] = a
             lines.append(f"| {other} | {_pct(a['wins'])} | {_pct(a['more_accurate'])} | "
-                         + " | ".join(_pct(a[m]) for m in METRICS) + " |")
+                         + " | ".join(_pct(a[m]) for m in METRICS) + " | "
+                         + " | ".join(_num(a[f"median_difference_{m}"], 3) for m in METRICS)
+                         + " |")
         lines.append("")
     return "\n".join(lines), figures
 

@@ -7,8 +7,10 @@ from pathlib import Path
 
 import pandas as pd
 import pytest
+from numpy.testing import assert_allclose
 
-from nfc.campaign.evaluate import evaluation_tables, targets, split_kinds, Cases
+from nfc.campaign.compare import METRICS
+from nfc.campaign.evaluate import attribution, evaluation_tables, targets, split_kinds, Cases
 from nfc.cli import main
 from nfc.config.evaluation import Evaluation, load_evaluation
 from nfc.errors import ConfigError
@@ -132,6 +134,10 @@ def test_issue32_the_targets_are_judged_from_the_rows():
     assert got["median max abs beta < 1 deg"] == ("0.50 deg", True)
     assert got["0 doublet departures"] == ("1 of 1", False)
     assert got["the fault cases never unstable, diverged or stopped"] == ("1 of 2", False)
+    # the median paired change, over the samples both complete: grbf - p_inner
+    against = attribution(rolls, "p_inner")
+    assert_allclose([against[f"median_difference_{m}"] for m in METRICS], [-0.1, -2.0, -0.3],
+                    rtol=1e-12)
 
 
 def test_issue32_nfc_evaluate_writes_the_tables_and_resumes(tmp_path, capsys):
