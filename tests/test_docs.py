@@ -36,10 +36,12 @@ GENERATED = frozenset({
     "docs/results/validation/summary.md",
     "docs/results/validation/attribution.md",
     "docs/results/validation/targets.md",
+    "docs/results/validation/failures.md",
     "docs/results/ablation.md",
     "docs/results/test/summary.md",
     "docs/results/test/attribution.md",
     "docs/results/test/targets.md",
+    "docs/results/test/failures.md",
 })
 #: The README stays short: an install step, one example, a picture and links.
 README_MAX_LINES = 150

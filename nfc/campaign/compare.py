@@ -53,15 +53,27 @@ def flew(row: Mapping) -> bool:
 
 def failed(row: Mapping, baseline: Mapping) -> bool:
     """True if ``row`` fails where ``baseline`` completed, stable (module docstring)."""
+    return failure(row, baseline) is not None
+
+
+def failure(row: Mapping, baseline: Mapping) -> str | None:
+    """Why ``row`` fails where ``baseline`` completed, stable, one line; None if it does
+    not (:func:`failed`)."""
     if not completed(baseline) or baseline.get("unstable"):
-        return False
-    if not completed(row) or row.get("unstable"):
-        return True
-    if any(float(row.get(m, 0.0)) > bound >= float(baseline.get(m, 0.0))
-           for m, bound in EXCURSIONS.items()):
-        return True
-    return any(_beyond(row, s, "position", 0.0)
-               or _beyond(row, s, "rate", _frac(baseline, s, "rate")) for s in SURFACES)
+        return None
+    if not completed(row):
+        return f"{row.get('status')}: {row.get('stop_reason') or row.get('error') or ''}"
+    if row.get("unstable"):
+        return f"unstable: {row.get('unstable_reason')}"
+    for m, bound in EXCURSIONS.items():
+        if float(row.get(m, 0.0)) > bound >= float(baseline.get(m, 0.0)):
+            return f"departed: {m} {float(row[m]):.1f} > {bound:g}"
+    for s in SURFACES:
+        for kind, allowed in (("position", 0.0), ("rate", _frac(baseline, s, "rate"))):
+            if _beyond(row, s, kind, allowed):
+                return (f"{s} commanded beyond its {kind} limit in "
+                        f"{100 * _frac(row, s, kind):.1f} % of the frames")
+    return None
 
 
 def _frac(row: Mapping, surface: str, kind: str) -> float:

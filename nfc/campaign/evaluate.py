@@ -37,7 +37,7 @@ from ..config.evaluation import BASELINE, Evaluation
 from ..io.output import (Layout, OutputDirectory, check_output_directory, write_json,
                          write_text)
 from ..resources import SCENARIO_ROOT
-from .compare import METRICS, beats, beats_on, completed, failed, flew
+from .compare import METRICS, beats, beats_on, completed, failed, failure, flew
 from .sweep import executor, prepare, run_sweep
 
 SETS_DIR = "sets"
@@ -45,8 +45,10 @@ TABLES_DIR = "tables"
 SUMMARY_MD = "summary.md"
 ATTRIBUTION_MD = "attribution.md"
 TARGETS_MD = "targets.md"
+FAILURES_MD = "failures.md"
 EVALUATION_JSON = "evaluation.json"
-TABLES_LAYOUT = Layout(frozenset({SUMMARY_MD, ATTRIBUTION_MD, TARGETS_MD, EVALUATION_JSON}))
+TABLES_LAYOUT = Layout(frozenset({SUMMARY_MD, ATTRIBUTION_MD, TARGETS_MD, FAILURES_MD,
+                                  EVALUATION_JSON}))
 #: The controller the attribution and the targets are about, and its learning-frozen self.
 CANDIDATE = "grbf"
 FROZEN = "grbf_frozen"
@@ -248,6 +250,30 @@ def targets_markdown(rows: list[tuple[str, str, bool]]) -> str:
                      + [f"| {t} | {m} | {'yes' if ok else '**no**'} |" for t, m, ok in rows])
 
 
+def _value(value) -> str:
+    return f"{value:.4g}" if isinstance(value, float) else str(value)
+
+
+def failures_markdown(sweeps, per_set: Sequence[Mapping[str, list[dict]]]) -> tuple[str, list]:
+    """Every sample the GRBFN fails where p_inner completes stable: its set, its swept
+    parameters, why (:func:`~nfc.campaign.compare.failure`) and the roll each reached."""
+    lines = ["| set | sample | parameters | why | roll reached (grbf / p_inner) |",
+             "|---|---|---|---|---|"]
+    found = []
+    for sweep, rows in zip(sweeps, per_set):
+        for g, b in zip(rows[CANDIDATE], rows[BASELINE]):
+            why = failure(g, b)
+            if why is None:
+                continue
+            values = ", ".join(f"{p.path} {_value(g.get(p.path))}" for p in sweep.parameters)
+            reached = " / ".join(_pct(r.get("roll_reached_frac") if r.get("roll_reached_frac")
+                                      is not None else math.nan) for r in (g, b))
+            found.append({"set": sweep.name, "sample": g["sample"], "why": why})
+            lines.append(f"| {sweep.name} | {g['sample']} | {values} | "
+                         f"{why.replace('|', '/')} | {reached} |")
+    return "\n".join(lines) + "\n", found
+
+
 def _pooled(per_set: Sequence[Mapping[str, list[dict]]], controllers) -> dict[str, list[dict]]:
     return {c: [r for rows in per_set for r in rows[c]] for c in controllers}
 
@@ -283,6 +309,9 @@ def evaluation_tables(evaluation: Evaluation, tables: Sequence[pd.DataFrame]
         files[TARGETS_MD] = header + "Issue 32's targets for a fresh test set.\n\n" \
             + targets_markdown(goals) + "\n"
         figures["targets"] = [{"target": t, "measured": m, "met": ok} for t, m, ok in goals]
+        text, figures["failures"] = failures_markdown(evaluation.sweeps, per_set)
+        files[FAILURES_MD] = header + f"Every sample {CANDIDATE} fails where p_inner " \
+            "completes stable.\n\n" + text
     return files, figures
 
 

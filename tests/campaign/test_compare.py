@@ -2,7 +2,7 @@
 (issues 10 and 32), on hand-written rows."""
 from __future__ import annotations
 
-from nfc.campaign.compare import EXCURSIONS, beats, beats_on, failed, flew
+from nfc.campaign.compare import EXCURSIONS, beats, beats_on, failed, failure, flew
 
 
 def row(alpha=0.5, mu_dot=5.0, beta=2.0, **extra):
@@ -75,3 +75,16 @@ def test_issue32_between_two_flown_runs_every_metric_must_be_smaller():
     for worse in (row(0.6, 4.0, 1.0), row(0.4, 5.0, 1.0), row(0.4, 4.0, 2.5)):
         assert not beats(worse, base)
     assert beats_on(row(0.4, 5.0, 2.5), base, ("alpha_rms_err_deg",))  # on one metric
+
+
+def test_issue32_a_failure_says_why_in_one_line():
+    base = row()
+    assert failure(row(), base) is None
+    assert failure(row(status="diverged", stop_reason="alpha beyond the tables"),
+                   base) == "diverged: alpha beyond the tables"
+    assert failure(row(unstable=True, unstable_reason="elevator command oscillates"),
+                   base) == "unstable: elevator command oscillates"
+    assert failure(row(alpha_max_err_deg=12.5), base) == "departed: alpha_max_err_deg 12.5 > 10"
+    assert failure(row(rudder_cmd_rate_limit_frac=0.025), base) == (
+        "rudder commanded beyond its rate limit in 2.5 % of the frames")
+    assert failure(row(unstable=True), row(status="diverged")) is None

@@ -145,7 +145,8 @@ def test_issue32_nfc_evaluate_writes_the_tables_and_resumes(tmp_path, capsys):
     assert main(["evaluate", str(SHORT), "--out", str(out), "--quiet", "--workers", "2"]) == 0
     tables = out / "tables"
     assert sorted(p.name for p in tables.iterdir()) == ["attribution.md", "evaluation.json",
-                                                       "summary.md", "targets.md"]
+                                                       "failures.md", "summary.md",
+                                                       "targets.md"]
     figures = json.loads((tables / "evaluation.json").read_text())
     results = pd.read_csv(out / "sets" / "short-suite-validation" / "results.csv")
     grbf = results[results["controller"] == "grbf"]
@@ -167,3 +168,20 @@ def test_issue32_the_tables_name_a_shipped_evaluation_by_its_place_in_the_scenar
 
     assert _shown(scenario_path("evaluations/validation")) == "evaluations/validation.yaml"
     assert _shown(tmp_path / "mine.yaml") == str(tmp_path / "mine.yaml")
+
+
+def test_issue32_failures_lists_each_sample_grbf_fails_with_its_parameters_and_why():
+    from types import SimpleNamespace
+
+    from nfc.campaign.evaluate import failures_markdown
+
+    sweep = SimpleNamespace(name="rolls", parameters=(
+        SimpleNamespace(path="initial.vt_mps"), SimpleNamespace(path="maneuver.throttle")))
+    grbf = [row("grbf", 0, **{"initial.vt_mps": 160.0, "maneuver.throttle": "trim"}),
+            row("grbf", 1, reached=0.5, unstable=True, unstable_reason="rudder oscillates",
+                **{"initial.vt_mps": 190.5, "maneuver.throttle": "trim"})]
+    inner = [row("p_inner", 0), row("p_inner", 1, reached=0.8)]
+    text, found = failures_markdown([sweep], [{"grbf": grbf, "p_inner": inner}])
+    assert found == [{"set": "rolls", "sample": 1, "why": "unstable: rudder oscillates"}]
+    assert text.splitlines()[2] == ("| rolls | 1 | initial.vt_mps 190.5, maneuver.throttle trim "
+                                    "| unstable: rudder oscillates | 50 % / 80 % |")
