@@ -1,10 +1,11 @@
-# Quick start: `make run` (reproduce the paper) and `make test`.
+# Quick start: `make run` (reproduce the paper), `make test` and `make docs`.
 PYTHON ?= python3
 VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
+DOCS_STAMP := $(VENV)/.docs-installed
 
-.PHONY: run test lint wheel-check venv clean clean-cache xml
+.PHONY: run test lint docs wheel-check venv clean clean-cache xml
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -20,6 +21,14 @@ run: $(STAMP)
 test: $(STAMP)
 	$(BIN)/python -m pytest -q
 
+$(DOCS_STAMP): $(STAMP)
+	$(BIN)/pip install --quiet -e '.[docs]'
+	touch $(DOCS_STAMP)
+
+# The docs site into site/ (mkdocs.yml); --strict: any warning fails the build.
+docs: $(DOCS_STAMP)
+	NO_MKDOCS_2_WARNING=1 $(BIN)/mkdocs build --strict --site-dir site
+
 # The import layers of pyproject.toml ([tool.importlinter]).
 lint: $(STAMP)
 	$(BIN)/lint-imports
@@ -32,7 +41,7 @@ xml: $(STAMP)
 	$(BIN)/python scripts/generate_f16_tp1538.py
 
 clean:
-	rm -rf $(VENV) results out
+	rm -rf $(VENV) results out site
 
 # numba's cached kernels (docs/guide.md, "Reproducibility"): drop them after editing a kernel.
 clean-cache:

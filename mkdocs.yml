@@ -1,5 +1,6 @@
-# The docs site: pip install mkdocs-material && mkdocs build (or mkdocs serve).
-# The pages under docs/results/ include generated tables (docs/results/index.md).
+# The docs site: `make docs` (pip install -e '.[docs]', then mkdocs build --strict),
+# or mkdocs serve.  The pages under docs/results/ include generated tables
+# (docs/results/index.md); the generated files themselves are included, not pages.
 site_name: nfc
 site_description: Neuro-flight-control research on JSBSim
 docs_dir: docs
@@ -18,6 +19,27 @@ nav:
       - Ablation: results/ablation_results.md
       - Test: results/test_results.md
   - Design decisions: decisions.md
+  - Python API: api.md
+not_in_nav: |
+  /results/paper_roll.md
+  /results/ablation.md
+  /results/validation/
+  /results/test/
+plugins:
+  - search
+  - mkdocstrings:
+      default_handler: python
+      handlers:
+        python:
+          paths: [.]
+          options:
+            docstring_style: numpy
+            show_root_heading: true
+            show_root_full_path: true
+            heading_level: 3
+            members_order: source
+            show_source: false
+            filters: ["!^_"]
 markdown_extensions:
   - pymdownx.snippets
   - tables

@@ -7,6 +7,8 @@
   an existing file or a generated one;
 * the list of generated files in docs/results/index.md is exactly :data:`GENERATED`;
 * mkdocs.yml's nav names pages that exist, and every hand-written page is in it;
+* docs/api.md renders every public module of the package (a ``::: module`` line each),
+  and mkdocs.yml runs mkdocstrings over it;
 * the settings tables of docs/controller.md list every inner-loop and network setting
   with its default, as nfc/control/settings.py has it, and docs/guide.md every run of
   ``nfc reproduce``.
@@ -192,3 +194,27 @@ def test_guide_lists_every_run_of_the_reproduction():
     section = text.split("## Reproducing the paper", 1)[1].split("\n## ", 1)[0]
     missing = [key for key in RUNS if f"`{key}`" not in section]
     assert not missing, f"docs/guide.md does not list the runs {missing}"
+
+
+def public_modules() -> set[str]:
+    """Every module and package of ``nfc`` whose dotted name has no part starting with
+    ``_``, found from the files (nothing is imported)."""
+    package = ROOT / "nfc"
+    names = set()
+    for path in package.rglob("*.py"):
+        parts = path.relative_to(ROOT).with_suffix("").parts
+        if parts[-1] == "__init__":
+            parts = parts[:-1]
+        if not any(part.startswith("_") for part in parts):
+            names.add(".".join(parts))
+    return names
+
+
+def test_api_page_renders_every_public_module():
+    text = (DOCS / "api.md").read_text(encoding="utf-8")
+    rendered = re.findall(r"^::: ([\w.]+)[ \t]*$", FENCE.sub("", text), re.M)
+    assert len(rendered) == len(set(rendered)), "a module rendered twice"
+    assert set(rendered) == public_modules()
+    config = YAML(typ="safe").load((ROOT / "mkdocs.yml").read_text(encoding="utf-8"))
+    plugins = {next(iter(p)) if isinstance(p, dict) else p for p in config["plugins"]}
+    assert "mkdocstrings" in plugins

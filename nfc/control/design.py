@@ -6,7 +6,7 @@ The error state is the tracking error and its rate,
 
 with mu_dot = p cos(alpha) + r sin(alpha) (Eq. 43), the stability-axis roll
 rate.  The tracked states are x_t = [alpha, beta, mu_dot] and u = [elevator,
-aileron, rudder] [deg].  Every component of z_d is known from the commands
+aileron, rudder], in deg.  Every component of z_d is known from the commands
 (x_t,d and its derivative), so x_d is defined for all the error states, as
 the tuning rule needs (the paper leaves x_d of untracked states open).
 
