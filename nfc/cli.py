@@ -410,14 +410,19 @@ def _drawn(args: argparse.Namespace, path: Path):
 
 def add_run(commands) -> None:
     """``nfc run``: fly one scenario and write its outputs."""
-    from .control.settings import CONTROLLER_DESCRIPTIONS  # pydantic only, no JSBSim
+    from .control.settings import CONTROLLER_DESCRIPTIONS, DEFAULTS  # pydantic, no JSBSim
 
+    design, ratio = DEFAULTS.design, DEFAULTS.inner.speed_ratio
     p = commands.add_parser(
         "run", help="fly a scenario and write its time series and summary",
         description="Trim at the scenario's initial condition and fly it, open loop (surface "
                     "offsets; --controller none) or closed loop: with a built-in controller "
-                    "designed at the scenario's design point, or with your own controller "
-                    "class (docs/controller.md, 'Bring your own controller').  Writes "
+                    "designed at the design point of the scenario's 'controller: design:' "
+                    f"block, not at its initial condition (without one: V_t = "
+                    f"{design.vt_mps:g} m/s, h = {design.alt_m:g} m for P and the RBFN; "
+                    f"the inner loop of p_inner and the GRBFN at inner.speed_ratio = "
+                    f"{ratio:g} of that speed, {ratio * design.vt_mps:g} m/s), or with your "
+                    "own controller class (docs/controller.md, 'Bring your own controller').  Writes "
                     "DIR/timeseries.csv (one row per frame) and DIR/summary.json, with "
                     "--plots also DIR/timeseries.png, as one set: DIR is replaced whole, and refused if it "
                     "holds other files.  A run that leaves the range of the aerodynamic data "
@@ -535,7 +540,8 @@ def add_reproduce(commands) -> None:
                     + ") and write DIR/<run>/timeseries.csv and summary.json, "
                     "DIR/summary.json (keyed by run), DIR/design.json, DIR/report.md (the "
                     "roll reached beside the roll commanded, the paper's statements and the "
-                    "targets) and the paper's figures, as one set: DIR is replaced whole, "
+                    "targets), DIR/headline.md (the README's table of five runs) and the paper's "
+                    "figures, as one set: DIR is replaced whole, "
                     "and refused if it holds other files.",
         epilog="example: nfc reproduce --out results")
     _add_out(p, "created if missing, its outputs replaced whole")

@@ -7,6 +7,8 @@
   an existing file or a generated one;
 * the list of generated files in docs/results/index.md is exactly :data:`GENERATED`;
 * mkdocs.yml's nav names pages that exist, and every hand-written page is in it;
+* README.md's results table is docs/results/headline.md (when that file exists, as
+  ``scripts/readme_table.py`` copies it), and README.md names every built-in controller;
 * docs/api.md renders every public module of the package (a ``::: module`` line each),
   and mkdocs.yml runs mkdocstrings over it;
 * the settings tables of docs/controller.md list every inner-loop and network setting
@@ -34,6 +36,7 @@ RESULTS_INDEX = DOCS / "results" / "index.md"
 #: which command writes each); they need not exist in a checkout.
 GENERATED = frozenset({
     "docs/results/paper_roll.md",
+    "docs/results/headline.md",
     "docs/figures/paper_roll.png",
     "docs/results/validation/summary.md",
     "docs/results/validation/attribution.md",
@@ -218,3 +221,41 @@ def test_api_page_renders_every_public_module():
     config = YAML(typ="safe").load((ROOT / "mkdocs.yml").read_text(encoding="utf-8"))
     plugins = {next(iter(p)) if isinstance(p, dict) else p for p in config["plugins"]}
     assert "mkdocstrings" in plugins
+
+
+def _readme_table():
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location("readme_table", ROOT / "scripts" / "readme_table.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def test_issue34_readme_table_is_the_generated_headline():
+    readme_table = _readme_table()
+    table = readme_table.table(README.read_text(encoding="utf-8"))
+    rows = [line for line in table.splitlines() if line.startswith("| `")]
+    assert 1 <= len(rows) <= 5, "the README's table has five rows at most"
+    headline = ROOT / "docs" / "results" / "headline.md"
+    if headline.exists():
+        assert table == headline.read_text(encoding="utf-8"), (
+            "README.md's table differs from docs/results/headline.md: run "
+            "scripts/readme_table.py")
+
+
+def test_issue34_readme_table_script_replaces_only_the_table():
+    readme_table = _readme_table()
+    text = f"a\n{readme_table.BEGIN}\n| old |\n{readme_table.END}\nb\n"
+    assert readme_table.with_table(text, "| new |\n") == (
+        f"a\n{readme_table.BEGIN}\n| new |\n{readme_table.END}\nb\n")
+    with pytest.raises(ValueError):
+        readme_table.table("no markers\n")
+
+
+def test_issue34_readme_names_every_builtin_controller():
+    from nfc.control.settings import CONTROLLER_DESCRIPTIONS
+
+    text = README.read_text(encoding="utf-8")
+    missing = [name for name in CONTROLLER_DESCRIPTIONS if f"\n- `{name}` — " not in text]
+    assert not missing, f"README.md does not list the controllers {missing}"

@@ -21,7 +21,8 @@ Runs of the high-alpha stability-axis roll, keyed as in ``summary.json``
 :func:`run_all` flies them, after a warm-up of a few frames each so that
 numba's compilation (or the loading of its cache) is not in any run's wall
 time; :func:`targets` checks the paper's statements and issue 32's targets against the
-measured metrics; :func:`report_markdown` writes the report; :func:`write_reproduction`
+measured metrics; :func:`report_markdown` writes the report and :func:`headline_table`
+the README's table of five runs (``headline.md``); :func:`write_reproduction`
 writes every file, whose names :data:`REPRODUCTION_LAYOUT` lists.  The
 plant's integration (frame time ``dt_s`` and ``substeps``, JSBSim steps per
 frame: the scenario's, else the profile's) is recorded in ``design.json``, the
@@ -96,8 +97,13 @@ BASELINES_PNG = "baselines.png"
 SUMMARY_JSON = "summary.json"
 DESIGN_JSON = "design.json"
 REPORT_MD = "report.md"
+#: The README's results table (issue 34): :data:`HEADLINE_RUNS` on the paper's roll.
+HEADLINE_MD = "headline.md"
+#: The runs of the headline table: the GRBFN beside its inner loop alone, itself with
+#: learning frozen, the rule as written and the paper's weights-only RBFN.
+HEADLINE_RUNS = ("p_inner", "grbf_frozen", "grbf", "grbf_paper", "rbf")
 #: What :func:`write_reproduction` writes (anything else in its directory is refused).
-REPRODUCTION_LAYOUT = Layout(frozenset({SUMMARY_JSON, DESIGN_JSON, REPORT_MD, FIG2_PNG, FIG3_PNG,
+REPRODUCTION_LAYOUT = Layout(frozenset({SUMMARY_JSON, DESIGN_JSON, REPORT_MD, HEADLINE_MD, FIG2_PNG, FIG3_PNG,
                                         FIG4_PNG, FIG5_PNG, NEURONS_PNG, BASELINES_PNG}),
                              {key: RUN_LAYOUT for key in RUNS})
 #: Simulated time of each warm-up flight [s].
@@ -284,6 +290,23 @@ def metrics_table(summaries: dict[str, dict]) -> str:
     return "\n".join(lines)
 
 
+def headline_table(summaries: dict[str, dict]) -> str:
+    """The README's table (:data:`HEADLINE_MD`): for each run of :data:`HEADLINE_RUNS`
+    flown, the roll reached beside its command, the mu_dot and alpha RMS errors, the
+    largest abs(beta) and the network's units at the end (a dash without a network)."""
+    lines = ["| run | what | roll reached [deg] | mu_dot RMS error [deg/s] | "
+             "alpha RMS error [deg] | max abs beta [deg] | units |",
+             "|---|---|---|---|---|---|---|"]
+    for key in (k for k in HEADLINE_RUNS if k in summaries):
+        s = summaries[key]
+        units = str(s["neurons_final"]) if key in NETWORK_RUNS else "–"
+        lines.append(f"| `{key}` | {RUN_TITLES[key]} | "
+                     f"{_fmt(s['roll_deg'], 1)} of {_fmt(s['roll_cmd_deg'], 1)} | "
+                     f"{_fmt(s['mu_dot_rms_err_dps'])} | {_fmt(s['alpha_rms_err_deg'])} | "
+                     f"{_fmt(s['beta_max_abs_deg'])} | {units} |")
+    return "\n".join(lines) + "\n"
+
+
 def report_markdown(summaries: dict[str, dict], design: dict, settings: dict, scenario: str,
                     figures: list[str], integration: dict) -> str:
     """report.md: metrics beside the paper's statements, targets, design and settings;
@@ -355,7 +378,8 @@ def write_reproduction(rep: Reproduction, out_dir, *, plot_run: RunPlot | None =
                        plot_figures: Callable[..., dict[str, bytes]] | None = None) -> dict:
     """Write every run under ``out_dir/<run>/`` (with ``plot_run``'s plot),
     ``summary.json`` (the runs' summaries keyed by run), ``design.json`` (K_p, P,
-    settings, ``dt_s``, ``substeps``, targets), ``report.md`` and the figures of ``plot_figures``
+    settings, ``dt_s``, ``substeps``, targets), ``report.md``, ``headline.md`` and the
+    figures of ``plot_figures``
     (e.g. :func:`nfc.plots.plotting.render_paper_figures`: frames keyed by run
     and the position limits to PNG bytes keyed by file name); returns the
     summaries."""
@@ -380,6 +404,7 @@ def write_reproduction(rep: Reproduction, out_dir, *, plot_run: RunPlot | None =
     write_text(out / REPORT_MD, report_markdown(summaries, rep.design.to_dict(), settings,
                                                   rep.scenario.name, sorted(figures),
                                                   integration))
+    write_text(out / HEADLINE_MD, headline_table(summaries))
     return summaries
 
 

@@ -17,7 +17,8 @@ import pytest
 
 from nfc.cli import main
 from nfc.plots.plotting import render_paper_figures, render_run
-from nfc.campaign.reproduce import RUNS, run_all, targets, write_reproduction
+from nfc.campaign.reproduce import (HEADLINE_RUNS, RUNS, headline_table, run_all, targets,
+                                    write_reproduction)
 from nfc.config.scenario import load_scenario
 
 SHORT = Path(__file__).parents[1] / "data" / "maneuvers" / "short_roll.yaml"
@@ -158,6 +159,7 @@ def test_written_outputs(reproduction, tmp_path):
     assert summaries["p"]["design_vt_mps"] == reproduction.settings.design.vt_mps
     assert f"designed at V_t = {vt:g} m/s" in report
     assert "GRBFN beats its own inner loop alone (p_inner)" in report
+    assert (tmp_path / "headline.md").read_text() == headline_table(summaries)
     design = json.loads((tmp_path / "design.json").read_text())
     assert np.max(np.real([complex(*z) for z in design["design"]["closed_loop_eigenvalues"]])) < 0
 
@@ -200,7 +202,7 @@ def test_issue8_reproduce_writes_its_tree_as_one_set(tmp_path, capsys):
     assert main(["reproduce", "--scenario", str(SHORT), "--out", str(out), "--no-plots"]) == 0
     assert "flying GRBFN (fully tuned)" in capsys.readouterr().out
     assert sorted(p.name for p in out.iterdir()) == sorted(
-        ["design.json", "report.md", "summary.json", *RUNS])
+        ["design.json", "headline.md", "report.md", "summary.json", *RUNS])
     assert sorted(p.name for p in (out / "p").iterdir()) == ["summary.json", "timeseries.csv"]
     assert sorted(p.name for p in tmp_path.iterdir()) == ["results"]
     assert "after a warm-up" in (out / "report.md").read_text()
@@ -217,3 +219,18 @@ def test_issue10_the_report_names_the_beta_weight_and_its_fade():
             "times the design speed") in text
     assert "faded" not in _inner_text({}, {"inner": {**inner, "beta_weight_fade_start": 0.0}})
     assert "beta's weight" not in _inner_text({}, {"inner": {**inner, "beta_weight_scale": 1}})
+
+
+def test_issue34_the_headline_table_has_five_runs_and_no_units_without_a_network(summaries):
+    table = headline_table(summaries).splitlines()
+    assert len(table) == 2 + len(HEADLINE_RUNS) <= 7
+    rows = {key: [c.strip() for c in line.strip("|").split("|")]
+            for key, line in zip(HEADLINE_RUNS, table[2:])}
+    for key, cells in rows.items():
+        s = summaries[key]
+        assert cells[:2] == [f"`{key}`", RUNS[key].title]
+        assert cells[2:6] == [f"{s['roll_deg']:.1f} of {s['roll_cmd_deg']:.1f}",
+                              f"{s['mu_dot_rms_err_dps']:.2f}", f"{s['alpha_rms_err_deg']:.2f}",
+                              f"{s['beta_max_abs_deg']:.2f}"]
+    assert rows["p_inner"][6] == "–"
+    assert rows["grbf"][6] == str(summaries["grbf"]["neurons_final"])
