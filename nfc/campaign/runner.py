@@ -6,8 +6,8 @@ trim deflections; closed-loop commands are flown by a controller.  The result
 is a :class:`RunResult` with one row per frame, the first being the trimmed
 state at t = 0.
 
-Time axis.  Frame k is at t_k = k dt exactly (:func:`frame_times`,
-``np.arange(n + 1) * dt``): the ``time_s`` column, the times at which the
+Time axis.  Frame k is at t_k = k dt exactly (:func:`frame_times`: k / f from the
+integer frame rate f = 1 / dt, :func:`~nfc.units.frame_time_s`): the ``time_s`` column, the times at which the
 command, surface and throttle profiles are evaluated, the times faults are
 due and the times in envelope and divergence messages are all k dt, computed
 as such rather than accumulated.  The command computed at frame k (from the
@@ -46,6 +46,7 @@ from ..plant.linsim import LinearPlant
 from .metrics import summarize
 from ..config.scenario import TRIM, Scenario
 from ..plant.sim import Simulation
+from ..units import frame_time_s
 from ..plant.trim import TrimResult, trim
 
 TRACKED = ("alpha_deg", "beta_deg", "mu_dot_dps")
@@ -91,13 +92,14 @@ class RunResult:
 
 
 def frame_times(duration_s: float, dt_s: float) -> np.ndarray:
-    """t_k = k dt for the frames k = 0 .. round(duration_s / dt_s) [s] (at most
+    """t_k (:func:`~nfc.units.frame_time_s`) of the frames k = 0 .. round(duration_s /
+    dt_s) [s] (at most
     :data:`MAX_FRAMES` + 1 of them; more raise ScenarioError)."""
     n = int(round(duration_s / dt_s))
     if n > MAX_FRAMES:
         raise ScenarioError(f"'duration_s' {duration_s:g} s is {n} frames of {dt_s:g} s, more "
                             f"than the limit of {MAX_FRAMES}")
-    return np.arange(n + 1) * dt_s
+    return frame_time_s(np.arange(n + 1), dt_s)
 
 
 def tracked_commands(scenario: Scenario, trim_result: TrimResult, times_s: np.ndarray):

@@ -69,7 +69,7 @@ from pydantic import AfterValidator, Field, PrivateAttr, model_validator
 from ..errors import ConfigError, ProfileError
 from ..io.schema import Model, integer, invalid, number, vector
 from ..io.yamlio import located
-from ..units import FT_M, LB_KG
+from ..units import FT_M, LB_KG, frame_time_s
 from .profile import SURFACE_NAMES
 
 #: Largest factor on a surface's effectiveness, a mixing entry or an aerodynamic term.
@@ -462,10 +462,10 @@ class FaultSchedule:
             fault.apply_before_trim(self.sim)
 
     def apply_due(self, frame: int) -> None:
-        """Before the step from frame ``frame`` (at t_k = k dt exactly) to the
+        """Before the step from frame ``frame`` (at t_k, :func:`~nfc.units.frame_time_s`) to the
         next, apply every pending fault whose time has come (call while
         :attr:`next_time_s` <= t_k)."""
-        time_s = frame * self.sim.dt_s
+        time_s = frame_time_s(frame, self.sim.dt_s)
         while self._pending and self._pending[0].time_s <= time_s + 1e-9:
             self._pending.pop(0).apply(self.sim)
         self._next()

@@ -16,6 +16,7 @@ from scipy.linalg import expm
 
 from .linearize import LinearModel
 from .profile import AircraftProfile
+from ..units import frame_time_s
 from .sim import OUTPUT_NAMES, mu_dot
 
 
@@ -46,7 +47,7 @@ class LinearPlant:
 
     @property
     def time_s(self) -> float:
-        return self._k * self.dt_s
+        return frame_time_s(self._k, self.dt_s)
 
     def set_surfaces(self, elevator_deg: float, aileron_deg: float, rudder_deg: float) -> None:
         u0 = self.model.u0

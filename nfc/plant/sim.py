@@ -19,9 +19,10 @@ model is loaded, so both are fixed for the life of a :class:`Simulation`.
 
 Timing.  Frame k is at t_k = k dt exactly: :meth:`initialize` starts at frame
 0, every :meth:`step` advances one frame, and ``time_s`` (the first output) is
-the frame number times ``dt_s`` -- not JSBSim's ``simulation/sim-time-sec``,
-which adds dt every step and drifts by rounding (2.99999999999998 s after 300
-frames of 0.01 s).  ``step()`` runs one frame: the commands written before it
+:func:`~nfc.units.frame_time_s`, the frame number over the integer frame rate (k / 100 for
+``dt_s`` = 0.01: 0.35 s at frame 35, where k * 0.01 is 0.35000000000000003) -- not
+JSBSim's ``simulation/sim-time-sec``, which adds dt every step and drifts by
+rounding (2.99999999999998 s after 300 frames of 0.01 s).  ``step()`` runs one frame: the commands written before it
 are held over (t_k, t_k+1] and act through the actuators, and the state is
 advanced to t_k+1.  Outputs are computed from the propagated state, so all of a
 row -- attitude, rates, angle of attack -- belong to the same instant (JSBSim's
@@ -45,7 +46,7 @@ import numpy as np
 
 from . import jsbsim_log
 from ..errors import ConfigError, EnvelopeError, ProfileError
-from ..units import DEG_PER_RAD, FT_M
+from ..units import DEG_PER_RAD, FT_M, frame_time_s
 from .profile import MAX_SUBSTEPS, SURFACE_NAMES, AircraftProfile, load_profile
 
 DEFAULT_DT_S = 0.01
@@ -240,8 +241,8 @@ class Simulation:
 
     @property
     def time_s(self) -> float:
-        """Time of the current frame, exactly ``frame * dt_s`` [s]."""
-        return self._frame * self.dt_s
+        """Time of the current frame, :func:`~nfc.units.frame_time_s` [s]."""
+        return frame_time_s(self._frame, self.dt_s)
 
     # ---------------------------------------------------------- conditions
     def _set_ic(self, state: FlightState) -> None:
@@ -417,7 +418,7 @@ class Simulation:
         alpha = math.atan2(w, u)
         beta = math.asin(v / vt) if vt > 0 else 0.0
         d = DEG_PER_RAD
-        out[0] = self._frame * self.dt_s
+        out[0] = frame_time_s(self._frame, self.dt_s)
         out[1] = vt * FT_M
         out[2] = h_ft * FT_M
         out[3] = (lat - lat0) * radius * FT_M

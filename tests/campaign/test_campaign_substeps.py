@@ -138,3 +138,15 @@ def test_issue9_reproduce_records_the_substeps(tmp_path, capsys):
     assert json.loads((out / "grbf" / "summary.json").read_text())["substeps"] == 2
     assert ("JSBSim integrates 2 steps of 0.005 s per 0.01 s frame of the controller"
             in (out / "report.md").read_text())
+
+
+def test_issue34_the_time_column_reads_k_over_the_frame_rate(tmp_path):
+    from nfc.io.output import write_run
+    from nfc.resources import scenario_path
+
+    result = run_scenario(load_scenario(scenario_path("doublet")))
+    write_run(result, tmp_path)
+    times = (tmp_path / "timeseries.csv").read_text().splitlines()[1:]
+    times = [line.split(",", 1)[0] for line in times]
+    assert times[:3] == ["0.0", "0.01", "0.02"] and times[35] == "0.35"
+    assert times == [repr(k / 100) for k in range(len(times))]

@@ -91,8 +91,9 @@ def test_default_frame_time_is_one_hundredth(f16, trim152):
     assert f16.fdm.get_delta_t() == pytest.approx(0.01, abs=1e-15)
     f16.initialize(trim152.state, trim152.controls)
     rows, _ = fly(f16, trim152.controls, 37)
-    assert np.array_equal(rows[:, 0], np.arange(38) * 0.01)  # exactly k dt
-    assert f16.frame == 37 and f16.time_s == 37 * 0.01
+    assert np.array_equal(rows[:, 0], np.arange(38) / 100)  # k / f (issue 34), not k dt
+    assert rows[35, 0] == 0.35
+    assert f16.frame == 37 and f16.time_s == 0.37
 
 
 def test_other_frame_time_is_honoured_by_time_and_actuators():
@@ -102,7 +103,7 @@ def test_other_frame_time_is_honoured_by_time_and_actuators():
     t = trim(sim, VT, ALT)
     step = t.controls.replace(elevator_deg=t.controls.elevator_deg + 1.0)
     rows, _ = fly(sim, step, 120)
-    assert np.array_equal(rows[:, 0], np.arange(121) * (1 / 120))
+    assert np.array_equal(rows[:, 0], np.arange(121) / 120)  # k / f (issue 34)
     # The elevator is a first-order lag of 20.2 rad/s (README) that the model integrates
     # exactly over each frame of simulation/dt (tests/aircraft/test_actuators.py): after
     # n frames of a held 1 deg step it has moved 1 - exp(-a n dt), 0.636 after 6 frames
@@ -122,8 +123,9 @@ duration_s: 3.5
 
 
 def test_time_is_k_dt_and_a_command_acts_over_the_next_frame(tmp_path):
-    """Frame k is at exactly k dt, also in the CSV (row 300 reads 3.0, not JSBSim's
-    accumulated 2.99999999999998), and the command computed at frame k acts over
+    """Frame k is at exactly k dt, written k / f (issue 34), also in the CSV (row 300
+    reads 3.0, not JSBSim's accumulated 2.99999999999998; row 35 0.35, not k dt's
+    0.35000000000000003), and the command computed at frame k acts over
     (t_k, t_k+1]: a -1 deg elevator step at t = 3 s leaves row 300 (t = 3.00) exactly
     as without the step, moves the elevator in row 301 by the actuator's first frame,
     1 - exp(-20.2 dt) of the step, and reaches the airframe from the frame after."""
@@ -135,13 +137,13 @@ def test_time_is_k_dt_and_a_command_acts_over_the_next_frame(tmp_path):
     r = run_scenario(load_scenario(tmp_path / "step.yaml"))
     t = r.column("time_s")
     assert len(t) == 351
-    assert all(t[k] == k * dt for k in range(len(t)))
+    assert all(t[k] == k / 100 for k in range(len(t)))
     assert t[300] == 3.0 and r.summary()["sim_time_s"] == 3.5
     write_run(r, tmp_path / "out")
     lines = (tmp_path / "out" / TIMESERIES_CSV).read_text().splitlines()
     assert lines[0].split(",")[0] == "time_s"
-    assert lines[1 + 300].split(",")[0] == "3.0"
-    assert all(float(line.split(",")[0]) == k * dt for k, line in enumerate(lines[1:]))
+    assert lines[1 + 300].split(",")[0] == "3.0" and lines[1 + 35].split(",")[0] == "0.35"
+    assert all(float(line.split(",")[0]) == k / 100 for k, line in enumerate(lines[1:]))
     # up to t = 3.00 the run is the nominal one, bit for bit
     np.testing.assert_array_equal(r.data[:301], nominal.data[:301])
     # the step is written before the step from 3.00 to 3.01
