@@ -102,6 +102,7 @@ from tqdm import tqdm
 from ..control.controller import NeuroFlightController
 from ..control.design import ProportionalDesign
 from ..errors import ConfigError, NfcError, WorkerError, one_line
+from ..provenance import provenance
 from ..control.factory import design_for, make_controller
 from ..control.protocol import described
 from ..control.settings import DesignSettings
@@ -378,7 +379,8 @@ def _stored_row(path: Path, run: Run) -> tuple[dict | None, str | None]:
 
 class SweepRecord(BaseModel):
     """``sweep.json`` (:func:`_claim`): the sweep's name, file, contents and their
-    SHA-256, and for a drawn sweep its seed and samples."""
+    SHA-256, for a drawn sweep its seed and samples, and the versions and platform
+    (:func:`nfc.provenance.provenance`) of the run that claimed the directory."""
 
     model_config = ConfigDict(extra="allow", strict=True)
 
@@ -415,7 +417,7 @@ def _claim(out: Path, sweep: Sweep) -> None:
               "text": sweep.text}
     if sweep.draw is not None:  # the text's own sampling: is not what was flown
         record["draw"] = {"seed": sweep.draw.seed, "samples": len(sweep.samples)}
-    write_json(out / SWEEP_JSON, record)
+    write_json(out / SWEEP_JSON, {**record, **provenance()})
 
 
 #: Signals a worker (and the pool's resource tracker) ignores from birth: Ctrl-C and a

@@ -43,6 +43,7 @@ from ..config.sweepfile import Sample, load_sweep
 from ..control.settings import DEFAULTS, settings_with
 from ..errors import ConfigError
 from ..io.output import Layout, write_csv, write_json
+from ..provenance import provenance
 from .compare import (EXCURSIONS, MAX_CMD_LIMIT_FRAC, SURFACES, beats, completed,  # noqa: F401
                       failed, flew)
 from ..resources import scenario_path
@@ -276,13 +277,15 @@ TUNING_LAYOUT = Layout(frozenset({TRIALS_CSV, BEST_JSON}))
 def write_tuning(records: Sequence[Mapping], space: Mapping[str, Range], sources: Sequence[str],
                  seed: int, out_dir) -> dict:
     """``trials.csv`` (one row per trial) and ``best.json`` (the best settings as a
-    scenario's ``controller:`` block, with its score, the suite files, seed and the
-    space searched) in ``out_dir``; returns the best record."""
+    scenario's ``controller:`` block, with its score, the suite files, seed, the
+    space searched, and the versions and platform of :func:`nfc.provenance.provenance`)
+    in ``out_dir``; returns the best record."""
     import pandas as pd
 
     top = best(records, space)
     write_csv(Path(out_dir) / TRIALS_CSV, pd.DataFrame(list(records)))
     write_json(Path(out_dir) / BEST_JSON, {
         **top, "suites": list(sources), "seed": seed, "trials": len(records),
-        "space": {path: dataclasses.asdict(rng) for path, rng in space.items()}})
+        "space": {path: dataclasses.asdict(rng) for path, rng in space.items()},
+        **provenance()})
     return top

@@ -93,6 +93,7 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import OutputError
+from ..provenance import provenance
 
 _LOG = logging.getLogger("nfc")
 
@@ -227,7 +228,8 @@ def write_run(result, out_dir: str | os.PathLike[str], *, plot: RunPlot | None =
     with its parents) and return the summary written.
 
     ``summary.json`` is :meth:`RunResult.summary` plus ``settings`` under the key
-    ``"settings"`` when given.  An incomplete run is written all the same (its
+    ``"settings"`` when given, and ``versions`` and ``platform``
+    (:func:`nfc.provenance.provenance`).  An incomplete run is written all the same (its
     summary says ``"complete": false`` and the ``"stop_reason"``).  With
     ``plot`` (e.g. :func:`nfc.plots.plotting.render_run`: the frame, the summary
     and the position limits to PNG bytes) the plot is rendered before any file
@@ -237,6 +239,7 @@ def write_run(result, out_dir: str | os.PathLike[str], *, plot: RunPlot | None =
     summary = result.summary()
     if settings is not None:
         summary["settings"] = dict(settings)
+    summary.update(provenance())
     png = plot(frame, summary, result.position_limits()) if plot else None
     paths = run_files(out_dir, plots=plot is not None)
     Path(out_dir).mkdir(parents=True, exist_ok=True)

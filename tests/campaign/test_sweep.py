@@ -451,3 +451,12 @@ def test_issue8_two_sweeps_into_one_directory_are_refused_and_sigterm_stops_the_
     _, alive = psutil.wait_procs(workers, timeout=5)
     assert alive == []
     assert not (out / RESULTS_CSV).exists()
+
+
+def test_issue34_sweep_json_records_the_versions_and_the_platform(serial):
+    from nfc.provenance import provenance
+
+    record = json.loads((serial[0] / SWEEP_JSON).read_text(encoding="utf-8"))
+    assert record["versions"] == provenance()["versions"]
+    assert set(record["versions"]) == {"nfc", "jsbsim", "numpy", "scipy", "numba", "python"}
+    assert record["platform"] == provenance()["platform"]

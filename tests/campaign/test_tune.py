@@ -107,6 +107,8 @@ def test_issue10_nfc_tune_searches_the_tuning_half_and_writes_the_best(tmp_path,
     assert trials.loc[0, "grbf.weight_bound"] == START["grbf.weight_bound"]
     assert trials.loc[0, "grbf.saturation"] == START["grbf.saturation"]
     assert best["samples"] == 3  # the tuning half of 6
+    assert set(best["versions"]) == {"nfc", "jsbsim", "numpy", "scipy", "numba", "python"}
+    assert best["platform"]  # issue 34: what produced it
     assert best["objective"] == pytest.approx(trials["objective"].min())
     assert {f"{part}.{key}" for part, keys in best["settings"].items()
             for key in keys} == set(DEFAULT_SPACE)
