@@ -128,7 +128,7 @@ def test_issue7_pid_example_flies_pid_doublet_through_the_cli(pid_run):
     assert len(frame) == summary["frames"] == 1201
     assert list(frame.columns[-3:]) == list(PidController.extra_columns)
     assert "elevator_nn_deg" not in frame and "neurons" not in frame
-    assert summary["neurons_final"] == 0 and summary["pid_integrator_clamped_frames"] == 0
+    assert "neurons_final" not in summary and summary["pid_integrator_clamped_frames"] == 0
     assert summary["settings"]["design"]["vt_mps"] == 152.4
 
 

@@ -14,7 +14,8 @@ mu_dot_rms_err_dps              RMS of mu_dot - mu_dot_cmd [deg/s]
 mu_dot_max_err_dps              max |mu_dot - mu_dot_cmd| [deg/s]
 beta_rms_err_deg                RMS of beta - beta_cmd [deg]
 beta_max_abs_deg                max |beta| [deg]
-neurons_final                   hidden units at the end (0 without a network)
+neurons_final                   hidden units at the end (left out without a network:
+                                open loop, p, p_inner, p_sched; issue 34)
 roll_deg, roll_cmd_deg, ...     maneuver completion: the roll about the velocity
                                 vector reached and commanded, the largest lag,
                                 the share reached, whether the roll was flown,
@@ -397,8 +398,9 @@ def summarize(result, limits: dict | None = None) -> dict:
         "alpha_rms_err_deg": a_rms, "alpha_max_err_deg": a_max,
         "mu_dot_rms_err_dps": m_rms, "mu_dot_max_err_dps": m_max,
         "beta_rms_err_deg": b_rms, "beta_max_abs_deg": float(np.max(np.abs(beta))),
-        "neurons_final": int(result.info.get("neurons_final", 0)),
     }
+    if result.info.get("neurons_final") is not None:
+        out["neurons_final"] = int(result.info["neurons_final"])
     dt = float(t[1] - t[0]) if len(t) > 1 else 0.0
     no_limit = ((-math.inf, math.inf), None)
     for s in SURFACES:

@@ -271,7 +271,7 @@ def _fly(scenario: Scenario, controller: ControllerProtocol | None, sim: Simulat
     # what was commanded (the time series has the positions only)
     flown = commanded[:len(data)].T if closed_loop else [inputs[s][:len(data)] for s in SURFACES]
     info = {"closed_loop": closed_loop, "substeps": None if linear else sim.substeps,
-            "neurons_final": controller_summary.get("neurons_final", 0),
+            "neurons_final": controller_summary.get("neurons_final"),  # None: no network
             "surface_cmd_deg": {s.removesuffix("_deg"): c for s, c in zip(SURFACES, flown)},
             "loop_time_s": loop_time_s,
             "limits": {n: (s.limits_deg, s.rate_limit_dps) for n, s in sim.profile.surfaces.items()}}

@@ -268,11 +268,11 @@ class Controller:
         return self._extra
 
     def summary(self) -> dict:
-        """``neurons_final``, ``design_vt_mps``: where K_p was designed (the design
-        point's speed, or the inner loop's), with a roll-rate limit
+        """``design_vt_mps``: where K_p was designed (the design point's speed, or the
+        inner loop's; no ``neurons_final``: P has no network), with a roll-rate limit
         ``roll_rate_limited_frac``, the fraction of frames it cut the command, and with
         an alpha-rate limit ``alpha_rate_limited_frac``, likewise."""
-        return {"neurons_final": 0, **self._inner_keys()}
+        return self._inner_keys()
 
     def _inner_keys(self) -> dict:
         vt = self.design.design_point.get("vt_mps")

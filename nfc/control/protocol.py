@@ -32,7 +32,8 @@ A controller is any object with the members of :class:`ControllerProtocol`
    empty, e.g. ``()``).  The names must not repeat a column of the run.
 5. ``summary()`` -- once, after the run: a dict of JSON values added to
    ``summary.json`` (:mod:`nfc.campaign.metrics`); ``neurons_final`` is
-   optional (0 without it), any other key must not be one of the run's metrics.
+   optional (a controller without a network leaves it out, and so does its
+   ``summary.json``), any other key must not be one of the run's metrics.
 6. ``name`` -- a short name, the ``controller`` of ``summary.json``.
 
 :func:`check_controller` checks an object's members once, before it flies.
@@ -245,7 +246,8 @@ _JSON_KINDS = "null, true or false, a number, text, or a list or object of them"
 
 class ControllerSummary(BaseModel):
     """What a controller's ``summary()`` may return: ``neurons_final`` (the one key of
-    the protocol, optional) and JSON values under other text keys."""
+    the protocol, optional: left out of the validated summary when not given) and JSON
+    values under other text keys."""
 
     model_config = ConfigDict(extra="allow", strict=True)
     __pydantic_extra__: dict[_Key, JsonData]
@@ -294,7 +296,7 @@ def validate_summary(summary, what: str) -> dict:
         raise ControllerError(f"{call} keys {reserved} are reserved (summary.json's "
                               "settings, a sweep table's columns)")
     try:
-        return ControllerSummary.model_validate(items).model_dump()
+        return ControllerSummary.model_validate(items).model_dump(exclude_unset=True)
     except ValidationError as exc:
         error = exc.errors()[0]
         key = error["loc"][0] if error["loc"] else None

@@ -367,3 +367,24 @@ def test_issue10_a_run_stopped_early_reports_a_finite_command_peak_to_peak():
     assert "peak-to-peak 16.0 deg" in out["unstable_reason"]
     assert judge(t, surfaces={"elevator": np.full_like(t, np.nan)}
                  )["elevator_final_cmd_ptp_deg"] == 0.0
+
+
+def test_issue34_summaries_of_controllers_without_a_network_have_no_network_keys(tmp_path):
+    import json
+
+    from nfc.io.output import write_run
+    from nfc.resources import scenario_path
+
+    scenario = load_scenario(Path(__file__).parents[1] / "data" / "maneuvers" / "short_roll.yaml")
+    sim = scenario_simulation(scenario)
+    design = design_for(sim, scenario.controller.design)
+    written = {}
+    for name in ("p", "p_inner", "p_sched", "grbf"):
+        controller = make_controller(name, design, scenario.controller, sim=sim)
+        write_run(run_scenario(scenario, controller), tmp_path / name)
+        written[name] = json.loads((tmp_path / name / "summary.json").read_text())
+    write_run(run_scenario(load_scenario(scenario_path("doublet"))), tmp_path / "none")
+    written["none"] = json.loads((tmp_path / "none" / "summary.json").read_text())
+    for name in ("none", "p", "p_inner", "p_sched"):
+        assert "neurons_final" not in written[name], name
+    assert written["grbf"]["neurons_final"] >= 1

@@ -266,7 +266,7 @@ def test_issue35_a_plugin_reads_a_read_only_reference_and_rows(flight):
 def test_issue35_the_packages_controllers_fly_as_before(flight):
     scenario, sim, design = flight
     result = run_scenario(scenario, make_controller("p", design), sim=sim)
-    assert result.complete and result.controller_summary["neurons_final"] == 0
+    assert result.complete and "neurons_final" not in result.controller_summary
 
 
 def test_issue35_check_command_accepts_three_finite_numbers_of_any_kind():
@@ -276,4 +276,4 @@ def test_issue35_check_command_accepts_three_finite_numbers_of_any_kind():
             [1.0, 2.0, 3.0], [1.5, -2.0, 0.0])
     with pytest.raises(ControllerError, match="not 3 numbers"):
         check_command(Weird(SystemExit(0)), "c", 0, 0.0)
-    assert validate_summary({}, "c") == {"neurons_final": 0}
+    assert validate_summary({}, "c") == {}  # issue 34: no network, no neurons_final

@@ -144,7 +144,7 @@ def test_proportional_controller_u_is_u0_plus_K_e():
         assert len(extra) == len(EXTRA_COLUMNS)
         assert_allclose(extra[:3], expected, rtol=1e-10, atol=1e-10)
         assert np.all(extra[3:] == 0.0)
-    assert ctrl.summary() == {"neurons_final": 0}
+    assert ctrl.summary() == {}  # issue 34: P has no network, so no neurons_final
 
 
 def test_proportional_controller_restart_forgets_the_previous_frame():

@@ -347,7 +347,7 @@ def test_issue7_runner_calls_a_user_controller_by_the_protocol(in_user_dir, desi
     # no log columns of its own: the outputs and the commands only
     assert result.columns == outputs + ("alpha_cmd_deg", "beta_cmd_deg", "mu_dot_cmd_dps")
     summary = result.summary()
-    assert summary["controller"] == "hold" and summary["neurons_final"] == 0
+    assert summary["controller"] == "hold" and "neurons_final" not in summary
     assert summary["frames_commanded"] == len(result.data) and summary["note"] == "held"
     assert list(summary)[-2:] == ["frames_commanded", "note"]
     # closed loop: judged on what it commanded (the trim, never at a limit)
@@ -380,7 +380,7 @@ def test_a_summary_key_may_not_replace_a_metric(in_user_dir, design, short):
 def test_built_in_runs_keep_their_columns(design, short):
     result = run_scenario(short, ProportionalController(design))
     assert result.columns[-len(EXTRA_COLUMNS):] == EXTRA_COLUMNS
-    assert result.controller_summary == {"neurons_final": 0, "design_vt_mps": 70.0}
+    assert result.controller_summary == {"design_vt_mps": 70.0}
     assert TRACKED == ("alpha_deg", "beta_deg", "mu_dot_dps")
 
 
