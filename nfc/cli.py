@@ -89,7 +89,7 @@ UNIT_SUFFIXES = (("_radps2", "rad/s^2"), ("_mps2", "m/s^2"), ("_dps", "deg/s"),
 # Values of the trim table, in order.
 TRIM_VALUES = ("alpha_deg", "beta_deg", "phi_deg", "theta_deg", "elevator_deg", "aileron_deg",
                "rudder_deg", "throttle")
-# Metrics of summary.json printed after a run (when not null; the last two never are).
+# Metrics of summary.json printed after a run (when present and not null).
 RUN_METRICS = ("alpha_rms_err_deg", "mu_dot_rms_err_dps", "beta_rms_err_deg", "beta_max_abs_deg",
                "neurons_final")
 
@@ -231,7 +231,7 @@ def format_run(summary: dict) -> str:
     head = (f"{summary['scenario']} (controller {summary['controller']}): {outcome}, "
             f"{summary['frames']} frames, {summary['sim_time_s']:g} s simulated in "
             f"{summary['wall_time_s']:.2f} s")
-    rows = [(k, summary[k]) for k in RUN_METRICS if summary[k] is not None]
+    rows = [(k, summary[k]) for k in RUN_METRICS if summary.get(k) is not None]
     text = f"{head}\n{_table(rows, '.4g')}"
     if summary.get("unstable"):
         text += f"\n  unstable: {summary['unstable_reason']}"
@@ -797,19 +797,61 @@ def add_list(commands) -> None:
         "list", help="list the shipped aircraft profiles and scenarios",
         description="List the aircraft profiles (names for --aircraft and a scenario's "
                     "aircraft:) and the scenario, sweep and suite files (names for nfc run, "
-                    "nfc sweep and --scenario) that come with the package, and where they are.")
-    _add_json(p, '{"aircraft": [...], "scenarios": [...]}')
+                    "nfc sweep and --scenario) that come with the package, grouped by "
+                    "folder, one line each: the name and the first sentence of the file's "
+                    "description:.")
+    _add_json(p, '{"aircraft": [...], "scenarios": [...], "descriptions": {name: text}}')
     p.set_defaults(handler=_list)
 
 
-def _list(args: argparse.Namespace) -> int:
-    from .resources import AIRCRAFT_ROOT, SCENARIO_ROOT, shipped_aircraft, shipped_scenarios
+#: Longest description ``nfc list`` prints on a file's line [characters].
+LIST_DESCRIPTION_CHARS = 100
 
-    result = {"aircraft": shipped_aircraft(), "scenarios": shipped_scenarios()}
-    _print(args.json, result, lambda: "\n".join(
-        [f"aircraft ({AIRCRAFT_ROOT}):"] + [f"  {name}" for name in result["aircraft"]]
-        + [f"scenarios ({SCENARIO_ROOT}):"] + [f"  {name}" for name in result["scenarios"]]))
+
+def _list(args: argparse.Namespace) -> int:
+    from .resources import AIRCRAFT_ROOT, SCENARIO_ROOT, shipped_files
+
+    folders = shipped_files()
+    described = {name: _description(path) for files in folders.values()
+                 for name, path in files}
+    result = {"aircraft": [name for name, _ in folders["aircraft"]],
+              "scenarios": [name for folder, files in folders.items() if folder != "aircraft"
+                            for name, _ in files],
+              "descriptions": described}
+    roots = {"aircraft": AIRCRAFT_ROOT, "scenarios": SCENARIO_ROOT}
+
+    def text() -> str:
+        lines = []
+        for folder, files in folders.items():
+            root = roots.get(folder)
+            lines.append(f"{folder}/" + (f" ({root})" if root else ""))
+            width = max(len(name) for name, _ in files)
+            lines += [f"  {name:<{width}}  {_first_sentence(described[name])}".rstrip()
+                      for name, _ in files]
+        return "\n".join(lines)
+
+    _print(args.json, result, text)
     return EXIT_OK
+
+
+def _description(path: Path) -> str:
+    """The ``description:`` of the shipped file ``path``, one line ("" without one)."""
+    from .io.yamlio import load_yaml
+
+    try:
+        text = load_yaml(path).get("description", "")
+    except ConfigError:
+        return ""
+    return " ".join(str(text).split())
+
+
+def _first_sentence(text: str) -> str:
+    """``text`` up to its first full stop, at most :data:`LIST_DESCRIPTION_CHARS` long."""
+    head, stop, _ = text.partition(". ")
+    head += "." if stop else ""
+    if len(head) > LIST_DESCRIPTION_CHARS:
+        head = head[:LIST_DESCRIPTION_CHARS - 1].rstrip() + "…"
+    return head
 
 
 def add_tune(commands) -> None:

@@ -42,6 +42,19 @@ def shipped_scenarios() -> list[str]:
                   for p in SCENARIO_ROOT.rglob("*.yaml") if p.name != LEDGER_NAME)
 
 
+def shipped_files() -> dict[str, list[tuple[str, Path]]]:
+    """Every shipped aircraft profile and scenario, sweep and suite file by folder
+    (``aircraft``, ``scenarios``, ``scenarios/sweeps``, ...): (name, path) pairs, the
+    names as :func:`shipped_aircraft` and :func:`shipped_scenarios` give them."""
+    folders: dict[str, list[tuple[str, Path]]] = {
+        "aircraft": [(name, AIRCRAFT_ROOT / f"{name}.yaml") for name in shipped_aircraft()]}
+    for name in shipped_scenarios():
+        parent = Path(name).parent
+        folder = "scenarios" if parent == Path(".") else f"scenarios/{parent.as_posix()}"
+        folders.setdefault(folder, []).append((name, SCENARIO_ROOT / f"{name}.yaml"))
+    return folders
+
+
 def scenario_path(name_or_path: str) -> Path:
     """A file given by path, or else a shipped scenario given by name.
 

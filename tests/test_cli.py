@@ -743,3 +743,25 @@ def test_issue8_an_interrupt_a_finalizer_swallows_still_stops_the_command(nfc, m
     monkeypatch.setattr(cli, "_list", other)
     assert nfc("list")[::2] == (0, "")
     assert [type(u.exc_value) for u in seen] == [ValueError]
+
+
+def test_issue34_nfc_list_prints_one_line_per_shipped_file_with_its_description(nfc):
+    from nfc.resources import shipped_aircraft, shipped_scenarios
+
+    code, out, err = nfc("list")
+    assert (code, err) == (0, "")
+    lines = out.splitlines()
+    heads = [line for line in lines if not line.startswith("  ")]
+    assert [h.split()[0] for h in heads] == ["aircraft/", "scenarios/", "scenarios/evaluations/",
+                                             "scenarios/suites/", "scenarios/sweeps/"]
+    files = [line.split()[0] for line in lines if line.startswith("  ")]
+    assert files == shipped_aircraft() + sorted(shipped_scenarios(),
+                                                key=lambda n: (n.rpartition("/")[0], n))
+    by_name = {line.split()[0]: line.split(None, 1)[1] for line in lines if line.startswith("  ")}
+    assert by_name["suites/paper_roll"] == ("The paper's high-alpha stability-axis roll from "
+                                            "140, 152.4 and 165 m/s, 1000 m.")
+    assert all(len(line) <= 140 for line in lines if line.startswith("  "))
+    code, out, _ = nfc("list", "--json")
+    listed = json.loads(out)
+    assert listed["descriptions"]["suites/paper_roll"].startswith("The paper's high-alpha")
+    assert set(listed["descriptions"]) == set(listed["aircraft"]) | set(listed["scenarios"])
