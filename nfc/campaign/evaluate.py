@@ -36,6 +36,7 @@ import pandas as pd
 from ..config.evaluation import BASELINE, Evaluation
 from ..io.output import (Layout, OutputDirectory, check_output_directory, write_json,
                          write_text)
+from ..resources import SCENARIO_ROOT
 from .compare import METRICS, beats, beats_on, completed, failed, flew
 from .sweep import executor, prepare, run_sweep
 
@@ -59,6 +60,8 @@ BEATS_FROZEN_FRAC = 0.6
 BETA_MEDIAN_DEG = 1.0
 METRIC_NAMES = {"alpha_rms_err_deg": "alpha RMS", "mu_dot_rms_err_dps": "mu_dot RMS",
                 "beta_max_abs_deg": "max abs beta"}
+METRIC_UNITS = {"alpha_rms_err_deg": "deg", "mu_dot_rms_err_dps": "deg/s",
+                "beta_max_abs_deg": "deg"}
 
 
 @dataclass(frozen=True)
@@ -124,11 +127,16 @@ def controller_summary(cases: Cases, controller: str) -> dict:
 
 
 def attribution(cases: Cases, other: str) -> dict:
-    """The GRBFN against ``other`` on ``cases`` (``attribution.md``)."""
+    """The GRBFN against ``other`` on ``cases`` (``attribution.md``): the shares it wins
+    and is more accurate, and per metric the median paired difference (GRBFN - other)
+    over the samples both complete, which tells a near tie from a clear loss."""
     pairs = list(zip(cases.of(CANDIDATE), cases.of(other)))
+    both = [(a, b) for a, b in pairs if completed(a) and completed(b)]
     return {"wins": _share([beats(a, b) for a, b in pairs]),
             "more_accurate": _share([beats_on(a, b) for a, b in pairs]),
-            **{m: _share([beats_on(a, b, (m,)) for a, b in pairs]) for m in METRICS}}
+            **{m: _share([beats_on(a, b, (m,)) for a, b in pairs]) for m in METRICS},
+            **{f"median_difference_{m}": _median(float(a[m]) - float(b[m]) for a, b in both)
+               for m in METRICS}}
 
 
 def _pct(value: float) -> str:
@@ -172,14 +180,18 @@ def attribution_markdown(groups: Sequence[Cases], controllers: Sequence[str]
     for cases in groups:
         lines += [f"### {cases.name} ({cases.size} samples)", "",
                   f"| {CANDIDATE} against | wins | more accurate on all three | "
-                  + " | ".join(METRIC_NAMES[m] for m in METRICS) + " |",
-                  "|---|---|---|" + "---|" * len(METRICS)]
+                  + " | ".join(METRIC_NAMES[m] for m in METRICS) + " | "
+                  + " | ".join(f"median d {METRIC_NAMES[m]} [{METRIC_UNITS[m]}]" for m in METRICS)
+                  + " |",
+                  "|---|---|---|" + "---|" * 2 * len(METRICS)]
         figures[cases.name] = {}
         for other in others:
             a = attribution(cases, other)
             figures[cases.name][other] = a
             lines.append(f"| {other} | {_pct(a['wins'])} | {_pct(a['more_accurate'])} | "
-                         + " | ".join(_pct(a[m]) for m in METRICS) + " |")
+                         + " | ".join(_pct(a[m]) for m in METRICS) + " | "
+                         + " | ".join(_num(a[f"median_difference_{m}"], 3) for m in METRICS)
+                         + " |")
         lines.append("")
     return "\n".join(lines), figures
 
@@ -240,6 +252,13 @@ def _pooled(per_set: Sequence[Mapping[str, list[dict]]], controllers) -> dict[st
     return {c: [r for rows in per_set for r in rows[c]] for c in controllers}
 
 
+def _shown(source) -> str:
+    """A shipped evaluation file by its name under the scenarios (no machine's path in a
+    table the docs include); any other file as given."""
+    path, root = Path(source).resolve(), SCENARIO_ROOT.resolve()
+    return path.relative_to(root).as_posix() if path.is_relative_to(root) else str(source)
+
+
 def evaluation_tables(evaluation: Evaluation, tables: Sequence[pd.DataFrame]
                       ) -> tuple[dict[str, str], dict]:
     """The markdown files of :data:`TABLES_LAYOUT` by name, and the figures behind them."""
@@ -253,7 +272,7 @@ def evaluation_tables(evaluation: Evaluation, tables: Sequence[pd.DataFrame]
     faulted = [rows for sweep, rows in zip(evaluation.sweeps, per_set)
                if any(sample.scenario.faults for sample in sweep.samples)]
     faults = Cases("faults", _pooled(faulted, controllers)) if faulted else None
-    header = f"Evaluation `{evaluation.name}` ({evaluation.source}). "
+    header = f"Evaluation `{evaluation.name}` ({_shown(evaluation.source)}). "
     files = {SUMMARY_MD: header + "Failures are judged against p_inner.\n\n" + summary}
     figures = {"summary": summary_figures}
     if CANDIDATE in controllers:
