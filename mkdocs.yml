@@ -20,8 +20,11 @@ nav:
       - Test: results/test_results.md
   - Design decisions: decisions.md
   - Python API: api.md
-not_in_nav: |
+# The generated tables are included by the results pages (pymdownx.snippets reads
+# them from disk), not pages of their own.
+exclude_docs: |
   /results/paper_roll.md
+  /results/headline.md
   /results/ablation.md
   /results/validation/
   /results/test/

@@ -340,7 +340,9 @@ def report_markdown(summaries: dict[str, dict], design: dict, settings: dict, sc
               _inner_text(summaries, settings), "",
               "## Settings", "", "```json", _json(settings), "```", ""]
     if figures:
-        lines += ["## Figures", ""] + [f"![{f}]({f})" for f in figures] + [""]
+        # named, not linked: the docs include this report, and its figures stay beside it
+        lines += ["## Figures", "", "Beside this report: "
+                  + ", ".join(f"`{f}`" for f in figures) + ".", ""]
     return "\n".join(lines)
 
 
