@@ -89,7 +89,7 @@ UNIT_SUFFIXES = (("_radps2", "rad/s^2"), ("_mps2", "m/s^2"), ("_dps", "deg/s"),
 # Values of the trim table, in order.
 TRIM_VALUES = ("alpha_deg", "beta_deg", "phi_deg", "theta_deg", "elevator_deg", "aileron_deg",
                "rudder_deg", "throttle")
-# Metrics of summary.json printed after a run (when not null; the last two never are).
+# Metrics of summary.json printed after a run (when present and not null).
 RUN_METRICS = ("alpha_rms_err_deg", "mu_dot_rms_err_dps", "beta_rms_err_deg", "beta_max_abs_deg",
                "neurons_final")
 
@@ -231,7 +231,7 @@ def format_run(summary: dict) -> str:
     head = (f"{summary['scenario']} (controller {summary['controller']}): {outcome}, "
             f"{summary['frames']} frames, {summary['sim_time_s']:g} s simulated in "
             f"{summary['wall_time_s']:.2f} s")
-    rows = [(k, summary[k]) for k in RUN_METRICS if summary[k] is not None]
+    rows = [(k, summary[k]) for k in RUN_METRICS if summary.get(k) is not None]
     text = f"{head}\n{_table(rows, '.4g')}"
     if summary.get("unstable"):
         text += f"\n  unstable: {summary['unstable_reason']}"
@@ -410,14 +410,19 @@ def _drawn(args: argparse.Namespace, path: Path):
 
 def add_run(commands) -> None:
     """``nfc run``: fly one scenario and write its outputs."""
-    from .control.settings import CONTROLLER_DESCRIPTIONS  # pydantic only, no JSBSim
+    from .control.settings import CONTROLLER_DESCRIPTIONS, DEFAULTS  # pydantic, no JSBSim
 
+    design, ratio = DEFAULTS.design, DEFAULTS.inner.speed_ratio
     p = commands.add_parser(
         "run", help="fly a scenario and write its time series and summary",
         description="Trim at the scenario's initial condition and fly it, open loop (surface "
                     "offsets; --controller none) or closed loop: with a built-in controller "
-                    "designed at the scenario's design point, or with your own controller "
-                    "class (docs/controller.md, 'Bring your own controller').  Writes "
+                    "designed at the design point of the scenario's 'controller: design:' "
+                    f"block, not at its initial condition (without one: V_t = "
+                    f"{design.vt_mps:g} m/s, h = {design.alt_m:g} m for P and the RBFN; "
+                    f"the inner loop of p_inner and the GRBFN at inner.speed_ratio = "
+                    f"{ratio:g} of that speed, {ratio * design.vt_mps:g} m/s), or with your "
+                    "own controller class (docs/controller.md, 'Bring your own controller').  Writes "
                     "DIR/timeseries.csv (one row per frame) and DIR/summary.json, with "
                     "--plots also DIR/timeseries.png, as one set: DIR is replaced whole, and refused if it "
                     "holds other files.  A run that leaves the range of the aerodynamic data "
@@ -535,7 +540,8 @@ def add_reproduce(commands) -> None:
                     + ") and write DIR/<run>/timeseries.csv and summary.json, "
                     "DIR/summary.json (keyed by run), DIR/design.json, DIR/report.md (the "
                     "roll reached beside the roll commanded, the paper's statements and the "
-                    "targets) and the paper's figures, as one set: DIR is replaced whole, "
+                    "targets), DIR/headline.md (the README's table of five runs) and the paper's "
+                    "figures, as one set: DIR is replaced whole, "
                     "and refused if it holds other files.",
         epilog="example: nfc reproduce --out results")
     _add_out(p, "created if missing, its outputs replaced whole")
@@ -791,19 +797,61 @@ def add_list(commands) -> None:
         "list", help="list the shipped aircraft profiles and scenarios",
         description="List the aircraft profiles (names for --aircraft and a scenario's "
                     "aircraft:) and the scenario, sweep and suite files (names for nfc run, "
-                    "nfc sweep and --scenario) that come with the package, and where they are.")
-    _add_json(p, '{"aircraft": [...], "scenarios": [...]}')
+                    "nfc sweep and --scenario) that come with the package, grouped by "
+                    "folder, one line each: the name and the first sentence of the file's "
+                    "description:.")
+    _add_json(p, '{"aircraft": [...], "scenarios": [...], "descriptions": {name: text}}')
     p.set_defaults(handler=_list)
 
 
-def _list(args: argparse.Namespace) -> int:
-    from .resources import AIRCRAFT_ROOT, SCENARIO_ROOT, shipped_aircraft, shipped_scenarios
+#: Longest description ``nfc list`` prints on a file's line [characters].
+LIST_DESCRIPTION_CHARS = 100
 
-    result = {"aircraft": shipped_aircraft(), "scenarios": shipped_scenarios()}
-    _print(args.json, result, lambda: "\n".join(
-        [f"aircraft ({AIRCRAFT_ROOT}):"] + [f"  {name}" for name in result["aircraft"]]
-        + [f"scenarios ({SCENARIO_ROOT}):"] + [f"  {name}" for name in result["scenarios"]]))
+
+def _list(args: argparse.Namespace) -> int:
+    from .resources import AIRCRAFT_ROOT, SCENARIO_ROOT, shipped_files
+
+    folders = shipped_files()
+    described = {name: _description(path) for files in folders.values()
+                 for name, path in files}
+    result = {"aircraft": [name for name, _ in folders["aircraft"]],
+              "scenarios": [name for folder, files in folders.items() if folder != "aircraft"
+                            for name, _ in files],
+              "descriptions": described}
+    roots = {"aircraft": AIRCRAFT_ROOT, "scenarios": SCENARIO_ROOT}
+
+    def text() -> str:
+        lines = []
+        for folder, files in folders.items():
+            root = roots.get(folder)
+            lines.append(f"{folder}/" + (f" ({root})" if root else ""))
+            width = max(len(name) for name, _ in files)
+            lines += [f"  {name:<{width}}  {_first_sentence(described[name])}".rstrip()
+                      for name, _ in files]
+        return "\n".join(lines)
+
+    _print(args.json, result, text)
     return EXIT_OK
+
+
+def _description(path: Path) -> str:
+    """The ``description:`` of the shipped file ``path``, one line ("" without one)."""
+    from .io.yamlio import load_yaml
+
+    try:
+        text = load_yaml(path).get("description", "")
+    except ConfigError:
+        return ""
+    return " ".join(str(text).split())
+
+
+def _first_sentence(text: str) -> str:
+    """``text`` up to its first full stop, at most :data:`LIST_DESCRIPTION_CHARS` long."""
+    head, stop, _ = text.partition(". ")
+    head += "." if stop else ""
+    if len(head) > LIST_DESCRIPTION_CHARS:
+        head = head[:LIST_DESCRIPTION_CHARS - 1].rstrip() + "…"
+    return head
 
 
 def add_tune(commands) -> None:
