@@ -198,6 +198,11 @@ def attribution_markdown(groups: Sequence[Cases], controllers: Sequence[str]
     return "\n".join(lines), figures
 
 
+def _broke(row: Mapping) -> bool:
+    """The run was unstable, diverged or stopped early."""
+    return not completed(row) or bool(row.get("unstable"))
+
+
 def targets(rolls: Cases | None, doublets: Cases | None,
             faults: Cases | None = None) -> list[tuple[str, str, bool]]:
     """Issue 32's targets for a fresh test set: (target, measured, met); ``faults`` the
@@ -205,8 +210,7 @@ def targets(rolls: Cases | None, doublets: Cases | None,
     out = []
     if rolls is not None:
         g, inner = rolls.of(CANDIDATE), rolls.of(BASELINE)
-        broke = sum(completed(b) and not b.get("unstable")
-                    and (not completed(r) or bool(r.get("unstable"))) for r, b in zip(g, inner))
+        broke = sum(_broke(r) and not _broke(b) for r, b in zip(g, inner))
         out.append(("never unstable, diverged or stopped where p_inner completes (rolls)",
                     f"{broke} of {len(g)}", broke == 0))
         s = controller_summary(rolls, CANDIDATE)
@@ -239,7 +243,7 @@ def targets(rolls: Cases | None, doublets: Cases | None,
                     f"{departed} of {len(g)}", departed == 0))
     if faults is not None:
         g = faults.of(CANDIDATE)
-        broke = sum(not completed(r) or bool(r.get("unstable")) for r in g)
+        broke = sum(_broke(r) for r in g)
         out.append(("the fault cases never unstable, diverged or stopped",
                     f"{broke} of {len(g)}", broke == 0))
     return out
