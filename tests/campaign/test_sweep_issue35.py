@@ -157,7 +157,9 @@ def test_issue35_5_the_row_schema_knows_every_metric_of_a_run(flown):
     others = set(row) - set(metric_keys())
     assert others == {"sample", "initial.vt_mps", "status", "error", "design_vt_mps"}
     kinds = {"text": str, "flag": bool, "count": int, "number": (int, float)}
-    for key in metric_keys():
+    # P has no network: its row leaves neurons_final out (issue 34), every other key is there
+    assert set(metric_keys()) - set(row) == {"neurons_final"}
+    for key in set(metric_keys()) & set(row):
         value = row[key]
         assert value is None or (isinstance(value, kinds[metric_kind(key)])
                                  and (metric_kind(key) == "flag") == isinstance(value, bool)), key

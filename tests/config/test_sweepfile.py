@@ -439,9 +439,11 @@ def test_issue10_a_split_sweep_needs_a_half_and_an_unsplit_one_has_none(tmp_path
         load_sweep(SUITES / "envelope.yaml", half="test")
 
 
-def ledger_draws(suite: str) -> list:
-    """The entries of the shipped ledger of draws (suites/draws.yaml) of ``suite``."""
-    return [e for e in load_ledger(SUITES / "draws.yaml").entries if e.suite == suite]
+def ledger_draws(suite: str, purpose: str = "validation") -> list:
+    """The entries of the shipped ledger of draws (suites/draws.yaml) of ``suite`` whose
+    purpose starts with ``purpose`` (the test draws of issue 32 are not validation data)."""
+    return [e for e in load_ledger(SUITES / "draws.yaml").entries
+            if e.suite == suite and e.purpose.startswith(purpose)]
 
 
 def ledger_seeds() -> set:
@@ -467,7 +469,8 @@ def test_issue32_the_ledger_holds_the_redraws_that_were_suite_files():
     """The 37 files that were the envelope's or the tuning doublets' ranges with another
     seed are the ledger's entries, with their seeds and counts, spent for validation; no
     suite file uses a seed of the ledger."""
-    entries = load_ledger(SUITES / "draws.yaml").entries
+    entries = [e for e in load_ledger(SUITES / "draws.yaml").entries
+               if e.purpose.startswith("validation")]
     was = {e.purpose.removeprefix("validation (was ").removesuffix(")"): e for e in entries}
     assert sorted(was) == sorted(["envelope_fresh.yaml", "envelope_unseen.yaml",
                                   "doublets_unseen.yaml"]
@@ -481,7 +484,8 @@ def test_issue32_the_ledger_holds_the_redraws_that_were_suite_files():
     assert {was[n].samples for n in ("envelope_fresh.yaml", "envelope_unseen.yaml",
                                      "envelope_unseen2.yaml")} == {80}
     assert suite_file_seed(44683, SUITES / "envelope.yaml") is None
-    assert len(ledger_seeds()) == len(entries) == 37
+    assert len(entries) == 37 and len(ledger_seeds()) == len(load_ledger(
+        SUITES / "draws.yaml").entries)
     assert not ledger_seeds() & file_seeds(lambda name: False)
 
 
