@@ -14,7 +14,9 @@ file) of a multi-panel figure, two columns sharing the time axis:
 * the roll angle about the velocity vector mu = integral of mu_dot dt (the
   trapezoidal rule from 0 at t = 0), beside the integral of the mu_dot command,
   so that the stated roll (180 deg in the paper's maneuver) can be checked by
-  eye, and the bank angle phi, unwrapped (no jump at +-180 deg);
+  eye.  The bank angle phi is not drawn: it jumps by ~180 deg where theta
+  passes 90 deg (the Euler singularity, not a roll) and drifts after a roll
+  has ended (issue 34);
 * the body rates p, q, r;
 * one panel per surface: position, network part ``*_nn_deg`` dashed when
   present, and the position limits;
@@ -32,7 +34,6 @@ import os
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 
-import numpy as np
 from matplotlib.figure import Figure
 
 from ..campaign.completion import roll_angle
@@ -80,7 +81,6 @@ PANELS = (
           {"mu_dot_cmd_dps": "command"}),
     Panel("roll angle about the velocity vector", r"$\mu = \int\dot\mu\,dt$ [deg]",
           {"mu_deg": r"$\mu$"}, {"mu_cmd_deg": "command"}),
-    Panel("bank angle (unwrapped)", r"$\phi$ [deg]", {"phi_deg": r"$\phi$"}),
     Panel("body rates", "[deg/s]", {"p_dps": "p", "q_dps": "q", "r_dps": "r"}),
     *(_surface_panel(s) for s in ("elevator", "aileron", "rudder")),
     Panel("true airspeed", r"$V_t$ [m/s]", {"vt_mps": None}),
@@ -122,12 +122,10 @@ def render_run(frame, summary: Mapping, limits: Mapping | None = None) -> bytes:
 
 def with_roll_angles(frame):
     """``frame`` with the columns of :data:`ROLL_ANGLES` added where it has the rate
-    (mu = the trapezoidal integral of mu_dot over ``time_s``, 0 at the first frame)
-    and ``phi_deg`` unwrapped."""
+    (mu = the trapezoidal integral of mu_dot over ``time_s``, 0 at the first frame,
+    by :func:`nfc.campaign.completion.roll_angle` as the summary's ``roll_deg``)."""
     out = frame.copy()
     time_s = frame["time_s"].to_numpy()
-    if "phi_deg" in frame.columns:
-        out["phi_deg"] = np.degrees(np.unwrap(np.radians(frame["phi_deg"].to_numpy())))
     for rate, angle in ROLL_ANGLES:
         if rate in frame.columns:
             out[angle] = roll_angle(time_s, frame[rate].to_numpy())

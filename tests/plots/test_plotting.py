@@ -46,7 +46,7 @@ def png_size(data: bytes):
 
 
 def test_closed_loop_plot_has_every_panel():
-    # 14 panels in two columns: 7 rows; an incomplete run's last row lacks the controller's
+    # 13 panels in two columns: 7 rows; an incomplete run's last row lacks the controller's
     frame = frame_of(CLOSED_LOOP)
     frame.loc[frame.index[-1], ["elevator_cmd_deg", "elevator_nn_deg", "neurons"]] = np.nan
     width, height = png_size(render_run(frame, summary_of(complete=False), LIMITS))
@@ -55,7 +55,7 @@ def test_closed_loop_plot_has_every_panel():
 
 
 def test_panels_of_absent_columns_are_left_out():
-    # open loop without the flap: 12 panels, 6 rows; a run stopped after its first frame
+    # open loop without the flap: 11 panels, 6 rows; a run stopped after its first frame
     columns = tuple(c for c in OPEN_LOOP if c != "lef_deg")
     _, height = png_size(render_run(frame_of(columns, n=2), summary_of()))
     assert height == round((6 * PANEL_SIZE_IN[1] + 0.8) * DPI)
@@ -74,11 +74,22 @@ def test_issue8_roll_angle_is_the_integral_of_the_roll_rate():
     assert "mu_deg" not in frame  # the caller's frame is left alone
 
 
-def test_issue8_bank_angle_is_unwrapped():
-    time_s = np.arange(4.0)
-    frame = pd.DataFrame({"time_s": time_s, "phi_deg": [170.0, 179.0, -179.0, -170.0]})
-    assert list(plotting.with_roll_angles(frame)["phi_deg"]) == pytest.approx(
-        [170.0, 179.0, 181.0, 190.0])
+def test_issue34_run_plot_has_the_roll_angle_mu_and_no_bank_angle():
+    # phi jumps by ~180 deg where theta passes 90 deg: the run plot shows mu beside
+    # its command instead, mu computed as the summary's roll_deg is
+    from nfc.campaign.completion import roll_completion
+    titles = [p.title for p in plotting.PANELS]
+    assert "roll angle about the velocity vector" in titles
+    assert not any("bank" in t or "phi_deg" in p.columns for t, p in zip(titles, plotting.PANELS))
+    mu_panel = next(p for p in plotting.PANELS if "mu_deg" in p.columns)
+    assert set(mu_panel.dashed) == {"mu_cmd_deg"}
+    frame = frame_of(CLOSED_LOOP)
+    derived = plotting.with_roll_angles(frame)
+    completion = roll_completion(*(frame[c].to_numpy()
+                                   for c in ("time_s", "mu_dot_dps", "mu_dot_cmd_dps")))
+    assert derived["mu_deg"].iloc[-1] == completion["roll_deg"]
+    assert derived["mu_cmd_deg"].iloc[-1] == completion["roll_cmd_deg"]
+    assert list(derived["phi_deg"]) == list(frame["phi_deg"])  # phi left as flown
 
 
 def test_issue8_sideslip_panel_shades_the_one_degree_target():
@@ -90,8 +101,6 @@ def test_issue8_sideslip_panel_shades_the_one_degree_target():
     y = band.get_patch_transform().transform(band.get_path().vertices)[:, 1]
     assert (y.min(), y.max()) == (-1.0, 1.0)
     assert "<= 1 deg" in band.get_label()
-    assert {"bank angle (unwrapped)", "roll angle about the velocity vector"} <= {
-        p.title for p in plotting.PANELS}
 
 
 def test_title_marks_an_incomplete_run():
