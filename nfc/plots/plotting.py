@@ -167,8 +167,8 @@ def _draw_panel(ax, panel: Panel, frame, time_s, limits) -> None:
 
 
 def _draw_limits(ax, limits) -> None:
-    """Draw the position limits; a limit far outside the data stays out of view
-    (it would flatten the trace) but is named in the legend."""
+    """Draw the position limits that fall within the axes; a limit far outside the
+    data stays out of view (it would flatten the trace), and the legend says so."""
     lo, hi = limits
     data_lo, data_hi = ax.dataLim.y0, ax.dataLim.y1
     span = max(data_hi - data_lo, 1.0)
@@ -176,11 +176,18 @@ def _draw_limits(ax, limits) -> None:
     # A limit within two data spans of the trace is worth showing.
     view_lo = min(view_lo, lo - 0.05 * span) if lo > data_lo - 2 * span else view_lo
     view_hi = max(view_hi, hi + 0.05 * span) if hi < data_hi + 2 * span else view_hi
-    drawn = [value for value in (lo, hi) if math.isfinite(value)]  # a side may be unlimited
-    for value in drawn:
+    finite = [value for value in (lo, hi) if math.isfinite(value)]  # a side may be unlimited
+    shown = [value for value in finite if view_lo <= value <= view_hi]
+    for value in shown:
         ax.axhline(value, color=LIMIT_COLOR, lw=0.9, ls="-.")
-    if drawn:
-        ax.lines[-1].set_label(f"limits [{lo:g}, {hi:g}] deg")
+    label = f"limits [{lo:g}, {hi:g}] deg"
+    if not shown:  # a legend entry of text alone, no line drawn
+        label += ", outside the axes"
+        ax.plot([], [], ls="none")
+    elif len(shown) < len(finite):
+        label += f" ({next(v for v in finite if v not in shown):g} outside the axes)"
+    if finite:
+        ax.lines[-1].set_label(label)
     ax.set_ylim(view_lo, view_hi)
 
 

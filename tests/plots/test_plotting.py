@@ -118,7 +118,27 @@ def test_limits_in_view_only_near_the_data(peak_deg, shown):
     lo, hi = ax.get_ylim()
     assert bool(lo <= -25.0 and hi >= 25.0) == shown
     assert lo <= -1.0 and hi >= peak_deg
-    assert "limits [-25, 25] deg" in [line.get_label() for line in ax.get_lines()]
+    labels = [line.get_label() for line in ax.get_lines()]
+    assert ("limits [-25, 25] deg" if shown else "limits [-25, 25] deg, outside the axes") \
+        in labels
+
+
+@pytest.mark.parametrize("trace, outside", [((0.0, 22.0, -1.0), []), ((0.0, 2.0, -1.0), [-25, 25]),
+                                            ((0.0, 10.0, 9.0), [-25])])
+def test_issue34_legend_names_no_limit_line_off_the_axes(trace, outside):
+    # the doublet's aileron (+-2 deg against +-20): the legend listed limit lines
+    # that were off the axes; a line drawn is within the axes, one outside is said to be
+    ax = Figure().add_subplot()
+    ax.plot([0.0, 1.0, 2.0], trace)
+    plotting._draw_limits(ax, (-25.0, 25.0))
+    lo, hi = ax.get_ylim()
+    limit_lines = [line for line in ax.get_lines()[1:]]
+    drawn = [line.get_ydata()[0] for line in limit_lines if len(line.get_xdata())]
+    assert all(lo <= value <= hi for value in drawn)
+    (label,) = [line.get_label() for line in limit_lines if not line.get_label().startswith("_")]
+    assert [value for value in (-25.0, 25.0) if value not in drawn] == outside
+    assert ("outside the axes" in label) == bool(outside)
+    assert label.startswith("limits [-25, 25] deg")
 
 
 def test_an_unlimited_side_is_not_drawn():
