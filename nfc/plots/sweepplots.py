@@ -9,7 +9,9 @@ pyplot state).
 Implemented here, each returning PNG bytes:
 
 * :func:`render_metrics`: one panel per metric, per controller a box plot of
-  the runs that have the metric with every run drawn over it as a point;
+  the runs that have the metric with every run drawn over it as a point; the
+  panel is titled by the metric's key and its y axis says what it measures,
+  with the unit (:func:`metric_label`);
 * :func:`render_success_map`: one panel per controller, the success rate in
   each cell of the first two swept parameters.  A parameter with at most
   :data:`MAX_LEVELS` distinct values has one cell per value; one with more
@@ -32,6 +34,12 @@ MAX_LEVELS = 8
 BINS = 6
 COLORS = ("#1f5fa8", "#c0392b", "#2e8b57", "#8e44ad")
 _JITTER = 0.12  # half-width of the spread of the points over a box
+#: Axis labels of the key metrics (:data:`nfc.campaign.sweep.KEY_METRICS`).
+METRIC_LABELS = {"beta_max_abs_deg": r"max $|\beta|$ [deg]",
+                 "alpha_rms_err_deg": r"RMS $\alpha$ error [deg]",
+                 "mu_dot_rms_err_dps": r"RMS $\dot\mu$ error [deg/s]"}
+#: Units of the other metrics, by the suffix of their key (:mod:`nfc.campaign.metrics`).
+SUFFIX_UNITS = {"deg": "deg", "dps": "deg/s", "s": "s", "mps": "m/s", "frac": "fraction"}
 
 
 def _png(fig: Figure) -> bytes:
@@ -40,26 +48,42 @@ def _png(fig: Figure) -> bytes:
     return buffer.getvalue()
 
 
+def metric_label(metric: str) -> str:
+    """The y-axis label of ``metric``: what it measures and its unit, or the key with
+    the unit of its suffix."""
+    unit = SUFFIX_UNITS.get(metric.rsplit("_", 1)[-1])
+    return METRIC_LABELS.get(metric, f"{metric} [{unit}]" if unit else metric)
+
+
 def render_metrics(table: pd.DataFrame, metrics: Sequence[str]) -> bytes:
     """Distributions of ``metrics`` per controller (columns of ``table`` it lacks are skipped)."""
+    return _png(metrics_figure(table, metrics))
+
+
+def metrics_figure(table: pd.DataFrame, metrics: Sequence[str]) -> Figure:
+    """The figure of :func:`render_metrics`."""
     metrics = [m for m in metrics if m in table]
     controllers = list(dict.fromkeys(table["controller"]))
-    fig = Figure(figsize=(3.6 * max(len(metrics), 1), 3.6), dpi=DPI, layout="constrained")
+    width = max(3.6, 0.2 + 0.55 * len(controllers))  # room for each controller's tick label
+    fig = Figure(figsize=(width * max(len(metrics), 1), 4.0), dpi=DPI, layout="constrained")
     axes = fig.subplots(1, max(len(metrics), 1), squeeze=False)[0]
     for ax, metric in zip(axes, metrics):
         data = [table.loc[table["controller"] == c, metric].astype(float).dropna().to_numpy()
                 for c in controllers]
         ax.boxplot(data, showfliers=False)
-        ax.set_xticks(range(1, len(controllers) + 1), controllers)
+        ax.set_xticks(range(1, len(controllers) + 1), controllers, rotation=30, ha="right",
+                      rotation_mode="anchor", fontsize=8)
         for k, values in enumerate(data):
             # Evenly spread, not random, so the same table gives the same picture.
             offsets = np.linspace(-_JITTER, _JITTER, len(values)) if len(values) > 1 else [0.0]
             ax.scatter(k + 1 + np.asarray(offsets), values, s=9, alpha=0.6,
                        color=COLORS[k % len(COLORS)], zorder=3)
         ax.set_title(metric, fontsize=9)
+        ax.set_ylabel(metric_label(metric), fontsize=9)
+        ax.tick_params(axis="y", labelsize=8)
         ax.grid(True, axis="y", lw=0.4, alpha=0.5)
     fig.suptitle(f"metrics of {len(table)} runs", fontsize=11)
-    return _png(fig)
+    return fig
 
 
 def _levels(values: pd.Series) -> tuple[np.ndarray, list[str]]:
