@@ -13,7 +13,8 @@ Implemented here, each returning PNG bytes:
   panel is titled by the metric's key and its y axis says what it measures,
   with the unit (:func:`metric_label`);
 * :func:`render_success_map`: one panel per controller, the success rate in
-  each cell of the first two swept parameters.  A parameter with at most
+  each cell of the first two swept parameters, at most :data:`MAP_COLUMNS`
+  panels to a row.  A parameter with at most
   :data:`MAX_LEVELS` distinct values has one cell per value; one with more
   (random sampling) is cut into :data:`BINS` equal bins, labelled by their
   centres.
@@ -33,6 +34,9 @@ DPI = 150
 MAX_LEVELS = 8
 BINS = 6
 COLORS = ("#1f5fa8", "#c0392b", "#2e8b57", "#8e44ad")
+#: The success map: panels to a row, and a panel's size (width, height) [in].
+MAP_COLUMNS = 3
+MAP_PANEL_IN = (3.4, 3.0)
 _JITTER = 0.12  # half-width of the spread of the points over a box
 #: Axis labels of the key metrics (:data:`nfc.campaign.sweep.KEY_METRICS`).
 METRIC_LABELS = {"beta_max_abs_deg": r"max $|\beta|$ [deg]",
@@ -106,11 +110,21 @@ def render_success_map(table: pd.DataFrame, x: str, y: str,
                        success: Mapping[str, float] | None = None) -> bytes:
     """Success rate over the parameters ``x`` and ``y`` (columns of ``table``), per
     controller; ``success`` (the criterion) is stated in the title."""
+    return _png(success_map_figure(table, x, y, success))
+
+
+def success_map_figure(table: pd.DataFrame, x: str, y: str,
+                       success: Mapping[str, float] | None = None) -> Figure:
+    """The figure of :func:`render_success_map`: a panel per controller, at most
+    :data:`MAP_COLUMNS` to a row."""
     x_codes, x_labels = _levels(table[x])
     y_codes, y_labels = _levels(table[y])
     controllers = list(dict.fromkeys(table["controller"]))
-    fig = Figure(figsize=(0.6 + 3.4 * len(controllers), 3.4), dpi=DPI, layout="constrained")
-    axes = fig.subplots(1, len(controllers), squeeze=False)[0]
+    columns = min(len(controllers), MAP_COLUMNS)
+    rows = -(-len(controllers) // columns)
+    fig = Figure(figsize=(1.0 + MAP_PANEL_IN[0] * columns, 1.0 + MAP_PANEL_IN[1] * rows),
+                 dpi=DPI, layout="constrained")
+    axes = fig.subplots(rows, columns, squeeze=False).ravel()
     image = None
     for ax, controller in zip(axes, controllers):
         mine = (table["controller"] == controller).to_numpy()
@@ -122,16 +136,19 @@ def render_success_map(table: pd.DataFrame, x: str, y: str,
         image = ax.imshow(rate, origin="lower", cmap="RdYlGn", vmin=0.0, vmax=1.0, aspect="auto")
         for (j, i), value in np.ndenumerate(rate):
             ax.text(i, j, "-" if np.isnan(value) else f"{value:.0%}", ha="center",
-                    va="center", fontsize=7)
-        ax.set_xticks(range(len(x_labels)), x_labels, fontsize=7, rotation=45)
-        ax.set_yticks(range(len(y_labels)), y_labels, fontsize=7)
-        ax.set_xlabel(x, fontsize=8)
-        ax.set_ylabel(y, fontsize=8)
-        ax.set_title(controller, fontsize=9)
-    fig.colorbar(image, ax=list(axes), label="success rate", shrink=0.9)
+                    va="center", fontsize=9 if len(x_labels) <= 5 else 7)
+        ax.set_xticks(range(len(x_labels)), x_labels, fontsize=8,
+                      rotation=45 if len(x_labels) > 4 else 0)
+        ax.set_yticks(range(len(y_labels)), y_labels, fontsize=8)
+        ax.set_xlabel(x, fontsize=9)
+        ax.set_ylabel(y, fontsize=9)
+        ax.set_title(controller, fontsize=10)
+    for ax in axes[len(controllers):]:
+        ax.set_visible(False)
+    fig.colorbar(image, ax=list(axes[:len(controllers)]), label="success rate", shrink=0.9)
     criterion = f"\nsuccess: {criterion_text(success)}" if success is not None else ""
-    fig.suptitle(f"success over {x} and {y}{criterion}", fontsize=10)
-    return _png(fig)
+    fig.suptitle(f"success over {x} and {y}{criterion}", fontsize=11)
+    return fig
 
 
 def render_sweep(table: pd.DataFrame, metrics: Sequence[str], parameters: Sequence[str],

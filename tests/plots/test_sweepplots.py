@@ -60,3 +60,19 @@ def test_issue34_metrics_axes_have_y_labels_with_units_and_apart_tick_labels():
                                            ("settled", "settled")])
 def test_metric_label_takes_the_unit_of_the_key(metric, label):
     assert sweepplots.metric_label(metric) == label
+
+
+@pytest.mark.parametrize("controllers", [CONTROLLERS[:1], CONTROLLERS[:5], CONTROLLERS])
+def test_issue34_success_map_has_a_readable_size_and_font(controllers):
+    # six controllers in a row made a 21 x 3.4 in (3150 x 510 px) strip of 7-point text
+    fig = sweepplots.success_map_figure(table_of(controllers), "initial.vt_mps",
+                                        "initial.alt_m", {"beta_max_abs_deg": 1.0})
+    width, height = fig.get_size_inches()
+    assert width <= 12.0 and height <= 8.0 and width / height <= 1.8
+    assert fig.dpi * width <= 1800
+    panels = [ax for ax in fig.axes if ax.get_visible() and ax.get_title() in controllers]
+    assert [ax.get_title() for ax in panels] == list(controllers)
+    for ax in panels:
+        assert min(t.get_fontsize() for t in ax.texts) >= 9  # the cells' rates
+        assert min(t.get_fontsize() for t in ax.get_xticklabels() + ax.get_yticklabels()) >= 8
+        assert ax.xaxis.label.get_fontsize() >= 9 and ax.get_ylabel() == "initial.alt_m"
