@@ -220,7 +220,13 @@ def _png(fig) -> bytes:
 
 def render_tracking(frames: Mapping, runs, title: str) -> bytes:
     """alpha, mu_dot, the roll angle mu and beta of several runs with the command
-    (Fig. 2 and 3, and the roll reached beside the roll commanded)."""
+    (Fig. 2 and 3, and the roll reached beside the roll commanded), with one legend
+    below the axes."""
+    return _png(tracking_figure(frames, runs, title))
+
+
+def tracking_figure(frames: Mapping, runs, title: str) -> Figure:
+    """The figure of :func:`render_tracking`."""
     frames = {run: with_roll_angles(frames[run]) for run in runs}
     fig = Figure(figsize=(7.5, 9.0), dpi=DPI, layout="constrained")
     axes = fig.subplots(len(TRACKED), 1, sharex=True)
@@ -235,10 +241,12 @@ def render_tracking(frames: Mapping, runs, title: str) -> bytes:
         ax.grid(True, lw=0.4, alpha=0.5)
         ax.margins(x=0)
     axes[-1].axhspan(-1.0, 1.0, color="#2e8b57", alpha=0.08)  # the paper's |beta| < 1 deg
-    axes[2].legend(fontsize=8, loc="upper left")  # one legend, where the roll leaves room
     axes[-1].set_xlabel("time [s]")
+    # One legend, below the axes: it covers no trace of any run (issue 34).
+    fig.legend(*axes[0].get_legend_handles_labels(), loc="outside lower center",
+               ncols=min(len(runs) + 1, 3), fontsize=8, frameon=False)
     fig.suptitle(title, fontsize=11)
-    return _png(fig)
+    return fig
 
 
 def render_controls(frame, title: str, limits: Mapping) -> bytes:

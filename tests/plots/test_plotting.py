@@ -164,3 +164,22 @@ def test_library_does_not_import_plotting_or_matplotlib():
     proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                           cwd=ROOT, timeout=60)
     assert proc.returncode == 0, proc.stderr
+
+
+def test_issue34_tracking_legend_is_below_the_axes_and_covers_no_trace():
+    # the baselines figure's legend covered the beta traces: one figure legend now,
+    # outside every axes, naming the command and every run
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    runs = list(plotting.BASELINE_RUNS)
+    frames = {run: frame_of(CLOSED_LOOP) for run in runs}
+    fig = plotting.tracking_figure(frames, runs, "baselines")
+    canvas = FigureCanvasAgg(fig)
+    canvas.draw()
+    renderer = canvas.get_renderer()
+    (legend,) = fig.legends
+    assert [t.get_text() for t in legend.get_texts()] == [
+        "command", *(plotting.RUN_STYLE[run][2] for run in runs)]
+    assert all(ax.get_legend() is None for ax in fig.axes)
+    box = legend.get_window_extent(renderer)
+    assert not any(box.overlaps(ax.get_window_extent(renderer)) for ax in fig.axes)
+    assert box.y1 <= min(ax.get_window_extent(renderer).y0 for ax in fig.axes)
