@@ -14,7 +14,9 @@ file) of a multi-panel figure, two columns sharing the time axis:
 * the roll angle about the velocity vector mu = integral of mu_dot dt (the
   trapezoidal rule from 0 at t = 0), beside the integral of the mu_dot command,
   so that the stated roll (180 deg in the paper's maneuver) can be checked by
-  eye, and the bank angle phi, unwrapped (no jump at +-180 deg);
+  eye.  The bank angle phi is not drawn: it jumps by ~180 deg where theta
+  passes 90 deg (the Euler singularity, not a roll) and drifts after a roll
+  has ended (issue 34);
 * the body rates p, q, r;
 * one panel per surface: position, network part ``*_nn_deg`` dashed when
   present, and the position limits;
@@ -32,7 +34,6 @@ import os
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 
-import numpy as np
 from matplotlib.figure import Figure
 
 from ..campaign.completion import roll_angle
@@ -80,7 +81,6 @@ PANELS = (
           {"mu_dot_cmd_dps": "command"}),
     Panel("roll angle about the velocity vector", r"$\mu = \int\dot\mu\,dt$ [deg]",
           {"mu_deg": r"$\mu$"}, {"mu_cmd_deg": "command"}),
-    Panel("bank angle (unwrapped)", r"$\phi$ [deg]", {"phi_deg": r"$\phi$"}),
     Panel("body rates", "[deg/s]", {"p_dps": "p", "q_dps": "q", "r_dps": "r"}),
     *(_surface_panel(s) for s in ("elevator", "aileron", "rudder")),
     Panel("true airspeed", r"$V_t$ [m/s]", {"vt_mps": None}),
@@ -122,12 +122,10 @@ def render_run(frame, summary: Mapping, limits: Mapping | None = None) -> bytes:
 
 def with_roll_angles(frame):
     """``frame`` with the columns of :data:`ROLL_ANGLES` added where it has the rate
-    (mu = the trapezoidal integral of mu_dot over ``time_s``, 0 at the first frame)
-    and ``phi_deg`` unwrapped."""
+    (mu = the trapezoidal integral of mu_dot over ``time_s``, 0 at the first frame,
+    by :func:`nfc.campaign.completion.roll_angle` as the summary's ``roll_deg``)."""
     out = frame.copy()
     time_s = frame["time_s"].to_numpy()
-    if "phi_deg" in frame.columns:
-        out["phi_deg"] = np.degrees(np.unwrap(np.radians(frame["phi_deg"].to_numpy())))
     for rate, angle in ROLL_ANGLES:
         if rate in frame.columns:
             out[angle] = roll_angle(time_s, frame[rate].to_numpy())
@@ -169,8 +167,8 @@ def _draw_panel(ax, panel: Panel, frame, time_s, limits) -> None:
 
 
 def _draw_limits(ax, limits) -> None:
-    """Draw the position limits; a limit far outside the data stays out of view
-    (it would flatten the trace) but is named in the legend."""
+    """Draw the position limits that fall within the axes; a limit far outside the
+    data stays out of view (it would flatten the trace), and the legend says so."""
     lo, hi = limits
     data_lo, data_hi = ax.dataLim.y0, ax.dataLim.y1
     span = max(data_hi - data_lo, 1.0)
@@ -178,11 +176,18 @@ def _draw_limits(ax, limits) -> None:
     # A limit within two data spans of the trace is worth showing.
     view_lo = min(view_lo, lo - 0.05 * span) if lo > data_lo - 2 * span else view_lo
     view_hi = max(view_hi, hi + 0.05 * span) if hi < data_hi + 2 * span else view_hi
-    drawn = [value for value in (lo, hi) if math.isfinite(value)]  # a side may be unlimited
-    for value in drawn:
+    finite = [value for value in (lo, hi) if math.isfinite(value)]  # a side may be unlimited
+    shown = [value for value in finite if view_lo <= value <= view_hi]
+    for value in shown:
         ax.axhline(value, color=LIMIT_COLOR, lw=0.9, ls="-.")
-    if drawn:
-        ax.lines[-1].set_label(f"limits [{lo:g}, {hi:g}] deg")
+    label = f"limits [{lo:g}, {hi:g}] deg"
+    if not shown:  # a legend entry of text alone, no line drawn
+        label += ", outside the axes"
+        ax.plot([], [], ls="none")
+    elif len(shown) < len(finite):
+        label += f" ({next(v for v in finite if v not in shown):g} outside the axes)"
+    if finite:
+        ax.lines[-1].set_label(label)
     ax.set_ylim(view_lo, view_hi)
 
 
@@ -215,7 +220,13 @@ def _png(fig) -> bytes:
 
 def render_tracking(frames: Mapping, runs, title: str) -> bytes:
     """alpha, mu_dot, the roll angle mu and beta of several runs with the command
-    (Fig. 2 and 3, and the roll reached beside the roll commanded)."""
+    (Fig. 2 and 3, and the roll reached beside the roll commanded), with one legend
+    below the axes."""
+    return _png(tracking_figure(frames, runs, title))
+
+
+def tracking_figure(frames: Mapping, runs, title: str) -> Figure:
+    """The figure of :func:`render_tracking`."""
     frames = {run: with_roll_angles(frames[run]) for run in runs}
     fig = Figure(figsize=(7.5, 9.0), dpi=DPI, layout="constrained")
     axes = fig.subplots(len(TRACKED), 1, sharex=True)
@@ -230,10 +241,12 @@ def render_tracking(frames: Mapping, runs, title: str) -> bytes:
         ax.grid(True, lw=0.4, alpha=0.5)
         ax.margins(x=0)
     axes[-1].axhspan(-1.0, 1.0, color="#2e8b57", alpha=0.08)  # the paper's |beta| < 1 deg
-    axes[2].legend(fontsize=8, loc="upper left")  # one legend, where the roll leaves room
     axes[-1].set_xlabel("time [s]")
+    # One legend, below the axes: it covers no trace of any run (issue 34).
+    fig.legend(*axes[0].get_legend_handles_labels(), loc="outside lower center",
+               ncols=min(len(runs) + 1, 3), fontsize=8, frameon=False)
     fig.suptitle(title, fontsize=11)
-    return _png(fig)
+    return fig
 
 
 def render_controls(frame, title: str, limits: Mapping) -> bytes:
