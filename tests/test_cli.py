@@ -16,7 +16,6 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from nfc.cli import main
 from nfc.config.ledger import load_ledger
 from nfc.config.sweepfile import Draw, load_sweep
 from nfc.io import output
@@ -31,17 +30,6 @@ REQUIRED_COLUMNS = ("time_s", "vt_mps", "alt_m", "north_m", "east_m", "alpha_deg
                     "mu_dot_dps", "phi_deg", "theta_deg", "psi_deg", "p_dps", "q_dps", "r_dps",
                     "elevator_deg", "aileron_deg", "rudder_deg", "lef_deg", "throttle")
 F16 = ["--aircraft", "f16_tp1538"]
-
-
-@pytest.fixture
-def nfc(capsys):
-    """Run ``nfc ARGS`` in-process: (exit code, stdout, stderr)."""
-    def run(*args):
-        code = main([str(a) for a in args])
-        out, err = capsys.readouterr()
-        return code, out, err
-
-    return run
 
 
 def assert_one_line_error(code, out, err, *fragments):

@@ -17,7 +17,6 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from nfc.cli import main
 
 ROOT = Path(__file__).resolve().parents[1]
 DATA = Path(__file__).parent / "data"
@@ -32,17 +31,6 @@ commands:
   beta_deg: 0
   mu_dot_dps: 0
 """
-
-
-@pytest.fixture
-def nfc(capsys):
-    """Run ``nfc ARGS`` in-process: (exit code, stdout, stderr)."""
-    def run(*args):
-        code = main([str(a) for a in args])
-        out, err = capsys.readouterr()
-        return code, out, err
-
-    return run
 
 
 def one_line_error(code, err, *fragments):
